@@ -1,0 +1,14 @@
+
+add_library(brachiate_core
+  src/scene.cpp
+  src/scene_io.cpp
+  src/sampling.cpp
+  src/reach_graph.cpp
+  src/planner.cpp
+)
+add_library(brachiate::core ALIAS brachiate_core)
+target_include_directories(brachiate_core PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:include>)
+target_link_libraries(brachiate_core PUBLIC glm::glm PRIVATE nlohmann_json::nlohmann_json brachiate_warnings)
+target_compile_definitions(brachiate_core PUBLIC GLM_FORCE_XYZW_ONLY)

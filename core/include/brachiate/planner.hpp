@@ -1,0 +1,63 @@
+#pragma once
+// Shortest brachiation path through the reach graph: Dijkstra (the paper) or A*.
+#include <brachiate/reach_graph.hpp>
+#include <brachiate/sampling.hpp>
+#include <brachiate/scene.hpp>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace brachiate {
+
+enum class Algorithm { Dijkstra, AStar };
+
+struct Path {
+  std::vector<HandholdId> handholds;  // start first, goal last
+  std::vector<Vec3> positions;        // of those handholds
+  double length = 0.0;                // total cost (metres with the distance cost)
+  std::size_t swing_count() const { return handholds.empty() ? 0 : handholds.size() - 1; }
+};
+
+// Why there is no path: how far the start's reachable set got towards the goal.
+struct NoPath {
+  HandholdId start = 0;
+  HandholdId goal = 0;
+  std::size_t reachable_count = 0;   // handholds reachable from the start, the start included
+  HandholdId closest_reachable = 0;  // the reachable handhold nearest to the goal
+  double gap = 0.0;                  // its distance to the goal, metres
+  double max_gap = 0.0;
+  std::string message() const;  // "no path: goal 57 is 2.31 m from ..."
+};
+
+struct PlanResult {
+  std::optional<Path> path;
+  NoPath no_path;  // meaningful when !path
+  std::size_t expanded = 0;  // nodes the search settled
+  bool ok() const { return path.has_value(); }
+};
+
+struct PlanOptions {
+  Algorithm algorithm = Algorithm::AStar;
+};
+
+// Throws InvalidArgument when start or goal is not in the graph.
+PlanResult plan(const ReachGraph& graph, HandholdId start, HandholdId goal,
+                const PlanOptions& options = {});
+// Builds the graph (max_gap 2 x arm length) and plans from scene.start to scene.goal.
+PlanResult plan(const Scene& scene, const PlanOptions& options = {});
+
+struct RegenerateResult {
+  Scene scene;             // the last scene sampled
+  PlanResult result;       // its plan
+  std::uint64_t seed = 0;  // the seed that gave `scene`
+  int attempts = 0;        // scenes sampled
+  bool ok() const { return result.ok(); }
+};
+
+// Samples with params.seed, params.seed + 1, ... until a path exists or `max_attempts` scenes
+// were tried (the paper advises regenerating when sampling left no path).
+RegenerateResult sample_until_path(const SamplingParams& params, const GibbonParams& gibbon = {},
+                                   int max_attempts = 10, const PlanOptions& options = {});
+
+}  // namespace brachiate

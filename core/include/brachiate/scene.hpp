@@ -1,0 +1,72 @@
+#pragma once
+// The scene model: handholds, start and goal, the gibbon, the world. Plain values.
+#include <glm/geometric.hpp>
+#include <glm/vec3.hpp>
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace brachiate {
+
+using Vec3 = glm::dvec3;
+using HandholdId = std::int64_t;
+
+struct Handhold {
+  HandholdId id = 0;
+  Vec3 position{0.0};
+  double radius = 0.03;                 // branch radius at the hold, metres
+  std::optional<std::int64_t> branch;   // which branch the hold is on, if known
+
+  bool operator==(const Handhold&) const = default;
+};
+
+// Gibbon body measurements. Defaults are Hylobates lar (white-handed gibbon); see
+// docs/parameters.md for the source of each value.
+struct GibbonParams {
+  double mass = 5.5;               // kg; lar 5.3 (female) to 5.7 (male), Fleagle
+  double arm_length = 0.75;        // m, body centre to hand: the planner's reach (Reda et al. 2022)
+  double upper_arm_length = 0.26;  // m (Reda et al. 2022)
+  double forearm_length = 0.28;    // m (Reda et al. 2022)
+  double shoulder_width = 0.16;    // m, shoulder separation (Reda et al. 2022)
+  double torso_length = 0.30;      // m, shoulders to hips; head-body 43-63 cm
+  double leg_length = 0.36;        // m; arms are about 1.5 x leg length
+
+  bool operator==(const GibbonParams&) const = default;
+};
+
+struct Bounds {
+  Vec3 min{0.0};
+  Vec3 max{0.0};
+  bool operator==(const Bounds&) const = default;
+};
+
+struct WorldSettings {
+  Vec3 gravity{0.0, 0.0, -9.81};   // m/s^2, Z up
+  std::optional<Bounds> bounds;    // the volume the handholds were sampled in, if any
+
+  bool operator==(const WorldSettings&) const = default;
+};
+
+struct Scene {
+  std::vector<Handhold> handholds;
+  HandholdId start = 0;
+  HandholdId goal = 0;
+  GibbonParams gibbon;
+  WorldSettings world;
+  // The planned handhold sequence, when the scene was saved after planning.
+  std::optional<std::vector<HandholdId>> path;
+
+  bool operator==(const Scene&) const = default;
+
+  // Index of the handhold with this id, or -1.
+  std::ptrdiff_t index_of(HandholdId id) const;
+  const Handhold& handhold(HandholdId id) const;  // throws InvalidArgument for an unknown id
+};
+
+// Checks every rule of the scene format on an in-memory scene and throws SceneError naming
+// the first broken one ("handholds[3].position[0] is NaN"). `where` prefixes the message.
+void validate(const Scene& scene, const std::string& where = "scene");
+
+}  // namespace brachiate

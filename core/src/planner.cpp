@@ -1,0 +1,135 @@
+#include <brachiate/error.hpp>
+#include <brachiate/planner.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <queue>
+
+namespace brachiate {
+
+std::string NoPath::message() const {
+  char buf[320];
+  std::snprintf(buf, sizeof buf,
+                "no path: goal %lld is %.2f m from the nearest reachable handhold %lld (max gap "
+                "%.2f m); %zu handholds are reachable from start %lld. Add or move a handhold "
+                "into the gap, or regenerate the scene",
+                static_cast<long long>(goal), gap, static_cast<long long>(closest_reachable),
+                max_gap, reachable_count, static_cast<long long>(start));
+  return buf;
+}
+
+PlanResult plan(const ReachGraph& graph, HandholdId start, HandholdId goal,
+                const PlanOptions& options) {
+  const std::ptrdiff_t s = graph.index_of(start);
+  const std::ptrdiff_t g = graph.index_of(goal);
+  if (s < 0) throw InvalidArgument("plan: start " + std::to_string(start) + " is not a handhold of the graph");
+  if (g < 0) throw InvalidArgument("plan: goal " + std::to_string(goal) + " is not a handhold of the graph");
+
+  const auto& holds = graph.handholds();
+  const std::size_t n = holds.size();
+  const Vec3 goal_pos = holds[static_cast<std::size_t>(g)].position;
+  const CostModel& model = graph.cost_model();
+  const bool distance_cost = model.is_distance();
+  // A* stays exact while h never overestimates: h = (lower bound of cost per metre) x distance.
+  const double h_scale = options.algorithm == Algorithm::AStar ? std::max(0.0, model.min_cost_per_metre) : 0.0;
+  auto h = [&](std::size_t i) { return h_scale * glm::length(holds[i].position - goal_pos); };
+
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  constexpr std::uint32_t none = std::numeric_limits<std::uint32_t>::max();
+  std::vector<double> dist(n, inf);
+  std::vector<std::uint32_t> parent(n, none);
+  std::vector<char> done(n, 0);
+  using Item = std::pair<double, std::uint32_t>;  // (f, node)
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
+
+  dist[static_cast<std::size_t>(s)] = 0.0;
+  open.emplace(h(static_cast<std::size_t>(s)), static_cast<std::uint32_t>(s));
+  PlanResult result;
+  std::vector<std::uint32_t> settled;
+  while (!open.empty()) {
+    const auto [f, u] = open.top();
+    open.pop();
+    if (done[u]) continue;
+    done[u] = 1;
+    settled.push_back(u);
+    if (u == static_cast<std::uint32_t>(g)) break;
+    const Vec3 pu = holds[u].position;
+    for (std::uint32_t v : graph.neighbours(u)) {
+      if (done[v]) continue;
+      double c;
+      if (distance_cost) {
+        c = glm::length(holds[v].position - pu);
+      } else {
+        c = model.cost(holds[u], holds[v]);
+        if (!(c >= 0.0) || !std::isfinite(c))
+          throw InvalidArgument("plan: the cost model gave " + std::to_string(c) + " for the swing " +
+                                std::to_string(holds[u].id) + " -> " + std::to_string(holds[v].id) +
+                                "; costs must be finite and not negative");
+      }
+      const double nd = dist[u] + c;
+      if (nd < dist[v]) {
+        dist[v] = nd;
+        parent[v] = u;
+        open.emplace(nd + h(v), v);
+      }
+    }
+  }
+  result.expanded = settled.size();
+
+  if (done[static_cast<std::size_t>(g)]) {
+    Path p;
+    for (std::uint32_t v = static_cast<std::uint32_t>(g); v != none; v = parent[v]) {
+      p.handholds.push_back(holds[v].id);
+      p.positions.push_back(holds[v].position);
+    }
+    std::reverse(p.handholds.begin(), p.handholds.end());
+    std::reverse(p.positions.begin(), p.positions.end());
+    p.length = dist[static_cast<std::size_t>(g)];
+    result.path = std::move(p);
+    return result;
+  }
+  // The search ran dry, so `settled` is the whole set reachable from the start.
+  NoPath np;
+  np.start = start;
+  np.goal = goal;
+  np.max_gap = graph.max_gap();
+  np.reachable_count = settled.size();
+  double best = inf;
+  for (std::uint32_t v : settled) {
+    const double d = glm::length(holds[v].position - goal_pos);
+    if (d < best) {
+      best = d;
+      np.closest_reachable = holds[v].id;
+    }
+  }
+  np.gap = best;
+  result.no_path = np;
+  return result;
+}
+
+PlanResult plan(const Scene& scene, const PlanOptions& options) {
+  validate(scene);
+  const ReachGraph graph(scene);
+  return plan(graph, scene.start, scene.goal, options);
+}
+
+RegenerateResult sample_until_path(const SamplingParams& params, const GibbonParams& gibbon,
+                                   int max_attempts, const PlanOptions& options) {
+  if (max_attempts < 1)
+    throw InvalidArgument("regenerate: max_attempts is " + std::to_string(max_attempts) +
+                          "; it must be at least 1");
+  RegenerateResult out;
+  SamplingParams p = params;
+  for (int attempt = 1; attempt <= max_attempts; ++attempt) {
+    p.seed = params.seed + static_cast<std::uint64_t>(attempt - 1);
+    out.scene = sample_scene(p, gibbon);
+    out.result = plan(out.scene, options);
+    out.seed = p.seed;
+    out.attempts = attempt;
+    if (out.result.ok()) break;
+  }
+  return out;
+}
+
+}  // namespace brachiate

@@ -1,0 +1,122 @@
+#include <brachiate/error.hpp>
+#include <brachiate/scene.hpp>
+
+#include <cmath>
+#include <sstream>
+#include <unordered_map>
+
+namespace brachiate {
+
+std::ptrdiff_t Scene::index_of(HandholdId id) const {
+  for (std::size_t i = 0; i < handholds.size(); ++i)
+    if (handholds[i].id == id) return static_cast<std::ptrdiff_t>(i);
+  return -1;
+}
+
+const Handhold& Scene::handhold(HandholdId id) const {
+  const auto i = index_of(id);
+  if (i < 0) throw InvalidArgument("no handhold has id " + std::to_string(id));
+  return handholds[static_cast<std::size_t>(i)];
+}
+
+namespace {
+
+[[noreturn]] void fail(const std::string& where, const std::string& what) {
+  throw SceneError(where + ": " + what);
+}
+
+std::string fmt(double v) {
+  if (std::isnan(v)) return "NaN";
+  if (std::isinf(v)) return v > 0 ? "Infinity" : "-Infinity";
+  std::ostringstream s;
+  s.precision(6);
+  s << v;
+  return s.str();
+}
+
+void check_finite(const std::string& where, const std::string& field, double v) {
+  if (std::isnan(v)) fail(where, field + " is NaN");
+  if (std::isinf(v)) fail(where, field + " is " + fmt(v) + "; it must be a finite number");
+}
+
+void check_vec(const std::string& where, const std::string& field, const Vec3& v) {
+  for (int k = 0; k < 3; ++k) check_finite(where, field + "[" + std::to_string(k) + "]", v[k]);
+}
+
+void check_range(const std::string& where, const std::string& field, double v, double lo,
+                 double hi, const char* unit) {
+  check_finite(where, field, v);
+  if (!(v > lo) || v > hi)
+    fail(where, field + " is " + fmt(v) + " " + unit + "; it must be greater than " + fmt(lo) +
+                    " and at most " + fmt(hi));
+}
+
+}  // namespace
+
+void validate(const Scene& scene, const std::string& where) {
+  if (scene.handholds.size() < 2)
+    fail(where, "handholds has " + std::to_string(scene.handholds.size()) +
+                    " entries; a scene needs at least two (a start and a goal)");
+  std::unordered_map<HandholdId, std::size_t> seen;
+  seen.reserve(scene.handholds.size());
+  for (std::size_t i = 0; i < scene.handholds.size(); ++i) {
+    const Handhold& h = scene.handholds[i];
+    const std::string f = "handholds[" + std::to_string(i) + "]";
+    if (h.id < 0) fail(where, f + ".id is " + std::to_string(h.id) + "; ids must be 0 or more");
+    auto [it, inserted] = seen.emplace(h.id, i);
+    if (!inserted)
+      fail(where, f + ".id " + std::to_string(h.id) + " is already used by handholds[" +
+                      std::to_string(it->second) + "]; ids must be unique");
+    check_vec(where, f + ".position", h.position);
+    check_range(where, f + ".radius", h.radius, 0.0, 1.0, "m");
+    if (h.branch && *h.branch < 0)
+      fail(where, f + ".branch is " + std::to_string(*h.branch) + "; it must be 0 or more");
+  }
+  if (!seen.count(scene.start))
+    fail(where, "start " + std::to_string(scene.start) + " is not the id of any handhold");
+  if (!seen.count(scene.goal))
+    fail(where, "goal " + std::to_string(scene.goal) + " is not the id of any handhold");
+  if (scene.start == scene.goal)
+    fail(where, "start and goal are both handhold " + std::to_string(scene.start) +
+                    "; pick two different handholds");
+
+  const GibbonParams& g = scene.gibbon;
+  check_range(where, "gibbon.mass", g.mass, 0.0, 200.0, "kg");
+  check_range(where, "gibbon.arm_length", g.arm_length, 0.0, 5.0, "m");
+  check_range(where, "gibbon.upper_arm_length", g.upper_arm_length, 0.0, 5.0, "m");
+  check_range(where, "gibbon.forearm_length", g.forearm_length, 0.0, 5.0, "m");
+  check_range(where, "gibbon.shoulder_width", g.shoulder_width, 0.0, 5.0, "m");
+  check_range(where, "gibbon.torso_length", g.torso_length, 0.0, 5.0, "m");
+  check_range(where, "gibbon.leg_length", g.leg_length, 0.0, 5.0, "m");
+  if (g.upper_arm_length + g.forearm_length > g.arm_length)
+    fail(where, "gibbon.upper_arm_length + gibbon.forearm_length is " +
+                    fmt(g.upper_arm_length + g.forearm_length) +
+                    " m, longer than gibbon.arm_length " + fmt(g.arm_length) +
+                    " m (body centre to hand); shorten the arm segments or raise arm_length");
+
+  check_vec(where, "world.gravity", scene.world.gravity);
+  if (glm::length(scene.world.gravity) > 100.0)
+    fail(where, "world.gravity has magnitude " + fmt(glm::length(scene.world.gravity)) +
+                    " m/s^2; it must be at most 100");
+  if (scene.world.bounds) {
+    check_vec(where, "world.bounds.min", scene.world.bounds->min);
+    check_vec(where, "world.bounds.max", scene.world.bounds->max);
+    for (int k = 0; k < 3; ++k)
+      if (!(scene.world.bounds->min[k] < scene.world.bounds->max[k]))
+        fail(where, "world.bounds.min[" + std::to_string(k) + "] is not below world.bounds.max[" +
+                        std::to_string(k) + "]; the box must have a positive size");
+  }
+
+  if (scene.path) {
+    const auto& p = *scene.path;
+    if (p.size() < 2) fail(where, "path has fewer than two handholds; a path needs a start and a goal");
+    for (std::size_t i = 0; i < p.size(); ++i)
+      if (!seen.count(p[i]))
+        fail(where, "path[" + std::to_string(i) + "] " + std::to_string(p[i]) +
+                        " is not the id of any handhold");
+    if (p.front() != scene.start) fail(where, "path[0] is not the start handhold");
+    if (p.back() != scene.goal) fail(where, "the last entry of path is not the goal handhold");
+  }
+}
+
+}  // namespace brachiate

@@ -1,0 +1,319 @@
+#include <brachiate/error.hpp>
+#include <brachiate/scene_io.hpp>
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <initializer_list>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+namespace brachiate {
+namespace {
+
+using json = nlohmann::json;
+using ojson = nlohmann::ordered_json;
+
+// Walks a parsed document and refuses anything the format does not allow, naming the place.
+class Reader {
+ public:
+  explicit Reader(std::string source) : source_(std::move(source)) {}
+
+  [[noreturn]] void fail(const std::string& where, const std::string& what) const {
+    throw SceneError(source_ + ": " + (where.empty() ? what : where + " " + what));
+  }
+
+  static const char* type_name(const json& v) {
+    switch (v.type()) {
+      case json::value_t::null: return "null";
+      case json::value_t::boolean: return "a boolean";
+      case json::value_t::string: return "a string";
+      case json::value_t::array: return "an array";
+      case json::value_t::object: return "an object";
+      case json::value_t::number_float:
+      case json::value_t::number_integer:
+      case json::value_t::number_unsigned: return "a number";
+      default: return "not a JSON value";
+    }
+  }
+
+  void expect_object(const json& v, const std::string& where,
+                     std::initializer_list<const char*> allowed) const {
+    if (!v.is_object()) fail(where, std::string("must be an object, not ") + type_name(v));
+    for (auto it = v.begin(); it != v.end(); ++it) {
+      bool ok = false;
+      for (const char* a : allowed) ok = ok || it.key() == a;
+      if (!ok) {
+        std::string list;
+        for (const char* a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
+        fail(where.empty() ? "" : where, "has an unknown field \"" + it.key() +
+                                             "\"; the allowed fields are " + list);
+      }
+    }
+  }
+
+  const json& require(const json& obj, const char* key, const std::string& where) const {
+    auto it = obj.find(key);
+    if (it == obj.end()) fail(where, std::string("is missing the required field \"") + key + "\"");
+    return *it;
+  }
+
+  double number(const json& v, const std::string& where) const {
+    if (!v.is_number()) fail(where, std::string("must be a number, not ") + type_name(v));
+    const double d = v.get<double>();
+    if (std::isnan(d)) fail(where, "is NaN");
+    if (std::isinf(d)) fail(where, "is not finite (too large for a double)");
+    return d;
+  }
+
+  std::int64_t integer(const json& v, const std::string& where) const {
+    if (v.is_number_unsigned()) {
+      if (v.get<std::uint64_t>() > static_cast<std::uint64_t>(INT64_MAX))
+        fail(where, "is too large for an id");
+      return static_cast<std::int64_t>(v.get<std::uint64_t>());
+    }
+    if (v.is_number_integer()) return v.get<std::int64_t>();
+    if (v.is_number_float()) fail(where, "must be a whole number, not " + v.dump());
+    fail(where, std::string("must be an integer, not ") + type_name(v));
+  }
+
+  Vec3 vec3(const json& v, const std::string& where) const {
+    if (!v.is_array()) fail(where, std::string("must be an array of 3 numbers, not ") + type_name(v));
+    if (v.size() != 3)
+      fail(where, "has " + std::to_string(v.size()) + " entries; it must have 3 (x, y, z)");
+    Vec3 out;
+    for (int k = 0; k < 3; ++k) out[k] = number(v[k], where + "[" + std::to_string(k) + "]");
+    return out;
+  }
+
+  double optional_number(const json& obj, const char* key, const std::string& where,
+                         double fallback) const {
+    auto it = obj.find(key);
+    return it == obj.end() ? fallback : number(*it, where + "." + key);
+  }
+
+ private:
+  std::string source_;
+};
+
+Scene read_scene(const json& doc, const Reader& r) {
+  r.expect_object(doc, "the top level",
+                  {"format", "version", "handholds", "start", "goal", "gibbon", "world", "path"});
+  const json& format = r.require(doc, "format", "the top level");
+  if (!format.is_string() || format.get<std::string>() != "brachiate-scene")
+    r.fail("format", "is " + format.dump() + "; a scene file has \"format\": \"brachiate-scene\"");
+  const json& version = r.require(doc, "version", "the top level");
+  const auto v = r.integer(version, "version");
+  if (v != kSceneFormatVersion)
+    r.fail("version", "is " + std::to_string(v) + "; this brachiate reads version " +
+                          std::to_string(kSceneFormatVersion) + " (update brachiate to open it)");
+
+  Scene s;
+  const json& hs = r.require(doc, "handholds", "the top level");
+  if (!hs.is_array()) r.fail("handholds", std::string("must be an array, not ") + Reader::type_name(hs));
+  s.handholds.reserve(hs.size());
+  for (std::size_t i = 0; i < hs.size(); ++i) {
+    const std::string f = "handholds[" + std::to_string(i) + "]";
+    const json& h = hs[i];
+    r.expect_object(h, f, {"id", "position", "radius", "branch"});
+    Handhold hh;
+    hh.id = r.integer(r.require(h, "id", f), f + ".id");
+    hh.position = r.vec3(r.require(h, "position", f), f + ".position");
+    hh.radius = r.optional_number(h, "radius", f, hh.radius);
+    if (auto it = h.find("branch"); it != h.end() && !it->is_null())
+      hh.branch = r.integer(*it, f + ".branch");
+    s.handholds.push_back(hh);
+  }
+  s.start = r.integer(r.require(doc, "start", "the top level"), "start");
+  s.goal = r.integer(r.require(doc, "goal", "the top level"), "goal");
+
+  if (auto it = doc.find("gibbon"); it != doc.end()) {
+    const json& g = *it;
+    r.expect_object(g, "gibbon", {"mass", "arm_length", "upper_arm_length", "forearm_length",
+                                  "shoulder_width", "torso_length", "leg_length"});
+    GibbonParams& p = s.gibbon;
+    p.mass = r.optional_number(g, "mass", "gibbon", p.mass);
+    p.arm_length = r.optional_number(g, "arm_length", "gibbon", p.arm_length);
+    p.upper_arm_length = r.optional_number(g, "upper_arm_length", "gibbon", p.upper_arm_length);
+    p.forearm_length = r.optional_number(g, "forearm_length", "gibbon", p.forearm_length);
+    p.shoulder_width = r.optional_number(g, "shoulder_width", "gibbon", p.shoulder_width);
+    p.torso_length = r.optional_number(g, "torso_length", "gibbon", p.torso_length);
+    p.leg_length = r.optional_number(g, "leg_length", "gibbon", p.leg_length);
+  }
+  if (auto it = doc.find("world"); it != doc.end()) {
+    const json& w = *it;
+    r.expect_object(w, "world", {"gravity", "bounds"});
+    if (auto g = w.find("gravity"); g != w.end()) s.world.gravity = r.vec3(*g, "world.gravity");
+    if (auto b = w.find("bounds"); b != w.end() && !b->is_null()) {
+      r.expect_object(*b, "world.bounds", {"min", "max"});
+      Bounds bb;
+      bb.min = r.vec3(r.require(*b, "min", "world.bounds"), "world.bounds.min");
+      bb.max = r.vec3(r.require(*b, "max", "world.bounds"), "world.bounds.max");
+      s.world.bounds = bb;
+    }
+  }
+  if (auto it = doc.find("path"); it != doc.end() && !it->is_null()) {
+    if (!it->is_array()) r.fail("path", std::string("must be an array of handhold ids, not ") +
+                                            Reader::type_name(*it));
+    std::vector<HandholdId> p;
+    for (std::size_t i = 0; i < it->size(); ++i)
+      p.push_back(r.integer((*it)[i], "path[" + std::to_string(i) + "]"));
+    s.path = std::move(p);
+  }
+  return s;
+}
+
+std::string line_col(std::string_view text, std::size_t byte) {
+  std::size_t line = 1, col = 1;
+  for (std::size_t i = 0; i + 1 < byte && i < text.size(); ++i) {
+    if (text[i] == '\n') {
+      ++line;
+      col = 1;
+    } else {
+      ++col;
+    }
+  }
+  return "line " + std::to_string(line) + ", column " + std::to_string(col);
+}
+
+ojson vec_json(const Vec3& v) { return ojson::array({v.x, v.y, v.z}); }
+
+}  // namespace
+
+Scene parse_scene(std::string_view text, const std::string& source) {
+  if (text.size() > kMaxSceneFileBytes)
+    throw SceneError(source + ": is " + std::to_string(text.size() >> 20) +
+                     " MiB, larger than the " + std::to_string(kMaxSceneFileBytes >> 20) +
+                     " MiB limit for scene files");
+  bool blank = true;
+  for (char c : text) blank = blank && (c == ' ' || c == '\n' || c == '\r' || c == '\t');
+  if (blank) throw SceneError(source + ": is empty; a scene file is a JSON object");
+  json doc;
+  try {
+    doc = json::parse(text.begin(), text.end());
+  } catch (const json::parse_error& e) {
+    std::string why = e.what();
+    if (auto p = why.find("syntax error"); p != std::string::npos) why = why.substr(p);
+    else if (auto q = why.find(": "); q != std::string::npos) why = why.substr(q + 2);
+    throw SceneError(source + ": is not valid JSON at " + line_col(text, e.byte) + ": " + why +
+                     " (NaN and Infinity are not JSON; write numbers)");
+  } catch (const json::exception& e) {
+    // nlohmann reports a number beyond double range as out_of_range.406, without a position.
+    std::string why = e.what();
+    if (auto q = why.find("] "); q != std::string::npos) why = why.substr(q + 2);
+    throw SceneError(source + ": " + why + "; the number is too large for a double, write a finite number");
+  }
+  Reader r(source);
+  Scene s = read_scene(doc, r);
+  validate(s, source);
+  return s;
+}
+
+Scene load_scene(const std::filesystem::path& file) {
+  const std::string name = file.string();
+  std::error_code ec;
+  if (!std::filesystem::exists(file, ec))
+    throw IoError(name + ": no such file");
+  if (std::filesystem::is_directory(file, ec))
+    throw IoError(name + ": is a folder, not a scene file");
+  const auto size = std::filesystem::file_size(file, ec);
+  if (ec) throw IoError(name + ": cannot read its size: " + ec.message());
+  if (size > kMaxSceneFileBytes)
+    throw SceneError(name + ": is " + std::to_string(size >> 20) + " MiB, larger than the " +
+                     std::to_string(kMaxSceneFileBytes >> 20) + " MiB limit for scene files");
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw IoError(name + ": cannot be opened for reading: " + std::strerror(errno));
+  std::string text(size, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(size));
+  if (static_cast<std::size_t>(in.gcount()) != size)
+    throw IoError(name + ": could not be read to the end");
+  return parse_scene(text, name);
+}
+
+std::string scene_to_json(const Scene& scene, int indent) {
+  // Handholds go one per line, so a scene of many holds stays readable and diffable.
+  ojson head;
+  head["format"] = "brachiate-scene";
+  head["version"] = kSceneFormatVersion;
+  head["start"] = scene.start;
+  head["goal"] = scene.goal;
+  const GibbonParams& g = scene.gibbon;
+  head["gibbon"] = {{"mass", g.mass},
+                    {"arm_length", g.arm_length},
+                    {"upper_arm_length", g.upper_arm_length},
+                    {"forearm_length", g.forearm_length},
+                    {"shoulder_width", g.shoulder_width},
+                    {"torso_length", g.torso_length},
+                    {"leg_length", g.leg_length}};
+  ojson world;
+  world["gravity"] = vec_json(scene.world.gravity);
+  if (scene.world.bounds)
+    world["bounds"] = {{"min", vec_json(scene.world.bounds->min)},
+                       {"max", vec_json(scene.world.bounds->max)}};
+  head["world"] = world;
+  if (scene.path) head["path"] = *scene.path;
+
+  std::string pad(static_cast<std::size_t>(std::max(indent, 0)), ' ');
+  std::string out = "{\n";
+  for (auto it = head.begin(); it != head.end(); ++it) {
+    out += pad + ojson(it.key()).dump() + ": " + it.value().dump() + ",\n";
+  }
+  out += pad + "\"handholds\": [";
+  for (std::size_t i = 0; i < scene.handholds.size(); ++i) {
+    const Handhold& h = scene.handholds[i];
+    ojson o;
+    o["id"] = h.id;
+    o["position"] = vec_json(h.position);
+    o["radius"] = h.radius;
+    if (h.branch) o["branch"] = *h.branch;
+    out += (i ? ",\n" : "\n") + pad + pad + o.dump();
+  }
+  out += "\n" + pad + "]\n}\n";
+  return out;
+}
+
+void save_scene(const Scene& scene, const std::filesystem::path& file) {
+  validate(scene, file.string());
+  const std::string text = scene_to_json(scene);
+  const auto dir = file.has_parent_path() ? file.parent_path() : std::filesystem::path(".");
+  std::string tmpl = (dir / ("." + file.filename().string() + ".tmp-XXXXXX")).string();
+  const int fd = ::mkstemp(tmpl.data());
+  if (fd < 0)
+    throw IoError(file.string() + ": cannot write a temporary file in " + dir.string() + ": " +
+                  std::strerror(errno));
+  auto abort_save = [&](const char* what) {
+    const int err = errno;
+    ::close(fd);
+    ::unlink(tmpl.c_str());
+    throw IoError(file.string() + ": " + what + ": " + std::strerror(err) +
+                  "; the existing file is unchanged");
+  };
+  std::size_t done = 0;
+  while (done < text.size()) {
+    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      abort_save("writing failed");
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  if (::fchmod(fd, 0644) != 0) abort_save("cannot set permissions");
+  if (::fsync(fd) != 0) abort_save("flushing to disk failed");
+  if (::close(fd) != 0) {
+    ::unlink(tmpl.c_str());
+    throw IoError(file.string() + ": closing failed; the existing file is unchanged");
+  }
+  if (::rename(tmpl.c_str(), file.c_str()) != 0) {
+    const int err = errno;
+    ::unlink(tmpl.c_str());
+    throw IoError(file.string() + ": cannot replace it: " + std::strerror(err) +
+                  "; the existing file is unchanged");
+  }
+}
+
+}  // namespace brachiate

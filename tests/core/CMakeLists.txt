@@ -1,0 +1,12 @@
+find_package(Catch2 2 REQUIRED)
+add_executable(brachiate_core_tests
+  main.cpp
+  test_scene_io.cpp
+  test_sampling.cpp
+  test_reach_graph.cpp
+  test_planner.cpp
+)
+target_link_libraries(brachiate_core_tests PRIVATE brachiate::core nlohmann_json::nlohmann_json Catch2::Catch2 brachiate_warnings)
+include(Catch)
+catch_discover_tests(brachiate_core_tests PROPERTIES LABELS "core;unit" TIMEOUT 300
+                     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})

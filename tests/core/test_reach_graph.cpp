@@ -1,0 +1,94 @@
+#include <brachiate/brachiate.hpp>
+
+#include <catch2/catch.hpp>
+#include <limits>
+#include <random>
+
+using namespace brachiate;
+
+namespace {
+
+std::vector<Handhold> random_holds(std::mt19937_64& rng, std::size_t n, double side) {
+  std::uniform_real_distribution<double> u(-side / 2, side);
+  std::vector<Handhold> hs(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    hs[i].id = static_cast<HandholdId>(i * 3 + 1);  // ids need not be indices
+    hs[i].position = {u(rng), u(rng), u(rng) * 0.5};
+  }
+  return hs;
+}
+
+std::vector<std::pair<HandholdId, HandholdId>> brute_force(const std::vector<Handhold>& hs,
+                                                           double gap) {
+  std::vector<std::pair<HandholdId, HandholdId>> out;
+  for (std::size_t i = 0; i < hs.size(); ++i)
+    for (std::size_t j = i + 1; j < hs.size(); ++j)
+      if (glm::length(hs[i].position - hs[j].position) <= gap)
+        out.emplace_back(std::min(hs[i].id, hs[j].id), std::max(hs[i].id, hs[j].id));
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("the reach graph has exactly the pairs within max_gap", "[reach_graph]") {
+  std::mt19937_64 rng(5);
+  for (int trial = 0; trial < 30; ++trial) {
+    const double gap = 0.5 + 0.1 * trial;
+    const auto hs = random_holds(rng, 50 + 20 * static_cast<std::size_t>(trial), 8.0);
+    const ReachGraph g(hs, gap);
+    const auto expected = brute_force(hs, gap);
+    REQUIRE(g.edges() == expected);
+    CHECK(g.edge_count() == expected.size());
+    for (const auto& [a, b] : g.edges())
+      CHECK(glm::length(g.handhold(a).position - g.handhold(b).position) <= gap);
+  }
+}
+
+TEST_CASE("the default max gap is two arm lengths", "[reach_graph]") {
+  Scene s;
+  s.handholds = {{0, {0, 0, 0}}, {1, {1.5, 0, 0}}, {2, {3.01, 0, 0}}};
+  s.goal = 2;
+  const ReachGraph g(s);
+  CHECK(g.max_gap() == Approx(1.5));
+  CHECK(g.has_edge(0, 1));  // exactly two reaches apart: still an edge
+  CHECK_FALSE(g.has_edge(0, 2));
+  CHECK_FALSE(g.has_edge(1, 2));  // 1.51 m
+}
+
+TEST_CASE("after random moves, adds and removes the graph equals a full rebuild", "[reach_graph]") {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-4.0, 8.0);
+  auto hs = random_holds(rng, 400, 8.0);
+  ReachGraph g(hs, 1.2);
+  HandholdId next_id = 100000;
+  for (int step = 0; step < 600; ++step) {
+    const auto& cur = g.handholds();
+    const auto pick = cur[std::uniform_int_distribution<std::size_t>(0, cur.size() - 1)(rng)].id;
+    switch (step % 3) {
+      case 0: g.move(pick, {u(rng), u(rng), u(rng) * 0.5}); break;
+      case 1: g.add(Handhold{next_id++, {u(rng), u(rng), u(rng) * 0.5}}); break;
+      case 2: g.remove(pick); break;
+    }
+    if (step % 50 == 49) {
+      const ReachGraph rebuilt(g.handholds(), g.max_gap());
+      REQUIRE(g.edges() == rebuilt.edges());
+      REQUIRE(g.edge_count() == rebuilt.edge_count());
+    }
+  }
+  for (const Handhold& h : g.handholds()) CHECK(g.index_of(h.id) >= 0);
+}
+
+TEST_CASE("bad edits are refused and change nothing", "[reach_graph]") {
+  std::mt19937_64 rng(3);
+  const auto hs = random_holds(rng, 100, 5.0);
+  ReachGraph g(hs, 1.0);
+  const auto before = g.edges();
+  CHECK_THROWS_WITH(g.add(Handhold{hs[0].id, {0, 0, 0}}), Catch::Contains("already used"));
+  CHECK_THROWS_WITH(g.remove(-5), Catch::Contains("no handhold has id -5"));
+  CHECK_THROWS_WITH(g.move(hs[3].id, {0, std::numeric_limits<double>::quiet_NaN(), 0}),
+                    Catch::Contains("position[1] is not a finite number"));
+  CHECK(g.edges() == before);
+  CHECK(g.handhold_count() == 100);
+  CHECK_THROWS_WITH(ReachGraph(hs, -1.0), Catch::Contains("max_gap is -1"));
+}
