@@ -22,7 +22,7 @@ find_package(nlohmann_json 3.10 REQUIRED)
 
 add_subdirectory(core)
 if(BRACHIATE_BUILD_PYTHON)
-  #add_subdirectory(python)
+  add_subdirectory(python)
 endif()
 if(BRACHIATE_BUILD_TESTS)
   enable_testing()

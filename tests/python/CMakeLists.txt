@@ -1,1 +1,12 @@
-
+# Each pytest file is its own ctest test, so ctest -j runs them in parallel.
+file(GLOB BRACHIATE_PYTESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.py)
+foreach(test_file ${BRACHIATE_PYTESTS})
+  get_filename_component(name ${test_file} NAME_WE)
+  add_test(NAME python.${name}
+           COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${test_file}
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(python.${name} PROPERTIES
+    LABELS "python"
+    TIMEOUT 600
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;BRACHIATE_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+endforeach()

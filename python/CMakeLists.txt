@@ -1,0 +1,26 @@
+# Python must be found before pybind11 so that the project's virtual environment is used.
+find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
+find_package(pybind11 CONFIG REQUIRED)
+
+set(BRACHIATE_PY_OUT ${PROJECT_BINARY_DIR}/python/brachiate)
+pybind11_add_module(brachiate_python NO_EXTRAS
+  src/module.cpp
+  src/bind_errors.cpp
+  src/bind_scene.cpp
+  src/bind_graph.cpp
+  src/bind_planner.cpp
+)
+set_target_properties(brachiate_python PROPERTIES OUTPUT_NAME _core
+                      LIBRARY_OUTPUT_DIRECTORY ${BRACHIATE_PY_OUT})
+target_link_libraries(brachiate_python PRIVATE brachiate::core brachiate_warnings)
+target_compile_definitions(brachiate_python PRIVATE BRACHIATE_VERSION="${PROJECT_VERSION}")
+
+# The pure-Python part of the package is copied next to the extension on every build, so
+# PYTHONPATH=build/<preset>/python imports the package as it will be installed.
+file(GLOB BRACHIATE_PY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/brachiate/*.py)
+add_custom_target(brachiate_python_package ALL
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${BRACHIATE_PY_OUT}
+  COMMAND ${CMAKE_COMMAND} -E copy_if_different ${BRACHIATE_PY_SOURCES} ${BRACHIATE_PY_OUT}
+  DEPENDS ${BRACHIATE_PY_SOURCES}
+  COMMENT "Copying the brachiate Python package")
+add_dependencies(brachiate_python brachiate_python_package)

@@ -1,0 +1,113 @@
+#include <brachiate/error.hpp>
+#include <brachiate/planner.hpp>
+#include <pybind11/stl.h>
+
+#include <cstdio>
+
+#include "bindings.hpp"
+
+namespace py = pybind11;
+using namespace py::literals;
+
+namespace brachiate::python {
+
+namespace {
+
+Algorithm algorithm_from(const std::string& name) {
+  if (name == "astar" || name == "a*") return Algorithm::AStar;
+  if (name == "dijkstra") return Algorithm::Dijkstra;
+  throw InvalidArgument("algorithm is \"" + name + "\"; use \"astar\" or \"dijkstra\"");
+}
+
+PlanResult plan_graph(const ReachGraph& g, HandholdId start, HandholdId goal, const std::string& alg) {
+  const PlanOptions o{algorithm_from(alg)};
+  if (g.cost_model().is_distance()) {
+    py::gil_scoped_release release;  // pure C++ work; a Python cost model needs the GIL
+    return plan(g, start, goal, o);
+  }
+  return plan(g, start, goal, o);
+}
+
+}  // namespace
+
+void bind_planner(py::module_& m) {
+  py::class_<Path>(m, "Path", "Handholds from start to goal.")
+      .def_property_readonly("handholds",
+                             [](const Path& p) {
+                               return py::array_t<std::int64_t>(
+                                   std::vector<py::ssize_t>{static_cast<py::ssize_t>(p.handholds.size())},
+                                   p.handholds.data());
+                             },
+                             "ids, start first")
+      .def_property_readonly("positions",
+                             [](const Path& p) {
+                               py::array_t<double> a({static_cast<py::ssize_t>(p.positions.size()), py::ssize_t{3}});
+                               double* d = a.mutable_data();
+                               for (std::size_t i = 0; i < p.positions.size(); ++i)
+                                 for (int k = 0; k < 3; ++k) d[3 * i + static_cast<std::size_t>(k)] = p.positions[i][k];
+                               return a;
+                             },
+                             "(k, 3) array")
+      .def_readonly("length", &Path::length, "total cost; metres with the distance cost")
+      .def_property_readonly("swing_count", &Path::swing_count)
+      .def("__len__", [](const Path& p) { return p.handholds.size(); })
+      .def("__repr__", [](const Path& p) {
+        char buf[96];
+        std::snprintf(buf, sizeof buf, "Path(%zu handholds, %zu swings, length=%.3f m)",
+                      p.handholds.size(), p.swing_count(), p.length);
+        return std::string(buf);
+      });
+
+  py::class_<NoPath>(m, "NoPath", "Why no path exists.")
+      .def_readonly("start", &NoPath::start)
+      .def_readonly("goal", &NoPath::goal)
+      .def_readonly("reachable_count", &NoPath::reachable_count)
+      .def_readonly("closest_reachable", &NoPath::closest_reachable)
+      .def_readonly("gap", &NoPath::gap)
+      .def_readonly("max_gap", &NoPath::max_gap)
+      .def_property_readonly("message", &NoPath::message)
+      .def("__repr__", &NoPath::message);
+
+  py::class_<PlanResult>(m, "PlanResult")
+      .def_readonly("path", &PlanResult::path, "the Path, or None")
+      .def_readonly("no_path", &PlanResult::no_path, "diagnostics when path is None")
+      .def_readonly("expanded", &PlanResult::expanded, "handholds the search settled")
+      .def_property_readonly("ok", &PlanResult::ok);
+
+  py::class_<RegenerateResult>(m, "RegenerateResult")
+      .def_readonly("scene", &RegenerateResult::scene)
+      .def_readonly("result", &RegenerateResult::result)
+      .def_readonly("seed", &RegenerateResult::seed, "the seed that gave the scene")
+      .def_readonly("attempts", &RegenerateResult::attempts)
+      .def_property_readonly("ok", &RegenerateResult::ok);
+
+  m.def("plan_graph", &plan_graph, "graph"_a, "start"_a, "goal"_a, "algorithm"_a = "astar",
+        "Shortest path through a reach graph; returns a PlanResult.");
+  m.def(
+      "plan_scene",
+      [](const Scene& s, const std::string& alg, std::optional<double> max_gap) {
+        validate(s);
+        const ReachGraph g(s, max_gap.value_or(0.0));
+        return plan_graph(g, s.start, s.goal, alg);
+      },
+      "scene"_a, "algorithm"_a = "astar", "max_gap"_a = py::none());
+  m.def(
+      "sample_until_path",
+      [](Vec3 box_min, Vec3 box_max, double cell_size, double empty_probability, double jitter,
+         std::uint64_t seed, std::optional<GibbonParams> gibbon, int max_attempts, const std::string& alg) {
+        SamplingParams p;
+        p.box = {box_min, box_max};
+        p.cell_size = cell_size;
+        p.empty_probability = empty_probability;
+        p.jitter = jitter;
+        p.seed = seed;
+        py::gil_scoped_release release;
+        return sample_until_path(p, gibbon.value_or(GibbonParams{}), max_attempts, {algorithm_from(alg)});
+      },
+      "box_min"_a = Vec3{0, 0, 3}, "box_max"_a = Vec3{16, 5, 6}, "cell_size"_a = 0.9,
+      "empty_probability"_a = 0.0, "jitter"_a = 1.0, "seed"_a = 1, "gibbon"_a = py::none(),
+      "max_attempts"_a = 10, "algorithm"_a = "astar",
+      "Samples with seed, seed + 1, ... until a path exists (at most max_attempts scenes).");
+}
+
+}  // namespace brachiate::python

@@ -1,0 +1,40 @@
+#pragma once
+// Shared by the binding files: the module's bind_x functions and the Vec3 <-> tuple caster.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <brachiate/scene.hpp>
+
+#include <vector>
+
+namespace pybind11::detail {
+
+// Vec3 arrives as any sequence of three numbers (tuple, list, numpy array) and leaves as a tuple.
+template <>
+struct type_caster<brachiate::Vec3> {
+  PYBIND11_TYPE_CASTER(brachiate::Vec3, const_name("tuple[float, float, float]"));
+  bool load(handle src, bool convert) {
+    if (!src || !PySequence_Check(src.ptr()) || PyUnicode_Check(src.ptr())) return false;
+    sequence seq = reinterpret_borrow<sequence>(src);
+    if (seq.size() != 3) return false;
+    for (size_t k = 0; k < 3; ++k) {
+      make_caster<double> c;
+      if (!c.load(seq[k], convert)) return false;
+      value[static_cast<int>(k)] = cast_op<double>(c);
+    }
+    return true;
+  }
+  static handle cast(const brachiate::Vec3& v, return_value_policy, handle) {
+    return make_tuple(v.x, v.y, v.z).release();
+  }
+};
+
+}  // namespace pybind11::detail
+
+namespace brachiate::python {
+void bind_errors(pybind11::module_& m);
+pybind11::array_t<double> positions_array(const std::vector<Handhold>& hs);
+pybind11::array_t<std::int64_t> ids_array(const std::vector<Handhold>& hs);
+void bind_scene(pybind11::module_& m);
+void bind_graph(pybind11::module_& m);
+void bind_planner(pybind11::module_& m);
+}  // namespace brachiate::python
