@@ -1,0 +1,50 @@
+"""The JSON Schema in docs/ describes the files brachiate reads and writes."""
+
+import json
+
+import jsonschema
+import pytest
+
+import brachiate
+
+
+@pytest.fixture
+def validator(source_dir):
+    schema = json.loads((source_dir / "docs" / "scene.schema.json").read_text())
+    jsonschema.Draft202012Validator.check_schema(schema)
+    return jsonschema.Draft202012Validator(schema)
+
+
+def test_bundled_scenes_validate_against_the_schema(source_dir, validator):
+    scenes = sorted((source_dir / "examples" / "scenes").glob("*.json"))
+    assert scenes, "no bundled scenes found"
+    for f in scenes:
+        errors = list(validator.iter_errors(json.loads(f.read_text())))
+        assert not errors, f"{f.name}: {errors[0].message}"
+        brachiate.Scene.load(f)
+
+
+def test_saved_scenes_validate_against_the_schema(tmp_path, validator):
+    s = brachiate.sample_scene(empty_probability=0.2, seed=8)
+    s.path = list(brachiate.plan(s).handholds)
+    s.save(tmp_path / "s.json")
+    assert not list(validator.iter_errors(json.loads((tmp_path / "s.json").read_text())))
+
+
+@pytest.mark.parametrize(
+    "mutate",
+    [
+        lambda d: d.pop("start"),
+        lambda d: d.update(version=2),
+        lambda d: d["handholds"][0].update(colour="red"),
+        lambda d: d["handholds"][1].update(position=[1, 2]),
+        lambda d: d["gibbon"].update(arm_length=0),
+        lambda d: d["handholds"][2].update(id=-4),
+    ],
+)
+def test_schema_and_loader_both_refuse_a_bad_scene(source_dir, validator, mutate):
+    doc = json.loads((source_dir / "examples" / "scenes" / "default.json").read_text())
+    mutate(doc)
+    assert list(validator.iter_errors(doc))
+    with pytest.raises(brachiate.SceneError):
+        brachiate.Scene.from_json(json.dumps(doc))
