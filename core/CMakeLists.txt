@@ -5,6 +5,14 @@ add_library(brachiate_core
   src/sampling.cpp
   src/reach_graph.cpp
   src/planner.cpp
+  src/rig.cpp
+  src/solver.cpp
+  src/keyframe_solver.cpp
+  src/animation.cpp
+  src/export_common.cpp
+  src/export_bvh.cpp
+  src/export_table.cpp
+  src/export_gltf.cpp
 )
 add_library(brachiate::core ALIAS brachiate_core)
 target_include_directories(brachiate_core PUBLIC

@@ -1,6 +1,8 @@
 #include <brachiate/error.hpp>
 #include <brachiate/scene_io.hpp>
 
+#include "atomic_file.hpp"
+
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -277,9 +279,9 @@ std::string scene_to_json(const Scene& scene, int indent) {
   return out;
 }
 
-void save_scene(const Scene& scene, const std::filesystem::path& file) {
-  validate(scene, file.string());
-  const std::string text = scene_to_json(scene);
+namespace detail {
+
+void write_file_atomically(const std::filesystem::path& file, std::string_view text) {
   const auto dir = file.has_parent_path() ? file.parent_path() : std::filesystem::path(".");
   std::string tmpl = (dir / ("." + file.filename().string() + ".tmp-XXXXXX")).string();
   const int fd = ::mkstemp(tmpl.data());
@@ -314,6 +316,13 @@ void save_scene(const Scene& scene, const std::filesystem::path& file) {
     throw IoError(file.string() + ": cannot replace it: " + std::strerror(err) +
                   "; the existing file is unchanged");
   }
+}
+
+}  // namespace detail
+
+void save_scene(const Scene& scene, const std::filesystem::path& file) {
+  validate(scene, file.string());
+  detail::write_file_atomically(file, scene_to_json(scene));
 }
 
 }  // namespace brachiate

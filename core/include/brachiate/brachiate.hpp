@@ -1,8 +1,13 @@
 #pragma once
 // Everything a user of the core library may call.
+#include <brachiate/animation.hpp>
 #include <brachiate/error.hpp>
+#include <brachiate/export.hpp>
+#include <brachiate/keyframe_solver.hpp>
 #include <brachiate/planner.hpp>
 #include <brachiate/reach_graph.hpp>
+#include <brachiate/rig.hpp>
 #include <brachiate/sampling.hpp>
 #include <brachiate/scene.hpp>
 #include <brachiate/scene_io.hpp>
+#include <brachiate/solver.hpp>

@@ -1,0 +1,56 @@
+#pragma once
+// A whole path as frames at a fixed rate, with contact events and per-swing diagnostics.
+#include <brachiate/planner.hpp>
+#include <brachiate/solver.hpp>
+
+#include <string>
+#include <vector>
+
+namespace brachiate {
+
+struct ContactEvent {
+  enum class Kind { Grasp, Release };
+  Kind kind = Kind::Grasp;
+  Hand hand = Hand::Left;
+  HandholdId hold = -1;
+  std::size_t frame = 0;  // first frame at or after the event
+  double time = 0.0;      // seconds
+  std::size_t swing = 0;
+};
+
+struct SwingRecord {
+  Swing swing;
+  std::string solver;
+  double start_time = 0.0;
+  double duration = 0.0;
+  SwingDiagnostics diagnostics;
+};
+
+struct Animation {
+  double fps = 60.0;
+  Rig rig;
+  std::vector<RigPose> frames;  // frame f at time f / fps; the last holds the final pose
+  std::vector<ContactEvent> events;
+  std::vector<SwingRecord> swings;
+  double end_time = 0.0;  // when the last swing ends (<= the last frame's time)
+
+  std::size_t frame_count() const { return frames.size(); }
+  double time(std::size_t frame) const { return static_cast<double>(frame) / fps; }
+  // The pose at any time: positions interpolated linearly and rotations spherically between the
+  // two nearest frames (held at either end).
+  RigPose sample(double t) const;
+};
+
+struct AnimateOptions {
+  double fps = 60.0;             // 24, 30, 60, 120 or any rate in [1, 1000]
+  Hand first_leading = Hand::Left;
+};
+
+// Animates the path with one solver. Throws InvalidArgument for a bad rate or a path with an
+// unknown handhold or a gap beyond two reaches.
+Animation animate(const Scene& scene, const std::vector<HandholdId>& path, const SwingSolver& solver,
+                  const AnimateOptions& options = {});
+Animation animate(const Scene& scene, const Path& path, const SwingSolver& solver,
+                  const AnimateOptions& options = {});
+
+}  // namespace brachiate

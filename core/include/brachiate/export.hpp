@@ -1,0 +1,33 @@
+#pragma once
+// Exporters for an Animation. Every file is written atomically (the old file survives a failure).
+#include <brachiate/animation.hpp>
+
+#include <filesystem>
+
+namespace brachiate {
+
+struct GltfOptions {
+  bool handholds = true;   // static spheres at the scene's handholds (needs a scene)
+  bool path_only = false;  // only the handholds the animation visits
+};
+
+// glTF 2.0, binary (.glb) or JSON with an embedded buffer (.gltf), by the file's extension.
+// Y up, metres. A joint hierarchy animated by rotation channels (and the root's translation), a
+// skin over it and simple part meshes.
+void export_gltf(const Animation& animation, const std::filesystem::path& file,
+                 const Scene* scene = nullptr, const GltfOptions& options = {});
+
+// BVH: Y up, centimetres, rotation channels Z X Y, Euler angles unwrapped frame to frame.
+void export_bvh(const Animation& animation, const std::filesystem::path& file);
+
+// Joint world positions per frame (Z up, metres, the core's frame): one row per frame.
+void export_csv(const Animation& animation, const std::filesystem::path& file);
+// The same as JSON, with joint names and parents, contact events and per-swing diagnostics.
+void export_json(const Animation& animation, const std::filesystem::path& file);
+
+// Local joint rotations of a frame in the exporters' Y-up frame: parent^-1 x joint; for the root
+// its world rotation. Exposed for readers that check exports.
+std::array<Quat, kJointCount> local_rotations_y_up(const RigPose& pose);
+Vec3 to_y_up(const Vec3& z_up);  // (x, y, z) -> (x, z, -y)
+
+}  // namespace brachiate

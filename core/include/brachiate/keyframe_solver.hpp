@@ -1,0 +1,49 @@
+#pragma once
+// The key-based solver (the paper's section 3): contact poses from the isosceles triangle, the
+// body on the arc round the locked hold with pendulum timing, the free arm swinging down and
+// round the torso, a lateral corrective, two-bone IK for the elbows.
+#include <brachiate/solver.hpp>
+
+namespace brachiate {
+
+struct ContactPose {
+  Vec3 body{0.0};
+  Vec3 axis{0.0};      // span x down, normalised; the rotation axis of the paper's figure 2
+  double angle = 0.0;  // between the span and the arm at the first hold, radians
+  bool vertical = false;  // the span was vertical and `hint` chose the side
+};
+
+// Both arms one reach long, the span a -> b as base, the body below it. A vertical span puts
+// the body on the side of `hint` (any vector; its part across the span is used). Throws
+// InvalidArgument when the holds are more than two reaches apart.
+ContactPose contact_pose(const Vec3& a, const Vec3& b, double reach, const Vec3& down = {0, 0, -1},
+                         const Vec3& hint = {1, 0, 0});
+
+// Half period of a pendulum of length `length` swinging with amplitude `amplitude` (radians):
+// 2 sqrt(L/g) K(sin(amplitude / 2)), pi sqrt(L/g) for small swings.
+double pendulum_half_period(double length, double gravity, double amplitude);
+
+// Angle of a pendulum released from rest at -amplitude, at time t in [0, half period]; exact
+// (Jacobi amplitude from the incomplete elliptic integral).
+double pendulum_angle(double length, double gravity, double amplitude, double t);
+
+struct KeyframeSettings {
+  double lateral_corrective = 1.0;  // 1: the body shifts to keep the centre of gravity in the swing plane
+  double arm_mass_fraction = 0.08;  // of total mass, one arm (lar forelimbs are heavy)
+};
+
+class KeyframeSolver final : public SwingSolver {
+ public:
+  explicit KeyframeSolver(KeyframeSettings settings = {}) : settings_(settings) {}
+  std::string name() const override { return "keyframe"; }
+  SwingResult solve(const SwingInput& input) const override;
+  // The pose at local time t of the swing (0 <= t <= duration), without sampling a whole swing.
+  RigPose pose_at(const SwingInput& input, double t) const;
+  double duration(const SwingInput& input) const;
+  const KeyframeSettings& settings() const { return settings_; }
+
+ private:
+  KeyframeSettings settings_;
+};
+
+}  // namespace brachiate

@@ -1,0 +1,81 @@
+#pragma once
+// The common solver interface. Both solvers implement SwingSolver; the blend, the editor and the
+// bindings use only this.
+#include <brachiate/rig.hpp>
+#include <brachiate/scene.hpp>
+
+#include <array>
+#include <string>
+#include <vector>
+
+namespace brachiate {
+
+// One swing of a path: the leading hand leaves its hold and grasps `to` while the other hand
+// stays locked on `from`.
+struct Swing {
+  std::size_t index = 0;
+  HandholdId from = 0;
+  HandholdId to = 0;
+  Hand leading = Hand::Left;
+  double weight = 0.0;  // solver blend: 0 key-based, 1 physics
+};
+
+// One swing per consecutive pair of path handholds, hands alternating; the first swing is led
+// by `first_leading`, so the other hand starts on path[0].
+std::vector<Swing> plan_swings(const std::vector<HandholdId>& path, Hand first_leading = Hand::Left);
+
+struct HandState {
+  Vec3 position{0.0};
+  HandholdId hold = -1;  // -1: not on a hold
+  bool on_hold() const { return hold >= 0; }
+};
+
+// The state passed from one swing to the next, whichever solver made it.
+struct SwingState {
+  Vec3 body{0.0};
+  Vec3 body_velocity{0.0};
+  Quat orientation{1.0, 0.0, 0.0, 0.0};  // body frame -> world
+  std::array<HandState, 2> hands{};      // left, right
+};
+
+// Hanging still from `hold` by the `locked` hand, one reach below it, the shoulder line along
+// `travel` with the other hand hanging relaxed. The starting state of a path.
+SwingState hanging_state(const Scene& scene, const Rig& rig, HandholdId hold, Hand locked,
+                         const Vec3& travel);
+
+struct SwingInput {
+  const Scene* scene = nullptr;
+  const Rig* rig = nullptr;
+  Swing swing;
+  SwingState incoming;
+  // Poses are returned at local times first_sample + i / sample_rate that fall before the end.
+  double sample_rate = 60.0;
+  double first_sample = 0.0;
+};
+
+struct SwingDiagnostics {
+  bool reached = false;
+  int retries = 0;
+  double max_constraint_error = 0.0;  // metres: locked hand off its hold, arm off one reach
+  double energy_start = 0.0;          // body's mechanical energy, joules
+  double energy_end = 0.0;
+  std::string message;  // why a swing failed; empty when reached
+};
+
+struct SwingResult {
+  double duration = 0.0;
+  std::vector<double> times;  // local times of `poses`
+  std::vector<RigPose> poses;
+  RigPose end_pose;
+  SwingState outgoing;
+  SwingDiagnostics diagnostics;
+};
+
+class SwingSolver {
+ public:
+  virtual ~SwingSolver() = default;
+  virtual std::string name() const = 0;
+  virtual SwingResult solve(const SwingInput& input) const = 0;
+};
+
+}  // namespace brachiate

@@ -1,0 +1,90 @@
+#include <brachiate/animation.hpp>
+#include <brachiate/error.hpp>
+
+#include <cmath>
+
+namespace brachiate {
+
+RigPose Animation::sample(double t) const {
+  if (frames.empty()) throw InvalidArgument("animation: no frames to sample");
+  const double f = std::clamp(t * fps, 0.0, static_cast<double>(frames.size() - 1));
+  const auto i = static_cast<std::size_t>(std::floor(f));
+  if (i + 1 >= frames.size()) return frames.back();
+  const double u = f - static_cast<double>(i);
+  const RigPose& a = frames[i];
+  const RigPose& b = frames[i + 1];
+  RigPose out = u < 0.5 ? a : b;
+  for (std::size_t j = 0; j < kJointCount; ++j) {
+    out.position[j] = glm::mix(a.position[j], b.position[j], u);
+    out.rotation[j] = glm::slerp(a.rotation[j], b.rotation[j], u);
+  }
+  return out;
+}
+
+Animation animate(const Scene& scene, const std::vector<HandholdId>& path, const SwingSolver& solver,
+                  const AnimateOptions& options) {
+  if (!(options.fps >= 1.0 && options.fps <= 1000.0))
+    throw InvalidArgument("animate: fps is " + std::to_string(options.fps) + "; use a rate in [1, 1000] (24, 30, 60, 120)");
+  if (path.size() < 2) throw InvalidArgument("animate: a path needs at least two handholds");
+  const double max_gap = 2.0 * scene.gibbon.arm_length;
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    if (scene.index_of(path[i]) < 0)
+      throw InvalidArgument("animate: path[" + std::to_string(i) + "] " + std::to_string(path[i]) +
+                            " is not a handhold of the scene");
+    if (i > 0) {
+      const double gap = glm::length(scene.handhold(path[i]).position - scene.handhold(path[i - 1]).position);
+      if (gap > max_gap * (1 + 1e-12))
+        throw InvalidArgument("animate: handholds " + std::to_string(path[i - 1]) + " and " +
+                              std::to_string(path[i]) + " are " + std::to_string(gap) +
+                              " m apart, more than two reaches (" + std::to_string(max_gap) + " m)");
+    }
+  }
+  Animation anim;
+  anim.fps = options.fps;
+  anim.rig = make_rig(scene.gibbon);
+  const std::vector<Swing> swings = plan_swings(path, options.first_leading);
+  const Hand first_locked = other(options.first_leading);
+  const Vec3 travel = scene.handhold(path.back()).position - scene.handhold(path.front()).position;
+  SwingState state = hanging_state(scene, anim.rig, path.front(), first_locked, travel);
+  anim.events.push_back({ContactEvent::Kind::Grasp, first_locked, path.front(), 0, 0.0, 0});
+
+  double start = 0.0;
+  std::size_t next_frame = 0;
+  RigPose last;
+  for (const Swing& sw : swings) {
+    SwingInput in;
+    in.scene = &scene;
+    in.rig = &anim.rig;
+    in.swing = sw;
+    in.incoming = state;
+    in.sample_rate = options.fps;
+    in.first_sample = std::max(0.0, static_cast<double>(next_frame) / options.fps - start);
+    const SwingResult r = solver.solve(in);
+    for (const RigPose& pose : r.poses) anim.frames.push_back(pose);
+    next_frame += r.poses.size();
+    const HandState& lead_in = state.hands[static_cast<std::size_t>(sw.leading)];
+    if (lead_in.on_hold()) {
+      const auto frame = static_cast<std::size_t>(std::ceil(start * options.fps - 1e-9));
+      anim.events.push_back({ContactEvent::Kind::Release, sw.leading, lead_in.hold, frame, start, sw.index});
+    }
+    const double end = start + r.duration;
+    if (r.diagnostics.reached) {
+      const auto frame = static_cast<std::size_t>(std::ceil(end * options.fps - 1e-9));
+      anim.events.push_back({ContactEvent::Kind::Grasp, sw.leading, sw.to, frame, end, sw.index});
+    }
+    anim.swings.push_back({sw, solver.name(), start, r.duration, r.diagnostics});
+    state = r.outgoing;
+    last = r.end_pose;
+    start = end;
+  }
+  anim.end_time = start;
+  // The final contact pose closes the animation on the next frame.
+  anim.frames.push_back(last);
+  return anim;
+}
+
+Animation animate(const Scene& scene, const Path& path, const SwingSolver& solver, const AnimateOptions& options) {
+  return animate(scene, path.handholds, solver, options);
+}
+
+}  // namespace brachiate

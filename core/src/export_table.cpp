@@ -1,0 +1,71 @@
+#include <brachiate/error.hpp>
+#include <brachiate/export.hpp>
+
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "atomic_file.hpp"
+
+namespace brachiate {
+
+void export_csv(const Animation& a, const std::filesystem::path& file) {
+  std::string out = "frame,time";
+  for (std::size_t j = 0; j < kJointCount; ++j)
+    for (const char* axis : {".x", ".y", ".z"}) out += std::string(",") + joint_name(static_cast<Joint>(j)) + axis;
+  out += ",left_contact,right_contact\n";
+  char buf[96];
+  for (std::size_t f = 0; f < a.frames.size(); ++f) {
+    std::snprintf(buf, sizeof buf, "%zu,%.9g", f, a.time(f));
+    out += buf;
+    for (const Vec3& p : a.frames[f].position) {
+      std::snprintf(buf, sizeof buf, ",%.17g,%.17g,%.17g", p.x, p.y, p.z);
+      out += buf;
+    }
+    out += a.frames[f].contact[0] ? ",1" : ",0";
+    out += a.frames[f].contact[1] ? ",1\n" : ",0\n";
+  }
+  detail::write_file_atomically(file, out);
+}
+
+void export_json(const Animation& a, const std::filesystem::path& file) {
+  using json = nlohmann::ordered_json;
+  json doc;
+  doc["format"] = "brachiate-animation";
+  doc["version"] = 1;
+  doc["fps"] = a.fps;
+  doc["up"] = "z";
+  doc["units"] = "m";
+  json names = json::array(), parents = json::array();
+  for (std::size_t j = 0; j < kJointCount; ++j) {
+    names.push_back(joint_name(static_cast<Joint>(j)));
+    parents.push_back(joint_parent(static_cast<Joint>(j)));
+  }
+  doc["joints"] = names;
+  doc["parents"] = parents;
+  json frames = json::array();
+  for (std::size_t f = 0; f < a.frames.size(); ++f) {
+    json pos = json::array();
+    for (const Vec3& p : a.frames[f].position) pos.push_back({p.x, p.y, p.z});
+    frames.push_back({{"time", a.time(f)}, {"positions", pos},
+                      {"contact", {a.frames[f].contact[0], a.frames[f].contact[1]}}});
+  }
+  doc["frames"] = frames;
+  json events = json::array();
+  for (const ContactEvent& e : a.events)
+    events.push_back({{"kind", e.kind == ContactEvent::Kind::Grasp ? "grasp" : "release"},
+                      {"hand", hand_name(e.hand)}, {"hold", e.hold}, {"frame", e.frame},
+                      {"time", e.time}, {"swing", e.swing}});
+  doc["events"] = events;
+  json swings = json::array();
+  for (const SwingRecord& s : a.swings)
+    swings.push_back({{"index", s.swing.index}, {"from", s.swing.from}, {"to", s.swing.to},
+                      {"leading", hand_name(s.swing.leading)}, {"solver", s.solver},
+                      {"start_time", s.start_time}, {"duration", s.duration},
+                      {"reached", s.diagnostics.reached}, {"retries", s.diagnostics.retries},
+                      {"max_constraint_error", s.diagnostics.max_constraint_error}});
+  doc["swings"] = swings;
+  detail::write_file_atomically(file, doc.dump() + "\n");
+}
+
+}  // namespace brachiate

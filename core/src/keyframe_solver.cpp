@@ -1,0 +1,338 @@
+#include <brachiate/error.hpp>
+#include <brachiate/keyframe_solver.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+
+namespace brachiate {
+
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+Vec3 horizontal(const Vec3& v, const Vec3& down) { return v - glm::dot(v, down) * down; }
+
+Vec3 any_perpendicular(const Vec3& v) {
+  const Vec3 a = std::abs(v.x) < 0.9 ? Vec3{1, 0, 0} : Vec3{0, 1, 0};
+  return glm::normalize(glm::cross(v, a));
+}
+
+Quat rotation_between(const Vec3& a, const Vec3& b) {
+  const double c = std::clamp(glm::dot(a, b), -1.0, 1.0);
+  if (c > 1.0 - 1e-15) return Quat(1, 0, 0, 0);
+  Vec3 axis = glm::cross(a, b);
+  if (glm::length(axis) < 1e-12) axis = any_perpendicular(a);
+  return glm::angleAxis(std::acos(c), glm::normalize(axis));
+}
+
+double wrap(double a) {  // to (-pi, pi]
+  while (a > kPi) a -= 2 * kPi;
+  while (a <= -kPi) a += 2 * kPi;
+  return a;
+}
+
+// Everything about one swing that does not depend on time.
+struct Plan {
+  const Rig* rig;
+  Hand lead, locked;
+  Vec3 a, b;          // locked hold, target hold
+  Vec3 down;
+  double g, reach;
+  Vec3 e, w;          // swing basis: e horizontal towards the end, w = down x e
+  double alpha0, alpha1, beta0, beta1;
+  double amplitude, duration;
+  Quat tilt0, tilt1;  // from "arm straight to the locked hold" to the torso's up at each end
+  double psi0, dpsi;  // yaw of the shoulder line about the torso axis
+  Vec3 l0, lm, l1;    // free hand in the body frame: start, mid-swing, end
+  Vec3 hand_start;    // free hand's world position at the start
+  double lateral_gain;
+};
+
+Vec3 direction(const Plan& p, double alpha, double beta) {
+  return std::cos(beta) * (std::sin(alpha) * p.e + std::cos(alpha) * p.down) + std::sin(beta) * p.w;
+}
+
+// Progress of the swing in [0, 1], following a pendulum of the swing's amplitude.
+double progress(const Plan& p, double t) {
+  const double theta = pendulum_angle(p.reach, p.g, p.amplitude, std::clamp(t, 0.0, p.duration));
+  const double s = p.amplitude > 1e-9 ? theta / p.amplitude : -std::cos(kPi * t / p.duration);
+  return std::clamp(0.5 * (s + 1.0), 0.0, 1.0);
+}
+
+Vec3 up_at(const Plan& p, const Vec3& body, double u) {
+  const Vec3 to_hold = glm::normalize(p.a - body);
+  // The torso leans towards the second hand at the contact poses and hangs straight mid-swing.
+  const Quat tilt = glm::slerp(Quat(1, 0, 0, 0), glm::slerp(p.tilt0, p.tilt1, u), 1.0 - std::sin(kPi * u));
+  return tilt * to_hold;
+}
+
+Vec3 reference(const Plan& p, const Vec3& up) {
+  Vec3 r = p.e - glm::dot(p.e, up) * up;
+  return glm::length(r) < 1e-9 ? any_perpendicular(up) : glm::normalize(r);
+}
+
+double yaw_of(const Vec3& right, const Vec3& up, const Vec3& ref) {
+  return std::atan2(glm::dot(right, glm::cross(up, ref)), glm::dot(right, ref));
+}
+
+Quat orientation_at(const Plan& p, const Vec3& up, double psi) {
+  const Vec3 r = reference(p, up);
+  const Vec3 right = std::cos(psi) * r + std::sin(psi) * glm::cross(up, r);
+  return body_orientation(up, right);
+}
+
+struct Frame {
+  Vec3 body;
+  Quat orientation;
+  Vec3 free_hand;
+};
+
+Frame evaluate(const Plan& p, double t) {
+  const double u = progress(p, t);
+  const double alpha = p.alpha0 + (p.alpha1 - p.alpha0) * u;
+  const double beta = p.beta0 + (p.beta1 - p.beta0) * u;
+  Frame f;
+  f.body = p.a + p.reach * direction(p, alpha, beta);
+  Vec3 up = up_at(p, f.body, u);
+  f.orientation = orientation_at(p, up, p.psi0 + p.dpsi * u);
+  // Free hand: a quadratic Bezier in the body frame through the mid-swing point.
+  const Vec3 q = 2.0 * p.lm - 0.5 * (p.l0 + p.l1);
+  Vec3 local = (1 - u) * (1 - u) * p.l0 + 2 * u * (1 - u) * q + u * u * p.l1;
+  if (p.lateral_gain != 0.0) {
+    // Lateral corrective: the body moves against the free arm's sideways offset so that the
+    // centre of gravity stays in the swing plane. It fades out at the contact poses.
+    const Vec3 hand = f.body + f.orientation * local;
+    const double side = glm::dot(hand - f.body, p.w);
+    const double shift = -p.lateral_gain * side / p.reach * std::sin(kPi * u);
+    f.body = p.a + p.reach * direction(p, alpha, beta + shift);
+    up = up_at(p, f.body, u);
+    f.orientation = orientation_at(p, up, p.psi0 + p.dpsi * u);
+  }
+  f.free_hand = f.body + f.orientation * local;
+  if (u <= 0.0) f.free_hand = p.hand_start;
+  if (u >= 1.0) f.free_hand = p.b;
+  return f;
+}
+
+Plan make_plan(const SwingInput& in, const KeyframeSettings& settings) {
+  if (!in.scene || !in.rig) throw InvalidArgument("keyframe solver: the swing input has no scene or rig");
+  const Scene& scene = *in.scene;
+  Plan p;
+  p.rig = in.rig;
+  p.lead = in.swing.leading;
+  p.locked = other(p.lead);
+  p.a = scene.handhold(in.swing.from).position;
+  p.b = scene.handhold(in.swing.to).position;
+  p.reach = in.rig->params.arm_length;
+  p.g = glm::length(scene.world.gravity);
+  p.down = p.g > 0 ? scene.world.gravity / p.g : Vec3{0, 0, -1};
+  if (p.g <= 0) p.g = 9.81;  // timing still needs a clock in zero gravity
+  p.lateral_gain = settings.lateral_corrective * settings.arm_mass_fraction;
+
+  Vec3 d0 = in.incoming.body - p.a;
+  d0 = glm::length(d0) < 1e-9 ? p.down : glm::normalize(d0);
+  const Vec3 p0 = p.a + p.reach * d0;
+  const ContactPose end = contact_pose(p.a, p.b, p.reach, p.down, p0 - p.a);
+  const Vec3 p1 = end.body;
+
+  Vec3 e = horizontal(p1 - p0, p.down);
+  if (glm::length(e) < 1e-6) e = horizontal(p.b - p.a, p.down);
+  if (glm::length(e) < 1e-6) e = horizontal(in.incoming.orientation * Vec3{0, 1, 0}, p.down);
+  if (glm::length(e) < 1e-6) e = any_perpendicular(p.down);
+  p.e = glm::normalize(e);
+  p.w = glm::normalize(glm::cross(p.down, p.e));
+  auto angles = [&](const Vec3& pos, double& alpha, double& beta) {
+    const Vec3 d = glm::normalize(pos - p.a);
+    beta = std::asin(std::clamp(glm::dot(d, p.w), -1.0, 1.0));
+    alpha = std::atan2(glm::dot(d, p.e), glm::dot(d, p.down));
+  };
+  angles(p0, p.alpha0, p.beta0);
+  angles(p1, p.alpha1, p.beta1);
+  p.amplitude = 0.5 * std::abs(p.alpha1 - p.alpha0);
+  p.duration = pendulum_half_period(p.reach, p.g, p.amplitude);
+
+  // Torso axis at both ends: between the two arms when both hands hold, along the locked arm
+  // when the free hand hangs.
+  const HandState& free_in = in.incoming.hands[static_cast<std::size_t>(p.lead)];
+  p.hand_start = free_in.position;
+  const Vec3 arm0 = glm::normalize(p.a - p0), arm1 = glm::normalize(p.a - p1);
+  const Vec3 up0 = free_in.on_hold() && glm::length(free_in.position - p0) > 1e-9
+                       ? glm::normalize(arm0 + glm::normalize(free_in.position - p0))
+                       : in.incoming.orientation * Vec3{0, 0, 1};
+  const Vec3 up1 = glm::normalize(arm1 + glm::normalize(p.b - p1));
+  p.tilt0 = rotation_between(arm0, up0);
+  p.tilt1 = rotation_between(arm1, up1);
+
+  // Shoulder line: from the incoming orientation at the start; across the two holds at the end.
+  const Vec3 right0 = in.incoming.orientation * Vec3{1, 0, 0};
+  Vec3 across = p.lead == Hand::Left ? p.a - p.b : p.b - p.a;
+  across -= glm::dot(across, up1) * up1;
+  p.psi0 = yaw_of(right0, up0, reference(p, up0));
+  double psi1 = glm::length(across) > 1e-6 ? yaw_of(glm::normalize(across), up1, reference(p, up1))
+                                           : p.psi0 + kPi;
+  const double short_way = wrap(psi1 - p.psi0);
+  double dpsi = short_way;
+  if (std::abs(short_way) > 0.75 * kPi) {
+    // A half turn: go the way that has the chest face the travel mid-swing, so that the free
+    // arm swings down in front of the torso rather than behind it.
+    const double long_way = short_way > 0 ? short_way - 2 * kPi : short_way + 2 * kPi;
+    auto chest_forward = [&](double d) {
+      const double um = 0.5;
+      const double alpha = p.alpha0 + (p.alpha1 - p.alpha0) * um;
+      const Vec3 body = p.a + p.reach * direction(p, alpha, p.beta0 + (p.beta1 - p.beta0) * um);
+      Plan q = p;
+      const Quat o = orientation_at(q, up_at(q, body, um), p.psi0 + d * um);
+      return glm::dot(o * Vec3{0, 1, 0}, p.e);
+    };
+    dpsi = chest_forward(short_way) >= chest_forward(long_way) ? short_way : long_way;
+  }
+  p.dpsi = dpsi;
+
+  const Quat o0 = orientation_at(p, up0, p.psi0);
+  const Quat o1 = orientation_at(p, up1, p.psi0 + p.dpsi);
+  p.l0 = glm::inverse(o0) * (p.hand_start - p0);
+  p.l1 = glm::inverse(o1) * (p.b - p1);
+  const double side = p.lead == Hand::Left ? -1.0 : 1.0;
+  p.lm = p.reach * Vec3{side * 0.16, 0.47, -0.2};
+  return p;
+}
+
+RigPose make_pose(const Plan& p, const Frame& f, const SwingInput& in, double t) {
+  std::array<Vec3, 2> targets;
+  targets[static_cast<std::size_t>(p.locked)] = p.a;
+  targets[static_cast<std::size_t>(p.lead)] = f.free_hand;
+  RigPose pose = pose_rig(*p.rig, f.body, f.orientation, targets);
+  const auto L = static_cast<std::size_t>(p.locked), F = static_cast<std::size_t>(p.lead);
+  pose.contact[L] = true;
+  pose.hold[L] = in.swing.from;
+  const HandState& free_in = in.incoming.hands[F];
+  if (t <= 0.0 && free_in.on_hold()) {
+    pose.contact[F] = true;
+    pose.hold[F] = free_in.hold;
+  } else if (t >= p.duration) {
+    pose.contact[F] = true;
+    pose.hold[F] = in.swing.to;
+  }
+  return pose;
+}
+
+double body_energy(const Scene& s, double mass, const Vec3& pos, const Vec3& vel) {
+  return 0.5 * mass * glm::dot(vel, vel) - mass * glm::dot(s.world.gravity, pos);
+}
+
+}  // namespace
+
+ContactPose contact_pose(const Vec3& a, const Vec3& b, double reach, const Vec3& down_in, const Vec3& hint) {
+  if (!(reach > 0.0)) throw InvalidArgument("contact pose: reach must be positive");
+  const Vec3 down = glm::normalize(down_in);
+  const Vec3 span = b - a;
+  const double d = glm::length(span);
+  if (d > 2.0 * reach * (1.0 + 1e-12))
+    throw InvalidArgument("contact pose: the holds are " + std::to_string(d) +
+                          " m apart, more than two reaches (" + std::to_string(2 * reach) + " m)");
+  ContactPose c;
+  if (d < 1e-12) {  // both hands on one hold: hang straight below it
+    c.body = a + reach * down;
+    c.axis = any_perpendicular(down);
+    c.angle = kPi / 2;
+    return c;
+  }
+  const Vec3 s = span / d;
+  Vec3 axis = glm::cross(s, down);
+  Vec3 below;  // unit, across the span, pointing away from the holds
+  if (glm::length(axis) < 1e-9) {
+    c.vertical = true;
+    Vec3 h = hint - glm::dot(hint, s) * s;
+    if (glm::length(h) < 1e-9) h = any_perpendicular(s);
+    below = glm::normalize(h);
+    axis = glm::normalize(glm::cross(below, s));
+  } else {
+    axis = glm::normalize(axis);
+    below = glm::normalize(glm::cross(axis, s));  // = down minus its part along the span
+  }
+  // The paper's construction: one reach along the span, rotated about span x down by the base
+  // angle of the isosceles triangle.
+  const double cos_angle = std::min(1.0, 0.5 * d / reach);
+  c.angle = std::acos(cos_angle);
+  c.axis = axis;
+  c.body = a + reach * (cos_angle * s + std::sin(c.angle) * below);
+  return c;
+}
+
+double pendulum_half_period(double length, double gravity, double amplitude) {
+  const double k = std::sin(0.5 * std::min(std::abs(amplitude), 0.999 * kPi));
+  return 2.0 * std::sqrt(length / gravity) * std::comp_ellint_1(k);
+}
+
+double pendulum_angle(double length, double gravity, double amplitude, double t) {
+  const double amp = std::min(std::abs(amplitude), 0.999 * kPi);
+  const double k = std::sin(0.5 * amp);
+  const double K = std::comp_ellint_1(k);
+  const double w = std::sqrt(gravity / length);
+  const double uu = std::clamp(t * w - K, -K, K);  // elliptic argument, 0 at the bottom
+  if (k < 1e-12) return 0.0;
+  // Jacobi amplitude phi = am(uu, k) by Newton on F(phi, k) = uu.
+  double phi = uu * (kPi / 2) / K;
+  for (int i = 0; i < 50; ++i) {
+    const double f = std::ellint_1(k, phi) - uu;
+    const double sn = std::sin(phi);
+    const double step = f * std::sqrt(1.0 - k * k * sn * sn);
+    phi = std::clamp(phi - step, -kPi / 2, kPi / 2);
+    if (std::abs(step) < 1e-15) break;
+  }
+  return 2.0 * std::asin(std::clamp(k * std::sin(phi), -1.0, 1.0));
+}
+
+double KeyframeSolver::duration(const SwingInput& input) const { return make_plan(input, settings_).duration; }
+
+RigPose KeyframeSolver::pose_at(const SwingInput& input, double t) const {
+  const Plan p = make_plan(input, settings_);
+  return make_pose(p, evaluate(p, t), input, t);
+}
+
+SwingResult KeyframeSolver::solve(const SwingInput& in) const {
+  const Plan p = make_plan(in, settings_);
+  SwingResult r;
+  r.duration = p.duration;
+  const double dt = 1.0 / in.sample_rate;
+  double max_err = 0.0;
+  auto track = [&](const RigPose& pose) {
+    const auto L = static_cast<std::size_t>(p.locked);
+    max_err = std::max(max_err, glm::length(pose.position[index(hand_joint(p.locked))] - p.a));
+    max_err = std::max(max_err, std::abs(glm::length(pose.body() - p.a) - p.reach));
+    (void)L;
+  };
+  for (double t = in.first_sample; t < p.duration - 1e-12; t += dt) {
+    r.times.push_back(t);
+    r.poses.push_back(make_pose(p, evaluate(p, t), in, t));
+    track(r.poses.back());
+  }
+  const Frame end = evaluate(p, p.duration);
+  r.end_pose = make_pose(p, end, in, p.duration);
+  track(r.end_pose);
+  max_err = std::max(max_err, glm::length(r.end_pose.position[index(hand_joint(p.lead))] - p.b));
+
+  SwingState& out = r.outgoing;
+  out.body = end.body;
+  out.body_velocity = Vec3{0.0};  // the swing ends at its turning point
+  out.orientation = end.orientation;
+  out.hands[static_cast<std::size_t>(p.locked)] = HandState{p.a, in.swing.from};
+  out.hands[static_cast<std::size_t>(p.lead)] = HandState{p.b, in.swing.to};
+
+  SwingDiagnostics& d = r.diagnostics;
+  d.reached = max_err < 1e-6;
+  d.max_constraint_error = max_err;
+  const double m = in.rig->params.mass;
+  d.energy_start = body_energy(*in.scene, m, in.incoming.body, in.incoming.body_velocity);
+  d.energy_end = body_energy(*in.scene, m, out.body, out.body_velocity);
+  if (!d.reached) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "swing %zu: constraint error %.3g m", in.swing.index, max_err);
+    d.message = buf;
+  }
+  return r;
+}
+
+}  // namespace brachiate
