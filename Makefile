@@ -18,6 +18,8 @@ build: configure
 
 demo: build
 	@PYTHONPATH=$(BUILD)/python $(PY) -m brachiate plan examples/scenes/default.json --out out/default.json
+	@PYTHONPATH=$(BUILD)/python $(PY) -m brachiate animate examples/scenes/default.json \
+		--out out/default.glb --out out/default.bvh --out out/default.csv
 
 test: build
 	@ctest --preset $(PRESET) -j $(JOBS)

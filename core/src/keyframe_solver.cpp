@@ -304,7 +304,9 @@ SwingResult KeyframeSolver::solve(const SwingInput& in) const {
     max_err = std::max(max_err, std::abs(glm::length(pose.body() - p.a) - p.reach));
     (void)L;
   };
-  for (double t = in.first_sample; t < p.duration - 1e-12; t += dt) {
+  for (std::size_t i = 0;; ++i) {
+    const double t = in.first_sample + static_cast<double>(i) * dt;
+    if (t >= p.duration - 1e-12) break;
     r.times.push_back(t);
     r.poses.push_back(make_pose(p, evaluate(p, t), in, t));
     track(r.poses.back());

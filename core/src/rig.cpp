@@ -37,12 +37,18 @@ Quat from_columns(const Vec3& x, const Vec3& y, const Vec3& z) {
   return glm::normalize(glm::quat_cast(m));
 }
 
-// A frame for an arm segment: its direction and the bend-plane normal defined by the pole.
-glm::dmat3 segment_frame(const Vec3& dir, const Vec3& pole) {
-  Vec3 n = glm::cross(dir, pole);
-  if (glm::length(n) < 1e-9) n = any_perpendicular(dir);
-  n = glm::normalize(n);
-  return glm::dmat3(dir, glm::cross(n, dir), n);
+// The arm's bend-plane normal: shoulder-to-hand axis x the pole's part across it. Upper arm and
+// forearm share it, so the elbow turns about one hinge axis.
+Vec3 bend_normal(const Vec3& axis, const Vec3& pole) {
+  Vec3 n = glm::cross(axis, pole);
+  if (glm::length(n) < 1e-9) n = any_perpendicular(axis);
+  return glm::normalize(n);
+}
+
+// A frame for an arm segment: its direction, and the bend-plane normal as third axis.
+glm::dmat3 segment_frame(const Vec3& dir, const Vec3& n) {
+  const Vec3 m = glm::normalize(n - glm::dot(n, dir) * dir);
+  return glm::dmat3(dir, glm::cross(m, dir), m);
 }
 
 }  // namespace
@@ -176,9 +182,10 @@ RigPose pose_rig(const Rig& rig, const Vec3& body, const Quat& orientation,
 
     pose.rotation[index(clavicle_joint(h))] = glm::normalize(glm::slerp(Quat(1, 0, 0, 0), full, alpha) * orientation);
     const Vec3 rest_arm = Vec3{side(h), 0, 0};
-    const glm::dmat3 rest = segment_frame(rest_arm, rig.pole_local(h));
-    const glm::dmat3 upper = segment_frame(glm::normalize(elbow - shoulder), pole);
-    const glm::dmat3 fore = segment_frame(glm::normalize(hand - elbow), pole);
+    const glm::dmat3 rest = segment_frame(rest_arm, bend_normal(rest_arm, rig.pole_local(h)));
+    const Vec3 n = bend_normal(glm::normalize(hand - shoulder), pole);
+    const glm::dmat3 upper = segment_frame(glm::normalize(elbow - shoulder), n);
+    const glm::dmat3 fore = segment_frame(glm::normalize(hand - elbow), n);
     const Quat qu = glm::normalize(glm::quat_cast(upper * glm::transpose(rest)));
     const Quat qf = glm::normalize(glm::quat_cast(fore * glm::transpose(rest)));
     pose.rotation[index(shoulder_joint(h))] = qu;

@@ -9,23 +9,43 @@ Three lines to a path::
 
 from __future__ import annotations
 
-from typing import Optional, Union
+from typing import Optional, Sequence, Union
 
+from . import _core
 from ._core import (
+    JOINT_NAMES,
+    JOINT_PARENTS,
+    Animation,
+    ContactEvent,
+    ContactPose,
     Error,
     GibbonParams,
     Handhold,
     InvalidArgument,
     IoError,
+    KeyframeSettings,
+    KeyframeSolver,
     NoPath,
     Path,
     PlanResult,
     ReachGraph,
     RegenerateResult,
+    Rig,
+    RigPose,
     Scene,
     SceneError,
+    Swing,
+    SwingDiagnostics,
+    SwingRecord,
+    SwingSolver,
     WorldSettings,
     __version__,
+    contact_pose,
+    export_bvh,
+    export_csv,
+    export_gltf,
+    export_json,
+    pendulum_half_period,
     plan_graph,
     plan_scene,
     sample_scene,
@@ -78,7 +98,62 @@ def plan(
     return result.path
 
 
+def animate(
+    scene: Scene,
+    path: Union[Path, Sequence[int], None] = None,
+    solver: Optional[SwingSolver] = None,
+    fps: float = 60.0,
+    first_leading: str = "left",
+) -> Animation:
+    """Animates a path through the scene (planned here when ``path`` is None).
+
+    ``solver`` defaults to ``KeyframeSolver()``; ``fps`` is any rate in [1, 1000] (24, 30, 60, 120);
+    ``first_leading`` is the hand that makes the first grasp. Joint positions come back as
+    ``animation.positions``, a frames x joints x 3 numpy view (names in ``JOINT_NAMES``).
+    """
+    if path is None:
+        path = plan(scene)
+    ids = [int(i) for i in (path.handholds if isinstance(path, Path) else path)]
+    return _core.animate(scene, ids, solver, fps, first_leading)
+
+
+def export(animation: Animation, file: str, scene: Optional[Scene] = None) -> None:
+    """Writes ``file`` in the format its extension names: .glb, .gltf, .bvh, .csv or .json."""
+    ext = str(file).lower().rsplit(".", 1)[-1]
+    if ext in ("glb", "gltf"):
+        export_gltf(animation, file, scene)
+    elif ext == "bvh":
+        export_bvh(animation, file)
+    elif ext == "csv":
+        export_csv(animation, file)
+    elif ext == "json":
+        export_json(animation, file)
+    else:
+        raise InvalidArgument(f"export: {file} has no known extension; use .glb, .gltf, .bvh, .csv or .json")
+
+
 __all__ = [
+    "JOINT_NAMES",
+    "JOINT_PARENTS",
+    "Animation",
+    "ContactEvent",
+    "ContactPose",
+    "KeyframeSettings",
+    "KeyframeSolver",
+    "Rig",
+    "RigPose",
+    "Swing",
+    "SwingDiagnostics",
+    "SwingRecord",
+    "SwingSolver",
+    "animate",
+    "contact_pose",
+    "export",
+    "export_bvh",
+    "export_csv",
+    "export_gltf",
+    "export_json",
+    "pendulum_half_period",
     "Error",
     "GibbonParams",
     "Handhold",

@@ -1,4 +1,4 @@
-"""The ``brachiate`` command line: sample, plan, info, validate."""
+"""The ``brachiate`` command line: sample, plan, animate, info, validate."""
 
 from __future__ import annotations
 
@@ -74,6 +74,27 @@ def _cmd_plan(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_animate(args: argparse.Namespace) -> int:
+    t0 = time.perf_counter()
+    scene = brachiate.Scene.load(args.scene)
+    result = brachiate.plan_result(scene)
+    if not result.ok:
+        print(f"brachiate: {result.no_path.message}", file=sys.stderr)
+        return 2
+    solver = brachiate.KeyframeSolver()
+    anim = brachiate.animate(scene, result.path, solver, fps=args.fps, first_leading=args.first_hand)
+    t1 = time.perf_counter()
+    durations = [s.duration for s in anim.swings]
+    print(f"animated   {len(anim.swings)} swings with the {solver.name} solver: {anim.frame_count} frames at "
+          f"{args.fps:g} fps, {anim.end_time:.2f} s (swings {min(durations):.2f}-{max(durations):.2f} s) "
+          f"in {1e3 * (t1 - t0):.0f} ms")
+    for out in args.out:
+        os.makedirs(os.path.dirname(os.path.abspath(out)), exist_ok=True)
+        brachiate.export(anim, out, scene)
+        print(f"wrote      {out}")
+    return 0
+
+
 def _cmd_info(args: argparse.Namespace) -> int:
     scene = brachiate.Scene.load(args.scene)
     pos = scene.positions
@@ -108,6 +129,7 @@ def build_parser() -> argparse.ArgumentParser:
         epilog="examples:\n"
         "  brachiate sample --box-min 0,0,3 --box-max 16,5,6 --cell 0.9 --seed 1 --out forest.json\n"
         "  brachiate plan forest.json --out planned.json\n"
+        "  brachiate animate forest.json --fps 30 --out forest.glb --out forest.bvh\n"
         "  brachiate info forest.json\n"
         "  brachiate validate forest.json",
         formatter_class=argparse.RawDescriptionHelpFormatter,
@@ -132,6 +154,13 @@ def build_parser() -> argparse.ArgumentParser:
     q.add_argument("--max-gap", type=float, default=None, help="metres (default 2 x arm length)")
     q.add_argument("--out", help="write the scene with its planned path here")
     q.set_defaults(func=_cmd_plan)
+
+    a = sub.add_parser("animate", help="plan, animate and export (.glb, .gltf, .bvh, .csv, .json)")
+    a.add_argument("scene")
+    a.add_argument("--fps", type=float, default=60.0, help="frame rate (default 60)")
+    a.add_argument("--first-hand", choices=["left", "right"], default="left", help="hand of the first grasp")
+    a.add_argument("--out", action="append", default=[], metavar="FILE", help="export here; repeat for more")
+    a.set_defaults(func=_cmd_animate)
 
     i = sub.add_parser("info", help="summary of a scene")
     i.add_argument("scene")

@@ -37,4 +37,5 @@ pybind11::array_t<std::int64_t> ids_array(const std::vector<Handhold>& hs);
 void bind_scene(pybind11::module_& m);
 void bind_graph(pybind11::module_& m);
 void bind_planner(pybind11::module_& m);
+void bind_animation(pybind11::module_& m);
 }  // namespace brachiate::python

@@ -7,4 +7,5 @@ PYBIND11_MODULE(_core, m) {
   brachiate::python::bind_scene(m);
   brachiate::python::bind_graph(m);
   brachiate::python::bind_planner(m);
+  brachiate::python::bind_animation(m);
 }

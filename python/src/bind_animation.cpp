@@ -1,0 +1,218 @@
+#include <brachiate/animation.hpp>
+#include <brachiate/error.hpp>
+#include <brachiate/export.hpp>
+#include <brachiate/keyframe_solver.hpp>
+#include <brachiate/rig.hpp>
+#include <pybind11/stl.h>
+#include <pybind11/stl/filesystem.h>
+
+#include <cstdio>
+
+#include "bindings.hpp"
+
+namespace py = pybind11;
+using namespace py::literals;
+
+namespace brachiate::python {
+
+namespace {
+
+Hand hand_from(const std::string& s) {
+  if (s == "left") return Hand::Left;
+  if (s == "right") return Hand::Right;
+  throw InvalidArgument("hand is \"" + s + "\"; use \"left\" or \"right\"");
+}
+
+py::array_t<double> pose_positions(const RigPose& p) {
+  return py::array_t<double>({static_cast<py::ssize_t>(kJointCount), py::ssize_t{3}}, &p.position[0].x);
+}
+
+py::array_t<double> pose_rotations(const RigPose& p) {
+  py::array_t<double> out({static_cast<py::ssize_t>(kJointCount), py::ssize_t{4}});
+  auto a = out.mutable_unchecked<2>();
+  for (std::size_t j = 0; j < kJointCount; ++j) {
+    const Quat& q = p.rotation[j];
+    const auto r = static_cast<py::ssize_t>(j);
+    a(r, 0) = q.x, a(r, 1) = q.y, a(r, 2) = q.z, a(r, 3) = q.w;
+  }
+  return out;
+}
+
+// A read-only view of every frame's joint positions, no copy: frames x joints x 3.
+py::array frames_view(const Animation& a, py::handle owner) {
+  if (a.frames.empty()) return py::array_t<double>({py::ssize_t{0}, static_cast<py::ssize_t>(kJointCount), py::ssize_t{3}});
+  py::array_t<double> v({static_cast<py::ssize_t>(a.frames.size()), static_cast<py::ssize_t>(kJointCount), py::ssize_t{3}},
+                        {static_cast<py::ssize_t>(sizeof(RigPose)), static_cast<py::ssize_t>(sizeof(Vec3)),
+                         static_cast<py::ssize_t>(sizeof(double))},
+                        &a.frames[0].position[0].x, owner);
+  py::detail::array_proxy(v.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
+  return v;
+}
+
+}  // namespace
+
+void bind_animation(py::module_& m) {
+  std::vector<std::string> names;
+  std::vector<int> parents;
+  for (std::size_t j = 0; j < kJointCount; ++j) {
+    names.emplace_back(joint_name(static_cast<Joint>(j)));
+    parents.push_back(joint_parent(static_cast<Joint>(j)));
+  }
+  m.attr("JOINT_NAMES") = py::tuple(py::cast(names));
+  m.attr("JOINT_PARENTS") = py::tuple(py::cast(parents));
+
+  py::class_<Rig>(m, "Rig", "The gibbon rig built from GibbonParams (T-pose rest, Z up).")
+      .def(py::init(&make_rig), "gibbon"_a = GibbonParams{})
+      .def_readonly("params", &Rig::params)
+      .def_readonly("clavicle_length", &Rig::clavicle_length)
+      .def_property_readonly("rest_positions", [](const Rig& r) {
+        return py::array_t<double>({static_cast<py::ssize_t>(kJointCount), py::ssize_t{3}}, &r.rest_position[0].x);
+      })
+      .def_property_readonly("rest_offsets", [](const Rig& r) {
+        return py::array_t<double>({static_cast<py::ssize_t>(kJointCount), py::ssize_t{3}}, &r.rest_offset[0].x);
+      })
+      .def("__repr__", [](const Rig& r) {
+        char buf[96];
+        std::snprintf(buf, sizeof buf, "Rig(%zu joints, reach %.3f m)", kJointCount, r.params.arm_length);
+        return std::string(buf);
+      });
+
+  py::class_<RigPose>(m, "RigPose", "Joint positions (joints x 3) and rotations (joints x 4, x y z w).")
+      .def_property_readonly("positions", &pose_positions)
+      .def_property_readonly("rotations", &pose_rotations)
+      .def_property_readonly("body", &RigPose::body)
+      .def_property_readonly("contact", [](const RigPose& p) { return py::make_tuple(p.contact[0], p.contact[1]); },
+                             "(left, right): hand on a hold")
+      .def_property_readonly("holds", [](const RigPose& p) { return py::make_tuple(p.hold[0], p.hold[1]); })
+      .def("joint", [](const RigPose& p, const std::string& name) {
+        for (std::size_t j = 0; j < kJointCount; ++j)
+          if (name == joint_name(static_cast<Joint>(j))) return p.position[j];
+        throw InvalidArgument("no joint is called \"" + name + "\"");
+      }, "name"_a);
+
+  py::class_<ContactPose>(m, "ContactPose")
+      .def_readonly("body", &ContactPose::body)
+      .def_readonly("axis", &ContactPose::axis)
+      .def_readonly("angle", &ContactPose::angle)
+      .def_readonly("vertical", &ContactPose::vertical);
+  m.def("contact_pose", &contact_pose, "a"_a, "b"_a, "reach"_a, "down"_a = Vec3{0, 0, -1}, "hint"_a = Vec3{1, 0, 0},
+        "Body position with both arms one reach long and the span a-b as base (the paper's figure 2).");
+  m.def("pendulum_half_period", &pendulum_half_period, "length"_a, "gravity"_a, "amplitude"_a,
+        "2 sqrt(L/g) K(sin(amplitude/2)), seconds.");
+
+  py::class_<Swing>(m, "Swing")
+      .def_readonly("index", &Swing::index)
+      .def_readonly("from_hold", &Swing::from)
+      .def_readonly("to_hold", &Swing::to)
+      .def_property_readonly("leading", [](const Swing& s) { return std::string(hand_name(s.leading)); })
+      .def_readwrite("weight", &Swing::weight);
+
+  py::class_<SwingDiagnostics>(m, "SwingDiagnostics")
+      .def_readonly("reached", &SwingDiagnostics::reached)
+      .def_readonly("retries", &SwingDiagnostics::retries)
+      .def_readonly("max_constraint_error", &SwingDiagnostics::max_constraint_error)
+      .def_readonly("energy_start", &SwingDiagnostics::energy_start)
+      .def_readonly("energy_end", &SwingDiagnostics::energy_end)
+      .def_readonly("message", &SwingDiagnostics::message);
+
+  py::class_<SwingRecord>(m, "SwingRecord")
+      .def_readonly("swing", &SwingRecord::swing)
+      .def_readonly("solver", &SwingRecord::solver)
+      .def_readonly("start_time", &SwingRecord::start_time)
+      .def_readonly("duration", &SwingRecord::duration)
+      .def_readonly("diagnostics", &SwingRecord::diagnostics)
+      .def("__repr__", [](const SwingRecord& r) {
+        char buf[160];
+        std::snprintf(buf, sizeof buf, "SwingRecord(%zu: %lld -> %lld, %s hand, %.3f s, %s)", r.swing.index,
+                      static_cast<long long>(r.swing.from), static_cast<long long>(r.swing.to),
+                      hand_name(r.swing.leading), r.duration, r.solver.c_str());
+        return std::string(buf);
+      });
+
+  py::class_<ContactEvent>(m, "ContactEvent")
+      .def_property_readonly("kind", [](const ContactEvent& e) {
+        return std::string(e.kind == ContactEvent::Kind::Grasp ? "grasp" : "release");
+      })
+      .def_property_readonly("hand", [](const ContactEvent& e) { return std::string(hand_name(e.hand)); })
+      .def_readonly("hold", &ContactEvent::hold)
+      .def_readonly("frame", &ContactEvent::frame)
+      .def_readonly("time", &ContactEvent::time)
+      .def_readonly("swing", &ContactEvent::swing)
+      .def("__repr__", [](const ContactEvent& e) {
+        char buf[128];
+        std::snprintf(buf, sizeof buf, "ContactEvent(%s %s hand on %lld at frame %zu)",
+                      e.kind == ContactEvent::Kind::Grasp ? "grasp" : "release", hand_name(e.hand),
+                      static_cast<long long>(e.hold), e.frame);
+        return std::string(buf);
+      });
+
+  py::class_<SwingSolver>(m, "SwingSolver", "The interface both solvers implement.")
+      .def_property_readonly("name", &SwingSolver::name);
+
+  py::class_<KeyframeSettings>(m, "KeyframeSettings")
+      .def(py::init([](double lateral_corrective, double arm_mass_fraction) {
+             return KeyframeSettings{lateral_corrective, arm_mass_fraction};
+           }),
+           "lateral_corrective"_a = 1.0, "arm_mass_fraction"_a = 0.08)
+      .def_readwrite("lateral_corrective", &KeyframeSettings::lateral_corrective)
+      .def_readwrite("arm_mass_fraction", &KeyframeSettings::arm_mass_fraction);
+
+  py::class_<KeyframeSolver, SwingSolver>(m, "KeyframeSolver",
+                                          "Key-based brachiation: contact poses, pendulum timing, IK.")
+      .def(py::init<KeyframeSettings>(), "settings"_a = KeyframeSettings{})
+      .def_property_readonly("settings", &KeyframeSolver::settings)
+      .def("__repr__", [](const KeyframeSolver&) { return std::string("KeyframeSolver()"); });
+
+  py::class_<Animation>(m, "Animation", "Frames at a fixed rate, contact events and per-swing records.")
+      .def_readonly("fps", &Animation::fps)
+      .def_readonly("rig", &Animation::rig)
+      .def_readonly("end_time", &Animation::end_time)
+      .def_readonly("events", &Animation::events)
+      .def_readonly("swings", &Animation::swings)
+      .def_property_readonly("frame_count", &Animation::frame_count)
+      .def_property_readonly("times", [](const Animation& a) {
+        py::array_t<double> t(std::vector<py::ssize_t>{static_cast<py::ssize_t>(a.frames.size())});
+        double* d = t.mutable_data();
+        for (std::size_t f = 0; f < a.frames.size(); ++f) d[f] = a.time(f);
+        return t;
+      })
+      .def_property_readonly("positions", [](py::object self) { return frames_view(self.cast<const Animation&>(), self); },
+                             "frames x joints x 3, metres, Z up; a read-only view (no copy)")
+      .def("frame", [](const Animation& a, std::size_t f) {
+        if (f >= a.frames.size()) throw InvalidArgument("frame " + std::to_string(f) + " is past the last frame " + std::to_string(a.frames.size() - 1));
+        return a.frames[f];
+      }, "index"_a)
+      .def("sample", &Animation::sample, "time"_a, "The pose at any time (interpolated between frames).")
+      .def("__len__", &Animation::frame_count)
+      .def("__repr__", [](const Animation& a) {
+        char buf[128];
+        std::snprintf(buf, sizeof buf, "Animation(%zu frames at %g fps, %zu swings, %.2f s)", a.frames.size(), a.fps,
+                      a.swings.size(), a.end_time);
+        return std::string(buf);
+      });
+
+  m.def(
+      "animate",
+      [](const Scene& scene, std::vector<HandholdId> path, const SwingSolver* solver, double fps,
+         const std::string& first_leading) {
+        const KeyframeSolver fallback;
+        const SwingSolver& s = solver ? *solver : fallback;
+        AnimateOptions o{fps, hand_from(first_leading)};
+        py::gil_scoped_release release;
+        return animate(scene, path, s, o);
+      },
+      "scene"_a, "path"_a, "solver"_a = nullptr, "fps"_a = 60.0, "first_leading"_a = "left",
+      "Animates a path (handhold ids) with a solver (default KeyframeSolver).");
+
+  m.def("export_gltf",
+        [](const Animation& a, const std::filesystem::path& f, const Scene* scene, bool handholds, bool path_only) {
+          export_gltf(a, f, scene, GltfOptions{handholds, path_only});
+        },
+        "animation"_a, "path"_a, "scene"_a = nullptr, "handholds"_a = true, "path_only"_a = false,
+        "glTF 2.0: .glb (binary) or .gltf (embedded buffer), Y up; handholds from `scene` if given.");
+  m.def("export_bvh", &export_bvh, "animation"_a, "path"_a, "BVH: Y up, centimetres, ZXY rotations.");
+  m.def("export_csv", &export_csv, "animation"_a, "path"_a, "Joint world positions per frame (Z up, metres).");
+  m.def("export_json", &export_json, "animation"_a, "path"_a);
+}
+
+}  // namespace brachiate::python

@@ -1,0 +1,59 @@
+"""The rig, the key-based solver and the animation from Python."""
+
+import numpy as np
+import pytest
+
+import brachiate
+
+
+@pytest.fixture(scope="module")
+def level():
+    pts = np.array([[1.2 * i, 0.0, 5.0] for i in range(6)])
+    return brachiate.Scene.from_arrays(pts, start=0, goal=5)
+
+
+def test_positions_are_frames_by_joints_by_3_without_copy(level):
+    a = brachiate.animate(level, fps=60)
+    p = a.positions
+    assert p.shape == (a.frame_count, len(brachiate.JOINT_NAMES), 3)
+    assert not p.flags.writeable and not p.flags.owndata
+    np.testing.assert_array_equal(p[17], a.frame(17).positions)
+    assert a.times[1] == pytest.approx(1 / 60)
+
+
+def test_locked_hand_and_reach_in_every_frame(level):
+    a = brachiate.animate(level, fps=120, first_leading="right")
+    hand = {"left": brachiate.JOINT_NAMES.index("LeftHand"), "right": brachiate.JOINT_NAMES.index("RightHand")}
+    pos = level.positions
+    for rec in a.swings:
+        locked = "left" if rec.swing.leading == "right" else "right"
+        f0, f1 = int(np.ceil(rec.start_time * 120 - 1e-9)), int(np.ceil((rec.start_time + rec.duration) * 120 - 1e-9))
+        hands = a.positions[f0:f1, hand[locked]]
+        np.testing.assert_allclose(hands, np.broadcast_to(pos[rec.swing.from_hold], hands.shape), atol=1e-9)
+        body = a.positions[f0:f1, 0]
+        np.testing.assert_allclose(np.linalg.norm(body - pos[rec.swing.from_hold], axis=1), 0.75, atol=1e-9)
+        assert 0.8 < rec.duration < 1.0 or rec.swing.index == 0
+
+
+def test_contact_pose_and_pendulum_period():
+    c = brachiate.contact_pose((0, 0, 5), (1.2, 0, 5), 0.75)
+    assert c.body == pytest.approx((0.6, 0, 5 - 0.45), abs=1e-12)
+    assert brachiate.pendulum_half_period(0.75, 9.81, 1e-6) == pytest.approx(np.pi * np.sqrt(0.75 / 9.81), rel=1e-9)
+
+
+def test_rig_follows_the_gibbon_parameters():
+    small = brachiate.Rig(brachiate.GibbonParams(arm_length=0.6, upper_arm_length=0.2, forearm_length=0.22))
+    rest = small.rest_positions
+    i = brachiate.JOINT_NAMES.index
+    assert np.linalg.norm(rest[i("LeftForeArm")] - rest[i("LeftArm")]) == pytest.approx(0.2)
+    assert np.linalg.norm(rest[i("LeftHand")] - rest[i("LeftForeArm")]) == pytest.approx(0.22)
+    assert small.clavicle_length == pytest.approx(0.6 - 0.9 * 0.42)
+
+
+def test_bad_animate_input_raises(level):
+    with pytest.raises(brachiate.InvalidArgument, match="fps is 0"):
+        brachiate.animate(level, fps=0)
+    with pytest.raises(brachiate.InvalidArgument, match='hand is "middle"'):
+        brachiate.animate(level, first_leading="middle")
+    with pytest.raises(brachiate.InvalidArgument, match="more than two reaches"):
+        brachiate.animate(level, path=[0, 2])
