@@ -5,6 +5,7 @@ add_library(brachiate_core
   src/sampling.cpp
   src/reach_graph.cpp
   src/planner.cpp
+  src/replanner.cpp
   src/rig.cpp
   src/solver.cpp
   src/keyframe_solver.cpp

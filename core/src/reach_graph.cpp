@@ -22,6 +22,8 @@ struct ReachGraph::Impl {
   std::unordered_map<HandholdId, std::uint32_t> index;
   std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> cells;
   std::size_t edges = 0;
+  std::uint64_t version = 0;
+  HandholdId last_edited = -1;
 
   struct Cell {
     std::int64_t x, y, z;
@@ -255,6 +257,8 @@ void ReachGraph::move(HandholdId id, const Vec3& position) {
   impl_->unlink(i);
   impl_->holds[i].position = position;
   impl_->link(i);
+  ++impl_->version;
+  impl_->last_edited = id;
 }
 
 void ReachGraph::add(const Handhold& h) {
@@ -266,6 +270,8 @@ void ReachGraph::add(const Handhold& h) {
   impl_->adj.emplace_back();
   impl_->index.emplace(h.id, i);
   impl_->link(i);
+  ++impl_->version;
+  impl_->last_edited = h.id;
 }
 
 void ReachGraph::remove(HandholdId id) {
@@ -285,7 +291,12 @@ void ReachGraph::remove(HandholdId id) {
   m.index.erase(id);
   m.holds.pop_back();
   m.adj.pop_back();
+  ++m.version;
+  m.last_edited = id;
 }
+
+std::uint64_t ReachGraph::version() const { return impl_->version; }
+HandholdId ReachGraph::last_edited() const { return impl_->last_edited; }
 
 std::vector<std::pair<HandholdId, HandholdId>> ReachGraph::edges() const {
   std::vector<std::pair<HandholdId, HandholdId>> out;

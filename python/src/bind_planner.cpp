@@ -1,5 +1,6 @@
 #include <brachiate/error.hpp>
 #include <brachiate/planner.hpp>
+#include <brachiate/replanner.hpp>
 #include <pybind11/stl.h>
 
 #include <cstdio>
@@ -80,6 +81,21 @@ void bind_planner(py::module_& m) {
       .def_readonly("seed", &RegenerateResult::seed, "the seed that gave the scene")
       .def_readonly("attempts", &RegenerateResult::attempts)
       .def_property_readonly("ok", &RegenerateResult::ok);
+
+  py::class_<Replanner>(m, "Replanner",
+                        "Exact re-planning while one handhold is dragged: call plan(graph) once, then "
+                        "replan(graph, id) after each graph.move(id, ...).")
+      .def(py::init<HandholdId, HandholdId>(), "start"_a, "goal"_a)
+      .def("plan", [](Replanner& r, const ReachGraph& g) {
+             py::gil_scoped_release release;
+             return r.plan(g);
+           }, "graph"_a, "Full search; caches the distances from start and goal.")
+      .def("replan", [](Replanner& r, const ReachGraph& g, HandholdId changed) {
+             py::gil_scoped_release release;
+             return r.replan(g, changed);
+           }, "graph"_a, "changed"_a, "After an edit of `changed`; a full search when anything else changed.")
+      .def_property_readonly("last_was_fast", &Replanner::last_was_fast)
+      .def_property_readonly("last_expanded", &Replanner::last_expanded);
 
   m.def("plan_graph", &plan_graph, "graph"_a, "start"_a, "goal"_a, "algorithm"_a = "astar",
         "Shortest path through a reach graph; returns a PlanResult.");

@@ -122,3 +122,20 @@ def test_reprs_are_readable(scene):
     assert repr(scene).startswith("Scene(") and "handholds" in repr(scene)
     assert "edges" in repr(brachiate.ReachGraph(scene))
     assert "swings" in repr(brachiate.plan(scene))
+
+
+def test_replanner_matches_full_plans_while_dragging(scene):
+    g = brachiate.ReachGraph(scene)
+    r = brachiate.Replanner(scene.start, scene.goal)
+    base = r.plan(g).path
+    dragged = int(base.handholds[len(base) // 2])
+    home = np.array(scene.handhold(dragged).position)
+    rng = np.random.default_rng(3)
+    for _ in range(40):
+        g.move(dragged, tuple(home + rng.uniform(-1, 1, 3)))
+        got = r.replan(g, dragged)
+        want = brachiate.plan_result(g, scene.start, scene.goal, algorithm="dijkstra")
+        assert got.ok == want.ok
+        if want.ok:
+            assert got.path.length == pytest.approx(want.path.length, rel=1e-12)
+        assert r.last_was_fast

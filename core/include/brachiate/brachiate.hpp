@@ -6,6 +6,7 @@
 #include <brachiate/keyframe_solver.hpp>
 #include <brachiate/planner.hpp>
 #include <brachiate/reach_graph.hpp>
+#include <brachiate/replanner.hpp>
 #include <brachiate/rig.hpp>
 #include <brachiate/sampling.hpp>
 #include <brachiate/scene.hpp>

@@ -50,6 +50,10 @@ class ReachGraph {
   void add(const Handhold& handhold);  // throws InvalidArgument for a duplicate id or NaN
   void remove(HandholdId id);          // throws InvalidArgument for an unknown id
 
+  // Counts edits; with last_edited() it lets a Replanner tell which handhold changed.
+  std::uint64_t version() const;
+  HandholdId last_edited() const;  // the handhold of the latest move/add/remove, -1 if none
+
   // All undirected edges as (id, id) pairs with the smaller id first, sorted.
   std::vector<std::pair<HandholdId, HandholdId>> edges() const;
 
