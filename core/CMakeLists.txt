@@ -19,5 +19,6 @@ add_library(brachiate::core ALIAS brachiate_core)
 target_include_directories(brachiate_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
-target_link_libraries(brachiate_core PUBLIC glm::glm PRIVATE nlohmann_json::nlohmann_json brachiate_warnings)
+find_package(Threads REQUIRED)
+target_link_libraries(brachiate_core PUBLIC glm::glm Threads::Threads PRIVATE nlohmann_json::nlohmann_json brachiate_warnings)
 target_compile_definitions(brachiate_core PUBLIC GLM_FORCE_XYZW_ONLY)

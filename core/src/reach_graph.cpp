@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <thread>
 #include <unordered_map>
 
 namespace brachiate {
@@ -94,38 +95,58 @@ struct ReachGraph::Impl {
     }
 
     // Each pair once: a cell with itself and with the 13 neighbour cells "after" it.
-    std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
-    pairs.reserve(n * 16);
-    for (const auto& [k, r] : runs) {
-      const Cell c = cell_of(pos[r.begin]);
-      for (std::uint32_t a = r.begin; a < r.end; ++a)
-        for (std::uint32_t b = a + 1; b < r.end; ++b)
-          if (close(pos[a], pos[b])) pairs.emplace_back(a, b);
-      for (int dz = 0; dz <= 1; ++dz)
-        for (int dy = (dz ? -1 : 0); dy <= 1; ++dy)
-          for (int dx = (dz || dy ? -1 : 1); dx <= 1; ++dx) {
-            auto it = runs.find(key(c.x + dx, c.y + dy, c.z + dz));
-            if (it == runs.end() || it->first == k) continue;
-            const Run o = it->second;
-            for (std::uint32_t a = r.begin; a < r.end; ++a)
-              for (std::uint32_t b = o.begin; b < o.end; ++b)
-                if (close(pos[a], pos[b])) pairs.emplace_back(a, b);
-          }
+    // Each pair once: a cell with itself and with the 13 neighbour cells "after" it. Large
+    // scenes split the cells between threads, each collecting its own pairs.
+    using Pairs = std::vector<std::pair<std::uint32_t, std::uint32_t>>;
+    auto collect = [&](std::size_t first, std::size_t last, Pairs& pairs) {
+      pairs.reserve((last - first) * 128);
+      for (std::size_t ri = first; ri < last; ++ri) {
+        const std::uint64_t k = run_keys[ri];
+        const Run r = runs.find(k)->second;
+        const Cell c = cell_of(pos[r.begin]);
+        for (std::uint32_t a = r.begin; a < r.end; ++a)
+          for (std::uint32_t b = a + 1; b < r.end; ++b)
+            if (close(pos[a], pos[b])) pairs.emplace_back(order[a].second, order[b].second);
+        for (int dz = 0; dz <= 1; ++dz)
+          for (int dy = (dz ? -1 : 0); dy <= 1; ++dy)
+            for (int dx = (dz || dy ? -1 : 1); dx <= 1; ++dx) {
+              auto it = runs.find(key(c.x + dx, c.y + dy, c.z + dz));
+              if (it == runs.end() || it->first == k) continue;
+              const Run o = it->second;
+              for (std::uint32_t a = r.begin; a < r.end; ++a)
+                for (std::uint32_t b = o.begin; b < o.end; ++b)
+                  if (close(pos[a], pos[b])) pairs.emplace_back(order[a].second, order[b].second);
+            }
+      }
+    };
+    const std::size_t threads =
+        n < 50000 ? 1 : std::clamp<std::size_t>(std::thread::hardware_concurrency(), 1, 8);
+    std::vector<Pairs> parts(threads);
+    {
+      std::vector<std::thread> pool;
+      const std::size_t runs_n = run_keys.size();
+      for (std::size_t t = 1; t < threads; ++t)
+        pool.emplace_back(collect, runs_n * t / threads, runs_n * (t + 1) / threads, std::ref(parts[t]));
+      collect(0, runs_n / threads, parts[0]);
+      for (auto& th : pool) th.join();
     }
     std::vector<std::uint32_t> degree(n, 0);
-    for (auto& [a, b] : pairs) {
-      a = order[a].second;
-      b = order[b].second;
-      ++degree[a];
-      ++degree[b];
+    std::size_t total = 0;
+    for (const Pairs& pairs : parts) {
+      total += pairs.size();
+      for (const auto& [a, b] : pairs) {
+        ++degree[a];
+        ++degree[b];
+      }
     }
     adj.assign(n, {});
     for (std::size_t i = 0; i < n; ++i) adj[i].reserve(degree[i]);
-    for (const auto& [a, b] : pairs) {
-      adj[a].push_back(b);
-      adj[b].push_back(a);
-    }
-    edges = pairs.size();
+    for (const Pairs& pairs : parts)
+      for (const auto& [a, b] : pairs) {
+        adj[a].push_back(b);
+        adj[b].push_back(a);
+      }
+    edges = total;
   }
 
   template <class F>
