@@ -1,0 +1,12 @@
+# Benchmarks: programs that time brachiate beside the tool a user would pick instead, in one run.
+# bench/run_benchmarks.py drives them (`make bench`); nothing here is a test.
+
+# Debian's libcgal-dev 5.5 is header-only; its config brings Boost's headers along.
+find_package(CGAL REQUIRED)
+
+# The reach graph's uniform hash grid beside CGAL's Kd_tree + Fuzzy_sphere range queries.
+add_executable(reach_graph_peers reach_graph_peers.cpp)
+target_link_libraries(reach_graph_peers PRIVATE
+  brachiate::core CGAL::CGAL nlohmann_json::nlohmann_json brachiate_warnings)
+set_target_properties(reach_graph_peers PROPERTIES
+  RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
