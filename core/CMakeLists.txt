@@ -9,6 +9,8 @@ add_library(brachiate_core
   src/rig.cpp
   src/solver.cpp
   src/keyframe_solver.cpp
+  src/physics_solver.cpp
+  src/blend_solver.cpp
   src/animation.cpp
   src/export_common.cpp
   src/export_bvh.cpp

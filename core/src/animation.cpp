@@ -1,6 +1,7 @@
 #include <brachiate/animation.hpp>
 #include <brachiate/error.hpp>
 
+#include <algorithm>
 #include <cmath>
 
 namespace brachiate {
@@ -26,23 +27,22 @@ Animation animate(const Scene& scene, const std::vector<HandholdId>& path, const
   if (!(options.fps >= 1.0 && options.fps <= 1000.0))
     throw InvalidArgument("animate: fps is " + std::to_string(options.fps) + "; use a rate in [1, 1000] (24, 30, 60, 120)");
   if (path.size() < 2) throw InvalidArgument("animate: a path needs at least two handholds");
-  const double max_gap = 2.0 * scene.gibbon.arm_length;
-  for (std::size_t i = 0; i < path.size(); ++i) {
+  for (std::size_t i = 0; i < path.size(); ++i)
     if (scene.index_of(path[i]) < 0)
       throw InvalidArgument("animate: path[" + std::to_string(i) + "] " + std::to_string(path[i]) +
                             " is not a handhold of the scene");
-    if (i > 0) {
-      const double gap = glm::length(scene.handhold(path[i]).position - scene.handhold(path[i - 1]).position);
-      if (gap > max_gap * (1 + 1e-12))
-        throw InvalidArgument("animate: handholds " + std::to_string(path[i - 1]) + " and " +
-                              std::to_string(path[i]) + " are " + std::to_string(gap) +
-                              " m apart, more than two reaches (" + std::to_string(max_gap) + " m)");
-    }
-  }
+  for (std::size_t i = 0; i < options.weights.size(); ++i)
+    if (!(options.weights[i] >= 0.0 && options.weights[i] <= 1.0))
+      throw InvalidArgument("animate: weights[" + std::to_string(i) + "] is " + std::to_string(options.weights[i]) +
+                            "; a blend weight is in [0, 1] (0 key-based, 1 physics)");
+  if (!(options.default_weight >= 0.0 && options.default_weight <= 1.0))
+    throw InvalidArgument("animate: default_weight must be in [0, 1]");
   Animation anim;
   anim.fps = options.fps;
   anim.rig = make_rig(scene.gibbon);
-  const std::vector<Swing> swings = plan_swings(path, options.first_leading);
+  std::vector<Swing> swings = plan_swings(path, options.first_leading);
+  for (Swing& sw : swings)
+    sw.weight = sw.index < options.weights.size() ? options.weights[sw.index] : options.default_weight;
   const Hand first_locked = other(options.first_leading);
   const Vec3 travel = scene.handhold(path.back()).position - scene.handhold(path.front()).position;
   SwingState state = hanging_state(scene, anim.rig, path.front(), first_locked, travel);
@@ -76,11 +76,17 @@ Animation animate(const Scene& scene, const std::vector<HandholdId>& path, const
     state = r.outgoing;
     last = r.end_pose;
     start = end;
+    if (!r.diagnostics.reached) break;  // the rest of the path cannot follow a missed grasp
   }
   anim.end_time = start;
   // The final contact pose closes the animation on the next frame.
   anim.frames.push_back(last);
   return anim;
+}
+
+bool complete(const Animation& animation) {
+  return std::all_of(animation.swings.begin(), animation.swings.end(),
+                     [](const SwingRecord& s) { return s.diagnostics.reached; });
 }
 
 Animation animate(const Scene& scene, const Path& path, const SwingSolver& solver, const AnimateOptions& options) {

@@ -293,7 +293,30 @@ RigPose KeyframeSolver::pose_at(const SwingInput& input, double t) const {
 }
 
 SwingResult KeyframeSolver::solve(const SwingInput& in) const {
-  const Plan p = make_plan(in, settings_);
+  Plan p;
+  try {
+    p = make_plan(in, settings_);
+  } catch (const InvalidArgument&) {
+    // A span no contact pose can bridge: the swing fails where it starts.
+    SwingResult r;
+    std::array<Vec3, 2> targets;
+    const auto L = static_cast<std::size_t>(other(in.swing.leading)), F = static_cast<std::size_t>(in.swing.leading);
+    targets[L] = in.scene->handhold(in.swing.from).position;
+    targets[F] = in.incoming.hands[F].position;
+    r.end_pose = pose_rig(*in.rig, in.incoming.body, in.incoming.orientation, targets);
+    r.end_pose.contact[L] = true;
+    r.end_pose.hold[L] = in.swing.from;
+    r.outgoing = in.incoming;
+    const double gap = glm::length(in.scene->handhold(in.swing.to).position - targets[L]);
+    char buf[200];
+    std::snprintf(buf, sizeof buf,
+                  "swing %zu: handholds %lld and %lld are %.2f m apart, more than two reaches (%.2f m); "
+                  "move them closer or re-plan",
+                  in.swing.index, static_cast<long long>(in.swing.from), static_cast<long long>(in.swing.to), gap,
+                  2 * in.rig->params.arm_length);
+    r.diagnostics.message = buf;
+    return r;
+  }
   SwingResult r;
   r.duration = p.duration;
   const double dt = 1.0 / in.sample_rate;

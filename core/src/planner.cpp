@@ -27,13 +27,14 @@ PlanResult plan(const ReachGraph& graph, HandholdId start, HandholdId goal,
   if (g < 0) throw InvalidArgument("plan: goal " + std::to_string(goal) + " is not a handhold of the graph");
 
   const auto& holds = graph.handholds();
+  const std::span<const Vec3> pos = graph.positions();
   const std::size_t n = holds.size();
   const Vec3 goal_pos = holds[static_cast<std::size_t>(g)].position;
   const CostModel& model = graph.cost_model();
   const bool distance_cost = model.is_distance();
   // A* stays exact while h never overestimates: h = (lower bound of cost per metre) x distance.
   const double h_scale = options.algorithm == Algorithm::AStar ? std::max(0.0, model.min_cost_per_metre) : 0.0;
-  auto h = [&](std::size_t i) { return h_scale * glm::length(holds[i].position - goal_pos); };
+  auto h = [&](std::size_t i) { return h_scale * glm::length(pos[i] - goal_pos); };
 
   constexpr double inf = std::numeric_limits<double>::infinity();
   constexpr std::uint32_t none = std::numeric_limits<std::uint32_t>::max();
@@ -54,12 +55,12 @@ PlanResult plan(const ReachGraph& graph, HandholdId start, HandholdId goal,
     done[u] = 1;
     settled.push_back(u);
     if (u == static_cast<std::uint32_t>(g)) break;
-    const Vec3 pu = holds[u].position;
+    const Vec3 pu = pos[u];
     for (std::uint32_t v : graph.neighbours(u)) {
       if (done[v]) continue;
       double c;
       if (distance_cost) {
-        c = glm::length(holds[v].position - pu);
+        c = glm::length(pos[v] - pu);
       } else {
         c = model.cost(holds[u], holds[v]);
         if (!(c >= 0.0) || !std::isfinite(c))

@@ -19,6 +19,7 @@ struct ReachGraph::Impl {
   double inv_cell = 1.0 / 1.5;
   CostModel cost;
   std::vector<Handhold> holds;
+  std::vector<Vec3> pos;  // holds[i].position, packed
   std::vector<std::vector<std::uint32_t>> adj;
   std::unordered_map<HandholdId, std::uint32_t> index;
   std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> cells;
@@ -60,6 +61,8 @@ struct ReachGraph::Impl {
     if (n >= UINT32_MAX) throw InvalidArgument("reach graph: more than 2^32 handholds");
     index.clear();
     index.reserve(n);
+    pos.resize(n);
+    for (std::size_t i = 0; i < n; ++i) pos[i] = holds[i].position;
     for (std::size_t i = 0; i < n; ++i) {
       check_position(holds[i]);
       if (!index.emplace(holds[i].id, static_cast<std::uint32_t>(i)).second)
@@ -71,8 +74,8 @@ struct ReachGraph::Impl {
     for (std::size_t i = 0; i < n; ++i)
       order[i] = {key(cell_of(holds[i].position)), static_cast<std::uint32_t>(i)};
     std::sort(order.begin(), order.end());
-    std::vector<Vec3> pos(n);
-    for (std::size_t k = 0; k < n; ++k) pos[k] = holds[order[k].second].position;
+    std::vector<Vec3> spos(n);
+    for (std::size_t k = 0; k < n; ++k) spos[k] = holds[order[k].second].position;
 
     struct Run {
       std::uint32_t begin, end;
@@ -103,10 +106,10 @@ struct ReachGraph::Impl {
       for (std::size_t ri = first; ri < last; ++ri) {
         const std::uint64_t k = run_keys[ri];
         const Run r = runs.find(k)->second;
-        const Cell c = cell_of(pos[r.begin]);
+        const Cell c = cell_of(spos[r.begin]);
         for (std::uint32_t a = r.begin; a < r.end; ++a)
           for (std::uint32_t b = a + 1; b < r.end; ++b)
-            if (close(pos[a], pos[b])) pairs.emplace_back(order[a].second, order[b].second);
+            if (close(spos[a], spos[b])) pairs.emplace_back(order[a].second, order[b].second);
         for (int dz = 0; dz <= 1; ++dz)
           for (int dy = (dz ? -1 : 0); dy <= 1; ++dy)
             for (int dx = (dz || dy ? -1 : 1); dx <= 1; ++dx) {
@@ -115,7 +118,7 @@ struct ReachGraph::Impl {
               const Run o = it->second;
               for (std::uint32_t a = r.begin; a < r.end; ++a)
                 for (std::uint32_t b = o.begin; b < o.end; ++b)
-                  if (close(pos[a], pos[b])) pairs.emplace_back(order[a].second, order[b].second);
+                  if (close(spos[a], spos[b])) pairs.emplace_back(order[a].second, order[b].second);
             }
       }
     };
@@ -158,7 +161,7 @@ struct ReachGraph::Impl {
           auto it = cells.find(key(c.x + dx, c.y + dy, c.z + dz));
           if (it == cells.end()) continue;
           for (std::uint32_t j : it->second)
-            if (close(p, holds[j].position)) f(j);
+            if (close(p, pos[j])) f(j);
         }
   }
 
@@ -220,14 +223,23 @@ ReachGraph::ReachGraph(std::vector<Handhold> handholds, double max_gap, CostMode
   impl_->cost = std::move(cost);
   impl_->holds = std::move(handholds);
   impl_->build();
+  bind_views();
+}
+
+void ReachGraph::bind_views() {
+  adj_ = &impl_->adj;
+  pos_ = &impl_->pos;
 }
 
 ReachGraph::ReachGraph(const Scene& scene, double max_gap, CostModel cost)
     : ReachGraph(scene.handholds, checked_gap(max_gap, &scene), std::move(cost)) {}
 
-ReachGraph::ReachGraph(const ReachGraph& o) : impl_(std::make_unique<Impl>(*o.impl_)) {}
+ReachGraph::ReachGraph(const ReachGraph& o) : impl_(std::make_unique<Impl>(*o.impl_)) { bind_views(); }
 ReachGraph& ReachGraph::operator=(const ReachGraph& o) {
-  if (this != &o) impl_ = std::make_unique<Impl>(*o.impl_);
+  if (this != &o) {
+    impl_ = std::make_unique<Impl>(*o.impl_);
+    bind_views();
+  }
   return *this;
 }
 ReachGraph::ReachGraph(ReachGraph&&) noexcept = default;
@@ -246,9 +258,6 @@ std::ptrdiff_t ReachGraph::index_of(HandholdId id) const {
 }
 const Handhold& ReachGraph::handhold(HandholdId id) const { return impl_->holds[impl_->at(id)]; }
 
-std::span<const std::uint32_t> ReachGraph::neighbours(std::size_t index) const {
-  return impl_->adj.at(index);
-}
 
 std::vector<HandholdId> ReachGraph::neighbour_ids(HandholdId id) const {
   std::vector<HandholdId> out;
@@ -277,6 +286,7 @@ void ReachGraph::move(HandholdId id, const Vec3& position) {
   impl_->check_position(moved);
   impl_->unlink(i);
   impl_->holds[i].position = position;
+  impl_->pos[i] = position;
   impl_->link(i);
   ++impl_->version;
   impl_->last_edited = id;
@@ -288,6 +298,7 @@ void ReachGraph::add(const Handhold& h) {
     throw InvalidArgument("reach graph: handhold id " + std::to_string(h.id) + " is already used");
   const auto i = static_cast<std::uint32_t>(impl_->holds.size());
   impl_->holds.push_back(h);
+  impl_->pos.push_back(h.position);
   impl_->adj.emplace_back();
   impl_->index.emplace(h.id, i);
   impl_->link(i);
@@ -306,11 +317,13 @@ void ReachGraph::remove(HandholdId id) {
     auto& cell = m.cells[Impl::key(m.cell_of(m.holds[last].position))];
     Impl::replace_value(cell, last, i);
     m.holds[i] = m.holds[last];
+    m.pos[i] = m.pos[last];
     m.adj[i] = std::move(m.adj[last]);
     m.index[m.holds[i].id] = i;
   }
   m.index.erase(id);
   m.holds.pop_back();
+  m.pos.pop_back();
   m.adj.pop_back();
   ++m.version;
   m.last_edited = id;

@@ -56,7 +56,7 @@ double astar(const ReachGraph& graph, Search& s, const std::vector<std::pair<std
       s.relax(v, g0, kNone);
       open.emplace(g0 + h(v), v);
     }
-  const auto& holds = graph.handholds();
+  const std::span<const Vec3> holds = graph.positions();
   while (!open.empty()) {
     const auto [f, u] = open.top();
     open.pop();
@@ -65,10 +65,10 @@ double astar(const ReachGraph& graph, Search& s, const std::vector<std::pair<std
     s.closed[u] = 1;
     ++expanded;
     if (u == target) return s.g[u];
-    const Vec3 pu = holds[u].position;
+    const Vec3 pu = holds[u];
     for (std::uint32_t v : graph.neighbours(u)) {
       if (v == excluded || s.closed[v]) continue;
-      const double nd = s.g[u] + glm::length(holds[v].position - pu);
+      const double nd = s.g[u] + glm::length(holds[v] - pu);
       if (nd < s.g[v]) {
         s.relax(v, nd, u);
         open.emplace(nd + h(v), v);
@@ -88,16 +88,16 @@ void dijkstra_all(const ReachGraph& graph, std::uint32_t source, std::vector<dou
   std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
   d[source] = 0;
   open.emplace(0.0, source);
-  const auto& holds = graph.handholds();
+  const std::span<const Vec3> holds = graph.positions();
   while (!open.empty()) {
     const auto [du, u] = open.top();
     open.pop();
     if (closed[u]) continue;
     closed[u] = 1;
     ++expanded;
-    const Vec3 pu = holds[u].position;
+    const Vec3 pu = holds[u];
     for (std::uint32_t v : graph.neighbours(u)) {
-      const double nd = du + glm::length(holds[v].position - pu);
+      const double nd = du + glm::length(holds[v] - pu);
       if (nd < d[v]) {
         d[v] = nd;
         if (parent) (*parent)[v] = u;

@@ -16,6 +16,7 @@ from ._core import (
     JOINT_NAMES,
     JOINT_PARENTS,
     Animation,
+    BlendSolver,
     ContactEvent,
     ContactPose,
     Error,
@@ -27,6 +28,9 @@ from ._core import (
     KeyframeSolver,
     NoPath,
     Path,
+    PendulumRun,
+    PhysicsSettings,
+    PhysicsSolver,
     PlanResult,
     ReachGraph,
     RegenerateResult,
@@ -47,6 +51,8 @@ from ._core import (
     export_gltf,
     export_json,
     pendulum_half_period,
+    physics_preset,
+    run_pendulum,
     plan_graph,
     plan_scene,
     sample_scene,
@@ -105,17 +111,22 @@ def animate(
     solver: Optional[SwingSolver] = None,
     fps: float = 60.0,
     first_leading: str = "left",
+    weights: Optional[Sequence[float]] = None,
+    default_weight: float = 0.0,
 ) -> Animation:
     """Animates a path through the scene (planned here when ``path`` is None).
 
     ``solver`` defaults to ``KeyframeSolver()``; ``fps`` is any rate in [1, 1000] (24, 30, 60, 120);
-    ``first_leading`` is the hand that makes the first grasp. Joint positions come back as
+    ``first_leading`` is the hand that makes the first grasp. With ``BlendSolver()``, ``weights``
+    gives each swing's blend (0 key-based, 1 physics; missing swings take ``default_weight``).
+    A swing that misses its hold ends the animation: ``animation.complete`` is then False and the
+    last ``animation.swings[-1].diagnostics.message`` says why. Joint positions come back as
     ``animation.positions``, a frames x joints x 3 numpy view (names in ``JOINT_NAMES``).
     """
     if path is None:
         path = plan(scene)
     ids = [int(i) for i in (path.handholds if isinstance(path, Path) else path)]
-    return _core.animate(scene, ids, solver, fps, first_leading)
+    return _core.animate(scene, ids, solver, fps, first_leading, list(weights or []), default_weight)
 
 
 def export(animation: Animation, file: str, scene: Optional[Scene] = None) -> None:
@@ -137,6 +148,12 @@ __all__ = [
     "JOINT_NAMES",
     "JOINT_PARENTS",
     "Animation",
+    "BlendSolver",
+    "PendulumRun",
+    "PhysicsSettings",
+    "PhysicsSolver",
+    "physics_preset",
+    "run_pendulum",
     "ContactEvent",
     "ContactPose",
     "KeyframeSettings",

@@ -81,8 +81,15 @@ def _cmd_animate(args: argparse.Namespace) -> int:
     if not result.ok:
         print(f"brachiate: {result.no_path.message}", file=sys.stderr)
         return 2
-    solver = brachiate.KeyframeSolver()
-    anim = brachiate.animate(scene, result.path, solver, fps=args.fps, first_leading=args.first_hand)
+    if args.solver == "keyframe":
+        solver = brachiate.KeyframeSolver()
+    elif args.solver == "physics":
+        solver = brachiate.PhysicsSolver(args.preset)
+    else:
+        solver = brachiate.BlendSolver(physics=brachiate.PhysicsSolver(args.preset))
+    weights = [float(w) for w in args.weights.split(",")] if args.weights else []
+    anim = brachiate.animate(scene, result.path, solver, fps=args.fps, first_leading=args.first_hand,
+                             weights=weights, default_weight=args.weight)
     t1 = time.perf_counter()
     durations = [s.duration for s in anim.swings]
     print(f"animated   {len(anim.swings)} swings with the {solver.name} solver: {anim.frame_count} frames at "
@@ -92,6 +99,9 @@ def _cmd_animate(args: argparse.Namespace) -> int:
         os.makedirs(os.path.dirname(os.path.abspath(out)), exist_ok=True)
         brachiate.export(anim, out, scene)
         print(f"wrote      {out}")
+    if not anim.complete:
+        print(f"brachiate: {anim.swings[-1].diagnostics.message}", file=sys.stderr)
+        return 3
     return 0
 
 
@@ -130,6 +140,7 @@ def build_parser() -> argparse.ArgumentParser:
         "  brachiate sample --box-min 0,0,3 --box-max 16,5,6 --cell 0.9 --seed 1 --out forest.json\n"
         "  brachiate plan forest.json --out planned.json\n"
         "  brachiate animate forest.json --fps 30 --out forest.glb --out forest.bvh\n"
+        "  brachiate animate forest.json --solver blend --weights 0,0.5,1 --out forest.glb\n"
         "  brachiate info forest.json\n"
         "  brachiate validate forest.json",
         formatter_class=argparse.RawDescriptionHelpFormatter,
@@ -159,6 +170,11 @@ def build_parser() -> argparse.ArgumentParser:
     a.add_argument("scene")
     a.add_argument("--fps", type=float, default=60.0, help="frame rate (default 60)")
     a.add_argument("--first-hand", choices=["left", "right"], default="left", help="hand of the first grasp")
+    a.add_argument("--solver", choices=["keyframe", "physics", "blend"], default="keyframe")
+    a.add_argument("--preset", choices=["lethargic", "normal", "vigorous"], default="normal",
+                   help="physics character (default normal)")
+    a.add_argument("--weight", type=float, default=0.5, help="blend weight of every swing (default 0.5)")
+    a.add_argument("--weights", help="per-swing blend weights, comma separated (the rest take --weight)")
     a.add_argument("--out", action="append", default=[], metavar="FILE", help="export here; repeat for more")
     a.set_defaults(func=_cmd_animate)
 

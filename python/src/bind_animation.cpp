@@ -1,4 +1,6 @@
 #include <brachiate/animation.hpp>
+#include <brachiate/blend_solver.hpp>
+#include <brachiate/physics_solver.hpp>
 #include <brachiate/error.hpp>
 #include <brachiate/export.hpp>
 #include <brachiate/keyframe_solver.hpp>
@@ -110,6 +112,7 @@ void bind_animation(py::module_& m) {
   py::class_<SwingDiagnostics>(m, "SwingDiagnostics")
       .def_readonly("reached", &SwingDiagnostics::reached)
       .def_readonly("retries", &SwingDiagnostics::retries)
+      .def_readonly("loop_arounds", &SwingDiagnostics::loop_arounds)
       .def_readonly("max_constraint_error", &SwingDiagnostics::max_constraint_error)
       .def_readonly("energy_start", &SwingDiagnostics::energy_start)
       .def_readonly("energy_end", &SwingDiagnostics::energy_end)
@@ -163,6 +166,49 @@ void bind_animation(py::module_& m) {
       .def_property_readonly("settings", &KeyframeSolver::settings)
       .def("__repr__", [](const KeyframeSolver&) { return std::string("KeyframeSolver()"); });
 
+  py::class_<PhysicsSettings>(m, "PhysicsSettings", "Character settings of the physics solver.")
+      .def(py::init<>())
+      .def_readwrite("time_step", &PhysicsSettings::time_step)
+      .def_readwrite("hand_mass_fraction", &PhysicsSettings::hand_mass_fraction)
+      .def_readwrite("body_spring", &PhysicsSettings::body_spring)
+      .def_readwrite("near_radius", &PhysicsSettings::near_radius)
+      .def_readwrite("grasp_time", &PhysicsSettings::grasp_time)
+      .def_readwrite("hand_spring", &PhysicsSettings::hand_spring)
+      .def_readwrite("hand_damping", &PhysicsSettings::hand_damping)
+      .def_readwrite("bias", &PhysicsSettings::bias)
+      .def_readwrite("lateral_damping", &PhysicsSettings::lateral_damping)
+      .def_readwrite("arrival_speed", &PhysicsSettings::arrival_speed)
+      .def_readwrite("capture_radius", &PhysicsSettings::capture_radius)
+      .def_readwrite("max_retries", &PhysicsSettings::max_retries)
+      .def_readwrite("retry_energy", &PhysicsSettings::retry_energy)
+      .def_readwrite("arm_extension_time", &PhysicsSettings::arm_extension_time)
+      .def_readwrite("controls", &PhysicsSettings::controls);
+  m.def("physics_preset", &physics_preset, "name"_a, "\"lethargic\", \"normal\" or \"vigorous\".");
+
+  py::class_<PhysicsSolver, SwingSolver>(m, "PhysicsSolver",
+                                         "Physics-based brachiation: a RATTLE-integrated double pendulum with springs.")
+      .def(py::init([](py::object settings) {
+             if (settings.is_none()) return PhysicsSolver{};
+             if (py::isinstance<py::str>(settings)) return PhysicsSolver{physics_preset(settings.cast<std::string>())};
+             return PhysicsSolver{settings.cast<PhysicsSettings>()};
+           }),
+           "settings"_a = py::none(), "PhysicsSettings or a preset name")
+      .def_property_readonly("settings", &PhysicsSolver::settings)
+      .def("__repr__", [](const PhysicsSolver&) { return std::string("PhysicsSolver()"); });
+
+  py::class_<BlendSolver, SwingSolver>(m, "BlendSolver",
+                                       "Per-swing blend of KeyframeSolver (weight 0) and PhysicsSolver (weight 1).")
+      .def(py::init<KeyframeSolver, PhysicsSolver>(), "keyframe"_a = KeyframeSolver{}, "physics"_a = PhysicsSolver{})
+      .def("__repr__", [](const BlendSolver&) { return std::string("BlendSolver()"); });
+
+  py::class_<PendulumRun>(m, "PendulumRun")
+      .def_property_readonly("time", [](const PendulumRun& r) { return py::array_t<double>(static_cast<py::ssize_t>(r.time.size()), r.time.data()); })
+      .def_property_readonly("angle", [](const PendulumRun& r) { return py::array_t<double>(static_cast<py::ssize_t>(r.angle.size()), r.angle.data()); })
+      .def_property_readonly("energy", [](const PendulumRun& r) { return py::array_t<double>(static_cast<py::ssize_t>(r.energy.size()), r.energy.data()); })
+      .def_readonly("period", &PendulumRun::period);
+  m.def("run_pendulum", &run_pendulum, "length"_a, "gravity"_a, "amplitude"_a, "seconds"_a, "time_step"_a = 1e-3,
+        "A passive rigid pendulum integrated with the physics solver's RATTLE step.");
+
   py::class_<Animation>(m, "Animation", "Frames at a fixed rate, contact events and per-swing records.")
       .def_readonly("fps", &Animation::fps)
       .def_readonly("rig", &Animation::rig)
@@ -170,6 +216,7 @@ void bind_animation(py::module_& m) {
       .def_readonly("events", &Animation::events)
       .def_readonly("swings", &Animation::swings)
       .def_property_readonly("frame_count", &Animation::frame_count)
+      .def_property_readonly("complete", &complete, "every swing reached its hold")
       .def_property_readonly("times", [](const Animation& a) {
         py::array_t<double> t(std::vector<py::ssize_t>{static_cast<py::ssize_t>(a.frames.size())});
         double* d = t.mutable_data();
@@ -194,14 +241,15 @@ void bind_animation(py::module_& m) {
   m.def(
       "animate",
       [](const Scene& scene, std::vector<HandholdId> path, const SwingSolver* solver, double fps,
-         const std::string& first_leading) {
+         const std::string& first_leading, std::vector<double> weights, double default_weight) {
         const KeyframeSolver fallback;
         const SwingSolver& s = solver ? *solver : fallback;
-        AnimateOptions o{fps, hand_from(first_leading)};
+        AnimateOptions o{fps, hand_from(first_leading), std::move(weights), default_weight};
         py::gil_scoped_release release;
         return animate(scene, path, s, o);
       },
       "scene"_a, "path"_a, "solver"_a = nullptr, "fps"_a = 60.0, "first_leading"_a = "left",
+      "weights"_a = std::vector<double>{}, "default_weight"_a = 0.0,
       "Animates a path (handhold ids) with a solver (default KeyframeSolver).");
 
   m.def("export_gltf",

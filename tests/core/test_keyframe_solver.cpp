@@ -243,7 +243,9 @@ TEST_CASE("frame rates agree at common times and events alternate hands", "[keyf
 TEST_CASE("bad animation input is refused", "[keyframe]") {
   const Scene s = course({{0, 0, 5}, {1.2, 0, 5}, {3.0, 0, 5}});
   CHECK_THROWS_WITH(animate(s, std::vector<HandholdId>{0, 1}, KeyframeSolver{}, {0.0}), Catch::Contains("fps is 0"));
-  CHECK_THROWS_WITH(animate(s, std::vector<HandholdId>{0, 1, 2}, KeyframeSolver{}),
-                    Catch::Contains("handholds 1 and 2 are 1.8") && Catch::Contains("more than two reaches"));
+  const Animation a = animate(s, std::vector<HandholdId>{0, 1, 2}, KeyframeSolver{});
+  CHECK_FALSE(complete(a));
+  CHECK_THAT(a.swings.back().diagnostics.message,
+             Catch::Contains("handholds 1 and 2 are 1.80 m apart") && Catch::Contains("more than two reaches"));
   CHECK_THROWS_WITH(animate(s, std::vector<HandholdId>{0, 9}, KeyframeSolver{}), Catch::Contains("path[1] 9 is not a handhold"));
 }

@@ -55,5 +55,6 @@ def test_bad_animate_input_raises(level):
         brachiate.animate(level, fps=0)
     with pytest.raises(brachiate.InvalidArgument, match='hand is "middle"'):
         brachiate.animate(level, first_leading="middle")
-    with pytest.raises(brachiate.InvalidArgument, match="more than two reaches"):
-        brachiate.animate(level, path=[0, 2])
+    short = brachiate.animate(level, path=[0, 2])
+    assert not short.complete
+    assert "handholds 0 and 2 are 2.40 m apart, more than two reaches" in short.swings[-1].diagnostics.message

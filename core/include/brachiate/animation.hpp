@@ -44,10 +44,16 @@ struct Animation {
 struct AnimateOptions {
   double fps = 60.0;             // 24, 30, 60, 120 or any rate in [1, 1000]
   Hand first_leading = Hand::Left;
+  // Solver blend weight per swing (0 key-based, 1 physics), read by BlendSolver; missing
+  // entries take `default_weight`.
+  std::vector<double> weights;
+  double default_weight = 0.0;
 };
 
-// Animates the path with one solver. Throws InvalidArgument for a bad rate or a path with an
-// unknown handhold or a gap beyond two reaches.
+// Animates the path with one solver. A swing that fails (a missed grasp, a gap beyond two
+// reaches) ends the animation there: its record says why and the last frame holds the pose it
+// ended in. Throws InvalidArgument for a bad rate, a weight outside [0, 1] or an unknown handhold.
+bool complete(const Animation& animation);  // every swing reached its hold
 Animation animate(const Scene& scene, const std::vector<HandholdId>& path, const SwingSolver& solver,
                   const AnimateOptions& options = {});
 Animation animate(const Scene& scene, const Path& path, const SwingSolver& solver,

@@ -38,8 +38,11 @@ class ReachGraph {
   const std::vector<Handhold>& handholds() const;  // dense; order changes on remove
   std::ptrdiff_t index_of(HandholdId id) const;     // -1 when absent
   const Handhold& handhold(HandholdId id) const;    // throws InvalidArgument
-  // Neighbour indices (into handholds()) of the handhold at `index`, in no set order.
-  std::span<const std::uint32_t> neighbours(std::size_t index) const;
+  // Neighbour indices (into handholds()) of the handhold at `index`, in no set order. Inline:
+  // the planners call it for every settled handhold.
+  std::span<const std::uint32_t> neighbours(std::size_t index) const { return (*adj_)[index]; }
+  // Handhold positions by index, packed (the planners' hot loop reads these).
+  std::span<const Vec3> positions() const { return *pos_; }
   std::vector<HandholdId> neighbour_ids(HandholdId id) const;
   bool has_edge(HandholdId a, HandholdId b) const;
   double cost(std::size_t from_index, std::size_t to_index) const;
@@ -60,6 +63,10 @@ class ReachGraph {
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
+  // Views into impl_, whose address survives moves of the ReachGraph.
+  const std::vector<std::vector<std::uint32_t>>* adj_ = nullptr;
+  const std::vector<Vec3>* pos_ = nullptr;
+  void bind_views();
 };
 
 }  // namespace brachiate

@@ -56,6 +56,7 @@ struct SwingInput {
 struct SwingDiagnostics {
   bool reached = false;
   int retries = 0;
+  int loop_arounds = 0;               // times the body went over the hold or the free hand round it
   double max_constraint_error = 0.0;  // metres: locked hand off its hold, arm off one reach
   double energy_start = 0.0;          // body's mechanical energy, joules
   double energy_end = 0.0;

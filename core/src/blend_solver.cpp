@@ -1,0 +1,122 @@
+#include <brachiate/blend_solver.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+namespace brachiate {
+
+namespace {
+
+struct Key {
+  Vec3 body;
+  Quat orientation;
+  Vec3 free_hand;
+};
+
+Key key_of(const RigPose& p, Hand lead) {
+  return {p.body(), p.rotation[index(Joint::Hips)], p.at(hand_joint(lead))};
+}
+
+// The physics motion at any time from its poses sampled every millisecond.
+Key physics_at(const SwingResult& r, double t, Hand lead) {
+  if (r.poses.empty() || t >= r.duration) return key_of(r.end_pose, lead);
+  const double step = r.times.size() > 1 ? r.times[1] - r.times[0] : r.duration;
+  const double f = std::clamp(t / step, 0.0, static_cast<double>(r.poses.size() - 1));
+  const auto i = static_cast<std::size_t>(f);
+  const Key a = key_of(r.poses[i], lead);
+  const Key b = i + 1 < r.poses.size() ? key_of(r.poses[i + 1], lead) : key_of(r.end_pose, lead);
+  const double u = f - static_cast<double>(i);
+  return {glm::mix(a.body, b.body, u), glm::slerp(a.orientation, b.orientation, u), glm::mix(a.free_hand, b.free_hand, u)};
+}
+
+}  // namespace
+
+SwingResult BlendSolver::solve(const SwingInput& in) const {
+  const double w = std::clamp(in.swing.weight, 0.0, 1.0);
+  if (w <= 0.0) return keyframe_.solve(in);
+  if (w >= 1.0) return physics_.solve(in);
+
+  SwingInput dense = in;
+  dense.sample_rate = 1.0 / physics_.settings().time_step;
+  dense.first_sample = 0.0;
+  const SwingResult phys = physics_.solve(dense);
+  if (!phys.diagnostics.reached) {
+    SwingResult failed = physics_.solve(in);
+    return failed;
+  }
+  const SwingResult key = keyframe_.solve(in);
+  if (!key.diagnostics.reached) return key;
+
+  const Scene& scene = *in.scene;
+  const Hand lead = in.swing.leading, locked = other(lead);
+  const Vec3 A = scene.handhold(in.swing.from).position;
+  const Vec3 B = scene.handhold(in.swing.to).position;
+  const double Tk = key.duration, Tp = phys.duration;
+  SwingResult out;
+  out.duration = (1 - w) * Tk + w * Tp;
+
+  auto blended = [&](double t, bool end) {
+    const double u = out.duration > 0 ? std::clamp(t / out.duration, 0.0, 1.0) : 1.0;
+    const Key k = end ? key_of(key.end_pose, lead) : key_of(keyframe_.pose_at(in, u * Tk), lead);
+    const Key p = end ? key_of(phys.end_pose, lead) : physics_at(phys, u * Tp, lead);
+    // Blend, then put the body back at the blended distance from the locked hold.
+    const double reach = (1 - w) * glm::length(k.body - A) + w * glm::length(p.body - A);
+    Vec3 body = glm::mix(k.body, p.body, w);
+    body = A + reach * glm::normalize(body - A);
+    // Over the last fifth the body eases onto a point from which the hand reaches the target.
+    const double ramp = std::clamp((u - 0.8) / 0.2, 0.0, 1.0);
+    if (ramp > 0) {
+      Vec3 fixed = body;
+      for (int it = 0; it < 50; ++it) {
+        if (glm::length(fixed - B) > in.rig->params.arm_length) fixed = B + in.rig->params.arm_length * glm::normalize(fixed - B);
+        fixed = A + reach * glm::normalize(fixed - A);
+      }
+      body = A + reach * glm::normalize(glm::mix(body, fixed, ramp * ramp * (3 - 2 * ramp)) - A);
+    }
+    const Quat o = glm::normalize(glm::slerp(k.orientation, p.orientation, w));
+    std::array<Vec3, 2> targets;
+    targets[static_cast<std::size_t>(locked)] = A;
+    targets[static_cast<std::size_t>(lead)] = end ? B : glm::mix(k.free_hand, p.free_hand, w);
+    RigPose pose = pose_rig(*in.rig, body, o, targets);
+    const RigPose& ref = end ? key.end_pose : (u <= 0 && !key.poses.empty() ? key.poses.front() : key.end_pose);
+    pose.contact = {false, false};
+    pose.hold = {-1, -1};
+    pose.contact[static_cast<std::size_t>(locked)] = true;
+    pose.hold[static_cast<std::size_t>(locked)] = in.swing.from;
+    if (end) {
+      pose.contact[static_cast<std::size_t>(lead)] = true;
+      pose.hold[static_cast<std::size_t>(lead)] = in.swing.to;
+    } else if (u <= 0 && in.incoming.hands[static_cast<std::size_t>(lead)].on_hold()) {
+      pose.contact[static_cast<std::size_t>(lead)] = ref.contact[static_cast<std::size_t>(lead)];
+      pose.hold[static_cast<std::size_t>(lead)] = in.incoming.hands[static_cast<std::size_t>(lead)].hold;
+    }
+    return pose;
+  };
+
+  double max_err = 0.0;
+  for (std::size_t i = 0;; ++i) {
+    const double t = in.first_sample + static_cast<double>(i) / in.sample_rate;
+    if (t >= out.duration - 1e-12) break;
+    out.times.push_back(t);
+    out.poses.push_back(blended(t, false));
+    max_err = std::max(max_err, glm::length(out.poses.back().at(hand_joint(locked)) - A));
+  }
+  out.end_pose = blended(out.duration, true);
+  max_err = std::max(max_err, glm::length(out.end_pose.at(hand_joint(lead)) - B));
+
+  SwingState& o = out.outgoing;
+  o.body = out.end_pose.body();
+  o.body_velocity = (1 - w) * key.outgoing.body_velocity + w * phys.outgoing.body_velocity;
+  o.orientation = out.end_pose.rotation[index(Joint::Hips)];
+  o.hands = key.outgoing.hands;
+
+  SwingDiagnostics& d = out.diagnostics;
+  d = phys.diagnostics;
+  d.max_constraint_error = std::max(max_err, std::max(key.diagnostics.max_constraint_error, phys.diagnostics.max_constraint_error));
+  d.energy_start = (1 - w) * key.diagnostics.energy_start + w * phys.diagnostics.energy_start;
+  d.energy_end = (1 - w) * key.diagnostics.energy_end + w * phys.diagnostics.energy_end;
+  d.reached = true;
+  return out;
+}
+
+}  // namespace brachiate

@@ -1,0 +1,447 @@
+#include <brachiate/error.hpp>
+#include <brachiate/keyframe_solver.hpp>
+#include <brachiate/physics_solver.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+
+namespace brachiate {
+
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+Vec3 any_perpendicular(const Vec3& v) {
+  const Vec3 a = std::abs(v.x) < 0.9 ? Vec3{1, 0, 0} : Vec3{0, 1, 0};
+  return glm::normalize(glm::cross(v, a));
+}
+
+Vec3 safe_normalize(const Vec3& v, const Vec3& fallback) {
+  const double n = glm::length(v);
+  return n > 1e-12 ? v / n : fallback;
+}
+
+double wrap(double a) {
+  while (a > kPi) a -= 2 * kPi;
+  while (a <= -kPi) a += 2 * kPi;
+  return a;
+}
+
+// Smallest-magnitude lambda with |d + lambda g| = len, or 0 if none (g nearly tangent).
+double sphere_lambda(const Vec3& d, const Vec3& g, double len) {
+  const double a = glm::dot(g, g), b = 2 * glm::dot(d, g), c = glm::dot(d, d) - len * len;
+  const double disc = b * b - 4 * a * c;
+  if (a < 1e-300 || disc < 0) return 0.0;
+  const double s = std::sqrt(disc);
+  const double l1 = (-b + s) / (2 * a), l2 = (-b - s) / (2 * a);
+  return std::abs(l1) < std::abs(l2) ? l1 : l2;
+}
+
+struct State {
+  Vec3 xb, vb, xh, vh;
+};
+
+// The rod of length `len` (rate `len_rate`) from the pivot to the body, and the body-to-hand
+// tether of at most `tether` (ignored when the hand has no mass).
+struct Constraints {
+  Vec3 pivot;
+  double len, len_rate, tether;
+  double inv_mb, inv_mh;  // inverse masses; inv_mh = 0 for a massless hand
+};
+
+// One RATTLE step. `accel(state, ab, ah)` gives accelerations; positions are corrected along the
+// constraint gradients of the step's start (SHAKE) and velocities projected onto the constraint
+// manifold at its end, which keeps a passive swing's energy bounded and its period exact to O(dt^2).
+template <class Accel>
+void rattle_step(State& s, double dt, const Constraints& c, const Constraints& c_next, const Accel& accel) {
+  Vec3 ab, ah;
+  accel(s, ab, ah);
+  Vec3 vb = s.vb + 0.5 * dt * ab, vh = s.vh + 0.5 * dt * ah;
+  Vec3 xb = s.xb + dt * vb, xh = s.xh + dt * vh;
+  const Vec3 g1 = s.xb - c.pivot;
+  const Vec3 g2 = s.xh - s.xb;
+  const bool hand = c.inv_mh > 0;
+  for (int it = 0; it < 50; ++it) {
+    const double l1 = sphere_lambda(xb - c_next.pivot, g1, c_next.len);
+    xb += l1 * g1;
+    vb += (l1 / dt) * g1;
+    double err = std::abs(glm::length(xb - c_next.pivot) - c_next.len);
+    if (hand) {
+      const Vec3 q = xh - xb;
+      const double ql = glm::length(q);
+      if (ql > c.tether) {
+        const double w = c.inv_mb + c.inv_mh;
+        const double denom = glm::dot(q / ql, g2) * w;
+        if (std::abs(denom) > 1e-12) {
+          const double mu = (c.tether - ql) / denom;
+          xh += mu * c.inv_mh * g2;
+          xb -= mu * c.inv_mb * g2;
+          vh += (mu * c.inv_mh / dt) * g2;
+          vb -= (mu * c.inv_mb / dt) * g2;
+        }
+        err = std::max(err, ql - c.tether);
+      }
+    }
+    if (err < 1e-13) break;
+  }
+  State n{xb, vb, xh, vh};
+  accel(n, ab, ah);
+  vb += 0.5 * dt * ab;
+  vh += 0.5 * dt * ah;
+  for (int it = 0; it < 4; ++it) {
+    const Vec3 r = glm::normalize(xb - c_next.pivot);
+    vb -= (glm::dot(vb, r) - c_next.len_rate) * r;
+    if (hand) {
+      const Vec3 q = xh - xb;
+      const double ql = glm::length(q);
+      if (ql >= c.tether - 1e-9 && ql > 0) {
+        const Vec3 qn = q / ql;
+        const double sep = glm::dot(vh - vb, qn);
+        if (sep > 0) {
+          const double w = c.inv_mb + c.inv_mh;
+          vh -= sep * (c.inv_mh / w) * qn;
+          vb += sep * (c.inv_mb / w) * qn;
+        }
+      }
+    }
+  }
+  s = {xb, vb, xh, vh};
+}
+
+struct Sample {
+  double t;
+  Vec3 xb, xh;
+  double len;
+};
+
+}  // namespace
+
+PhysicsSettings physics_preset(const std::string& name) {
+  PhysicsSettings s;
+  if (name == "normal") return s;
+  if (name == "lethargic") {
+    // Weak pumping and a slow reach: the body often needs a second swing to the hold.
+    s.bias = 0.35;
+    s.arrival_speed = 0.1;
+    s.body_spring = 20.0;
+    s.hand_spring = 120.0;
+    s.hand_damping = 20.0;
+    s.lateral_damping = 2.0;
+    s.grasp_time = 2.0;
+    return s;
+  }
+  if (name == "vigorous") {
+    // Strong pumping, a fast, stiff reach, caught closer to the contact pose.
+    s.hand_spring = 600.0;
+    s.bias = 1.0;
+    s.arrival_speed = 0.9;
+    s.near_radius = 0.15;
+    return s;
+  }
+  throw InvalidArgument("physics preset \"" + name + "\" is unknown; use lethargic, normal or vigorous");
+}
+
+PendulumRun run_pendulum(double length, double gravity, double amplitude, double seconds, double dt) {
+  PendulumRun r;
+  const Vec3 pivot{0, 0, 0};
+  State s{length * Vec3{std::sin(amplitude), 0, -std::cos(amplitude)}, Vec3{0.0}, Vec3{0.0}, Vec3{0.0}};
+  const Constraints c{pivot, length, 0.0, length, 1.0, 0.0};
+  const Vec3 g{0, 0, -gravity};
+  auto accel = [&](const State&, Vec3& ab, Vec3& ah) {
+    ab = g;
+    ah = Vec3{0.0};
+  };
+  const auto steps = static_cast<std::size_t>(std::llround(seconds / dt));
+  std::vector<double> turns;
+  double prev_w = 0;
+  for (std::size_t i = 0; i <= steps; ++i) {
+    const double t = static_cast<double>(i) * dt;
+    const double angle = std::atan2(s.xb.x, -s.xb.z);
+    r.time.push_back(t);
+    r.angle.push_back(angle);
+    r.energy.push_back(0.5 * glm::dot(s.vb, s.vb) + gravity * s.xb.z);
+    const double w = s.vb.z * s.xb.x - s.vb.x * s.xb.z;  // angular velocity x L^2
+    if (i > 1 && prev_w < 0 && w >= 0) {
+      // Turning point on the release side: locate it between the steps by the sign change.
+      turns.push_back(t - dt * w / (w - prev_w));
+    }
+    prev_w = w;
+    if (i < steps) rattle_step(s, dt, c, c, accel);
+  }
+  if (turns.size() >= 2) r.period = (turns.back() - turns.front()) / static_cast<double>(turns.size() - 1);
+  return r;
+}
+
+SwingResult PhysicsSolver::solve(const SwingInput& in) const {
+  if (!in.scene || !in.rig) throw InvalidArgument("physics solver: the swing input has no scene or rig");
+  const PhysicsSettings& ps = settings_;
+  const Scene& scene = *in.scene;
+  const Rig& rig = *in.rig;
+  const Hand lead = in.swing.leading, locked = other(lead);
+  const auto F = static_cast<std::size_t>(lead), Lk = static_cast<std::size_t>(locked);
+  const Vec3 A = scene.handhold(in.swing.from).position;
+  const Vec3 B = scene.handhold(in.swing.to).position;
+  const double L = rig.params.arm_length;
+  const double gmag = glm::length(scene.world.gravity);
+  const Vec3 down = gmag > 0 ? scene.world.gravity / gmag : Vec3{0, 0, -1};
+  const Vec3 up = -down;
+  const double dt = ps.time_step;
+  const double M = rig.params.mass;
+  const double mh = ps.hand_mass_fraction * M;
+  const double mb = M - 2 * mh;
+
+  // The body's goal: the contact pose, or for an impossible span the point of the rod's sphere
+  // nearest the hold (the swing will then fail after its retries).
+  Vec3 p0 = in.incoming.body;
+  const double d_span = glm::length(B - A);
+  const Vec3 p1 = d_span <= 2 * L ? contact_pose(A, B, L, down, p0 - A).body
+                                  : A + L * safe_normalize(B - A, down);
+  Vec3 e = (p1 - p0) - glm::dot(p1 - p0, down) * down;
+  if (glm::length(e) < 1e-6) e = (B - A) - glm::dot(B - A, down) * down;
+  if (glm::length(e) < 1e-6) e = any_perpendicular(down);
+  e = glm::normalize(e);
+
+  // A new grasp: the arm to the locked hold straightens from its current length to one reach.
+  const double len0 = std::clamp(glm::length(p0 - A), 0.5 * L, L);
+  auto rod = [&](double t, double& len, double& rate) {
+    const double k = std::exp(-t / ps.arm_extension_time);
+    len = L - (L - len0) * k;
+    rate = (L - len0) * k / ps.arm_extension_time;
+  };
+
+  State s;
+  s.xb = A + len0 * safe_normalize(p0 - A, down);
+  const Vec3 r0 = glm::normalize(s.xb - A);
+  s.vb = in.incoming.body_velocity - glm::dot(in.incoming.body_velocity, r0) * r0;  // the grasp stops radial motion
+  const HandState& free_in = in.incoming.hands[F];
+  s.xh = free_in.position;
+  s.vh = free_in.on_hold() ? Vec3{0.0} : s.vb;
+  if (glm::length(s.xh - s.xb) > L) s.xh = s.xb + L * glm::normalize(s.xh - s.xb);
+
+  bool active = false, captured = false, failed = false;
+  double near_time = 0.0;
+  int retries = 0;
+  double prev_s = glm::dot(s.vb, e), prev_vz = glm::dot(s.vb, up);
+  const double bottom_z = glm::dot(A + L * down, up);
+  if (glm::length(s.vb) < 0.05 && glm::dot(s.xb, up) < bottom_z + 0.05 * L) active = true;  // start from a hang
+  double t = 0.0;
+  const double t_max = (ps.max_retries + 2) * 3.0;
+  std::vector<Sample> samples;
+  double closest = glm::length(s.xh - B);
+  std::string why;
+
+  // Loop-around watch: the body's angle about the hold in the swing plane, the free hand's
+  // azimuth about the vertical through the hold, both unwrapped.
+  auto swing_angle = [&](const Vec3& xb) { const Vec3 d = xb - A; return std::atan2(glm::dot(d, e), glm::dot(d, down)); };
+  // The free hand's angle round the hold in the swing plane (a gymnast's giant circle).
+  auto hand_azimuth = [&](const Vec3& xh) {
+    const Vec3 d = xh - A;
+    return std::atan2(glm::dot(d, e), glm::dot(d, down));
+  };
+  double az_prev = hand_azimuth(s.xh), az_acc = 0, az_min = 0, az_max = 0;
+  int loop_arounds = 0;
+  bool over_top = false;
+
+  auto accel = [&](const State& st, Vec3& ab, Vec3& ah) {
+    ab = scene.world.gravity;
+    ah = scene.world.gravity;
+    if (!ps.controls) return;
+    if (active) {
+      // Energy shaping: pump along the way to the contact pose while the body lacks the energy
+      // to get there (arriving at arrival_speed), brake along its velocity when it has more.
+      const double z_goal = glm::dot(p1, up);
+      const double energy = 0.5 * glm::dot(st.vb, st.vb) + gmag * glm::dot(st.xb, up);
+      const double target = gmag * z_goal + 0.5 * ps.arrival_speed * ps.arrival_speed + gmag * ps.retry_energy * retries;
+      const double pump = std::clamp((target - energy) / (gmag * 0.05), 0.0, 1.0);
+      const double brake = std::clamp((energy - target) / (gmag * 0.05), 0.0, 1.0);
+      const Vec3 r = safe_normalize(st.xb - A, down);
+      Vec3 to_goal = p1 - st.xb;
+      to_goal -= glm::dot(to_goal, r) * r;
+      const Vec3 dir = safe_normalize(to_goal, e);
+      const Vec3 vt = st.vb - glm::dot(st.vb, r) * r;
+      const Vec3 across = vt - glm::dot(vt, dir) * dir;
+      ab += ps.bias * gmag * (pump * dir - brake * safe_normalize(vt, Vec3{0.0})) - ps.lateral_damping * across;
+      // Near the contact pose the body spring, critically damped, holds it there for the grasp.
+      const double dist = glm::length(p1 - st.xb);
+      if (dist < ps.near_radius) {
+        const double w = 1.0 - dist / ps.near_radius;
+        const Vec3 g_t = scene.world.gravity - glm::dot(scene.world.gravity, r) * r;
+        // The locked arm holds the body up against gravity while the spring settles it.
+        ab += w * (ps.body_spring * (p1 - st.xb) - 2.0 * std::sqrt(ps.body_spring) * vt) - std::min(1.0, 2.0 * w) * g_t;
+      }
+      // The reaching arm carries its own weight (muscle, not a free mass on a string).
+      ah += ps.hand_spring * (B - st.xh) - ps.hand_damping * (st.vh - st.vb) - scene.world.gravity;
+    } else {
+      ah += -ps.hand_damping * (st.vh - st.vb);
+    }
+  };
+
+  double len, rate;
+  rod(0.0, len, rate);
+  samples.push_back({0.0, s.xb, s.xh, len});
+  while (true) {
+    double len_next, rate_next;
+    rod(t + dt, len_next, rate_next);
+    const Constraints c{A, len, rate, L, 1.0 / mb, mh > 0 ? 1.0 / mh : 0.0};
+    const Constraints cn{A, len_next, rate_next, L, c.inv_mb, c.inv_mh};
+    rattle_step(s, dt, c, cn, accel);
+    t += dt;
+    len = len_next;
+    rate = rate_next;
+    if (!std::isfinite(s.xb.x + s.xb.y + s.xb.z + s.xh.x + s.xh.y + s.xh.z)) {
+      failed = true;
+      why = "the simulation became unstable";
+      break;
+    }
+    samples.push_back({t, s.xb, s.xh, len});
+    if (glm::length(s.xh - A) > 0.2 * L) {  // near the hold its angle means nothing
+      const double az = hand_azimuth(s.xh);
+      az_acc += wrap(az - az_prev);
+      az_prev = az;
+      az_min = std::min(az_min, az_acc);
+      az_max = std::max(az_max, az_acc);
+      if (az_max - az_min > 2 * kPi) {
+        ++loop_arounds;
+        az_min = az_max = az_acc;
+      }
+    }
+    const bool top = std::abs(swing_angle(s.xb)) > 0.9 * kPi;
+    if (top && !over_top) ++loop_arounds;
+    over_top = top;
+    closest = std::min(closest, glm::length(s.xh - B));
+
+    const double sp = glm::dot(s.vb, e), vz = glm::dot(s.vb, up);
+    if (ps.controls) {
+      if (!active && sp > 0 && prev_vz < 0 && vz >= 0) active = true;  // past the bottom, rising
+      if (glm::length(s.xh - B) <= ps.capture_radius && glm::length(s.xb - B) <= L + 0.002) {
+        captured = true;
+        break;
+      }
+      const double gap = glm::length(s.xb - p1);
+      if (active && gap < ps.near_radius) near_time += dt;
+      // A miss: the frontswing turned short of the contact pose, or the body spent too long
+      // near it without the hand getting there.
+      if (active && ((prev_s > 0 && sp <= 0 && gap > ps.near_radius) || near_time > ps.grasp_time)) {
+        near_time = 0.0;
+        // The frontswing ended, or the body waited at the contact pose, without a grasp.
+        active = false;
+        if (++retries > ps.max_retries) {
+          failed = true;
+          break;
+        }
+      }
+    }
+    prev_s = sp;
+    prev_vz = vz;
+    if (t >= t_max) {
+      failed = true;
+      why = "no grasp within " + std::to_string(static_cast<int>(t_max)) + " s";
+      break;
+    }
+  }
+
+  // Body orientation: the torso between the arms, its shoulder line turning a half circle as the
+  // body swings from its start towards the contact pose (as the key-based solver does).
+  const double a0 = swing_angle(samples.front().xb), a1 = swing_angle(p1);
+  const Vec3 right0 = in.incoming.orientation * Vec3{1, 0, 0};
+  Vec3 across1 = lead == Hand::Left ? A - B : B - A;
+  auto ref = [&](const Vec3& u) { return safe_normalize(e - glm::dot(e, u) * u, any_perpendicular(u)); };
+  auto yaw = [&](const Vec3& right, const Vec3& u) {
+    const Vec3 r = ref(u);
+    return std::atan2(glm::dot(right, glm::cross(u, r)), glm::dot(right, r));
+  };
+  const Vec3 up_start = in.incoming.orientation * Vec3{0, 0, 1};
+  const Vec3 up_end = safe_normalize(safe_normalize(A - p1, up) + safe_normalize(B - p1, up), up);
+  across1 -= glm::dot(across1, up_end) * up_end;
+  const double psi0 = yaw(right0, up_start);
+  const double psi1 = glm::length(across1) > 1e-6 ? yaw(glm::normalize(across1), up_end) : psi0 + kPi;
+  double dpsi = wrap(psi1 - psi0);
+  if (std::abs(dpsi) > 0.75 * kPi) {
+    // Of the two ways round, the one with the chest facing the travel half way.
+    const double alt = dpsi > 0 ? dpsi - 2 * kPi : dpsi + 2 * kPi;
+    auto chest = [&](double d) {
+      const Vec3 r = ref(up);
+      const double p = psi0 + 0.5 * d;
+      const Vec3 right = std::cos(p) * r + std::sin(p) * glm::cross(up, r);
+      return glm::dot(glm::cross(up, right), e);
+    };
+    if (chest(alt) > chest(dpsi)) dpsi = alt;
+  }
+  auto orientation = [&](const Vec3& xb, const Vec3& xh, bool hand_on_hold) {
+    const double span = std::abs(a1 - a0) > 1e-6 ? a1 - a0 : 1.0;
+    double u = std::clamp((swing_angle(xb) - a0) / span, 0.0, 1.0);
+    u = u * u * (3 - 2 * u);
+    const Vec3 to_hold = safe_normalize(A - xb, up);
+    const double lean = hand_on_hold ? 1.0 : 0.0;  // between the arms only while both hold
+    Vec3 u_axis = safe_normalize(to_hold + lean * safe_normalize(xh - xb, to_hold), to_hold);
+    // Ease the torso axis from the incoming one at the start.
+    const double blend_in = std::clamp(1.0 - glm::length(xb - samples.front().xb) / (0.2 * L), 0.0, 1.0);
+    u_axis = safe_normalize(glm::mix(u_axis, up_start, blend_in * blend_in), u_axis);
+    const Vec3 r = ref(u_axis);
+    const double p = psi0 + dpsi * u;
+    return body_orientation(u_axis, std::cos(p) * r + std::sin(p) * glm::cross(u_axis, r));
+  };
+
+  SwingResult out;
+  out.duration = t;
+  auto pose_at_sample = [&](const Sample& sm, bool free_on_hold, HandholdId free_hold, bool end) {
+    const Vec3 xh = end && captured ? B : sm.xh;
+    const Quat o = orientation(sm.xb, xh, free_on_hold);
+    std::array<Vec3, 2> targets;
+    targets[Lk] = A;
+    targets[F] = xh;
+    RigPose p = pose_rig(rig, sm.xb, o, targets);
+    p.contact[Lk] = true;
+    p.hold[Lk] = in.swing.from;
+    if (free_on_hold) {
+      p.contact[F] = true;
+      p.hold[F] = free_hold;
+    }
+    return p;
+  };
+  double max_err = 0.0;
+  for (std::size_t i = 0;; ++i) {
+    const double ts = in.first_sample + static_cast<double>(i) / in.sample_rate;
+    if (ts >= t - 1e-12) break;
+    const double fk = ts / dt;
+    const auto k = std::min(static_cast<std::size_t>(fk), samples.size() - 2);
+    const double u = fk - static_cast<double>(k);
+    Sample sm{ts, glm::mix(samples[k].xb, samples[k + 1].xb, u), glm::mix(samples[k].xh, samples[k + 1].xh, u),
+              samples[k].len + (samples[k + 1].len - samples[k].len) * u};
+    sm.xb = A + sm.len * safe_normalize(sm.xb - A, down);  // back onto the rod
+    const bool start = ts <= 0.0 && free_in.on_hold();
+    out.times.push_back(ts);
+    out.poses.push_back(pose_at_sample(sm, start, free_in.hold, false));
+    max_err = std::max(max_err, glm::length(out.poses.back().at(hand_joint(locked)) - A));
+    max_err = std::max(max_err, std::abs(glm::length(sm.xb - A) - sm.len));
+  }
+  out.end_pose = pose_at_sample(samples.back(), captured, in.swing.to, true);
+  max_err = std::max(max_err, glm::length(out.end_pose.at(hand_joint(locked)) - A));
+
+  SwingState& o = out.outgoing;
+  o.body = s.xb;
+  o.body_velocity = s.vb;
+  o.orientation = out.end_pose.rotation[index(Joint::Hips)];
+  o.hands[Lk] = HandState{A, in.swing.from};
+  o.hands[F] = captured ? HandState{B, in.swing.to} : HandState{s.xh, -1};
+
+  SwingDiagnostics& d = out.diagnostics;
+  d.reached = captured && !failed;
+  d.retries = std::min(retries, ps.max_retries);
+  d.loop_arounds = loop_arounds;
+  d.max_constraint_error = max_err;
+  d.energy_start = M * (0.5 * glm::dot(in.incoming.body_velocity, in.incoming.body_velocity) - glm::dot(scene.world.gravity, in.incoming.body));
+  d.energy_end = M * (0.5 * glm::dot(s.vb, s.vb) - glm::dot(scene.world.gravity, s.xb));
+  if (!d.reached) {
+    char buf[256];
+    std::snprintf(buf, sizeof buf, "swing %zu: missed handhold %lld after %d retries (the hand came within %.2f m)%s%s",
+                  in.swing.index, static_cast<long long>(in.swing.to), d.retries, closest,
+                  why.empty() ? "" : "; ", why.c_str());
+    d.message = buf;
+  }
+  return out;
+}
+
+}  // namespace brachiate

@@ -1,0 +1,51 @@
+"""The physics solver and the per-swing blend from Python."""
+
+import numpy as np
+import pytest
+
+import brachiate
+
+
+@pytest.fixture(scope="module")
+def scene():
+    pts = np.array([[1.2 * i, 0.3 * np.sin(i), 5.0 + 0.2 * np.cos(i)] for i in range(6)])
+    return brachiate.Scene.from_arrays(pts, start=0, goal=5)
+
+
+def test_physics_reaches_every_hold_and_is_deterministic(scene):
+    a = brachiate.animate(scene, solver=brachiate.PhysicsSolver(), fps=30)
+    b = brachiate.animate(scene, solver=brachiate.PhysicsSolver(), fps=30)
+    assert a.complete
+    np.testing.assert_array_equal(a.positions, b.positions)
+    assert all(s.diagnostics.loop_arounds == 0 for s in a.swings)
+    assert max(s.diagnostics.max_constraint_error for s in a.swings) < 1e-3
+
+
+def test_presets_by_name_and_settings():
+    assert brachiate.physics_preset("vigorous").bias > brachiate.physics_preset("lethargic").bias
+    s = brachiate.PhysicsSettings()
+    s.max_retries = 1
+    assert brachiate.PhysicsSolver(s).settings.max_retries == 1
+    assert brachiate.PhysicsSolver("lethargic").settings.arrival_speed == pytest.approx(0.1)
+    with pytest.raises(brachiate.InvalidArgument, match="use lethargic, normal or vigorous"):
+        brachiate.PhysicsSolver("sleepy")
+
+
+def test_blend_weights_select_each_solver_and_mix_between(scene):
+    key = brachiate.animate(scene, fps=30)
+    phys = brachiate.animate(scene, solver=brachiate.PhysicsSolver(), fps=30)
+    blend = brachiate.BlendSolver()
+    np.testing.assert_array_equal(brachiate.animate(scene, solver=blend, fps=30, default_weight=0).positions, key.positions)
+    np.testing.assert_array_equal(brachiate.animate(scene, solver=blend, fps=30, default_weight=1).positions, phys.positions)
+    half = brachiate.animate(scene, solver=blend, fps=30, weights=[0.5] * 5)
+    assert half.complete
+    for h, k, p in zip(half.swings, key.swings, phys.swings):
+        assert min(k.duration, p.duration) - 1e-9 <= h.duration <= max(k.duration, p.duration) + 1e-9
+    with pytest.raises(brachiate.InvalidArgument, match="weights\\[0\\] is -0.2"):
+        brachiate.animate(scene, solver=blend, weights=[-0.2])
+
+
+def test_passive_pendulum_period():
+    r = brachiate.run_pendulum(0.75, 9.81, np.radians(90), 20.0)
+    assert r.period == pytest.approx(2 * brachiate.pendulum_half_period(0.75, 9.81, np.radians(90)), rel=5e-3)
+    assert np.ptp(r.energy) < 0.005 * 9.81 * 0.75
