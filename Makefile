@@ -20,9 +20,9 @@ demo: build
 	@PYTHONPATH=$(BUILD)/python $(PY) -m brachiate plan examples/scenes/default.json --out out/default.json
 	@PYTHONPATH=$(BUILD)/python $(PY) -m brachiate animate examples/scenes/default.json \
 		--out out/default.glb --out out/default.bvh --out out/default.csv
-	@PYTHONPATH=$(BUILD)/python $(PY) -m brachiate animate examples/scenes/default.json --solver physics \
+	@PYTHONPATH=$(BUILD)/python $(PY) -m brachiate animate examples/scenes/default.json --solver physics --preset vigorous \
 		--out out/default_physics.glb
-	@PYTHONPATH=$(BUILD)/python $(PY) -m brachiate animate examples/scenes/default.json --solver blend \
+	@PYTHONPATH=$(BUILD)/python $(PY) -m brachiate animate examples/scenes/default.json --solver blend --preset vigorous \
 		--weight 0.5 --out out/default_blend.glb
 
 test: build

@@ -248,6 +248,13 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
     ab = scene.world.gravity;
     ah = scene.world.gravity;
     if (!ps.controls) return;
+    {
+      // No loop-arounds: never more energy than reaches a quarter reach above the hold (going
+      // over it takes a full reach); the excess is braked along the velocity.
+      const double energy = 0.5 * glm::dot(st.vb, st.vb) + gmag * glm::dot(st.xb, up);
+      const double ceiling = gmag * (glm::dot(A, up) + std::max(0.25 * L, glm::dot(p1 - A, up) + 0.25 * L));
+      if (energy > ceiling) ab -= 2.0 * gmag * std::clamp((energy - ceiling) / (gmag * 0.05), 0.0, 1.0) * safe_normalize(st.vb, Vec3{0.0});
+    }
     if (active) {
       // Energy shaping: pump along the way to the contact pose while the body lacks the energy
       // to get there (arriving at arrival_speed), brake along its velocity when it has more.
@@ -269,7 +276,9 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
         const double w = 1.0 - dist / ps.near_radius;
         const Vec3 g_t = scene.world.gravity - glm::dot(scene.world.gravity, r) * r;
         // The locked arm holds the body up against gravity while the spring settles it.
-        ab += w * (ps.body_spring * (p1 - st.xb) - 2.0 * std::sqrt(ps.body_spring) * vt) - std::min(1.0, 2.0 * w) * g_t;
+        // Only a slow body is held: a fast one must not coast uphill for free (over the hold).
+        const double hold = std::min(1.0, 2.0 * w) * std::clamp(1.0 - glm::length(vt) / 0.5, 0.0, 1.0);
+        ab += w * (ps.body_spring * (p1 - st.xb) - 2.0 * std::sqrt(ps.body_spring) * vt) - hold * g_t;
       }
       // The reaching arm carries its own weight (muscle, not a free mass on a string).
       ah += ps.hand_spring * (B - st.xh) - ps.hand_damping * (st.vh - st.vb) - scene.world.gravity;
@@ -315,7 +324,7 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
     const double sp = glm::dot(s.vb, e), vz = glm::dot(s.vb, up);
     if (ps.controls) {
       if (!active && sp > 0 && prev_vz < 0 && vz >= 0) active = true;  // past the bottom, rising
-      if (glm::length(s.xh - B) <= ps.capture_radius && glm::length(s.xb - B) <= L + 0.002) {
+      if (glm::length(s.xh - B) <= ps.capture_radius && glm::length(s.xb - B) <= L + 0.03) {
         captured = true;
         break;
       }

@@ -5,7 +5,7 @@ import path from "node:path";
 import { createRequire } from "node:module";
 
 const require = createRequire(process.env.BRACHIATE_NODE_MODULES
-  ? path.join(process.env.BRACHIATE_NODE_MODULES, "x.js") : import.meta.url);
+  ? path.join(path.resolve(process.env.BRACHIATE_NODE_MODULES), "x.js") : import.meta.url);
 const validator = require("gltf-validator");
 
 let failed = false;
