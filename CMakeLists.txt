@@ -5,6 +5,7 @@ project(brachiate VERSION 0.1.0 LANGUAGES C CXX
 option(BRACHIATE_BUILD_TESTS "Build the tests" ON)
 option(BRACHIATE_BUILD_PYTHON "Build the Python bindings" ON)
 option(BRACHIATE_BUILD_BENCH "Build the benchmarks" OFF)
+option(BRACHIATE_BUILD_VIEW "Build the VTK view library" ON)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -21,6 +22,9 @@ find_package(glm REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 
 add_subdirectory(core)
+if(BRACHIATE_BUILD_VIEW)
+  add_subdirectory(gui)
+endif()
 if(BRACHIATE_BUILD_PYTHON)
   add_subdirectory(python)
 endif()

@@ -5,7 +5,10 @@ BUILD := build/$(PRESET)
 PY := .venv/bin/python
 JOBS ?= $(shell nproc)
 
-.PHONY: deps configure build demo test bench clean
+.PHONY: deps configure build demo test bench baselines clean
+
+# Rendering needs an X display; without one, a virtual X server (Debian's VTK is built for X only).
+XRUN := $(if $(DISPLAY),,xvfb-run -a -s "-screen 0 1280x1024x24")
 
 deps:
 	@bash scripts/install-deps
@@ -24,6 +27,10 @@ demo: build
 		--out out/default_physics.glb
 	@PYTHONPATH=$(BUILD)/python $(PY) -m brachiate animate examples/scenes/default.json --solver blend --preset vigorous \
 		--weight 0.5 --out out/default_blend.glb
+	@PYTHONPATH=$(BUILD)/python $(XRUN) $(PY) -m brachiate render examples/scenes/default.json \
+		--out out/default.png --size 1280x720 --camera frame --time 0
+	@PYTHONPATH=$(BUILD)/python $(XRUN) $(PY) -m brachiate render examples/scenes/default.json \
+		--out out/default.mp4 --size 1280x720 --fps 30 --camera follow
 
 test: build
 	@ctest --preset $(PRESET) -j $(JOBS)
@@ -32,6 +39,10 @@ bench: deps
 	@cmake --preset bench >/dev/null
 	@cmake --build --preset bench -j $(JOBS)
 	@PYTHONPATH=build/bench/python $(PY) bench/run_benchmarks.py --build build/bench
+
+# Rewrites the golden images in tests/baselines/ from the current build; check them, then commit.
+baselines: build
+	@BRACHIATE_RESET_BASELINES=1 ctest --preset $(PRESET) -L view --output-on-failure
 
 clean:
 	rm -rf build out

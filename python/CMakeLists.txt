@@ -25,3 +25,10 @@ add_custom_target(brachiate_python_package ALL
   DEPENDS ${BRACHIATE_PY_SOURCES}
   COMMENT "Copying the brachiate Python package")
 add_dependencies(brachiate_python brachiate_python_package)
+
+if(BRACHIATE_BUILD_VIEW)
+  pybind11_add_module(brachiate_python_view NO_EXTRAS src/view_module.cpp)
+  set_target_properties(brachiate_python_view PROPERTIES OUTPUT_NAME _view LIBRARY_OUTPUT_DIRECTORY ${BRACHIATE_PY_OUT})
+  target_link_libraries(brachiate_python_view PRIVATE brachiate::view brachiate::core brachiate_warnings)
+  add_dependencies(brachiate_python_view brachiate_python_package)
+endif()

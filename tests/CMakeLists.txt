@@ -1,4 +1,8 @@
+find_package(Catch2 2 REQUIRED)
 add_subdirectory(core)
+if(BRACHIATE_BUILD_VIEW)
+  add_subdirectory(view)
+endif()
 if(BRACHIATE_BUILD_PYTHON)
   add_subdirectory(python)
 endif()

@@ -129,6 +129,9 @@ def animate(
     return _core.animate(scene, ids, solver, fps, first_leading, list(weights or []), default_weight)
 
 
+from . import view  # noqa: E402  (adds Scene._repr_png_ for Jupyter)
+
+
 def export(animation: Animation, file: str, scene: Optional[Scene] = None) -> None:
     """Writes ``file`` in the format its extension names: .glb, .gltf, .bvh, .csv or .json."""
     ext = str(file).lower().rsplit(".", 1)[-1]

@@ -105,6 +105,37 @@ def _cmd_animate(args: argparse.Namespace) -> int:
     return 0
 
 
+def _size(text: str) -> tuple:
+    try:
+        w, h = (int(v) for v in text.lower().split("x"))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected WIDTHxHEIGHT such as 1280x720, got {text!r}") from None
+    return w, h
+
+
+def _cmd_render(args: argparse.Namespace) -> int:
+    from . import view
+
+    scene = brachiate.Scene.load(args.scene)
+    result = brachiate.plan_result(scene)
+    if not result.ok:
+        print(f"brachiate: {result.no_path.message}", file=sys.stderr)
+        return 2
+    scene.path = list(result.path.handholds)
+    anim = brachiate.animate(scene, result.path, fps=args.fps)
+    w, h = args.size
+    out = args.out
+    os.makedirs(os.path.dirname(os.path.abspath(out)) or ".", exist_ok=True)
+    if out.lower().endswith(".mp4"):
+        view.render_mp4(scene, anim, out, fps=args.fps, width=w, height=h, camera=args.camera)
+    elif out.lower().endswith(".png"):
+        view.save_png(view.render(scene, anim, time=args.time, width=w, height=h, camera=args.camera), out)
+    else:
+        view.render_pngs(scene, anim, out, fps=args.fps, width=w, height=h, camera=args.camera)
+    print(f"wrote      {out}")
+    return 0
+
+
 def _cmd_info(args: argparse.Namespace) -> int:
     scene = brachiate.Scene.load(args.scene)
     pos = scene.positions
@@ -141,6 +172,7 @@ def build_parser() -> argparse.ArgumentParser:
         "  brachiate plan forest.json --out planned.json\n"
         "  brachiate animate forest.json --fps 30 --out forest.glb --out forest.bvh\n"
         "  brachiate animate forest.json --solver blend --weights 0,0.5,1 --out forest.glb\n"
+        "  xvfb-run -a brachiate render forest.json --out forest.mp4 --size 1280x720 --fps 30 --camera follow\n"
         "  brachiate info forest.json\n"
         "  brachiate validate forest.json",
         formatter_class=argparse.RawDescriptionHelpFormatter,
@@ -177,6 +209,15 @@ def build_parser() -> argparse.ArgumentParser:
     a.add_argument("--weights", help="per-swing blend weights, comma separated (the rest take --weight)")
     a.add_argument("--out", action="append", default=[], metavar="FILE", help="export here; repeat for more")
     a.set_defaults(func=_cmd_animate)
+
+    r = sub.add_parser("render", help="render a still (.png), a PNG sequence (a folder) or a video (.mp4)")
+    r.add_argument("scene")
+    r.add_argument("--out", required=True, help="FILE.png, FILE.mp4 or a folder for frame_00000.png ...")
+    r.add_argument("--size", type=_size, default=(1280, 720), metavar="WxH")
+    r.add_argument("--fps", type=float, default=30.0)
+    r.add_argument("--camera", choices=["frame", "follow", "side", "top", "perspective"], default="follow")
+    r.add_argument("--time", type=float, default=0.0, help="time of a still, seconds")
+    r.set_defaults(func=_cmd_render)
 
     i = sub.add_parser("info", help="summary of a scene")
     i.add_argument("scene")

@@ -1,4 +1,4 @@
-find_package(Catch2 2 REQUIRED)
+
 add_executable(brachiate_core_tests
   main.cpp
   test_scene_io.cpp

@@ -1,0 +1,81 @@
+#pragma once
+// The one place that turns core values into VTK: scene and gibbon actors, cameras, offscreen
+// rendering to images and video, and image comparison. No VTK type appears here.
+#include <brachiate/animation.hpp>
+#include <brachiate/planner.hpp>
+#include <brachiate/scene.hpp>
+
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace brachiate::view {
+
+struct Image {
+  int width = 0, height = 0;
+  std::vector<std::uint8_t> rgb;  // row-major, top row first, 3 bytes a pixel
+  void save_png(const std::filesystem::path& file) const;
+  static Image load_png(const std::filesystem::path& file);  // throws IoError
+};
+
+// Normalised difference of two images of one size: the larger of the mean absolute difference
+// over the whole image and over its worst 16 x 16 block, in [0, 1] (channel values / 255).
+// 0 is identical. Thresholds: below 0.01 visually identical; 0.01 to 0.05 small local changes
+// (a moved limb); above 0.05 a different picture. A global shift of 100 grey levels scores 0.39;
+// one changed 16 x 16 patch of a 320 x 240 image scores up to 1.
+struct Comparison {
+  double error = 0.0;
+  double global = 0.0;  // mean over the whole image
+  double worst_block = 0.0;
+  Image difference;     // |a - b| per channel, scaled x 4 so small changes show
+};
+Comparison compare(const Image& a, const Image& b);  // throws InvalidArgument on size mismatch
+
+enum class Camera { FrameAll, Follow, Side, Top, Perspective };
+Camera camera_from_name(const std::string& name);  // "frame", "follow", "side", "top", "perspective"
+
+struct ViewOptions {
+  int width = 640;
+  int height = 360;
+  Camera camera = Camera::FrameAll;
+  bool reach_edges = false;
+  bool ground = true;
+};
+
+// A VTK scene of handholds, the planned path and the gibbon, rendered offscreen. Needs an X
+// display (Debian's VTK is built for X only): run under xvfb-run without one.
+class SceneView {
+ public:
+  SceneView(const Scene& scene, std::optional<Path> path, const Animation* animation, ViewOptions options = {});
+  ~SceneView();
+  SceneView(const SceneView&) = delete;
+  SceneView& operator=(const SceneView&) = delete;
+
+  void set_time(double t);         // poses the gibbon from the animation
+  void set_pose(const RigPose& p);
+  void set_camera(Camera c);
+  Image render();
+  const ViewOptions& options() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// One still: the animation (if any) at time t.
+Image render_still(const Scene& scene, const Animation* animation, double t, const ViewOptions& options = {});
+
+using Progress = std::function<void(std::size_t done, std::size_t total)>;
+
+// Every frame of the animation at `fps`: to PNG files frame_00000.png ... in `folder`, or to an
+// H.264 MP4 (yuv420p) by piping raw frames to ffmpeg. Throws IoError when ffmpeg fails.
+void render_png_sequence(const Scene& scene, const Animation& animation, const std::filesystem::path& folder,
+                         double fps, const ViewOptions& options = {}, const Progress& progress = {});
+void render_mp4(const Scene& scene, const Animation& animation, const std::filesystem::path& file, double fps,
+                const ViewOptions& options = {}, const Progress& progress = {});
+
+}  // namespace brachiate::view

@@ -1,0 +1,61 @@
+#include <brachiate/error.hpp>
+#include <brachiate/view.hpp>
+
+#include <cmath>
+#include <cstdio>
+
+namespace brachiate::view {
+
+namespace {
+std::optional<Path> path_of(const Scene& scene) {
+  const PlanResult r = plan(scene);
+  return r.ok() ? r.path : std::nullopt;
+}
+std::size_t frame_total(const Animation& a, double fps) {
+  return static_cast<std::size_t>(std::floor(a.time(a.frames.size() - 1) * fps + 1e-9)) + 1;
+}
+}  // namespace
+
+void render_png_sequence(const Scene& scene, const Animation& animation, const std::filesystem::path& folder,
+                         double fps, const ViewOptions& options, const Progress& progress) {
+  if (!(fps > 0)) throw InvalidArgument("render: fps must be positive");
+  std::filesystem::create_directories(folder);
+  SceneView v(scene, path_of(scene), &animation, options);
+  const std::size_t n = frame_total(animation, fps);
+  for (std::size_t f = 0; f < n; ++f) {
+    v.set_time(static_cast<double>(f) / fps);
+    char name[32];
+    std::snprintf(name, sizeof name, "frame_%05zu.png", f);
+    v.render().save_png(folder / name);
+    if (progress) progress(f + 1, n);
+  }
+}
+
+void render_mp4(const Scene& scene, const Animation& animation, const std::filesystem::path& file, double fps,
+                const ViewOptions& options, const Progress& progress) {
+  if (!(fps > 0)) throw InvalidArgument("render: fps must be positive");
+  if (options.width % 2 || options.height % 2)
+    throw InvalidArgument("render: H.264 with yuv420p needs an even width and height, not " +
+                          std::to_string(options.width) + "x" + std::to_string(options.height));
+  SceneView v(scene, path_of(scene), &animation, options);
+  char cmd[1024];
+  std::snprintf(cmd, sizeof cmd,
+                "ffmpeg -loglevel error -y -f rawvideo -pix_fmt rgb24 -s %dx%d -r %g -i - -c:v libx264 "
+                "-pix_fmt yuv420p -movflags +faststart '%s'",
+                options.width, options.height, fps, file.string().c_str());
+  FILE* pipe = ::popen(cmd, "w");
+  if (!pipe) throw IoError(file.string() + ": cannot start ffmpeg (is it installed?)");
+  const std::size_t n = frame_total(animation, fps);
+  for (std::size_t f = 0; f < n; ++f) {
+    v.set_time(static_cast<double>(f) / fps);
+    const Image img = v.render();
+    if (std::fwrite(img.rgb.data(), 1, img.rgb.size(), pipe) != img.rgb.size()) {
+      ::pclose(pipe);
+      throw IoError(file.string() + ": ffmpeg stopped reading frames");
+    }
+    if (progress) progress(f + 1, n);
+  }
+  if (::pclose(pipe) != 0) throw IoError(file.string() + ": ffmpeg failed to encode the video");
+}
+
+}  // namespace brachiate::view
