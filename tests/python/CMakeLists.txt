@@ -2,8 +2,14 @@
 file(GLOB BRACHIATE_PYTESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.py)
 foreach(test_file ${BRACHIATE_PYTESTS})
   get_filename_component(name ${test_file} NAME_WE)
+  set(runner)
+  if(name MATCHES "^test_view")
+    # Rendering needs X; Debian's VTK has no headless window.
+    find_program(XVFB_RUN xvfb-run REQUIRED)
+    set(runner ${XVFB_RUN} -a -s "-screen 0 1280x1024x24")
+  endif()
   add_test(NAME python.${name}
-           COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${test_file}
+           COMMAND ${runner} ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${test_file}
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(python.${name} PROPERTIES
     LABELS "python"
