@@ -175,55 +175,74 @@ void export_gltf(const Animation& anim, const std::filesystem::path& file, const
   }
 
   // Part meshes in the rest pose, each bound rigidly to the joint that carries it.
-  Mesh body;
+  struct Part {
+    Vec3 from, to;
+    double radius;
+    Joint joint;
+  };
+  std::vector<Part> parts;
   const auto& R = rig.rest_position;
   auto P = [&](Joint j) { return to_y_up(R[index(j)]); };
   const GibbonParams& gp = rig.params;
   const double k = gp.arm_length / 0.75;
   const Vec3 hips_mid = 0.5 * (P(Joint::LeftUpLeg) + P(Joint::RightUpLeg));
-  add_ellipsoid(body, hips_mid, P(Joint::Neck), 0.075 * k, static_cast<int>(Joint::Hips));
-  add_ellipsoid(body, P(Joint::Head), P(Joint::Head), 0.055 * k, static_cast<int>(Joint::Head));
-  add_ellipsoid(body, P(Joint::Neck), P(Joint::Head), 0.03 * k, static_cast<int>(Joint::Neck));
+  parts.push_back({hips_mid, P(Joint::Neck), 0.075 * k, Joint::Hips});
+  parts.push_back({P(Joint::Head), P(Joint::Head), 0.055 * k, Joint::Head});
+  parts.push_back({P(Joint::Neck), P(Joint::Head), 0.03 * k, Joint::Neck});
   for (Hand h : {Hand::Left, Hand::Right}) {
-    add_ellipsoid(body, P(shoulder_joint(h)), P(elbow_joint(h)), part_radius(shoulder_joint(h), gp),
-                  static_cast<int>(shoulder_joint(h)));
-    add_ellipsoid(body, P(elbow_joint(h)), P(hand_joint(h)), part_radius(elbow_joint(h), gp),
-                  static_cast<int>(elbow_joint(h)));
-    add_ellipsoid(body, P(hand_joint(h)), P(hand_joint(h)), 0.028 * k, static_cast<int>(hand_joint(h)));
+    parts.push_back({P(shoulder_joint(h)), P(elbow_joint(h)), part_radius(shoulder_joint(h), gp), shoulder_joint(h)});
+    parts.push_back({P(elbow_joint(h)), P(hand_joint(h)), part_radius(elbow_joint(h), gp), elbow_joint(h)});
+    parts.push_back({P(hand_joint(h)), P(hand_joint(h)), 0.028 * k, hand_joint(h)});
   }
   const Joint legs[2][3] = {{Joint::LeftUpLeg, Joint::LeftLeg, Joint::LeftFoot},
                             {Joint::RightUpLeg, Joint::RightLeg, Joint::RightFoot}};
   for (const auto& l : legs) {
-    add_ellipsoid(body, P(l[0]), P(l[1]), part_radius(l[0], gp), static_cast<int>(l[0]));
-    add_ellipsoid(body, P(l[1]), P(l[2]), part_radius(l[1], gp), static_cast<int>(l[1]));
-    add_ellipsoid(body, P(l[2]), P(l[2]), 0.03 * k, static_cast<int>(l[2]));
+    parts.push_back({P(l[0]), P(l[1]), part_radius(l[0], gp), l[0]});
+    parts.push_back({P(l[1]), P(l[2]), part_radius(l[1], gp), l[1]});
+    parts.push_back({P(l[2]), P(l[2]), 0.03 * k, l[2]});
   }
   const int fur = b.material("gibbon_fur", 0.32, 0.24, 0.16, 0.9);
-  const int gibbon_mesh = b.mesh("gibbon", body, fur, true);
-
-  // Skin: inverse bind matrices undo each joint's rest placement (rest rotations are identity).
-  tinygltf::Skin skin;
-  skin.name = "gibbon_skin";
-  std::vector<float> ibm;
-  for (std::size_t j = 0; j < kJointCount; ++j) {
-    skin.joints.push_back(static_cast<int>(j));
-    const Vec3 t = to_y_up(R[j]);
-    const float m[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0,
-                         static_cast<float>(-t.x), static_cast<float>(-t.y), static_cast<float>(-t.z), 1};
-    ibm.insert(ibm.end(), m, m + 16);
+  std::vector<int> top_nodes = {0};
+  if (options.skinned) {
+    Mesh body;
+    for (const Part& p : parts) add_ellipsoid(body, p.from, p.to, p.radius, static_cast<int>(p.joint));
+    const int gibbon_mesh = b.mesh("gibbon", body, fur, true);
+    // Skin: inverse bind matrices undo each joint's rest placement (rest rotations are identity).
+    tinygltf::Skin skin;
+    skin.name = "gibbon_skin";
+    std::vector<float> ibm;
+    for (std::size_t j = 0; j < kJointCount; ++j) {
+      skin.joints.push_back(static_cast<int>(j));
+      const Vec3 t = to_y_up(R[j]);
+      const float m[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0,
+                           static_cast<float>(-t.x), static_cast<float>(-t.y), static_cast<float>(-t.z), 1};
+      ibm.insert(ibm.end(), m, m + 16);
+    }
+    skin.inverseBindMatrices = b.accessor(ibm, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_MAT4, 16);
+    skin.skeleton = 0;
+    b.model.skins.push_back(skin);
+    tinygltf::Node mesh_node;
+    mesh_node.name = "Gibbon";
+    mesh_node.mesh = gibbon_mesh;
+    mesh_node.skin = 0;
+    b.model.nodes.push_back(mesh_node);
+    top_nodes.push_back(static_cast<int>(b.model.nodes.size() - 1));
+  } else {
+    for (std::size_t i = 0; i < parts.size(); ++i) {
+      const Part& p = parts[i];
+      const Vec3 origin = P(p.joint);
+      Mesh m;
+      add_ellipsoid(m, p.from - origin, p.to - origin, p.radius, 0);
+      tinygltf::Node n;
+      n.name = std::string(joint_name(p.joint)) + "_part" + std::to_string(i);
+      n.mesh = b.mesh(n.name.c_str(), m, fur, false);
+      b.model.nodes.push_back(n);
+      b.model.nodes[index(p.joint)].children.push_back(static_cast<int>(b.model.nodes.size() - 1));
+    }
   }
-  skin.inverseBindMatrices = b.accessor(ibm, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_MAT4, 16);
-  skin.skeleton = 0;
-  b.model.skins.push_back(skin);
-
-  tinygltf::Node mesh_node;
-  mesh_node.name = "Gibbon";
-  mesh_node.mesh = gibbon_mesh;
-  mesh_node.skin = 0;
-  b.model.nodes.push_back(mesh_node);
   tinygltf::Scene sc;
   sc.name = "brachiation";
-  sc.nodes = {0, static_cast<int>(b.model.nodes.size() - 1)};
+  sc.nodes = top_nodes;
 
   if (options.handholds && scene) {
     std::set<HandholdId> visited;

@@ -9,6 +9,9 @@ namespace brachiate {
 struct GltfOptions {
   bool handholds = true;   // static spheres at the scene's handholds (needs a scene)
   bool path_only = false;  // only the handholds the animation visits
+  // true: one mesh skinned to the joints (for DCC tools). false: each part its own mesh, a child
+  // of its joint's node, moved by the node animation alone (for viewers without skinning).
+  bool skinned = true;
 };
 
 // glTF 2.0, binary (.glb) or JSON with an embedded buffer (.gltf), by the file's extension.
