@@ -436,6 +436,14 @@ def main() -> None:
     if anim.returncode != 0:
         report.failures.append("animation_bench.py failed: " + anim.stderr.strip().splitlines()[-1])
     report()
+    # Rendering (needs X: a virtual server unless there is a display).
+    xrun = [] if os.environ.get("DISPLAY") else ["xvfb-run", "-a", "-s", "-screen 0 1280x1024x24"]
+    rend = subprocess.run(xrun + [sys.executable, str(HERE / "render_bench.py")], env=env, capture_output=True, text=True)
+    for line in rend.stdout.splitlines():
+        report(line)
+    if rend.returncode != 0:
+        report.failures.append("render_bench.py failed: " + (rend.stderr.strip().splitlines() or ["?"])[-1])
+    report()
     end_load = list(os.getloadavg())
     report("load average at the end: " + ", ".join(f"{v:.2f}" for v in end_load))
     report(f"wall time {perf_counter() - t0:.0f} s; results in {args.out}")

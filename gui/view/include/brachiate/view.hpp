@@ -23,10 +23,10 @@ struct Image {
 };
 
 // Normalised difference of two images of one size: the larger of the mean absolute difference
-// over the whole image and over its worst 16 x 16 block, in [0, 1] (channel values / 255).
-// 0 is identical. Thresholds: below 0.01 visually identical; 0.01 to 0.05 small local changes
-// (a moved limb); above 0.05 a different picture. A global shift of 100 grey levels scores 0.39;
-// one changed 16 x 16 patch of a 320 x 240 image scores up to 1.
+// over the whole image and a quarter of that over its worst 16 x 16 block, in [0, 1] (channel
+// values / 255). 0 is identical. Thresholds: below 0.01 visually identical; 0.01 to 0.05 small
+// local changes (a moved limb); above 0.05 a different picture. A global shift of 100 grey
+// levels scores 0.39; one 16 x 16 patch turned white scores about 0.1.
 struct Comparison {
   double error = 0.0;
   double global = 0.0;  // mean over the whole image
