@@ -23,9 +23,9 @@ demo: build
 	@PYTHONPATH=$(BUILD)/python $(PY) -m brachiate plan examples/scenes/default.json --out out/default.json
 	@PYTHONPATH=$(BUILD)/python $(PY) -m brachiate animate examples/scenes/default.json \
 		--out out/default.glb --out out/default.bvh --out out/default.csv
-	@PYTHONPATH=$(BUILD)/python $(PY) -m brachiate animate examples/scenes/default.json --solver physics --preset vigorous \
+	@PYTHONPATH=$(BUILD)/python $(PY) -m brachiate animate examples/scenes/default.json --solver physics \
 		--out out/default_physics.glb
-	@PYTHONPATH=$(BUILD)/python $(PY) -m brachiate animate examples/scenes/default.json --solver blend --preset vigorous \
+	@PYTHONPATH=$(BUILD)/python $(PY) -m brachiate animate examples/scenes/default.json --solver blend \
 		--weight 0.5 --out out/default_blend.glb
 	@PYTHONPATH=$(BUILD)/python $(XRUN) $(PY) -m brachiate render examples/scenes/default.json \
 		--out out/default.png --size 1280x720 --camera frame --time 0

@@ -223,7 +223,10 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
   bool active = false, captured = false, failed = false;
   double near_time = 0.0;
   int retries = 0;
-  double prev_s = glm::dot(s.vb, e), prev_vz = glm::dot(s.vb, up);
+  // Progress is the body's speed towards its contact pose, which also holds for steep climbs
+  // where the body rises almost straight up.
+  auto toward = [&](const State& st) { return glm::dot(st.vb, safe_normalize(p1 - st.xb, e)); };
+  double prev_s = toward(s), prev_vz = glm::dot(s.vb, up);
   const double bottom_z = glm::dot(A + L * down, up);
   if (glm::length(s.vb) < 0.05 && glm::dot(s.xb, up) < bottom_z + 0.05 * L) active = true;  // start from a hang
   double t = 0.0;
@@ -321,7 +324,7 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
     over_top = top;
     closest = std::min(closest, glm::length(s.xh - B));
 
-    const double sp = glm::dot(s.vb, e), vz = glm::dot(s.vb, up);
+    const double sp = toward(s), vz = glm::dot(s.vb, up);
     if (ps.controls) {
       if (!active && sp > 0 && prev_vz < 0 && vz >= 0) active = true;  // past the bottom, rising
       if (glm::length(s.xh - B) <= ps.capture_radius && glm::length(s.xb - B) <= L + 0.03) {

@@ -30,7 +30,7 @@ Scene random_course(std::mt19937_64& rng, int holds) {
   for (int i = 1; i < holds; ++i) {
     heading += (u(rng) - 0.5) * 1.2;
     const double gap = (0.4 + 0.6 * u(rng)) * 1.5;
-    const double dz = (u(rng) - 0.5) * 0.6 * gap;
+    const double dz = (u(rng) - 0.5) * 0.8 * gap;  // climbs and drops up to 24 degrees
     const double flat = std::sqrt(gap * gap - dz * dz);
     h.push_back(h.back() + Vec3{flat * std::cos(heading), flat * std::sin(heading), dz});
   }
