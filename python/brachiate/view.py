@@ -87,15 +87,44 @@ def _png_bytes(scene, animation=None, time=0.0) -> Optional[bytes]:
         return None
     with tempfile.TemporaryDirectory() as tmp:
         f = os.path.join(tmp, "x.png")
-        _view.render(scene, animation, time, 480, 270, "frame" if animation is None else "follow", False).save_png(f)
+        camera = "frame" if animation is None else "follow"
+        _view.render(scene, animation, time, 480, 270, camera, False).save_png(f)
         with open(f, "rb") as fh:
             return fh.read()
 
 
+def _holds_of(animation) -> "_core.Scene":
+    """A scene of the holds an animation visits, read off its locked hands (an Animation keeps no scene)."""
+    names = _core.JOINT_NAMES
+    hand = {"left": names.index("LeftHand"), "right": names.index("RightHand")}
+    pos, ids = [], []
+    for rec in animation.swings:
+        locked = "right" if rec.swing.leading == "left" else "left"
+        f = min(int(np.ceil(rec.start_time * animation.fps - 1e-9)), animation.frame_count - 1)
+        pos.append(animation.positions[f, hand[locked]])
+        ids.append(rec.swing.from_hold)
+    last = animation.swings[-1]
+    if last.diagnostics.reached:
+        pos.append(animation.positions[-1, hand[last.swing.leading]])
+        ids.append(last.swing.to_hold)
+    return _core.Scene.from_arrays(np.array(pos), start=ids[0], goal=ids[-1], ids=np.array(ids, dtype=np.int64),
+                                   gibbon=animation.rig.params)
+
+
+def _animation_png(animation) -> Optional[bytes]:
+    if not animation.swings or len(animation.swings) < 1:
+        return None
+    try:
+        scene = _holds_of(animation)
+    except _core.Error:
+        return None
+    return _png_bytes(scene, animation, 0.5 * animation.end_time)
+
+
 def _install_repr() -> None:
-    """Scenes and animations show as images in Jupyter."""
+    """Scenes and animations show as images in Jupyter (an animation at its middle, followed)."""
     _core.Scene._repr_png_ = lambda self: _png_bytes(self)
-    # An animation has no scene of its own; it shows with `view.render(scene, animation)`.
+    _core.Animation._repr_png_ = _animation_png
 
 
 _install_repr()

@@ -34,6 +34,9 @@ def test_png_round_trip_and_repr(tmp_path, scene):
     np.testing.assert_array_equal(view.load_png(tmp_path / "a.png"), img)
     png = scene._repr_png_()
     assert png[:8] == b"\x89PNG\r\n\x1a\n"
+    anim = brachiate.animate(scene, fps=24)
+    apng = anim._repr_png_()
+    assert apng[:8] == b"\x89PNG\r\n\x1a\n" and apng != png
 
 
 def test_bad_render_input_is_refused(scene):
