@@ -1,45 +1,98 @@
-"""The ``brachiate`` command line: sample, plan, animate, info, validate."""
+"""The ``brachiate`` command line: sample, plan, animate, export, render, info, validate.
+
+Exit codes: 0 done; 1 a bad input file, value or output (one line on stderr); 2 a command-line
+usage error, or a goal out of reach; 3 a swing missed its hold (the files are still written).
+"""
 
 from __future__ import annotations
 
 import argparse
 import json
 import os
+import struct
 import sys
+import textwrap
 import time
-from typing import List, Optional
+from typing import Any, Dict, List, NoReturn, Optional, Sequence, Tuple
 
 import brachiate
 
+from .progress import Bar, Busy
 
-def _triple(text: str) -> tuple:
+EXIT_ERROR = 1
+EXIT_USAGE = 2
+EXIT_NO_PATH = 2
+EXIT_MISSED = 3
+
+EXPORT_FORMATS = ("glb", "gltf", "bvh", "csv", "json")
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse, but a usage error is one line (the usage text stays behind --help)."""
+
+    def error(self, message: str) -> NoReturn:
+        self.exit(EXIT_USAGE, f"{self.prog}: {message} (see {self.prog} --help)\n")
+
+
+def _triple(text: str) -> Tuple[float, float, float]:
     parts = text.split(",")
-    if len(parts) != 3:
-        raise argparse.ArgumentTypeError(f"expected X,Y,Z (three numbers), got {text!r}")
     try:
-        return tuple(float(p) for p in parts)
+        if len(parts) == 3:
+            x, y, z = (float(p) for p in parts)
+            return x, y, z
     except ValueError:
-        raise argparse.ArgumentTypeError(f"expected X,Y,Z (three numbers), got {text!r}") from None
+        pass
+    raise argparse.ArgumentTypeError(f"expected X,Y,Z (three numbers), got {text!r}")
+
+
+def _weights(text: str) -> List[float]:
+    try:
+        return [float(w) for w in text.split(",")]
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected comma-separated numbers in [0, 1] such as 0,0.5,1, got {text!r}") from None
+
+
+def _size(text: str) -> Tuple[int, int]:
+    try:
+        w, h = (int(v) for v in text.lower().split("x"))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected WIDTHxHEIGHT such as 1280x720, got {text!r}") from None
+    return w, h
+
+
+def _parent_dir(path: str) -> None:
+    os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
+
+
+def _format_of(path: str, forced: Optional[str]) -> str:
+    if forced:
+        return forced
+    ext = path.lower().rsplit(".", 1)[-1] if "." in os.path.basename(path) else ""
+    if ext not in EXPORT_FORMATS:
+        raise brachiate.InvalidArgument(f"{path}: cannot tell the format from the extension; "
+                                        f"use .glb, .gltf, .bvh, .csv or .json, or --format")
+    return ext
 
 
 def _cmd_sample(args: argparse.Namespace) -> int:
     t0 = time.perf_counter()
-    r = brachiate.sample_until_path(
-        box_min=args.box_min,
-        box_max=args.box_max,
-        cell_size=args.cell,
-        empty_probability=args.empty,
-        seed=args.seed,
-        max_attempts=args.regenerate,
-    )
+    with Busy(f"sampling (up to {args.regenerate} seeds)"):
+        r = brachiate.sample_until_path(
+            box_min=args.box_min,
+            box_max=args.box_max,
+            cell_size=args.cell,
+            empty_probability=args.empty,
+            seed=args.seed,
+            max_attempts=args.regenerate,
+        )
     scene = r.scene
-    os.makedirs(os.path.dirname(os.path.abspath(args.out)), exist_ok=True)
+    _parent_dir(args.out)
     scene.save(args.out)
     dt = time.perf_counter() - t0
     if not r.ok:
         print(f"brachiate: wrote {args.out}, but {r.result.no_path.message} "
               f"(tried seeds {args.seed}..{r.seed})", file=sys.stderr)
-        return 2
+        return EXIT_NO_PATH
     print(f"sampled {len(scene)} handholds with seed {r.seed} ({r.attempts} attempt(s)), "
           f"path of {r.result.path.swing_count} swings; wrote {args.out} in {dt:.2f} s")
     return 0
@@ -49,9 +102,11 @@ def _cmd_plan(args: argparse.Namespace) -> int:
     t0 = time.perf_counter()
     scene = brachiate.Scene.load(args.scene)
     t1 = time.perf_counter()
-    graph = brachiate.ReachGraph(scene, max_gap=args.max_gap)
+    with Busy("building the reach graph"):
+        graph = brachiate.ReachGraph(scene, max_gap=args.max_gap)
     t2 = time.perf_counter()
-    result = brachiate.plan_result(graph, scene.start, scene.goal, algorithm=args.algorithm)
+    with Busy("planning"):
+        result = brachiate.plan_result(graph, scene.start, scene.goal, algorithm=args.algorithm)
     t3 = time.perf_counter()
     print(f"scene      {args.scene}")
     print(f"handholds  {len(scene)}")
@@ -60,7 +115,7 @@ def _cmd_plan(args: argparse.Namespace) -> int:
           f"edges      {graph.edge_count} (max gap {graph.max_gap:.2f} m)")
     if not result.ok:
         print(f"brachiate: {result.no_path.message}", file=sys.stderr)
-        return 2
+        return EXIT_NO_PATH
     path = result.path
     print(f"path       {len(path)} handholds, {path.swing_count} swings, {path.length:.2f} m "
           f"(start {scene.start} -> goal {scene.goal}, {args.algorithm})")
@@ -68,49 +123,101 @@ def _cmd_plan(args: argparse.Namespace) -> int:
           f"plan {1e3 * (t3 - t2):.2f} ms")
     if args.out:
         scene.path = list(path.handholds)
-        os.makedirs(os.path.dirname(os.path.abspath(args.out)), exist_ok=True)
+        _parent_dir(args.out)
         scene.save(args.out)
         print(f"wrote      {args.out} (the scene with its planned path)")
     return 0
 
 
-def _cmd_animate(args: argparse.Namespace) -> int:
+def _solver(args: argparse.Namespace) -> brachiate.SwingSolver:
+    if args.solver == "keyframe":
+        return brachiate.KeyframeSolver()
+    if args.solver == "physics":
+        return brachiate.PhysicsSolver(args.preset)
+    return brachiate.BlendSolver(physics=brachiate.PhysicsSolver(args.preset))
+
+
+def _path_of(scene: brachiate.Scene, args: argparse.Namespace) -> Tuple[Optional[List[int]], str]:
+    """The scene's stored path (from `brachiate plan --out`), or a new plan; (None, message) if none."""
+    if scene.path is not None and not args.replan:
+        return list(scene.path), "the scene's stored path"
+    with Busy("planning"):
+        result = brachiate.plan_result(scene, algorithm=args.algorithm)
+    if not result.ok:
+        return None, result.no_path.message
+    return [int(i) for i in result.path.handholds], "planned"
+
+
+def _animation(args: argparse.Namespace) -> Tuple[Optional[brachiate.Scene], Optional[brachiate.Animation], int]:
+    """Loads, plans (unless the scene holds a path) and animates; prints the one-line summary."""
     t0 = time.perf_counter()
     scene = brachiate.Scene.load(args.scene)
-    result = brachiate.plan_result(scene)
-    if not result.ok:
-        print(f"brachiate: {result.no_path.message}", file=sys.stderr)
-        return 2
-    if args.solver == "keyframe":
-        solver = brachiate.KeyframeSolver()
-    elif args.solver == "physics":
-        solver = brachiate.PhysicsSolver(args.preset)
-    else:
-        solver = brachiate.BlendSolver(physics=brachiate.PhysicsSolver(args.preset))
-    weights = [float(w) for w in args.weights.split(",")] if args.weights else []
-    anim = brachiate.animate(scene, result.path, solver, fps=args.fps, first_leading=args.first_hand,
-                             weights=weights, default_weight=args.weight)
+    path, how = _path_of(scene, args)
+    if path is None:
+        print(f"brachiate: {how}", file=sys.stderr)
+        return None, None, EXIT_NO_PATH
+    solver = _solver(args)
+    with Busy(f"animating {len(path) - 1} swings ({solver.name})"):
+        anim = brachiate.animate(scene, path, solver, fps=args.fps, first_leading=args.first_hand,
+                                 weights=args.weights or [], default_weight=args.weight)
     t1 = time.perf_counter()
-    durations = [s.duration for s in anim.swings]
-    print(f"animated   {len(anim.swings)} swings with the {solver.name} solver: {anim.frame_count} frames at "
-          f"{args.fps:g} fps, {anim.end_time:.2f} s (swings {min(durations):.2f}-{max(durations):.2f} s) "
+    durations = [s.duration for s in anim.swings] or [0.0]
+    print(f"animated   {len(anim.swings)} swings ({how}) with the {solver.name} solver: {anim.frame_count} frames "
+          f"at {args.fps:g} fps, {anim.end_time:.2f} s (swings {min(durations):.2f}-{max(durations):.2f} s) "
           f"in {1e3 * (t1 - t0):.0f} ms")
-    for out in args.out:
-        os.makedirs(os.path.dirname(os.path.abspath(out)), exist_ok=True)
-        brachiate.export(anim, out, scene)
-        print(f"wrote      {out}")
+    return scene, anim, 0
+
+
+def _write(anim: brachiate.Animation, scene: brachiate.Scene, outs: Sequence[str], args: argparse.Namespace) -> None:
+    forced = getattr(args, "format", None)
+    formats = [_format_of(out, forced) for out in outs]  # refuse a bad name before writing anything
+    bar = Bar("exporting")
+    for i, (out, fmt) in enumerate(zip(outs, formats)):
+        bar(i, len(outs))
+        _parent_dir(out)
+        if fmt in ("glb", "gltf"):
+            if forced and not out.lower().endswith("." + fmt):
+                raise brachiate.InvalidArgument(f"{out}: a {fmt} file must end in .{fmt} (the exporter picks "
+                                                f"binary or JSON by the extension)")
+            brachiate.export_gltf(anim, out, scene, handholds=not getattr(args, "no_handholds", False),
+                                  path_only=getattr(args, "path_only", False),
+                                  skinned=not getattr(args, "rigid", False))
+        elif fmt == "bvh":
+            brachiate.export_bvh(anim, out)
+        elif fmt == "csv":
+            brachiate.export_csv(anim, out)
+        else:
+            brachiate.export_json(anim, out)
+        bar(i + 1, len(outs))
+        print(f"wrote      {out} ({fmt}, {os.path.getsize(out) / 1024:.0f} KiB)")
+
+
+def _finish(anim: brachiate.Animation) -> int:
     if not anim.complete:
         print(f"brachiate: {anim.swings[-1].diagnostics.message}", file=sys.stderr)
-        return 3
+        return EXIT_MISSED
     return 0
 
 
-def _size(text: str) -> tuple:
-    try:
-        w, h = (int(v) for v in text.lower().split("x"))
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected WIDTHxHEIGHT such as 1280x720, got {text!r}") from None
-    return w, h
+def _cmd_animate(args: argparse.Namespace) -> int:
+    if args.out:
+        for out in args.out:
+            _format_of(out, None)
+    scene, anim, code = _animation(args)
+    if anim is None or scene is None:
+        return code
+    _write(anim, scene, args.out, args)
+    return _finish(anim)
+
+
+def _cmd_export(args: argparse.Namespace) -> int:
+    for out in args.out:
+        _format_of(out, args.format)
+    scene, anim, code = _animation(args)
+    if anim is None or scene is None:
+        return code
+    _write(anim, scene, args.out, args)
+    return _finish(anim)
 
 
 def _cmd_render(args: argparse.Namespace) -> int:
@@ -120,12 +227,12 @@ def _cmd_render(args: argparse.Namespace) -> int:
     result = brachiate.plan_result(scene)
     if not result.ok:
         print(f"brachiate: {result.no_path.message}", file=sys.stderr)
-        return 2
+        return EXIT_NO_PATH
     scene.path = list(result.path.handholds)
     anim = brachiate.animate(scene, result.path, fps=args.fps)
     w, h = args.size
     out = args.out
-    os.makedirs(os.path.dirname(os.path.abspath(out)) or ".", exist_ok=True)
+    _parent_dir(out)
     if out.lower().endswith(".mp4"):
         view.render_mp4(scene, anim, out, fps=args.fps, width=w, height=h, camera=args.camera)
     elif out.lower().endswith(".png"):
@@ -136,11 +243,11 @@ def _cmd_render(args: argparse.Namespace) -> int:
     return 0
 
 
-def _cmd_info(args: argparse.Namespace) -> int:
-    scene = brachiate.Scene.load(args.scene)
+def _scene_info(scene: brachiate.Scene) -> Dict[str, Any]:
     pos = scene.positions
     lo, hi = pos.min(axis=0), pos.max(axis=0)
-    info = {
+    return {
+        "kind": "scene",
         "handholds": len(scene),
         "start": scene.start,
         "goal": scene.goal,
@@ -149,11 +256,118 @@ def _cmd_info(args: argparse.Namespace) -> int:
         "mass_kg": scene.gibbon.mass,
         "planned_path": None if scene.path is None else len(scene.path),
     }
+
+
+def _animation_info(doc: Dict[str, Any], source: str) -> Dict[str, Any]:
+    """Summary of an animation written by export_json (the file is read with the json module)."""
+    try:
+        swings = doc["swings"]
+        frames = doc["frames"]
+        durations = [float(s["duration"]) for s in swings]
+        solvers = sorted({str(s["solver"]) for s in swings})
+        missed = [s for s in swings if not s.get("reached", True)]
+        return {
+            "kind": "animation",
+            "fps": doc["fps"],
+            "frames": len(frames),
+            "duration_s": round(float(frames[-1]["time"]), 4) if frames else 0.0,
+            "joints": len(doc["joints"]),
+            "swings": len(swings),
+            "solvers": solvers,
+            "swing_s": [round(min(durations), 3), round(max(durations), 3)] if durations else None,
+            "retries": sum(int(s.get("retries", 0)) for s in swings),
+            "events": len(doc.get("events", [])),
+            "max_constraint_error_m": max((float(s.get("max_constraint_error", 0.0)) for s in swings), default=0.0),
+            "complete": not missed,
+            "holds": [swings[0]["from"], swings[-1]["to"]] if swings else None,
+        }
+    except (KeyError, TypeError, ValueError, IndexError) as e:
+        raise brachiate.SceneError(f"{source}: not a brachiate animation ({type(e).__name__}: {e})") from None
+
+
+def _gltf_info(doc: Dict[str, Any], size: int, kind: str) -> Dict[str, Any]:
+    anims = doc.get("animations", [])
+    duration = 0.0
+    for a in anims:
+        for s in a.get("samplers", []):
+            acc = doc["accessors"][s["input"]]
+            duration = max(duration, float(acc.get("max", [0.0])[0]))
+    return {
+        "kind": kind,
+        "bytes": size,
+        "generator": doc.get("asset", {}).get("generator"),
+        "nodes": len(doc.get("nodes", [])),
+        "meshes": len(doc.get("meshes", [])),
+        "skins": len(doc.get("skins", [])),
+        "animations": len(anims),
+        "duration_s": round(duration, 4),
+    }
+
+
+def _read_glb_json(path: str, data: bytes) -> Dict[str, Any]:
+    if len(data) < 20 or data[:4] != b"glTF":
+        raise brachiate.SceneError(f"{path}: not a binary glTF (no glTF magic)")
+    version, length = struct.unpack_from("<II", data, 4)
+    chunk_len, chunk_type = struct.unpack_from("<II", data, 12)
+    if version != 2 or length != len(data) or chunk_type != 0x4E4F534A:
+        raise brachiate.SceneError(f"{path}: broken glb header (version {version}, length {length} of {len(data)})")
+    return json.loads(data[20:20 + chunk_len])
+
+
+def _bvh_info(path: str, text: str) -> Dict[str, Any]:
+    joints = sum(1 for line in text.splitlines() if line.split()[:1] in (["ROOT"], ["JOINT"]))
+    frames, frame_time = None, None
+    for line in text.splitlines():
+        if line.startswith("Frames:"):
+            frames = int(line.split()[1])
+        elif line.startswith("Frame Time:"):
+            frame_time = float(line.split()[2])
+            break
+    if frames is None or frame_time is None:
+        raise brachiate.SceneError(f"{path}: not a BVH file (no MOTION header)")
+    return {"kind": "bvh", "joints": joints, "frames": frames, "fps": round(1.0 / frame_time, 3),
+            "duration_s": round((frames - 1) * frame_time, 4)}
+
+
+def _info(path: str) -> Dict[str, Any]:
+    lower = path.lower()
+    try:
+        if lower.endswith(".glb"):
+            with open(path, "rb") as fh:
+                data = fh.read()
+            return _gltf_info(_read_glb_json(path, data), len(data), "glb")
+        if lower.endswith(".bvh"):
+            with open(path, encoding="utf-8") as fh:
+                return _bvh_info(path, fh.read())
+        if lower.endswith(".json") or lower.endswith(".gltf"):
+            with open(path, encoding="utf-8") as fh:
+                text = fh.read()
+            try:
+                doc = json.loads(text)
+            except json.JSONDecodeError:
+                doc = None
+            if isinstance(doc, dict) and doc.get("format") == "brachiate-animation":
+                return _animation_info(doc, path)
+            if isinstance(doc, dict) and "asset" in doc and "format" not in doc:
+                return _gltf_info(doc, len(text.encode()), "gltf")
+    except FileNotFoundError:
+        raise brachiate.IoError(f"{path}: no such file") from None
+    except (OSError, UnicodeDecodeError, ValueError) as e:
+        if isinstance(e, brachiate.Error):
+            raise
+        raise brachiate.IoError(f"{path}: cannot be read ({e})") from None
+    return _scene_info(brachiate.Scene.load(path))  # its errors name the field
+
+
+def _cmd_info(args: argparse.Namespace) -> int:
+    info = _info(args.file)
     if args.json:
         print(json.dumps(info))
     else:
         for k, v in info.items():
-            print(f"{k:14s} {v}")
+            if isinstance(v, list):
+                v = ", ".join(str(x) for x in v)
+            print(f"{k:22s} {v}")
     return 0
 
 
@@ -163,24 +377,58 @@ def _cmd_validate(args: argparse.Namespace) -> int:
     return 0
 
 
-def build_parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(
-        prog="brachiate",
-        description="Plan gibbon brachiation through a forest of handholds.",
-        epilog="examples:\n"
-        "  brachiate sample --box-min 0,0,3 --box-max 16,5,6 --cell 0.9 --seed 1 --out forest.json\n"
-        "  brachiate plan forest.json --out planned.json\n"
-        "  brachiate animate forest.json --fps 30 --out forest.glb --out forest.bvh\n"
-        "  brachiate animate forest.json --solver blend --weights 0,0.5,1 --out forest.glb\n"
-        "  xvfb-run -a brachiate render forest.json --out forest.mp4 --size 1280x720 --fps 30 --camera follow\n"
-        "  brachiate info forest.json\n"
-        "  brachiate validate forest.json",
-        formatter_class=argparse.RawDescriptionHelpFormatter,
-    )
-    p.add_argument("--version", action="version", version=f"brachiate {brachiate.__version__}")
-    sub = p.add_subparsers(dest="command", required=True)
+def _animation_options() -> argparse.ArgumentParser:
+    a = argparse.ArgumentParser(add_help=False)
+    g = a.add_argument_group("animation")
+    g.add_argument("--fps", type=float, default=60.0, help="frame rate, 1 to 1000 (default 60)")
+    g.add_argument("--first-hand", choices=["left", "right"], default="left", help="hand of the first grasp")
+    g.add_argument("--solver", choices=["keyframe", "physics", "blend"], default="keyframe",
+                   help="keyframe (key-based), physics, or blend of the two per swing (default keyframe)")
+    g.add_argument("--preset", choices=["lethargic", "normal", "vigorous"], default="normal",
+                   help="physics character (default normal)")
+    g.add_argument("--weight", type=float, default=0.5,
+                   help="blend weight of every swing, 0 key-based to 1 physics (default 0.5)")
+    g.add_argument("--weights", type=_weights, metavar="W0,W1,...",
+                   help="per-swing blend weights, comma separated (the rest take --weight)")
+    g.add_argument("--replan", action="store_true",
+                   help="plan again even when the scene holds a path (from brachiate plan --out)")
+    g.add_argument("--algorithm", choices=["astar", "dijkstra"], default="astar")
+    return a
 
-    s = sub.add_parser("sample", help="stratified sampling of a handhold forest")
+
+EPILOG = """examples:
+  brachiate sample --box-min 0,0,3 --box-max 16,5,6 --cell 0.9 --seed 1 --out forest.json
+  brachiate plan forest.json --out planned.json
+  brachiate animate planned.json --fps 30 --out forest.glb --out forest.bvh
+  brachiate export planned.json --solver blend --weights 0,0.5,1 --out forest.glb --out forest.csv
+  brachiate export planned.json --out anim.json && brachiate info anim.json
+  xvfb-run -a brachiate render forest.json --out forest.mp4 --size 1280x720 --fps 30 --camera follow
+  brachiate info forest.json
+  brachiate validate forest.json
+
+exit codes: 0 done, 1 bad input or output, 2 usage error or goal out of reach,
+3 a swing missed its hold (the files are still written)"""
+
+
+def _wrap(text: str) -> str:
+    return textwrap.fill(text, 88)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    raw = argparse.RawDescriptionHelpFormatter
+    p = _Parser(prog="brachiate", description=_wrap("Plan and animate gibbon brachiation through a forest of handholds."),
+                epilog=EPILOG, formatter_class=raw)
+    p.add_argument("--version", action="version", version=f"brachiate {brachiate.__version__}")
+    sub = p.add_subparsers(dest="command", required=True, metavar="COMMAND", parser_class=_Parser)
+    anim_opts = _animation_options()
+
+    s = sub.add_parser("sample", help="stratified sampling of a handhold forest", formatter_class=raw,
+                       description=_wrap("Samples one jittered handhold per cell of a box (start at --box-min, goal at "
+                       "--box-max), trying the next seeds until a path exists."),
+                       epilog="examples:\n"
+                       "  brachiate sample --out forest.json\n"
+                       "  brachiate sample --box-min 0,0,3 --box-max 30,8,6 --cell 0.9 --empty 0.2 --seed 7 "
+                       "--out big.json")
     s.add_argument("--box-min", type=_triple, default=(0.0, 0.0, 3.0), metavar="X,Y,Z")
     s.add_argument("--box-max", type=_triple, default=(16.0, 5.0, 6.0), metavar="X,Y,Z")
     s.add_argument("--cell", type=float, default=0.9, help="cell edge in metres (default 0.9)")
@@ -191,26 +439,56 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--out", required=True)
     s.set_defaults(func=_cmd_sample)
 
-    q = sub.add_parser("plan", help="shortest path from start to goal")
+    q = sub.add_parser("plan", help="shortest path from start to goal", formatter_class=raw,
+                       description=_wrap("Builds the reach graph and plans the shortest path; --out writes the scene "
+                       "with the path, which animate and export then use."),
+                       epilog="examples:\n"
+                       "  brachiate plan forest.json\n"
+                       "  brachiate plan forest.json --algorithm dijkstra --max-gap 1.4 --out planned.json")
     q.add_argument("scene")
     q.add_argument("--algorithm", choices=["astar", "dijkstra"], default="astar")
     q.add_argument("--max-gap", type=float, default=None, help="metres (default 2 x arm length)")
     q.add_argument("--out", help="write the scene with its planned path here")
     q.set_defaults(func=_cmd_plan)
 
-    a = sub.add_parser("animate", help="plan, animate and export (.glb, .gltf, .bvh, .csv, .json)")
+    a = sub.add_parser("animate", help="animate the path and (optionally) export it", parents=[anim_opts],
+                       formatter_class=raw,
+                       description=_wrap("Animates the scene's path (planned first if the scene holds none) and "
+                       "prints a summary; every --out is exported by its extension."),
+                       epilog="examples:\n"
+                       "  brachiate animate planned.json\n"
+                       "  brachiate animate planned.json --fps 30 --out forest.glb --out forest.bvh --out forest.csv\n"
+                       "  brachiate animate planned.json --solver physics --preset vigorous --out physics.glb\n"
+                       "  brachiate animate planned.json --solver blend --weights 0,0.5,1 --weight 1 --out blend.glb")
     a.add_argument("scene")
-    a.add_argument("--fps", type=float, default=60.0, help="frame rate (default 60)")
-    a.add_argument("--first-hand", choices=["left", "right"], default="left", help="hand of the first grasp")
-    a.add_argument("--solver", choices=["keyframe", "physics", "blend"], default="keyframe")
-    a.add_argument("--preset", choices=["lethargic", "normal", "vigorous"], default="normal",
-                   help="physics character (default normal)")
-    a.add_argument("--weight", type=float, default=0.5, help="blend weight of every swing (default 0.5)")
-    a.add_argument("--weights", help="per-swing blend weights, comma separated (the rest take --weight)")
-    a.add_argument("--out", action="append", default=[], metavar="FILE", help="export here; repeat for more")
+    a.add_argument("--out", action="append", default=[], metavar="FILE",
+                   help="export here (.glb, .gltf, .bvh, .csv, .json); repeat for more")
     a.set_defaults(func=_cmd_animate)
 
-    r = sub.add_parser("render", help="render a still (.png), a PNG sequence (a folder) or a video (.mp4)")
+    e = sub.add_parser("export", help="animate and write glb, gltf, bvh, csv or json", parents=[anim_opts],
+                       formatter_class=raw,
+                       description=_wrap("Animates the scene's path like animate and writes each --out; the format "
+                       "comes from the extension or --format. glTF and BVH are Y up (BVH in centimetres); "
+                       "CSV and JSON are the core's frame (Z up, metres)."),
+                       epilog="examples:\n"
+                       "  brachiate export planned.json --out swing.glb\n"
+                       "  brachiate export planned.json --fps 24 --solver physics --out swing.bvh --out swing.csv\n"
+                       "  brachiate export planned.json --rigid --path-only --out viewer.glb\n"
+                       "  brachiate export planned.json --out take1.anim --format json")
+    e.add_argument("scene")
+    e.add_argument("--out", action="append", required=True, metavar="FILE", help="file to write; repeat for more")
+    e.add_argument("--format", choices=EXPORT_FORMATS, help="format of every --out (default: by extension)")
+    e.add_argument("--rigid", action="store_true",
+                   help="glTF: rigid part meshes under the joints instead of a skin (viewers without skinning)")
+    e.add_argument("--path-only", action="store_true", help="glTF: only the handholds the animation visits")
+    e.add_argument("--no-handholds", action="store_true", help="glTF: no handhold spheres")
+    e.set_defaults(func=_cmd_export)
+
+    r = sub.add_parser("render", help="render a still (.png), a PNG sequence (a folder) or a video (.mp4)",
+                       formatter_class=raw,
+                       epilog="examples (no display: run under xvfb-run -a):\n"
+                       "  brachiate render forest.json --out still.png --camera frame --time 0\n"
+                       "  brachiate render forest.json --out swing.mp4 --size 1280x720 --fps 30 --camera follow")
     r.add_argument("scene")
     r.add_argument("--out", required=True, help="FILE.png, FILE.mp4 or a folder for frame_00000.png ...")
     r.add_argument("--size", type=_size, default=(1280, 720), metavar="WxH")
@@ -219,21 +497,38 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--time", type=float, default=0.0, help="time of a still, seconds")
     r.set_defaults(func=_cmd_render)
 
-    i = sub.add_parser("info", help="summary of a scene")
-    i.add_argument("scene")
-    i.add_argument("--json", action="store_true")
+    i = sub.add_parser("info", help="summary of a scene or an animation (.json, .glb, .gltf, .bvh)",
+                       formatter_class=raw,
+                       epilog="examples:\n"
+                       "  brachiate info forest.json        # a scene\n"
+                       "  brachiate info anim.json --json   # an animation from brachiate export --out anim.json\n"
+                       "  brachiate info swing.glb")
+    i.add_argument("file", metavar="FILE")
+    i.add_argument("--json", action="store_true", help="one JSON object on stdout")
     i.set_defaults(func=_cmd_info)
 
-    v = sub.add_parser("validate", help="check a scene file")
+    v = sub.add_parser("validate", help="check a scene file", formatter_class=raw,
+                       epilog="example:\n  brachiate validate forest.json && echo ok")
     v.add_argument("scene")
     v.set_defaults(func=_cmd_validate)
     return p
 
 
+def _one_line(message: str) -> str:
+    return " ".join(message.split())
+
+
 def main(argv: Optional[List[str]] = None) -> int:
     args = build_parser().parse_args(argv)
     try:
-        return args.func(args)
+        return int(args.func(args))
     except brachiate.Error as e:
-        print(f"brachiate: {e}", file=sys.stderr)
-        return 1
+        print(f"brachiate: {_one_line(str(e))}", file=sys.stderr)
+        return EXIT_ERROR
+    except OSError as e:  # a folder that cannot be made, a disk that is full
+        where = f"{e.filename}: " if e.filename else ""
+        print(f"brachiate: {where}{e.strerror or e}", file=sys.stderr)
+        return EXIT_ERROR
+    except KeyboardInterrupt:
+        print("brachiate: interrupted", file=sys.stderr)
+        return 130
