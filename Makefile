@@ -31,6 +31,9 @@ demo: build
 		--out out/default.png --size 1280x720 --camera frame --time 0
 	@PYTHONPATH=$(BUILD)/python $(XRUN) $(PY) -m brachiate render examples/scenes/default.json \
 		--out out/default.mp4 --size 1280x720 --fps 30 --camera follow
+	@if [ -n "$$DISPLAY" ]; then $(BUILD)/gui/editor/brachiate-editor examples/scenes/default.json; \
+	else echo "no display: the editor is $(BUILD)/gui/editor/brachiate-editor; without a screen try" \
+	  "xvfb-run -a $(BUILD)/gui/editor/brachiate-editor examples/scenes/default.json --screenshot out/editor.png"; fi
 
 test: build
 	@ctest --preset $(PRESET) -j $(JOBS)

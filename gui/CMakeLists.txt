@@ -1,1 +1,2 @@
 add_subdirectory(view)
+add_subdirectory(editor)

@@ -1,5 +1,7 @@
 #include <brachiate/error.hpp>
 #include <brachiate/view.hpp>
+#include <brachiate/view_vtk.hpp>
+#include <vtkLineSource.h>
 #include <vtkActor.h>
 #include <vtkCamera.h>
 #include <vtkCellArray.h>
@@ -80,6 +82,9 @@ struct SceneView::Impl {
   std::vector<Bone> bones;
   std::vector<std::pair<int, vtkSmartPointer<vtkActor>>> joints;  // joint spheres
   vtkSmartPointer<vtkActor> torso, head;
+  vtkSmartPointer<vtkActor> selection, gap;
+  vtkNew<vtkLineSource> gap_line;
+  const Scene* scene = nullptr;
   Vec3 body{0.0};
   double k = 1.0;
   double torso_radius = 0.075;
@@ -117,10 +122,13 @@ SceneView::SceneView(const Scene& scene, std::optional<Path> path, const Animati
   vtkNew<vtkLightKit> lights;
   lights->SetKeyLightIntensity(0.85);
   lights->AddLightsToRenderer(m.renderer);
-  m.window->SetOffScreenRendering(1);
-  m.window->SetMultiSamples(0);
-  m.window->SetSize(options.width, options.height);
-  m.window->AddRenderer(m.renderer);
+  if (options.own_window) {
+    m.window->SetOffScreenRendering(1);
+    m.window->SetMultiSamples(0);
+    m.window->SetSize(options.width, options.height);
+    m.window->AddRenderer(m.renderer);
+  }
+  m.scene = &scene;
 
   // Handholds as spheres; start green, goal red, the path's holds warm.
   vtkNew<vtkPoints> pts;
@@ -241,6 +249,23 @@ SceneView::SceneView(const Scene& scene, std::optional<Path> path, const Animati
   m.head->SetScale(0.058 * m.k);
   m.renderer->AddActor(m.head);
 
+  {
+    vtkNew<vtkSphereSource> ring;
+    ring->SetRadius(0.11);
+    ring->SetThetaResolution(24);
+    ring->SetPhiResolution(16);
+    const double cyan[3] = {0.2, 0.85, 0.95};
+    m.selection = actor_for(ring->GetOutputPort(), cyan);
+    m.selection->GetProperty()->SetOpacity(0.45);
+    m.selection->VisibilityOff();
+    m.renderer->AddActor(m.selection);
+    const double redline[3] = {0.95, 0.1, 0.1};
+    m.gap = actor_for(m.gap_line->GetOutputPort(), redline);
+    m.gap->GetProperty()->SetLineWidth(4);
+    m.gap->GetProperty()->SetLineStipplePattern(0xf0f0);
+    m.gap->VisibilityOff();
+    m.renderer->AddActor(m.gap);
+  }
   if (animation && !animation->frames.empty()) set_pose(animation->frames.front());
   else set_pose(pose_rig(make_rig(scene.gibbon), scene.handhold(scene.start).position - Vec3{0, 0, scene.gibbon.arm_length},
                          Quat(1, 0, 0, 0), {scene.handhold(scene.start).position, scene.handhold(scene.start).position - Vec3{0.1, 0, 0.6}}));
@@ -248,6 +273,31 @@ SceneView::SceneView(const Scene& scene, std::optional<Path> path, const Animati
 }
 
 SceneView::~SceneView() = default;
+
+vtkRenderer* renderer_of(SceneView& v) { return v.impl_renderer(); }
+
+void SceneView::set_selection(HandholdId id) {
+  Impl& m = *impl_;
+  const std::ptrdiff_t i = m.scene->index_of(id);
+  if (id < 0 || i < 0) {
+    m.selection->VisibilityOff();
+    return;
+  }
+  const Vec3 p = m.scene->handholds[static_cast<std::size_t>(i)].position;
+  m.selection->SetPosition(p.x, p.y, p.z);
+  m.selection->VisibilityOn();
+}
+
+void SceneView::set_gap(const std::optional<std::pair<Vec3, Vec3>>& gap) {
+  Impl& m = *impl_;
+  if (!gap) {
+    m.gap->VisibilityOff();
+    return;
+  }
+  m.gap_line->SetPoint1(gap->first.x, gap->first.y, gap->first.z);
+  m.gap_line->SetPoint2(gap->second.x, gap->second.y, gap->second.z);
+  m.gap->VisibilityOn();
+}
 const ViewOptions& SceneView::options() const { return impl_->options; }
 
 void SceneView::set_time(double t) {
@@ -322,8 +372,11 @@ void SceneView::set_camera(Camera c) {
   m.renderer->ResetCameraClippingRange();
 }
 
+vtkRenderer* SceneView::impl_renderer() { return impl_->renderer; }
+
 Image SceneView::render() {
   Impl& m = *impl_;
+  if (!m.options.own_window) throw InvalidArgument("render: this view draws into its caller's window");
   m.window->Render();
   vtkNew<vtkWindowToImageFilter> grab;
   grab->SetInput(m.window);

@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+class vtkRenderer;
+
 namespace brachiate::view {
 
 struct Image {
@@ -44,6 +46,7 @@ struct ViewOptions {
   Camera camera = Camera::FrameAll;
   bool reach_edges = false;
   bool ground = true;
+  bool own_window = true;  // false: the caller puts the view's renderer in its own window (the editor)
 };
 
 // A VTK scene of handholds, the planned path and the gibbon, rendered offscreen. Needs an X
@@ -58,10 +61,16 @@ class SceneView {
   void set_time(double t);         // poses the gibbon from the animation
   void set_pose(const RigPose& p);
   void set_camera(Camera c);
+  // Editor overlays: a ring round the selected handhold (none: -1), and the gap of a NoPath
+  // result drawn as a red line between two points.
+  void set_selection(HandholdId id);
+  void set_gap(const std::optional<std::pair<Vec3, Vec3>>& gap);
   Image render();
   const ViewOptions& options() const;
 
  private:
+  friend vtkRenderer* renderer_of(SceneView&);
+  vtkRenderer* impl_renderer();
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

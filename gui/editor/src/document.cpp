@@ -1,0 +1,173 @@
+#include "document.hpp"
+
+#include <QUndoCommand>
+
+namespace brachiate::editor {
+
+namespace {
+
+// Scene edits store the scene before and after: plain values, exact undo.
+class SceneCommand : public QUndoCommand {
+ public:
+  SceneCommand(Document* doc, Scene before, Scene after, const QString& text, int merge_id = -1)
+      : QUndoCommand(text), doc_(doc), before_(std::move(before)), after_(std::move(after)), merge_id_(merge_id) {}
+  void undo() override { doc_->apply_scene(before_); }
+  void redo() override { doc_->apply_scene(after_); }
+  int id() const override { return merge_id_; }
+  bool mergeWith(const QUndoCommand* other) override {
+    // A drag is many moves of one handhold; they undo as one.
+    auto* o = static_cast<const SceneCommand*>(other);
+    if (o->merge_id_ != merge_id_ || merge_id_ < 0) return false;
+    after_ = o->after_;
+    return true;
+  }
+
+ private:
+  Document* doc_;
+  Scene before_, after_;
+  int merge_id_;
+};
+
+class WeightsCommand : public QUndoCommand {
+ public:
+  WeightsCommand(Document* doc, std::vector<double> before, std::vector<double> after)
+      : QUndoCommand("Set blend weight"), doc_(doc), before_(std::move(before)), after_(std::move(after)) {}
+  void undo() override { doc_->apply_weights(before_); }
+  void redo() override { doc_->apply_weights(after_); }
+
+ private:
+  Document* doc_;
+  std::vector<double> before_, after_;
+};
+
+class SettingsCommand : public QUndoCommand {
+ public:
+  SettingsCommand(Document* doc, double fps0, std::string p0, double fps1, std::string p1)
+      : QUndoCommand("Change settings"), doc_(doc), fps0_(fps0), fps1_(fps1), p0_(std::move(p0)), p1_(std::move(p1)) {}
+  void undo() override { doc_->apply_settings(fps0_, p0_); }
+  void redo() override { doc_->apply_settings(fps1_, p1_); }
+
+ private:
+  Document* doc_;
+  double fps0_, fps1_;
+  std::string p0_, p1_;
+};
+
+constexpr int kDragMerge = 1000;
+
+}  // namespace
+
+Document::Document(QObject* parent) : QObject(parent) {}
+
+void Document::set_scene(Scene scene) {
+  validate(scene);
+  undo_.clear();
+  weights_.clear();
+  scene_ = std::move(scene);
+  file_.clear();
+  recompute();
+}
+
+void Document::load(const QString& file) {
+  Scene s = load_scene(file.toStdString());  // throws; nothing changed then
+  set_scene(std::move(s));
+  file_ = file;
+  undo_.setClean();
+}
+
+void Document::save(const QString& file) {
+  save_scene(scene_, file.toStdString());
+  file_ = file;
+  undo_.setClean();
+}
+
+void Document::apply_scene(const Scene& scene) {
+  scene_ = scene;
+  recompute();
+}
+
+void Document::apply_weights(std::vector<double> w) {
+  weights_ = std::move(w);
+  recompute();
+}
+
+void Document::apply_settings(double fps, const std::string& preset) {
+  fps_ = fps;
+  preset_ = preset;
+  recompute();
+}
+
+void Document::recompute() {
+  plan_ = PlanResult{};
+  animation_ = Animation{};
+  if (scene_.index_of(scene_.start) < 0 || scene_.index_of(scene_.goal) < 0) {
+    emit changed();
+    return;
+  }
+  plan_ = brachiate::plan(scene_);
+  if (plan_.ok()) {
+    AnimateOptions o;
+    o.fps = fps_;
+    o.weights = weights_;
+    o.default_weight = default_weight_;
+    const BlendSolver solver(KeyframeSolver{}, PhysicsSolver{physics_preset(preset_)});
+    animation_ = animate(scene_, *plan_.path, solver, o);
+  }
+  emit changed();
+}
+
+void Document::move_handhold(HandholdId id, const Vec3& to, int gesture) {
+  Scene after = scene_;
+  const auto i = after.index_of(id);
+  if (i < 0) throw InvalidArgument("move: no handhold has id " + std::to_string(id));
+  after.handholds[static_cast<std::size_t>(i)].position = to;
+  after.path.reset();
+  undo_.push(new SceneCommand(this, scene_, after, QString("Move handhold %1").arg(id), gesture < 0 ? -1 : kDragMerge + gesture % 100000));
+}
+
+HandholdId Document::add_handhold(const Vec3& at) {
+  Scene after = scene_;
+  HandholdId id = 0;
+  for (const Handhold& h : after.handholds) id = std::max(id, h.id + 1);
+  after.handholds.push_back(Handhold{id, at, 0.03, std::nullopt});
+  after.path.reset();
+  undo_.push(new SceneCommand(this, scene_, after, QString("Add handhold %1").arg(id)));
+  return id;
+}
+
+void Document::delete_handhold(HandholdId id) {
+  if (id == scene_.start || id == scene_.goal)
+    throw InvalidArgument("handhold " + std::to_string(id) + " is the start or the goal; pick another first");
+  Scene after = scene_;
+  const auto i = after.index_of(id);
+  if (i < 0) throw InvalidArgument("delete: no handhold has id " + std::to_string(id));
+  after.handholds.erase(after.handholds.begin() + i);
+  after.path.reset();
+  undo_.push(new SceneCommand(this, scene_, after, QString("Delete handhold %1").arg(id)));
+}
+
+void Document::set_weights(const std::vector<std::size_t>& swings, double weight) {
+  std::vector<double> after = weights_;
+  const std::size_t n = animation_.swings.size();
+  if (after.size() < n) after.resize(n, default_weight_);
+  for (std::size_t s : swings)
+    if (s < after.size()) after[s] = std::clamp(weight, 0.0, 1.0);
+  undo_.push(new WeightsCommand(this, weights_, after));
+}
+
+void Document::set_start_goal(HandholdId start, HandholdId goal) {
+  Scene after = scene_;
+  after.start = start;
+  after.goal = goal;
+  after.path.reset();
+  validate(after);
+  undo_.push(new SceneCommand(this, scene_, after, "Set start and goal"));
+}
+
+void Document::set_fps(double fps) { undo_.push(new SettingsCommand(this, fps_, preset_, fps, preset_)); }
+void Document::set_preset(const std::string& p) {
+  physics_preset(p);  // throws for an unknown name
+  undo_.push(new SettingsCommand(this, fps_, preset_, fps_, p));
+}
+
+}  // namespace brachiate::editor

@@ -1,0 +1,68 @@
+#pragma once
+// The editor's document: the scene and the plan settings, the single source of truth. Every edit
+// is a command on the undo stack; after each one the document re-plans and re-animates, and
+// emits changed() for the views to redraw.
+#include <brachiate/brachiate.hpp>
+
+#include <QObject>
+#include <QUndoStack>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace brachiate::editor {
+
+class Document : public QObject {
+  Q_OBJECT
+ public:
+  explicit Document(QObject* parent = nullptr);
+
+  // Loading replaces the scene only when the file is valid; throws brachiate::Error otherwise.
+  void load(const QString& file);
+  void save(const QString& file);  // atomic
+  void set_scene(Scene scene);     // a new document (clears the undo stack)
+
+  const Scene& scene() const { return scene_; }
+  const PlanResult& plan() const { return plan_; }
+  const Animation& animation() const { return animation_; }
+  bool has_animation() const { return !animation_.frames.empty(); }
+  const std::vector<double>& weights() const { return weights_; }
+  double weight(std::size_t swing) const { return swing < weights_.size() ? weights_[swing] : default_weight_; }
+  double fps() const { return fps_; }
+  const std::string& preset() const { return preset_; }
+  QUndoStack* undo_stack() { return &undo_; }
+  bool modified() const { return !undo_.isClean(); }
+  QString file() const { return file_; }
+
+  // Undoable edits.
+  // Moves with one `gesture` id (a drag) merge into one undo step; -1 never merges.
+  void move_handhold(HandholdId id, const Vec3& to, int gesture = -1);
+  HandholdId add_handhold(const Vec3& at);
+  void delete_handhold(HandholdId id);
+  void set_weights(const std::vector<std::size_t>& swings, double weight);
+  void set_start_goal(HandholdId start, HandholdId goal);
+  void set_fps(double fps);
+  void set_preset(const std::string& preset);
+
+  // Applied by the commands (not undoable by themselves).
+  void apply_scene(const Scene& scene);
+  void apply_weights(std::vector<double> weights);
+  void apply_settings(double fps, const std::string& preset);
+
+ signals:
+  void changed();
+
+ private:
+  void recompute();
+  Scene scene_;
+  PlanResult plan_;
+  Animation animation_;
+  std::vector<double> weights_;
+  double default_weight_ = 0.0;
+  double fps_ = 30.0;
+  std::string preset_ = "normal";
+  QUndoStack undo_;
+  QString file_;
+};
+
+}  // namespace brachiate::editor

@@ -1,0 +1,47 @@
+// brachiate-editor: the desktop path-authoring tool.
+#include <QApplication>
+#include <QScreen>
+#include <QSurfaceFormat>
+#include <QTimer>
+#include <QVTKOpenGLNativeWidget.h>
+
+#include <cstdio>
+
+#include "main_window.hpp"
+
+int main(int argc, char** argv) {
+  QSurfaceFormat::setDefaultFormat(QVTKOpenGLNativeWidget::defaultFormat());
+  QApplication app(argc, argv);
+  QApplication::setApplicationName("brachiate");
+  brachiate::editor::MainWindow w;
+  w.show();
+  w.offer_recovery(true);
+  QStringList args = app.arguments();
+  args.removeFirst();
+  QString screenshot;
+  double at = 0.0;
+  for (int i = 0; i < args.size(); ++i) {
+    if (args[i] == "--screenshot" && i + 1 < args.size()) {
+      screenshot = args[++i];
+    } else if (args[i] == "--time" && i + 1 < args.size()) {
+      at = args[++i].toDouble();
+    } else if (args[i] == "--help") {
+      std::puts("usage: brachiate-editor [SCENE.json] [--time SECONDS] [--screenshot FILE.png]");
+      return 0;
+    } else {
+      w.open_file(args[i]);
+    }
+  }
+  if (!screenshot.isEmpty()) {
+    // Draw, then grab the screen (the viewport's OpenGL pixels included) and quit.
+    QTimer::singleShot(1500, [&] {
+      w.set_time(at);
+      QTimer::singleShot(1000, [&] {
+        const QPixmap shot = w.screen()->grabWindow(0, w.geometry().x(), w.geometry().y(), w.width(), w.height());
+        shot.save(screenshot);
+        app.quit();
+      });
+    });
+  }
+  return app.exec();
+}

@@ -1,0 +1,509 @@
+#include "main_window.hpp"
+
+#include <QAction>
+#include <QApplication>
+#include <QCheckBox>
+#include <QCloseEvent>
+#include <QComboBox>
+#include <QDir>
+#include <QDockWidget>
+#include <QDoubleSpinBox>
+#include <QFileDialog>
+#include <QFileInfo>
+#include <QFormLayout>
+#include <QHBoxLayout>
+#include <QHeaderView>
+#include <QLabel>
+#include <QMenuBar>
+#include <QMessageBox>
+#include <QPushButton>
+#include <QSettings>
+#include <QSlider>
+#include <QStandardPaths>
+#include <QStatusBar>
+#include <QTableWidget>
+#include <QVBoxLayout>
+#include <brachiate/view.hpp>
+
+#include "viewport.hpp"
+
+namespace brachiate::editor {
+
+namespace {
+QString fmt(double v, int digits = 2) { return QString::number(v, 'f', digits); }
+}  // namespace
+
+MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
+  setWindowTitle("brachiate");
+  resize(1280, 800);
+  viewport_ = new Viewport(&doc_, this);
+  setCentralWidget(viewport_);
+  build_menus();
+  build_docks();
+  connect(&doc_, &Document::changed, this, [this] { refresh(); });
+  connect(doc_.undo_stack(), &QUndoStack::cleanChanged, this, [this](bool clean) {
+    setWindowModified(!clean);
+  });
+  connect(viewport_, &Viewport::selection_changed, this, [this](HandholdId id) { refresh_selection(id); });
+  connect(&play_timer_, &QTimer::timeout, this, [this] {
+    if (!doc_.has_animation()) return;
+    double t = time_ + 0.02 * speed_->currentData().toDouble();
+    const double end = doc_.animation().end_time;
+    if (t > end) {
+      if (loop_->isChecked()) {
+        t = 0;
+      } else {
+        t = end;
+        play_timer_.stop();
+        play_->setText("Play");
+      }
+    }
+    set_time(t);
+  });
+  connect(&autosave_timer_, &QTimer::timeout, this, [this] { autosave_now(); });
+  const QString dir = QStandardPaths::writableLocation(QStandardPaths::AppDataLocation);
+  set_autosave(qEnvironmentVariable("BRACHIATE_RECOVERY_FILE", dir + "/recovery.json"), 30);
+  statusBar()->showMessage("Open a scene (File > Open) or generate one.");
+}
+
+QAction* MainWindow::action(const QString& name) { return findChild<QAction*>(name); }
+
+void MainWindow::build_menus() {
+  auto add = [this](QMenu* menu, const QString& name, const QString& text, QKeySequence key, auto slot) {
+    QAction* a = menu->addAction(text);
+    a->setObjectName(name);
+    if (!key.isEmpty()) a->setShortcut(key);
+    connect(a, &QAction::triggered, this, slot);
+    return a;
+  };
+  QMenu* file = menuBar()->addMenu("&File");
+  add(file, "new", "&New", QKeySequence::New, [this] {
+    if (!maybe_save()) return;
+    doc_.set_scene(sample_until_path(SamplingParams{}).scene);
+  });
+  add(file, "open", "&Open...", QKeySequence::Open, [this] {
+    if (!maybe_save()) return;
+    const QString f = QFileDialog::getOpenFileName(this, "Open scene", QString(), "Scenes (*.json)");
+    if (!f.isEmpty()) open_file(f);
+  });
+  recent_menu_ = file->addMenu("Open &Recent");
+  add_recent(QString());
+  add(file, "save", "&Save", QKeySequence::Save, [this] {
+    QString f = doc_.file();
+    if (f.isEmpty()) f = QFileDialog::getSaveFileName(this, "Save scene", "scene.json", "Scenes (*.json)");
+    if (f.isEmpty()) return;
+    try {
+      doc_.save(f);
+      add_recent(f);
+    } catch (const std::exception& e) {
+      show_error(e.what());
+    }
+  });
+  add(file, "save_as", "Save &As...", QKeySequence::SaveAs, [this] {
+    const QString f = QFileDialog::getSaveFileName(this, "Save scene as", "scene.json", "Scenes (*.json)");
+    if (f.isEmpty()) return;
+    try {
+      doc_.save(f);
+      add_recent(f);
+    } catch (const std::exception& e) {
+      show_error(e.what());
+    }
+  });
+  file->addSeparator();
+  const std::pair<const char*, const char*> exports[] = {
+      {"export_gltf", "glTF (*.glb *.gltf)"}, {"export_bvh", "BVH (*.bvh)"}, {"export_mp4", "MP4 video (*.mp4)"},
+      {"export_png", "PNG image (*.png)"}};
+  for (const auto& [name, filter] : exports) {
+    const QString n = name, flt = filter;
+    add(file, n, "Export " + flt.section(' ', 0, 0) + "...", QKeySequence(), [this, flt] {
+      const QString f = QFileDialog::getSaveFileName(this, "Export", QString(), flt);
+      if (!f.isEmpty()) export_file(f);
+    });
+  }
+  file->addSeparator();
+  add(file, "quit", "&Quit", QKeySequence::Quit, [this] { close(); });
+
+  QMenu* edit = menuBar()->addMenu("&Edit");
+  QAction* undo = doc_.undo_stack()->createUndoAction(this, "&Undo");
+  undo->setObjectName("undo");
+  undo->setShortcut(QKeySequence::Undo);
+  QAction* redo = doc_.undo_stack()->createRedoAction(this, "&Redo");
+  redo->setObjectName("redo");
+  redo->setShortcut(QKeySequence::Redo);
+  edit->addAction(undo);
+  edit->addAction(redo);
+  add(edit, "delete", "&Delete handhold", QKeySequence::Delete, [this] {
+    try {
+      if (viewport_->selected() >= 0) doc_.delete_handhold(viewport_->selected());
+      viewport_->select(-1);
+    } catch (const std::exception& e) {
+      show_error(e.what());
+    }
+  });
+
+  QMenu* viewm = menuBar()->addMenu("&View");
+  const std::pair<const char*, view::Camera> cams[] = {{"Frame all", view::Camera::FrameAll}, {"Follow", view::Camera::Follow},
+                                                       {"Side", view::Camera::Side}, {"Top", view::Camera::Top},
+                                                       {"Perspective", view::Camera::Perspective}};
+  int key = 1;
+  for (const auto& [text, cam] : cams) {
+    const view::Camera c = cam;
+    add(viewm, QString("camera_%1").arg(key), text, QKeySequence(QString("Ctrl+%1").arg(key)), [this, c] { viewport_->set_camera(c); });
+    ++key;
+  }
+  QAction* edges = add(viewm, "reach_edges", "Reach &edges", QKeySequence("E"), [this] {});
+  edges->setCheckable(true);
+  connect(edges, &QAction::toggled, this, [this](bool on) { viewport_->set_reach_edges(on); });
+  QAction* snap = add(viewm, "grid_snap", "&Grid snap (0.1 m)", QKeySequence("G"), [this] {});
+  snap->setCheckable(true);
+  connect(snap, &QAction::toggled, this, [this](bool on) { viewport_->set_snap(on ? 0.1 : 0.0); });
+
+  QMenu* help = menuBar()->addMenu("&Help");
+  add(help, "shortcuts", "&Shortcuts", QKeySequence::HelpContents, [this] {
+    QMessageBox::information(this, "Shortcuts",
+                             "Click a handhold: select; drag it: move in the view plane (G snaps to 0.1 m)\n"
+                             "Ctrl+click: add a handhold; Delete: delete the selected one\n"
+                             "Ctrl+Z / Ctrl+Shift+Z: undo / redo; Ctrl+1..5: cameras; E: reach edges\n"
+                             "Space: play / pause; Left / Right: step a frame");
+  });
+  add(help, "about", "&About", QKeySequence(), [this] {
+    QMessageBox::about(this, "About brachiate", "brachiate: motion planning and animation of gibbon brachiation.");
+  });
+}
+
+void MainWindow::build_docks() {
+  // Swings: one row per swing, with its blend weight.
+  auto* swings_dock = new QDockWidget("Swings", this);
+  swings_dock->setObjectName("swings_dock");
+  swings_ = new QTableWidget(0, 7, swings_dock);
+  swings_->setHorizontalHeaderLabels({"from", "to", "hand", "gap m", "duration s", "weight", "status"});
+  swings_->horizontalHeader()->setStretchLastSection(true);
+  swings_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
+  swings_->verticalHeader()->setVisible(false);
+  swings_dock->setMinimumWidth(420);
+  swings_->setSelectionBehavior(QAbstractItemView::SelectRows);
+  auto* all = new QPushButton("Weight of selected swings...", swings_dock);
+  auto* weight_all = new QDoubleSpinBox(swings_dock);
+  weight_all->setRange(0, 1);
+  weight_all->setSingleStep(0.1);
+  connect(all, &QPushButton::clicked, this, [this, weight_all] {
+    std::vector<std::size_t> rows;
+    for (const QModelIndex& i : swings_->selectionModel()->selectedRows()) rows.push_back(static_cast<std::size_t>(i.row()));
+    if (rows.empty())
+      for (int r = 0; r < swings_->rowCount(); ++r) rows.push_back(static_cast<std::size_t>(r));
+    doc_.set_weights(rows, weight_all->value());
+  });
+  connect(swings_, &QTableWidget::cellClicked, this, [this](int row, int) {
+    if (doc_.has_animation() && row < static_cast<int>(doc_.animation().swings.size()))
+      set_time(doc_.animation().swings[static_cast<std::size_t>(row)].start_time);
+  });
+  auto* sw = new QWidget(swings_dock);
+  auto* sl = new QVBoxLayout(sw);
+  sl->addWidget(swings_);
+  auto* row = new QHBoxLayout;
+  row->addWidget(all);
+  row->addWidget(weight_all);
+  sl->addLayout(row);
+  swings_dock->setWidget(sw);
+  addDockWidget(Qt::RightDockWidgetArea, swings_dock);
+
+  // Handhold inspector.
+  auto* hold_dock = new QDockWidget("Handhold", this);
+  hold_dock->setObjectName("handhold_dock");
+  auto* hw = new QWidget(hold_dock);
+  auto* form = new QFormLayout(hw);
+  hold_label_ = new QLabel("none selected", hw);
+  form->addRow("handhold", hold_label_);
+  const char* axes[3] = {"x", "y", "z"};
+  for (int k = 0; k < 3; ++k) {
+    coord_[k] = new QDoubleSpinBox(hw);
+    coord_[k]->setObjectName(QString("coord_") + axes[k]);
+    coord_[k]->setRange(-1e4, 1e4);
+    coord_[k]->setDecimals(3);
+    coord_[k]->setSingleStep(0.05);
+    coord_[k]->setSuffix(" m");
+    form->addRow(axes[k], coord_[k]);
+    connect(coord_[k], &QDoubleSpinBox::editingFinished, this, [this] {
+      const HandholdId id = viewport_->selected();
+      if (refreshing_ || doc_.scene().index_of(id) < 0) return;
+      const Vec3 p{coord_[0]->value(), coord_[1]->value(), coord_[2]->value()};
+      if (glm::length(p - doc_.scene().handhold(id).position) > 1e-9) doc_.move_handhold(id, p);
+    });
+  }
+  auto* as_start = new QPushButton("Set as start", hw);
+  auto* as_goal = new QPushButton("Set as goal", hw);
+  connect(as_start, &QPushButton::clicked, this, [this] {
+    try {
+      doc_.set_start_goal(viewport_->selected(), doc_.scene().goal);
+    } catch (const std::exception& e) {
+      show_error(e.what());
+    }
+  });
+  connect(as_goal, &QPushButton::clicked, this, [this] {
+    try {
+      doc_.set_start_goal(doc_.scene().start, viewport_->selected());
+    } catch (const std::exception& e) {
+      show_error(e.what());
+    }
+  });
+  form->addRow(as_start, as_goal);
+  hold_dock->setWidget(hw);
+  addDockWidget(Qt::RightDockWidgetArea, hold_dock);
+
+  // Parameters.
+  auto* par_dock = new QDockWidget("Parameters", this);
+  par_dock->setObjectName("parameters_dock");
+  auto* pw = new QWidget(par_dock);
+  auto* pf = new QFormLayout(pw);
+  fps_box_ = new QComboBox(pw);
+  for (int f : {24, 30, 60, 120}) fps_box_->addItem(QString::number(f), f);
+  fps_box_->setCurrentText("30");
+  preset_box_ = new QComboBox(pw);
+  for (const char* p : {"lethargic", "normal", "vigorous"}) preset_box_->addItem(p);
+  preset_box_->setCurrentText("normal");
+  pf->addRow("frame rate", fps_box_);
+  pf->addRow("physics character", preset_box_);
+  connect(fps_box_, QOverload<int>::of(&QComboBox::activated), this,
+          [this](int) { doc_.set_fps(fps_box_->currentData().toDouble()); });
+  connect(preset_box_, QOverload<int>::of(&QComboBox::activated), this,
+          [this](int) { doc_.set_preset(preset_box_->currentText().toStdString()); });
+  par_dock->setWidget(pw);
+  addDockWidget(Qt::RightDockWidgetArea, par_dock);
+
+  // Timeline.
+  auto* tl_dock = new QDockWidget("Timeline", this);
+  tl_dock->setObjectName("timeline_dock");
+  auto* tw = new QWidget(tl_dock);
+  auto* tl = new QHBoxLayout(tw);
+  play_ = new QPushButton("Play", tw);
+  play_->setShortcut(QKeySequence(Qt::Key_Space));
+  auto* back = new QPushButton("<", tw);
+  back->setShortcut(QKeySequence(Qt::Key_Left));
+  auto* fwd = new QPushButton(">", tw);
+  fwd->setShortcut(QKeySequence(Qt::Key_Right));
+  time_slider_ = new QSlider(Qt::Horizontal, tw);
+  time_label_ = new QLabel("0.00 s", tw);
+  loop_ = new QCheckBox("loop", tw);
+  loop_->setChecked(true);
+  speed_ = new QComboBox(tw);
+  for (double s : {0.25, 0.5, 1.0, 2.0}) speed_->addItem(QString("%1x").arg(s), s);
+  speed_->setCurrentIndex(2);
+  tl->addWidget(back);
+  tl->addWidget(play_);
+  tl->addWidget(fwd);
+  tl->addWidget(time_slider_, 1);
+  tl->addWidget(time_label_);
+  tl->addWidget(loop_);
+  tl->addWidget(speed_);
+  connect(play_, &QPushButton::clicked, this, [this] {
+    if (play_timer_.isActive()) {
+      play_timer_.stop();
+      play_->setText("Play");
+    } else {
+      play_timer_.start(20);
+      play_->setText("Pause");
+    }
+  });
+  auto step = [this](int d) {
+    if (!doc_.has_animation()) return;
+    const double f = std::round(time_ * doc_.fps()) + d;
+    set_time(std::clamp(f / doc_.fps(), 0.0, doc_.animation().time(doc_.animation().frame_count() - 1)));
+  };
+  connect(back, &QPushButton::clicked, this, [step] { step(-1); });
+  connect(fwd, &QPushButton::clicked, this, [step] { step(1); });
+  connect(time_slider_, &QSlider::valueChanged, this, [this](int v) {
+    if (!refreshing_ && doc_.has_animation()) set_time(v / doc_.fps());
+  });
+  tl_dock->setWidget(tw);
+  addDockWidget(Qt::BottomDockWidgetArea, tl_dock);
+}
+
+void MainWindow::set_time(double t) {
+  time_ = std::max(0.0, t);
+  viewport_->set_time(time_);
+  refreshing_ = true;
+  if (doc_.has_animation()) time_slider_->setValue(static_cast<int>(std::lround(time_ * doc_.fps())));
+  refreshing_ = false;
+  const int frame = doc_.has_animation() ? static_cast<int>(std::lround(time_ * doc_.fps())) : 0;
+  time_label_->setText(QString("frame %1, %2 s").arg(frame).arg(fmt(time_)));
+}
+
+void MainWindow::refresh() {
+  refreshing_ = true;
+  const Animation& a = doc_.animation();
+  swings_->setRowCount(static_cast<int>(a.swings.size()));
+  for (std::size_t i = 0; i < a.swings.size(); ++i) {
+    const SwingRecord& s = a.swings[i];
+    const int r = static_cast<int>(i);
+    const double gap = glm::length(doc_.scene().handhold(s.swing.to).position - doc_.scene().handhold(s.swing.from).position);
+    const QString cells[5] = {QString::number(s.swing.from), QString::number(s.swing.to), hand_name(s.swing.leading),
+                              fmt(gap), fmt(s.duration)};
+    for (int c = 0; c < 5; ++c) {
+      auto* item = new QTableWidgetItem(cells[c]);
+      item->setFlags(item->flags() & ~Qt::ItemIsEditable);
+      swings_->setItem(r, c, item);
+    }
+    auto* w = qobject_cast<QDoubleSpinBox*>(swings_->cellWidget(r, 5));
+    if (!w) {
+      w = new QDoubleSpinBox(swings_);
+      w->setRange(0, 1);
+      w->setSingleStep(0.1);
+      w->setDecimals(2);
+      connect(w, &QDoubleSpinBox::editingFinished, this, [this, r, w] {
+        if (!refreshing_ && std::abs(w->value() - doc_.weight(static_cast<std::size_t>(r))) > 1e-12)
+          doc_.set_weights({static_cast<std::size_t>(r)}, w->value());
+      });
+      swings_->setCellWidget(r, 5, w);
+    }
+    w->setValue(doc_.weight(i));
+    QString status = s.diagnostics.reached ? "reached" : "FAILED: " + QString::fromStdString(s.diagnostics.message);
+    if (s.diagnostics.retries) status += QString(", %1 retries").arg(s.diagnostics.retries);
+    swings_->setItem(r, 6, new QTableWidgetItem(status));
+  }
+  if (doc_.has_animation()) time_slider_->setRange(0, static_cast<int>(a.frame_count() - 1));
+  fps_box_->setCurrentText(QString::number(static_cast<int>(doc_.fps())));
+  preset_box_->setCurrentText(QString::fromStdString(doc_.preset()));
+  refreshing_ = false;
+  if (doc_.plan().ok()) {
+    const Path& p = *doc_.plan().path;
+    QString msg = QString("%1 handholds, path of %2 swings, %3 m, %4 s of motion")
+                      .arg(doc_.scene().handholds.size())
+                      .arg(p.swing_count())
+                      .arg(fmt(p.length))
+                      .arg(fmt(a.end_time));
+    if (!complete(a)) msg += " - " + QString::fromStdString(a.swings.back().diagnostics.message);
+    statusBar()->showMessage(msg);
+  } else {
+    statusBar()->showMessage(QString::fromStdString(doc_.plan().no_path.message()));
+  }
+  refresh_selection(viewport_->selected());
+  set_time(std::min(time_, doc_.has_animation() ? a.end_time : 0.0));
+  setWindowTitle(QString("brachiate - %1[*]").arg(doc_.file().isEmpty() ? "untitled" : QFileInfo(doc_.file()).fileName()));
+}
+
+void MainWindow::refresh_selection(HandholdId id) {
+  refreshing_ = true;
+  const bool ok = doc_.scene().index_of(id) >= 0;
+  hold_label_->setText(ok ? QString::number(id) : "none selected");
+  for (int k = 0; k < 3; ++k) {
+    coord_[k]->setEnabled(ok);
+    if (ok) coord_[k]->setValue(doc_.scene().handhold(id).position[k]);
+  }
+  refreshing_ = false;
+}
+
+void MainWindow::show_error(const QString& what) {
+  statusBar()->showMessage(what);
+  if (!qEnvironmentVariableIsSet("BRACHIATE_NO_DIALOGS")) QMessageBox::warning(this, "brachiate", what);
+}
+
+bool MainWindow::open_file(const QString& file) {
+  try {
+    doc_.load(file);
+    add_recent(file);
+    viewport_->select(-1);
+    set_time(0);
+    return true;
+  } catch (const std::exception& e) {
+    show_error(e.what());  // the open document is untouched
+    return false;
+  }
+}
+
+bool MainWindow::export_file(const QString& file) {
+  try {
+    if (!doc_.has_animation()) throw Error("export: there is no animation (the scene has no path)");
+    const std::string f = file.toStdString();
+    const QString ext = QFileInfo(file).suffix().toLower();
+    if (ext == "glb" || ext == "gltf") export_gltf(doc_.animation(), f, &doc_.scene());
+    else if (ext == "bvh") export_bvh(doc_.animation(), f);
+    else if (ext == "csv") export_csv(doc_.animation(), f);
+    else if (ext == "json") export_json(doc_.animation(), f);
+    else if (ext == "png") view::render_still(doc_.scene(), &doc_.animation(), time_, {1280, 720}).save_png(f);
+    else if (ext == "mp4") {
+      QApplication::setOverrideCursor(Qt::WaitCursor);
+      view::ViewOptions o{1280, 720, view::Camera::Follow};
+      view::render_mp4(doc_.scene(), doc_.animation(), f, doc_.fps(), o, [](std::size_t, std::size_t) { QApplication::processEvents(); });
+      QApplication::restoreOverrideCursor();
+    } else {
+      throw Error("export: " + f + " has no known extension; use .glb, .gltf, .bvh, .csv, .json, .png or .mp4");
+    }
+    statusBar()->showMessage("Exported " + file);
+    return true;
+  } catch (const std::exception& e) {
+    show_error(e.what());
+    return false;
+  }
+}
+
+void MainWindow::set_autosave(const QString& file, int seconds) {
+  autosave_file_ = file;
+  autosave_timer_.start(seconds * 1000);
+}
+
+void MainWindow::autosave_now() {
+  if (!doc_.modified() || autosave_file_.isEmpty() || doc_.scene().handholds.size() < 2) return;
+  try {
+    QDir().mkpath(QFileInfo(autosave_file_).absolutePath());
+    save_scene(doc_.scene(), autosave_file_.toStdString());
+  } catch (const std::exception& e) {
+    statusBar()->showMessage(QString("autosave failed: ") + e.what());
+  }
+}
+
+bool MainWindow::offer_recovery(bool ask) {
+  if (autosave_file_.isEmpty() || !QFileInfo::exists(autosave_file_)) return false;
+  if (ask && QMessageBox::question(this, "Recover", "brachiate did not close cleanly. Recover the unsaved edits?") !=
+                 QMessageBox::Yes)
+    return false;
+  try {
+    Scene s = load_scene(autosave_file_.toStdString());
+    doc_.set_scene(std::move(s));
+    // Recovered edits are unsaved work: mark the document modified.
+    doc_.undo_stack()->resetClean();
+    statusBar()->showMessage("Recovered the edits from " + autosave_file_);
+    return true;
+  } catch (const std::exception& e) {
+    show_error(e.what());
+    return false;
+  }
+}
+
+bool MainWindow::maybe_save() {
+  if (!doc_.modified()) return true;
+  if (qEnvironmentVariableIsSet("BRACHIATE_NO_DIALOGS")) return true;
+  const auto r = QMessageBox::question(this, "Unsaved changes", "Save the changes to the scene first?",
+                                       QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel);
+  if (r == QMessageBox::Cancel) return false;
+  if (r == QMessageBox::Save) action("save")->trigger();
+  return !doc_.modified() || r == QMessageBox::Discard;
+}
+
+void MainWindow::closeEvent(QCloseEvent* e) {
+  if (!maybe_save()) {
+    e->ignore();
+    return;
+  }
+  if (!autosave_file_.isEmpty()) QFile::remove(autosave_file_);  // a clean exit leaves nothing to recover
+  e->accept();
+}
+
+void MainWindow::add_recent(const QString& file) {
+  QSettings settings("brachiate", "editor");
+  QStringList list = settings.value("recent").toStringList();
+  if (!file.isEmpty()) {
+    list.removeAll(file);
+    list.prepend(file);
+    while (list.size() > 8) list.removeLast();
+    settings.setValue("recent", list);
+  }
+  recent_menu_->clear();
+  for (const QString& f : list) {
+    QAction* a = recent_menu_->addAction(f);
+    connect(a, &QAction::triggered, this, [this, f] {
+      if (maybe_save()) open_file(f);
+    });
+  }
+}
+
+}  // namespace brachiate::editor

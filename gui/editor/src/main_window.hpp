@@ -1,0 +1,74 @@
+#pragma once
+// The brachiate editor's main window: the viewport in the centre, docks around it.
+#include <QMainWindow>
+#include <QTimer>
+
+#include "document.hpp"
+
+class QTableWidget;
+class QDoubleSpinBox;
+class QSlider;
+class QLabel;
+class QComboBox;
+class QPushButton;
+class QCheckBox;
+class QMenu;
+
+namespace brachiate::editor {
+
+class Viewport;
+
+class MainWindow : public QMainWindow {
+  Q_OBJECT
+ public:
+  explicit MainWindow(QWidget* parent = nullptr);
+
+  Document* document() { return &doc_; }
+  Viewport* viewport() { return viewport_; }
+  QTableWidget* swings_table() { return swings_; }
+  QDoubleSpinBox* coordinate(int axis) { return coord_[axis]; }
+  QSlider* timeline() { return time_slider_; }
+  QAction* action(const QString& name);  // by objectName, e.g. "undo", "export_gltf"
+
+  bool open_file(const QString& file);  // false (and a message) when the file is refused
+  bool export_file(const QString& file);  // by extension: .glb .gltf .bvh .csv .json .png .mp4
+  // Recovery: the autosave file, written every `seconds` while there are unsaved edits.
+  void set_autosave(const QString& file, int seconds);
+  void autosave_now();
+  // Offers the recovery file left by a crashed session; `ask` false accepts without a dialog.
+  bool offer_recovery(bool ask = true);
+  void set_time(double t);
+  double time() const { return time_; }
+
+ protected:
+  void closeEvent(QCloseEvent* e) override;
+
+ private:
+  void build_menus();
+  void build_docks();
+  void refresh();
+  void refresh_selection(HandholdId id);
+  void show_error(const QString& what);
+  bool maybe_save();
+  void add_recent(const QString& file);
+
+  Document doc_;
+  Viewport* viewport_ = nullptr;
+  QTableWidget* swings_ = nullptr;
+  QDoubleSpinBox* coord_[3] = {nullptr, nullptr, nullptr};
+  QLabel* hold_label_ = nullptr;
+  QSlider* time_slider_ = nullptr;
+  QLabel* time_label_ = nullptr;
+  QPushButton* play_ = nullptr;
+  QCheckBox* loop_ = nullptr;
+  QComboBox* speed_ = nullptr;
+  QComboBox* fps_box_ = nullptr;
+  QComboBox* preset_box_ = nullptr;
+  QMenu* recent_menu_ = nullptr;
+  QTimer play_timer_, autosave_timer_;
+  QString autosave_file_;
+  double time_ = 0.0;
+  bool refreshing_ = false;
+};
+
+}  // namespace brachiate::editor

@@ -1,0 +1,173 @@
+#include "viewport.hpp"
+
+#include <QMouseEvent>
+#include <brachiate/view_vtk.hpp>
+#include <vtkCamera.h>
+#include <vtkGenericOpenGLRenderWindow.h>
+#include <vtkNew.h>
+#include <vtkRenderer.h>
+#include <vtkRendererCollection.h>
+
+#include <cmath>
+
+#include "document.hpp"
+
+namespace brachiate::editor {
+
+Viewport::Viewport(Document* doc, QWidget* parent) : QVTKOpenGLNativeWidget(parent), doc_(doc) {
+  vtkNew<vtkGenericOpenGLRenderWindow> window;
+  setRenderWindow(window);
+  connect(doc_, &Document::changed, this, [this] { rebuild(); });
+  rebuild();
+}
+
+Viewport::~Viewport() = default;
+
+void Viewport::rebuild() {
+  // Keep the artist's camera across edits.
+  vtkNew<vtkCamera> kept;
+  const bool keep = renderer_ && camera_set_;
+  if (keep) kept->DeepCopy(renderer_->GetActiveCamera());
+  if (renderer_) renderWindow()->RemoveRenderer(renderer_);
+  renderer_ = nullptr;
+  view_.reset();
+  const Scene& s = doc_->scene();
+  if (s.index_of(s.start) < 0) {
+    renderWindow()->Render();
+    return;
+  }
+  view::ViewOptions o;
+  o.own_window = false;
+  o.reach_edges = reach_edges_;
+  o.camera = camera_;
+  o.width = std::max(16, width());
+  o.height = std::max(16, height());
+  std::optional<Path> path;
+  if (doc_->plan().ok()) path = doc_->plan().path;
+  view_ = std::make_unique<view::SceneView>(s, path, doc_->has_animation() ? &doc_->animation() : nullptr, o);
+  renderer_ = view::renderer_of(*view_);
+  renderWindow()->AddRenderer(renderer_);
+  if (keep) renderer_->GetActiveCamera()->DeepCopy(kept);
+  camera_set_ = true;
+  view_->set_time(time_);
+  view_->set_selection(selected_);
+  if (!doc_->plan().ok() && s.index_of(doc_->plan().no_path.closest_reachable) >= 0)
+    view_->set_gap(std::make_pair(s.handhold(doc_->plan().no_path.closest_reachable).position, s.handhold(s.goal).position));
+  renderWindow()->Render();
+  update();
+}
+
+void Viewport::set_time(double t) {
+  time_ = t;
+  if (view_) {
+    view_->set_time(t);
+    renderWindow()->Render();
+    update();
+  }
+}
+
+void Viewport::set_camera(view::Camera c) {
+  camera_ = c;
+  if (view_) {
+    view_->set_camera(c);
+    renderWindow()->Render();
+    update();
+  }
+}
+
+void Viewport::set_reach_edges(bool on) {
+  reach_edges_ = on;
+  rebuild();
+}
+
+void Viewport::set_snap(double grid) { snap_ = grid; }
+
+void Viewport::select(HandholdId id) {
+  selected_ = id;
+  if (view_) {
+    view_->set_selection(id);
+    renderWindow()->Render();
+    update();
+  }
+  emit selection_changed(id);
+}
+
+QPoint Viewport::screen_position(HandholdId id) {
+  const Scene& s = doc_->scene();
+  if (!renderer_ || s.index_of(id) < 0) return {-1, -1};
+  const Vec3 p = s.handhold(id).position;
+  renderer_->SetWorldPoint(p.x, p.y, p.z, 1.0);
+  renderer_->WorldToDisplay();
+  double d[3];
+  renderer_->GetDisplayPoint(d);
+  const double ratio = devicePixelRatioF();
+  return {static_cast<int>(std::lround(d[0] / ratio)), static_cast<int>(std::lround(height() - d[1] / ratio))};
+}
+
+HandholdId Viewport::pick(const QPoint& p, double radius) {
+  HandholdId best = -1;
+  double best_d = radius;
+  for (const Handhold& h : doc_->scene().handholds) {
+    const QPoint q = screen_position(h.id);
+    const double d = std::hypot(q.x() - p.x(), q.y() - p.y());
+    if (d < best_d) best_d = d, best = h.id;
+  }
+  return best;
+}
+
+Vec3 Viewport::world_at(const QPoint& p, const Vec3& depth_of) {
+  // The point under the cursor at the depth of `depth_of`: dragging moves in the view plane.
+  renderer_->SetWorldPoint(depth_of.x, depth_of.y, depth_of.z, 1.0);
+  renderer_->WorldToDisplay();
+  double d[3];
+  renderer_->GetDisplayPoint(d);
+  const double ratio = devicePixelRatioF();
+  renderer_->SetDisplayPoint(p.x() * ratio, (height() - p.y()) * ratio, d[2]);
+  renderer_->DisplayToWorld();
+  double w[4];
+  renderer_->GetWorldPoint(w);
+  Vec3 out{w[0] / w[3], w[1] / w[3], w[2] / w[3]};
+  if (snap_ > 0)
+    for (int k = 0; k < 3; ++k) out[k] = std::round(out[k] / snap_) * snap_;
+  return out;
+}
+
+void Viewport::mousePressEvent(QMouseEvent* e) {
+  if (e->button() == Qt::LeftButton && renderer_) {
+    if (e->modifiers() & Qt::ControlModifier) {
+      // Ctrl-click adds a handhold at the depth of the selected one (or the scene's focal point).
+      double f[3];
+      renderer_->GetActiveCamera()->GetFocalPoint(f);
+      Vec3 depth{f[0], f[1], f[2]};
+      if (doc_->scene().index_of(selected_) >= 0) depth = doc_->scene().handhold(selected_).position;
+      select(doc_->add_handhold(world_at(e->pos(), depth)));
+      return;
+    }
+    const HandholdId hit = pick(e->pos());
+    if (hit >= 0) {
+      select(hit);
+      dragging_ = true;
+      ++gesture_;
+      return;
+    }
+  }
+  QVTKOpenGLNativeWidget::mousePressEvent(e);
+}
+
+void Viewport::mouseMoveEvent(QMouseEvent* e) {
+  if (dragging_ && doc_->scene().index_of(selected_) >= 0) {
+    doc_->move_handhold(selected_, world_at(e->pos(), doc_->scene().handhold(selected_).position), gesture_);
+    return;
+  }
+  QVTKOpenGLNativeWidget::mouseMoveEvent(e);
+}
+
+void Viewport::mouseReleaseEvent(QMouseEvent* e) {
+  if (dragging_) {
+    dragging_ = false;
+    return;
+  }
+  QVTKOpenGLNativeWidget::mouseReleaseEvent(e);
+}
+
+}  // namespace brachiate::editor

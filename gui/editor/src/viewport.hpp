@@ -1,0 +1,55 @@
+#pragma once
+// The 3D viewport: the view library's scene in a Qt widget, with handhold picking and dragging.
+#include <QVTKOpenGLNativeWidget.h>
+#include <brachiate/view.hpp>
+
+#include <memory>
+
+class vtkGenericOpenGLRenderWindow;
+class vtkRenderer;
+
+namespace brachiate::editor {
+
+class Document;
+
+class Viewport : public QVTKOpenGLNativeWidget {
+  Q_OBJECT
+ public:
+  explicit Viewport(Document* doc, QWidget* parent = nullptr);
+  ~Viewport() override;
+
+  void set_time(double t);
+  void set_camera(view::Camera c);
+  void set_reach_edges(bool on);
+  void set_snap(double grid);  // 0: off
+  void select(HandholdId id);
+  HandholdId selected() const { return selected_; }
+  // Where a handhold appears in the widget, in Qt pixels (for picking and for the tests).
+  QPoint screen_position(HandholdId id);
+  HandholdId pick(const QPoint& p, double radius_px = 12.0);
+
+ signals:
+  void selection_changed(HandholdId id);
+
+ protected:
+  void mousePressEvent(QMouseEvent* e) override;
+  void mouseMoveEvent(QMouseEvent* e) override;
+  void mouseReleaseEvent(QMouseEvent* e) override;
+
+ private:
+  void rebuild();
+  Vec3 world_at(const QPoint& p, const Vec3& depth_of);
+  Document* doc_;
+  std::unique_ptr<view::SceneView> view_;
+  vtkRenderer* renderer_ = nullptr;
+  view::Camera camera_ = view::Camera::FrameAll;
+  bool camera_set_ = false;
+  bool reach_edges_ = false;
+  double snap_ = 0.0;
+  double time_ = 0.0;
+  HandholdId selected_ = -1;
+  bool dragging_ = false;
+  int gesture_ = 0;
+};
+
+}  // namespace brachiate::editor

@@ -1,0 +1,192 @@
+// The editor driven through its real widgets with QTest, under xvfb-run.
+#include <QAction>
+#include <QApplication>
+#include <QDoubleSpinBox>
+#include <QMouseEvent>
+#include <QScreen>
+#include <QStatusBar>
+#include <cstring>
+#include <QSurfaceFormat>
+#include <QTableWidget>
+#include <QTemporaryDir>
+#include <QVTKOpenGLNativeWidget.h>
+#include <QtTest/QtTest>
+#include <brachiate/view.hpp>
+
+#include "main_window.hpp"
+#include "viewport.hpp"
+
+using namespace brachiate;
+using brachiate::editor::MainWindow;
+
+namespace {
+
+const QString kDefault = QString(BRACHIATE_SOURCE_DIR) + "/examples/scenes/default.json";
+
+void send_mouse(QWidget* w, QEvent::Type type, QPoint p, Qt::MouseButton button, Qt::MouseButtons buttons) {
+  QMouseEvent e(type, p, w->mapToGlobal(p), button, buttons, Qt::NoModifier);
+  QApplication::sendEvent(w, &e);
+}
+
+HandholdId middle_of_path(MainWindow& w) {
+  const Path& p = *w.document()->plan().path;
+  return p.handholds[p.handholds.size() / 2];
+}
+
+}  // namespace
+
+class EditorTest : public QObject {
+  Q_OBJECT
+ private slots:
+  void initTestCase() { qputenv("BRACHIATE_NO_DIALOGS", "1"); }
+
+  void drag_a_handhold_then_undo_and_redo() {
+    QTemporaryDir tmp;
+    qputenv("BRACHIATE_RECOVERY_FILE", (tmp.path() + "/rec.json").toUtf8());
+    MainWindow w;
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    QVERIFY(w.open_file(kDefault));
+    QTest::qWait(200);
+    const HandholdId id = middle_of_path(w);
+    const Vec3 before = w.document()->scene().handhold(id).position;
+    auto* vp = w.viewport();
+    const QPoint at = vp->screen_position(id);
+    QCOMPARE(vp->pick(at), id);
+    send_mouse(vp, QEvent::MouseButtonPress, at, Qt::LeftButton, Qt::LeftButton);
+    for (int i = 1; i <= 5; ++i) send_mouse(vp, QEvent::MouseMove, at + QPoint(8 * i, -6 * i), Qt::NoButton, Qt::LeftButton);
+    send_mouse(vp, QEvent::MouseButtonRelease, at + QPoint(40, -30), Qt::LeftButton, Qt::NoButton);
+    const Vec3 dragged = w.document()->scene().handhold(id).position;
+    QVERIFY(glm::length(dragged - before) > 0.05);
+    QCOMPARE(vp->selected(), id);
+    QVERIFY(w.document()->modified());
+    // The five moves of one drag undo as one step.
+    w.action("undo")->trigger();
+    QVERIFY(glm::length(w.document()->scene().handhold(id).position - before) < 1e-12);
+    QVERIFY(!w.document()->modified());
+    w.action("redo")->trigger();
+    QVERIFY(glm::length(w.document()->scene().handhold(id).position - dragged) < 1e-12);
+    // The inspector moves it too, and re-plans at once.
+    QDoubleSpinBox* z = w.coordinate(2);
+    QVERIFY(std::abs(z->value() - dragged.z) < 1e-3);  // shown to the millimetre
+    z->setValue(dragged.z + 0.25);
+    emit z->editingFinished();
+    QVERIFY(std::abs(w.document()->scene().handhold(id).position.z - (dragged.z + 0.25)) < 1e-3);
+    QVERIFY(w.document()->plan().ok());
+    w.action("undo")->trigger();
+    QVERIFY(std::abs(w.document()->scene().handhold(id).position.z - dragged.z) < 1e-12);
+  }
+
+  void a_swing_weight_changes_that_swing_only() {
+    MainWindow w;
+    w.show();
+    QVERIFY(w.open_file(kDefault));
+    const Animation before = w.document()->animation();
+    QTableWidget* t = w.swings_table();
+    QCOMPARE(t->rowCount(), static_cast<int>(before.swings.size()));
+    auto* spin = qobject_cast<QDoubleSpinBox*>(t->cellWidget(5, 5));
+    QVERIFY(spin);
+    spin->setValue(1.0);
+    emit spin->editingFinished();
+    const Animation& after = w.document()->animation();
+    QCOMPARE(w.document()->weight(5), 1.0);
+    QCOMPARE(w.document()->weight(4), 0.0);
+    const auto first = static_cast<std::size_t>(std::ceil(before.swings[5].start_time * before.fps - 1e-9));
+    for (std::size_t f = 0; f < first; ++f) QVERIFY(after.frames[f].position == before.frames[f].position);
+    QVERIFY(after.swings[5].solver == "blend");
+    QVERIFY(std::abs(after.swings[5].duration - before.swings[5].duration) > 1e-6);
+    for (std::size_t i = 0; i < 5; ++i) QCOMPARE(after.swings[i].duration, before.swings[i].duration);
+    w.action("undo")->trigger();
+    QCOMPARE(w.document()->weight(5), 0.0);
+  }
+
+  void export_writes_a_valid_glb() {
+    QTemporaryDir tmp;
+    MainWindow w;
+    QVERIFY(w.open_file(kDefault));
+    const QString glb = tmp.path() + "/editor.glb";
+    QVERIFY(w.action("export_gltf"));
+    QVERIFY(w.export_file(glb));  // what File > Export glTF does with the chosen file
+    const QString tools = QString(BRACHIATE_SOURCE_DIR) + "/tests/tools";
+    const QString cmd = QString("BRACHIATE_NODE_MODULES='%1/node_modules' node '%1/validate_gltf.mjs' '%2' > '%3/report.json'")
+                            .arg(tools, glb, tmp.path());
+    QCOMPARE(std::system(cmd.toUtf8().constData()), 0);  // 0 errors from the Khronos validator
+    QVERIFY(!w.export_file(tmp.path() + "/editor.fbx"));  // refused with a message, nothing written
+    QVERIFY(!QFileInfo::exists(tmp.path() + "/editor.fbx"));
+  }
+
+  void a_bad_file_leaves_the_document_alone() {
+    QTemporaryDir tmp;
+    MainWindow w;
+    QVERIFY(w.open_file(kDefault));
+    QFile bad(tmp.path() + "/bad.json");
+    QVERIFY(bad.open(QIODevice::WriteOnly));
+    bad.write("{\"format\": \"brachiate-scene\", \"version\": 1, \"handholds\": [");
+    bad.close();
+    const std::size_t n = w.document()->scene().handholds.size();
+    QVERIFY(!w.open_file(bad.fileName()));
+    QCOMPARE(w.document()->scene().handholds.size(), n);
+    QVERIFY(w.statusBar()->currentMessage().contains("not valid JSON"));
+  }
+
+  void crash_recovery_restores_the_edits() {
+    QTemporaryDir tmp;
+    const QString rec = tmp.path() + "/recovery.json";
+    Vec3 moved;
+    HandholdId id;
+    {
+      auto* w = new MainWindow;
+      w->set_autosave(rec, 3600);
+      QVERIFY(w->open_file(kDefault));
+      id = middle_of_path(*w);
+      moved = w->document()->scene().handhold(id).position + Vec3{0.1, 0.2, -0.1};
+      w->document()->move_handhold(id, moved);
+      w->autosave_now();
+      QVERIFY(QFileInfo::exists(rec));
+      delete w;  // no closeEvent: as if the program had crashed
+    }
+    MainWindow again;
+    again.set_autosave(rec, 3600);
+    QVERIFY(again.offer_recovery(false));
+    QVERIFY(glm::length(again.document()->scene().handhold(id).position - moved) < 1e-12);
+    QVERIFY(again.document()->modified());
+  }
+
+  void main_window_screenshot_matches_its_baseline() {
+    MainWindow w;
+    w.resize(1280, 800);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    QVERIFY(w.open_file(kDefault));
+    w.set_time(3.2);
+    QTest::qWait(500);
+    const QImage shot = w.screen()->grabWindow(w.winId()).toImage().convertToFormat(QImage::Format_RGB888);
+    view::Image img;
+    img.width = shot.width();
+    img.height = shot.height();
+    img.rgb.resize(static_cast<std::size_t>(img.width * img.height * 3));
+    for (int y = 0; y < img.height; ++y)
+      std::memcpy(&img.rgb[static_cast<std::size_t>(y * img.width * 3)], shot.constScanLine(y), static_cast<std::size_t>(img.width * 3));
+    const QString baseline = QString(BRACHIATE_SOURCE_DIR) + "/tests/baselines/editor_main.png";
+    if (qEnvironmentVariableIsSet("BRACHIATE_RESET_BASELINES") || !QFileInfo::exists(baseline)) {
+      const bool missing = !QFileInfo::exists(baseline);
+      img.save_png(baseline.toStdString());
+      QVERIFY2(!missing, "no baseline tests/baselines/editor_main.png: wrote the screenshot there; check and commit it");
+      return;
+    }
+    const view::Image expected = view::Image::load_png(baseline.toStdString());
+    QCOMPARE(img.width, expected.width);
+    const auto c = view::compare(img, expected);
+    if (c.error > 0.05) img.save_png((QDir::tempPath() + "/editor_main.actual.png").toStdString());
+    QVERIFY2(c.error <= 0.05, qPrintable(QString("screenshot error %1").arg(c.error)));  // loose: fonts and widgets
+  }
+};
+
+int main(int argc, char** argv) {
+  QSurfaceFormat::setDefaultFormat(QVTKOpenGLNativeWidget::defaultFormat());
+  QApplication app(argc, argv);
+  EditorTest t;
+  return QTest::qExec(&t, argc, argv);
+}
+
+#include "test_editor.moc"
