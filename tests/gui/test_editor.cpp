@@ -13,7 +13,11 @@
 #include <QtTest/QtTest>
 #include <brachiate/view.hpp>
 
+#include <QLineEdit>
+#include <QPlainTextEdit>
+
 #include "main_window.hpp"
+#include "python_console.hpp"
 #include "viewport.hpp"
 
 using namespace brachiate;
@@ -127,6 +131,25 @@ class EditorTest : public QObject {
     QVERIFY(!w.open_file(bad.fileName()));
     QCOMPARE(w.document()->scene().handholds.size(), n);
     QVERIFY(w.statusBar()->currentMessage().contains("not valid JSON"));
+  }
+
+  void a_console_script_undoes_as_one_step() {
+    MainWindow w;
+    w.show();
+    QVERIFY(w.open_file(kDefault));
+    const std::size_t n = w.document()->scene().handholds.size();
+    QLineEdit* in = w.console()->input();
+    in->setText("a = doc.add_handhold((1.0, 2.0, 5.0)); b = doc.add_handhold((2.0, 2.0, 5.0)); print(a, b, len(doc.scene))");
+    QTest::keyClick(in, Qt::Key_Return);
+    QVERIFY2(w.document()->scene().handholds.size() == n + 2, qPrintable(w.console()->output()->toPlainText()));
+    QVERIFY(w.console()->output()->toPlainText().contains(QString::number(n + 2)));
+    w.action("undo")->trigger();  // both additions, one step
+    QCOMPARE(w.document()->scene().handholds.size(), n);
+    bool ok = true;
+    const QString err = w.console()->run("doc.delete_handhold(-7)", &ok);
+    QVERIFY(!ok);
+    QVERIFY(err.contains("no handhold has id -7"));
+    QCOMPARE(w.document()->scene().handholds.size(), n);
   }
 
   void crash_recovery_restores_the_edits() {

@@ -25,6 +25,7 @@
 #include <QVBoxLayout>
 #include <brachiate/view.hpp>
 
+#include "python_console.hpp"
 #include "viewport.hpp"
 
 namespace brachiate::editor {
@@ -120,6 +121,13 @@ void MainWindow::build_menus() {
       if (!f.isEmpty()) export_file(f);
     });
   }
+  add(file, "run_script", "&Run Script...", QKeySequence("Ctrl+R"), [this] {
+    const QString f = QFileDialog::getOpenFileName(this, "Run Python script", QString(), "Python (*.py)");
+    if (f.isEmpty()) return;
+    bool ok = false;
+    const QString out = console_->run_file(f, &ok);
+    if (!out.isEmpty()) statusBar()->showMessage(out.trimmed().section('\n', -1));
+  });
   file->addSeparator();
   add(file, "quit", "&Quit", QKeySequence::Quit, [this] { close(); });
 
@@ -270,6 +278,15 @@ void MainWindow::build_docks() {
   par_dock->setWidget(pw);
   addDockWidget(Qt::RightDockWidgetArea, par_dock);
 
+  // Python console.
+  auto* py_dock = new QDockWidget("Python", this);
+  py_dock->setObjectName("python_dock");
+  console_ = new PythonConsole(this, py_dock);
+  py_dock->setWidget(console_);
+  addDockWidget(Qt::RightDockWidgetArea, py_dock);
+  tabifyDockWidget(par_dock, py_dock);
+  par_dock->raise();
+
   // Timeline.
   auto* tl_dock = new QDockWidget("Timeline", this);
   tl_dock->setObjectName("timeline_dock");
@@ -315,6 +332,7 @@ void MainWindow::build_docks() {
     if (!refreshing_ && doc_.has_animation()) set_time(v / doc_.fps());
   });
   tl_dock->setWidget(tw);
+  tw->setMaximumHeight(60);
   addDockWidget(Qt::BottomDockWidgetArea, tl_dock);
 }
 

@@ -17,6 +17,7 @@ class QMenu;
 namespace brachiate::editor {
 
 class Viewport;
+class PythonConsole;
 
 class MainWindow : public QMainWindow {
   Q_OBJECT
@@ -25,6 +26,7 @@ class MainWindow : public QMainWindow {
 
   Document* document() { return &doc_; }
   Viewport* viewport() { return viewport_; }
+  PythonConsole* console() { return console_; }
   QTableWidget* swings_table() { return swings_; }
   QDoubleSpinBox* coordinate(int axis) { return coord_[axis]; }
   QSlider* timeline() { return time_slider_; }
@@ -54,6 +56,7 @@ class MainWindow : public QMainWindow {
 
   Document doc_;
   Viewport* viewport_ = nullptr;
+  PythonConsole* console_ = nullptr;
   QTableWidget* swings_ = nullptr;
   QDoubleSpinBox* coord_[3] = {nullptr, nullptr, nullptr};
   QLabel* hold_label_ = nullptr;
