@@ -10,3 +10,11 @@ target_link_libraries(reach_graph_peers PRIVATE
   brachiate::core CGAL::CGAL nlohmann_json::nlohmann_json brachiate_warnings)
 set_target_properties(reach_graph_peers PROPERTIES
   RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
+
+# Editor responsiveness (needs the editor library; run under xvfb-run).
+if(TARGET brachiate_editor_lib)
+  add_executable(editor_drag_bench editor_drag_bench.cpp)
+  target_link_libraries(editor_drag_bench PRIVATE brachiate_editor_lib)
+  target_compile_definitions(editor_drag_bench PRIVATE BRACHIATE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  set_target_properties(editor_drag_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
+endif()

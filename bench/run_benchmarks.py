@@ -444,6 +444,15 @@ def main() -> None:
     if rend.returncode != 0:
         report.failures.append("render_bench.py failed: " + (rend.stderr.strip().splitlines() or ["?"])[-1])
     report()
+    drag_bin = args.build / "bench" / "editor_drag_bench"
+    if drag_bin.exists():
+        drag = subprocess.run(xrun[:-1] + ["-screen 0 1600x1000x24"] + [str(drag_bin)] if xrun else [str(drag_bin)],
+                              env=env, capture_output=True, text=True)
+        for line in drag.stdout.splitlines():
+            report(line)
+        if drag.returncode != 0:
+            report.failures.append("editor_drag_bench failed")
+        report()
     end_load = list(os.getloadavg())
     report("load average at the end: " + ", ".join(f"{v:.2f}" for v in end_load))
     report(f"wall time {perf_counter() - t0:.0f} s; results in {args.out}")

@@ -24,6 +24,21 @@ Viewport::Viewport(Document* doc, QWidget* parent) : QVTKOpenGLNativeWidget(pare
 Viewport::~Viewport() = default;
 
 void Viewport::rebuild() {
+  // A moved handhold only updates the view in place; anything else builds it anew.
+  if (view_ && renderer_) {
+    std::optional<Path> path;
+    if (doc_->plan().ok()) path = doc_->plan().path;
+    const Scene& s = doc_->scene();
+    if (s.index_of(s.start) >= 0 && view_->update(s, path, doc_->has_animation() ? &doc_->animation() : nullptr)) {
+      view_->set_time(time_);
+      view_->set_selection(selected_);
+      if (!doc_->plan().ok() && s.index_of(doc_->plan().no_path.closest_reachable) >= 0)
+        view_->set_gap(std::make_pair(s.handhold(doc_->plan().no_path.closest_reachable).position, s.handhold(s.goal).position));
+      renderWindow()->Render();
+      update();
+      return;
+    }
+  }
   // Keep the artist's camera across edits.
   vtkNew<vtkCamera> kept;
   const bool keep = renderer_ && camera_set_;
@@ -53,11 +68,11 @@ void Viewport::rebuild() {
   view_->set_selection(selected_);
   if (!doc_->plan().ok() && s.index_of(doc_->plan().no_path.closest_reachable) >= 0)
     view_->set_gap(std::make_pair(s.handhold(doc_->plan().no_path.closest_reachable).position, s.handhold(s.goal).position));
-  renderWindow()->Render();
   update();
 }
 
 void Viewport::set_time(double t) {
+  if (t == time_ && view_) return;  // already posed (a rebuild poses at time_): no second render
   time_ = t;
   if (view_) {
     view_->set_time(t);

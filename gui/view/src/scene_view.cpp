@@ -83,6 +83,28 @@ struct SceneView::Impl {
   std::vector<std::pair<int, vtkSmartPointer<vtkActor>>> joints;  // joint spheres
   vtkSmartPointer<vtkActor> torso, head;
   vtkSmartPointer<vtkActor> selection, gap;
+  vtkNew<vtkPolyData> cloud, path_line, path_holds;
+  vtkNew<vtkSphereSource> start_src, goal_src;
+
+  void set_markers(const Scene& s, const std::optional<Path>& path) {
+    const Vec3 a = s.handhold(s.start).position, b = s.handhold(s.goal).position;
+    start_src->SetCenter(a.x, a.y, a.z);
+    goal_src->SetCenter(b.x, b.y, b.z);
+    vtkNew<vtkPoints> pp, inner;
+    vtkNew<vtkCellArray> cells;
+    if (path && path->positions.size() >= 2) {
+      for (const Vec3& p : path->positions) pp->InsertNextPoint(p.x, p.y, p.z);
+      vtkNew<vtkPolyLine> line;
+      line->GetPointIds()->SetNumberOfIds(static_cast<vtkIdType>(path->positions.size()));
+      for (vtkIdType i = 0; i < static_cast<vtkIdType>(path->positions.size()); ++i) line->GetPointIds()->SetId(i, i);
+      cells->InsertNextCell(line);
+      for (std::size_t i = 1; i + 1 < path->positions.size(); ++i)
+        inner->InsertNextPoint(path->positions[i].x, path->positions[i].y, path->positions[i].z);
+    }
+    path_line->SetPoints(pp);
+    path_line->SetLines(cells);
+    path_holds->SetPoints(inner);
+  }
   vtkNew<vtkLineSource> gap_line;
   const Scene* scene = nullptr;
   Vec3 body{0.0};
@@ -141,50 +163,44 @@ SceneView::SceneView(const Scene& scene, std::optional<Path> path, const Animati
   lo -= Vec3{0.3, 0.3, scene.gibbon.arm_length + 0.6};
   hi += Vec3{0.3, 0.3, 0.3};
   m.bounds[0] = lo.x, m.bounds[1] = hi.x, m.bounds[2] = lo.y, m.bounds[3] = hi.y, m.bounds[4] = lo.z, m.bounds[5] = hi.z;
-  vtkNew<vtkPolyData> cloud;
-  cloud->SetPoints(pts);
+  m.cloud->SetPoints(pts);
   vtkNew<vtkSphereSource> ball;
+  const bool big = scene.handholds.size() > 2000;  // lighter spheres for large forests
   ball->SetRadius(0.045);
-  ball->SetThetaResolution(12);
-  ball->SetPhiResolution(8);
+  ball->SetThetaResolution(big ? 8 : 12);
+  ball->SetPhiResolution(big ? 6 : 8);
   vtkNew<vtkGlyph3D> glyphs;
-  glyphs->SetInputData(cloud);
+  glyphs->SetInputData(m.cloud);
   glyphs->SetSourceConnection(ball->GetOutputPort());
   glyphs->ScalingOff();
   const double wood[3] = {0.45, 0.36, 0.24};
   m.renderer->AddActor(actor_for(glyphs->GetOutputPort(), wood));
-  auto marker = [&](const Vec3& p, double r, const double rgb[3]) {
-    vtkNew<vtkSphereSource> s;
-    s->SetCenter(p.x, p.y, p.z);
-    s->SetRadius(r);
-    s->SetThetaResolution(20);
-    s->SetPhiResolution(14);
-    m.renderer->AddActor(actor_for(s->GetOutputPort(), rgb));
-  };
   const double green[3] = {0.20, 0.70, 0.25}, red[3] = {0.85, 0.22, 0.18}, amber[3] = {0.95, 0.70, 0.20};
-  marker(scene.handhold(scene.start).position, 0.09, green);
-  marker(scene.handhold(scene.goal).position, 0.09, red);
-
-  if (path && path->positions.size() >= 2) {
-    vtkNew<vtkPoints> pp;
-    for (const Vec3& p : path->positions) pp->InsertNextPoint(p.x, p.y, p.z);
-    vtkNew<vtkPolyLine> line;
-    line->GetPointIds()->SetNumberOfIds(static_cast<vtkIdType>(path->positions.size()));
-    for (vtkIdType i = 0; i < static_cast<vtkIdType>(path->positions.size()); ++i) line->GetPointIds()->SetId(i, i);
-    vtkNew<vtkCellArray> cells;
-    cells->InsertNextCell(line);
-    vtkNew<vtkPolyData> pd;
-    pd->SetPoints(pp);
-    pd->SetLines(cells);
-    vtkNew<vtkTubeFilter> tube;
-    tube->SetInputData(pd);
-    tube->SetRadius(0.018);
-    tube->SetNumberOfSides(10);
-    auto a = actor_for(tube->GetOutputPort(), amber);
-    a->GetProperty()->SetOpacity(0.8);
-    m.renderer->AddActor(a);
-    for (std::size_t i = 1; i + 1 < path->positions.size(); ++i) marker(path->positions[i], 0.06, amber);
+  for (auto* src : {m.start_src.Get(), m.goal_src.Get()}) {
+    src->SetRadius(0.09);
+    src->SetThetaResolution(20);
+    src->SetPhiResolution(14);
   }
+  m.renderer->AddActor(actor_for(m.start_src->GetOutputPort(), green));
+  m.renderer->AddActor(actor_for(m.goal_src->GetOutputPort(), red));
+  // The path: a tube through its holds, and amber spheres on them.
+  vtkNew<vtkTubeFilter> tube;
+  tube->SetInputData(m.path_line);
+  tube->SetRadius(0.018);
+  tube->SetNumberOfSides(10);
+  auto path_actor = actor_for(tube->GetOutputPort(), amber);
+  path_actor->GetProperty()->SetOpacity(0.8);
+  m.renderer->AddActor(path_actor);
+  vtkNew<vtkSphereSource> amber_ball;
+  amber_ball->SetRadius(0.06);
+  amber_ball->SetThetaResolution(16);
+  amber_ball->SetPhiResolution(10);
+  vtkNew<vtkGlyph3D> path_glyphs;
+  path_glyphs->SetInputData(m.path_holds);
+  path_glyphs->SetSourceConnection(amber_ball->GetOutputPort());
+  path_glyphs->ScalingOff();
+  m.renderer->AddActor(actor_for(path_glyphs->GetOutputPort(), amber));
+  m.set_markers(scene, path);
 
   if (options.reach_edges) {
     const ReachGraph g(scene);
@@ -275,6 +291,24 @@ SceneView::SceneView(const Scene& scene, std::optional<Path> path, const Animati
 SceneView::~SceneView() = default;
 
 vtkRenderer* renderer_of(SceneView& v) { return v.impl_renderer(); }
+
+bool SceneView::update(const Scene& scene, const std::optional<Path>& path, const Animation* animation) {
+  Impl& m = *impl_;
+  vtkPoints* pts = m.cloud->GetPoints();
+  if (m.options.reach_edges || !pts || pts->GetNumberOfPoints() != static_cast<vtkIdType>(scene.handholds.size()))
+    return false;  // the caller builds a new view
+  for (std::size_t i = 0; i < scene.handholds.size(); ++i) {
+    const Vec3& p = scene.handholds[i].position;
+    pts->SetPoint(static_cast<vtkIdType>(i), p.x, p.y, p.z);
+  }
+  pts->Modified();
+  m.cloud->Modified();
+  m.scene = &scene;
+  m.animation = animation;
+  m.set_markers(scene, path);
+  m.gap->VisibilityOff();
+  return true;
+}
 
 void SceneView::set_selection(HandholdId id) {
   Impl& m = *impl_;

@@ -65,6 +65,10 @@ class SceneView {
   // result drawn as a red line between two points.
   void set_selection(HandholdId id);
   void set_gap(const std::optional<std::pair<Vec3, Vec3>>& gap);
+  // Takes a scene with the same handholds, moved, and its new path and animation, without
+  // rebuilding the actors. Returns false (changing nothing) when the view must be rebuilt: a
+  // different number of handholds, or reach edges shown. The values must outlive the view.
+  bool update(const Scene& scene, const std::optional<Path>& path, const Animation* animation);
   Image render();
   const ViewOptions& options() const;
 
