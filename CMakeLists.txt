@@ -18,6 +18,10 @@ target_compile_options(brachiate_warnings INTERFACE -Wall -Wextra -Wpedantic -Ws
                                                     -Wno-sign-conversion -Wno-missing-field-initializers
                                                     $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
 
+include(GNUInstallDirs)
+set(BRACHIATE_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/brachiate CACHE PATH
+    "Where cmake --install puts brachiateConfig.cmake (relative to the prefix)")
+
 find_package(glm REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 
@@ -34,4 +38,18 @@ if(BRACHIATE_BUILD_TESTS)
 endif()
 if(BRACHIATE_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+
+# cmake --install: headers, libraries and the CMake package (component development), the Python
+# package (component python; pip install . takes only this one) and the editor (component editor).
+include(CMakePackageConfigHelpers)
+get_property(BRACHIATE_VIEW_VTK_COMPONENTS GLOBAL PROPERTY BRACHIATE_VIEW_VTK_COMPONENTS)
+configure_package_config_file(cmake/brachiateConfig.cmake.in ${PROJECT_BINARY_DIR}/brachiateConfig.cmake
+                              INSTALL_DESTINATION ${BRACHIATE_INSTALL_CMAKEDIR})
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/brachiateConfigVersion.cmake
+                                 COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/brachiateConfig.cmake ${PROJECT_BINARY_DIR}/brachiateConfigVersion.cmake
+        DESTINATION ${BRACHIATE_INSTALL_CMAKEDIR} COMPONENT development)
+if(TARGET brachiate-editor)
+  install(TARGETS brachiate-editor RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT editor)
 endif()

@@ -93,6 +93,7 @@ def _cmd_sample(args: argparse.Namespace) -> int:
         print(f"brachiate: wrote {args.out}, but {r.result.no_path.message} "
               f"(tried seeds {args.seed}..{r.seed})", file=sys.stderr)
         return EXIT_NO_PATH
+    assert r.result.path is not None
     print(f"sampled {len(scene)} handholds with seed {r.seed} ({r.attempts} attempt(s)), "
           f"path of {r.result.path.swing_count} swings; wrote {args.out} in {dt:.2f} s")
     return 0
@@ -117,6 +118,7 @@ def _cmd_plan(args: argparse.Namespace) -> int:
         print(f"brachiate: {result.no_path.message}", file=sys.stderr)
         return EXIT_NO_PATH
     path = result.path
+    assert path is not None
     print(f"path       {len(path)} handholds, {path.swing_count} swings, {path.length:.2f} m "
           f"(start {scene.start} -> goal {scene.goal}, {args.algorithm})")
     print(f"time       load {1e3 * (t1 - t0):.1f} ms, graph {1e3 * (t2 - t1):.1f} ms, "
@@ -145,6 +147,7 @@ def _path_of(scene: brachiate.Scene, args: argparse.Namespace) -> Tuple[Optional
         result = brachiate.plan_result(scene, algorithm=args.algorithm)
     if not result.ok:
         return None, result.no_path.message
+    assert result.path is not None
     return [int(i) for i in result.path.handholds], "planned"
 
 
@@ -228,7 +231,8 @@ def _cmd_render(args: argparse.Namespace) -> int:
     if not result.ok:
         print(f"brachiate: {result.no_path.message}", file=sys.stderr)
         return EXIT_NO_PATH
-    scene.path = list(result.path.handholds)
+    assert result.path is not None
+    scene.path = [int(i) for i in result.path.handholds]
     anim = brachiate.animate(scene, result.path, fps=args.fps)
     w, h = args.size
     out = args.out
@@ -377,8 +381,8 @@ def _cmd_validate(args: argparse.Namespace) -> int:
     return 0
 
 
-def _animation_options() -> argparse.ArgumentParser:
-    a = argparse.ArgumentParser(add_help=False)
+def _animation_options() -> _Parser:
+    a = _Parser(add_help=False)
     g = a.add_argument_group("animation")
     g.add_argument("--fps", type=float, default=60.0, help="frame rate, 1 to 1000 (default 60)")
     g.add_argument("--first-hand", choices=["left", "right"], default="left", help="hand of the first grasp")

@@ -19,7 +19,7 @@ from . import _core
 try:
     from . import _view
 except ImportError as e:  # built without the view library
-    _view = None
+    _view = None  # type: ignore[assignment]
     _import_error = e
 
 CAMERAS = ("frame", "follow", "side", "top", "perspective")
@@ -123,8 +123,8 @@ def _animation_png(animation) -> Optional[bytes]:
 
 def _install_repr() -> None:
     """Scenes and animations show as images in Jupyter (an animation at its middle, followed)."""
-    _core.Scene._repr_png_ = lambda self: _png_bytes(self)
-    _core.Animation._repr_png_ = _animation_png
+    setattr(_core.Scene, "_repr_png_", lambda self: _png_bytes(self))
+    setattr(_core.Animation, "_repr_png_", _animation_png)
 
 
 _install_repr()

@@ -162,7 +162,7 @@ void bind_animation(py::module_& m) {
 
   py::class_<KeyframeSolver, SwingSolver>(m, "KeyframeSolver",
                                           "Key-based brachiation: contact poses, pendulum timing, IK.")
-      .def(py::init<KeyframeSettings>(), "settings"_a = KeyframeSettings{})
+      .def(py::init<KeyframeSettings>(), py::arg_v("settings", KeyframeSettings{}, "KeyframeSettings()"))
       .def_property_readonly("settings", &KeyframeSolver::settings)
       .def("__repr__", [](const KeyframeSolver&) { return std::string("KeyframeSolver()"); });
 

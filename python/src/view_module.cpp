@@ -45,6 +45,11 @@ view::Image from_array(py::array_t<std::uint8_t, py::array::c_style | py::array:
 PYBIND11_MODULE(_view, m) {
   py::module_::import("brachiate._core");  // the error classes and the core types
   m.doc() = "brachiate view: offscreen VTK rendering of scenes and animations";
+  py::class_<view::Image>(m, "Image")
+      .def_property_readonly("array", [](const view::Image& i) { return to_array(i); })
+      .def("save_png", &view::Image::save_png, "path"_a)
+      .def_readonly("width", &view::Image::width)
+      .def_readonly("height", &view::Image::height);
   m.def(
       "render",
       [](const Scene& scene, const Animation* animation, double time, int width, int height, const std::string& camera,
@@ -55,11 +60,6 @@ PYBIND11_MODULE(_view, m) {
       },
       "scene"_a, "animation"_a = nullptr, "time"_a = 0.0, "width"_a = 640, "height"_a = 360, "camera"_a = "frame",
       "reach_edges"_a = false);
-  py::class_<view::Image>(m, "Image")
-      .def_property_readonly("array", [](const view::Image& i) { return to_array(i); })
-      .def("save_png", &view::Image::save_png, "path"_a)
-      .def_readonly("width", &view::Image::width)
-      .def_readonly("height", &view::Image::height);
   m.def("image_array", [](const view::Image& i) { return to_array(i); });
   m.def("load_png", [](const std::filesystem::path& p) { return to_array(view::Image::load_png(p)); }, "path"_a);
   m.def("save_png", [](py::array_t<std::uint8_t> a, const std::filesystem::path& p) { from_array(a).save_png(p); },

@@ -14,5 +14,13 @@ foreach(test_file ${BRACHIATE_PYTESTS})
   set_tests_properties(python.${name} PROPERTIES
     LABELS "python"
     TIMEOUT 600
-    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;BRACHIATE_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;BRACHIATE_SOURCE_DIR=${PROJECT_SOURCE_DIR};BRACHIATE_BINARY_DIR=${PROJECT_BINARY_DIR}")
 endforeach()
+# Installing compiles: pip install . builds the extension anew (about a minute and a half on two
+# cores), the install test builds the C++ example.
+if(TEST python.test_pip_install)
+  set_tests_properties(python.test_pip_install PROPERTIES TIMEOUT 1800 LABELS "python;install")
+endif()
+if(TEST python.test_install)
+  set_tests_properties(python.test_install PROPERTIES TIMEOUT 900 LABELS "python;install")
+endif()

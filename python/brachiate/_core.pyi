@@ -1,0 +1,635 @@
+"""
+brachiate core: scenes, handhold sampling, reach graph and path planning
+"""
+from __future__ import annotations
+import numpy
+import numpy.typing
+import os
+import typing
+__all__: list[str] = ['Animation', 'BlendSolver', 'ContactEvent', 'ContactPose', 'Error', 'GibbonParams', 'Handhold', 'InvalidArgument', 'IoError', 'JOINT_NAMES', 'JOINT_PARENTS', 'KeyframeSettings', 'KeyframeSolver', 'NoPath', 'Path', 'PendulumRun', 'PhysicsSettings', 'PhysicsSolver', 'PlanResult', 'ReachGraph', 'RegenerateResult', 'Replanner', 'Rig', 'RigPose', 'Scene', 'SceneError', 'Swing', 'SwingDiagnostics', 'SwingRecord', 'SwingSolver', 'WorldSettings', 'animate', 'contact_pose', 'export_bvh', 'export_csv', 'export_gltf', 'export_json', 'pendulum_half_period', 'physics_preset', 'plan_graph', 'plan_scene', 'run_pendulum', 'sample_scene', 'sample_until_path']
+class Error(Exception):
+    """Base of brachiate's errors."""
+class SceneError(Error, ValueError):
+    """A scene file or value that breaks the format's rules; the message names the place."""
+class IoError(Error, OSError):
+    """A file that cannot be read or written."""
+class InvalidArgument(Error, ValueError):
+    """An argument out of its range."""
+class Handhold:
+    """
+    A place the gibbon can grasp.
+    """
+    __hash__: typing.ClassVar[None]  # type: ignore[assignment]
+    branch: int | None
+    id: int
+    def __eq__(self, other: object) -> bool:
+        ...
+    def __init__(self, id: int, position: tuple[float, float, float], radius: float = 0.03, branch: int | None = None) -> None:
+        ...
+    def __repr__(self) -> str:
+        ...
+    @property
+    def position(self) -> tuple[float, float, float]:
+        """
+        metres, Z up
+        """
+    @position.setter
+    def position(self, arg0: tuple[float, float, float]) -> None:
+        ...
+    @property
+    def radius(self) -> float:
+        """
+        branch radius at the hold, metres
+        """
+    @radius.setter
+    def radius(self, arg0: float) -> None:
+        ...
+class GibbonParams:
+    """
+    Gibbon measurements; defaults are Hylobates lar (docs/parameters.md).
+    """
+    __hash__: typing.ClassVar[None]  # type: ignore[assignment]
+    forearm_length: float
+    leg_length: float
+    shoulder_width: float
+    torso_length: float
+    upper_arm_length: float
+    def __eq__(self, other: object) -> bool:
+        ...
+    def __init__(self, mass: float = 5.5, arm_length: float = 0.75, upper_arm_length: float = 0.26, forearm_length: float = 0.28, shoulder_width: float = 0.16, torso_length: float = 0.3, leg_length: float = 0.36) -> None:
+        ...
+    def __repr__(self) -> str:
+        ...
+    @property
+    def arm_length(self) -> float:
+        """
+        body centre to hand, m
+        """
+    @arm_length.setter
+    def arm_length(self, arg0: float) -> None:
+        ...
+    @property
+    def mass(self) -> float:
+        """
+        kg
+        """
+    @mass.setter
+    def mass(self, arg0: float) -> None:
+        ...
+class WorldSettings:
+    def __init__(self) -> None:
+        ...
+    @property
+    def bounds(self) -> typing.Any:
+        """
+        (min, max) of the sampled volume, or None
+        """
+    @bounds.setter
+    def bounds(self, arg1: tuple[tuple[float, float, float], tuple[float, float, float]] | None) -> None:
+        ...
+    @property
+    def gravity(self) -> tuple[float, float, float]:
+        """
+        m/s^2, Z up
+        """
+    @gravity.setter
+    def gravity(self, arg0: tuple[float, float, float]) -> None:
+        ...
+class Scene:
+    """
+    Handholds, start and goal, the gibbon and the world.
+    """
+    __hash__: typing.ClassVar[None]  # type: ignore[assignment]
+    gibbon: GibbonParams
+    goal: int
+    start: int
+    world: WorldSettings
+    @staticmethod
+    def from_arrays(positions: numpy.typing.NDArray[numpy.float64], start: int, goal: int, ids: numpy.typing.NDArray[numpy.int64] | None = None, radius: float = 0.03, gibbon: GibbonParams | None = None) -> Scene:
+        """
+        A scene from an (n, 3) array of positions; ids default to 0..n-1.
+        """
+    @staticmethod
+    def from_json(text: str, source: str = 'scene') -> Scene:
+        ...
+    @staticmethod
+    def load(path: str | os.PathLike[str]) -> Scene:
+        """
+        Loads and validates a scene file (raises SceneError).
+        """
+    def __eq__(self, other: object) -> bool:
+        ...
+    def __init__(self) -> None:
+        ...
+    def __len__(self) -> int:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def _repr_png_(self):
+        ...
+    def add_handhold(self, position: tuple[float, float, float], id: int | None = None, radius: float = 0.03) -> int:
+        """
+        Adds a handhold; returns its id.
+        """
+    def handhold(self, id: int) -> Handhold:
+        ...
+    def move_handhold(self, id: int, position: tuple[float, float, float]) -> None:
+        ...
+    def save(self, path: str | os.PathLike[str]) -> None:
+        """
+        Validates, then writes atomically (the old file survives any failure).
+        """
+    def to_json(self) -> str:
+        ...
+    def validate(self) -> None:
+        """
+        Raises SceneError naming the first broken rule.
+        """
+    @property
+    def handholds(self) -> list[Handhold]:
+        """
+        a copy; assign a list to change it
+        """
+    @handholds.setter
+    def handholds(self, arg0: list[Handhold]) -> None:
+        ...
+    @property
+    def ids(self) -> numpy.typing.NDArray[numpy.int64]:
+        ...
+    @property
+    def path(self) -> list[int] | None:
+        """
+        planned handhold ids, or None
+        """
+    @path.setter
+    def path(self, arg0: list[int] | None) -> None:
+        ...
+    @property
+    def positions(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        (n, 3) array of handhold positions
+        """
+class ReachGraph:
+    """
+    Edges between every two handholds at most max_gap apart (default two arm lengths). Edits in place: move, add, remove.
+    """
+    def __init__(self, scene: Scene, max_gap: float | None = None, cost: typing.Callable[[Handhold, Handhold], float] | None = None, min_cost_per_metre: float = 1.0) -> None:
+        """
+        cost(a, b) -> float replaces the distance cost; min_cost_per_metre is a lower bound of cost / distance that keeps A* exact (0 if unknown).
+        """
+    def __len__(self) -> int:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def add(self, id: int, position: tuple[float, float, float], radius: float = 0.03) -> None:
+        ...
+    def edges(self) -> numpy.typing.NDArray[numpy.int64]:
+        """
+        (m, 2) array of id pairs, smaller id first, sorted
+        """
+    def has_edge(self, a: int, b: int) -> bool:
+        ...
+    def move(self, id: int, position: tuple[float, float, float]) -> None:
+        ...
+    def neighbours(self, id: int) -> list[int]:
+        """
+        Ids of the handholds in reach, sorted.
+        """
+    def remove(self, id: int) -> None:
+        ...
+    @property
+    def edge_count(self) -> int:
+        ...
+    @property
+    def handhold_count(self) -> int:
+        ...
+    @property
+    def handholds(self) -> list[Handhold]:
+        ...
+    @property
+    def ids(self) -> numpy.typing.NDArray[numpy.int64]:
+        ...
+    @property
+    def max_gap(self) -> float:
+        ...
+    @property
+    def positions(self) -> numpy.typing.NDArray[numpy.float64]:
+        ...
+class Path:
+    """
+    Handholds from start to goal.
+    """
+    def __len__(self) -> int:
+        ...
+    def __repr__(self) -> str:
+        ...
+    @property
+    def handholds(self) -> numpy.typing.NDArray[numpy.int64]:
+        """
+        ids, start first
+        """
+    @property
+    def length(self) -> float:
+        """
+        total cost; metres with the distance cost
+        """
+    @property
+    def positions(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        (k, 3) array
+        """
+    @property
+    def swing_count(self) -> int:
+        ...
+class NoPath:
+    """
+    Why no path exists.
+    """
+    def __repr__(self) -> str:
+        ...
+    @property
+    def closest_reachable(self) -> int:
+        ...
+    @property
+    def gap(self) -> float:
+        ...
+    @property
+    def goal(self) -> int:
+        ...
+    @property
+    def max_gap(self) -> float:
+        ...
+    @property
+    def message(self) -> str:
+        ...
+    @property
+    def reachable_count(self) -> int:
+        ...
+    @property
+    def start(self) -> int:
+        ...
+class PlanResult:
+    @property
+    def expanded(self) -> int:
+        """
+        handholds the search settled
+        """
+    @property
+    def no_path(self) -> NoPath:
+        """
+        diagnostics when path is None
+        """
+    @property
+    def ok(self) -> bool:
+        ...
+    @property
+    def path(self) -> Path | None:
+        """
+        the Path, or None
+        """
+class RegenerateResult:
+    @property
+    def attempts(self) -> int:
+        ...
+    @property
+    def ok(self) -> bool:
+        ...
+    @property
+    def result(self) -> PlanResult:
+        ...
+    @property
+    def scene(self) -> Scene:
+        ...
+    @property
+    def seed(self) -> int:
+        """
+        the seed that gave the scene
+        """
+class Replanner:
+    """
+    Exact re-planning while one handhold is dragged: call plan(graph) once, then replan(graph, id) after each graph.move(id, ...).
+    """
+    def __init__(self, start: int, goal: int) -> None:
+        ...
+    def plan(self, graph: ReachGraph) -> PlanResult:
+        """
+        Full search; caches the distances from start and goal.
+        """
+    def replan(self, graph: ReachGraph, changed: int) -> PlanResult:
+        """
+        After an edit of `changed`; a full search when anything else changed.
+        """
+    @property
+    def last_expanded(self) -> int:
+        ...
+    @property
+    def last_was_fast(self) -> bool:
+        ...
+class Rig:
+    """
+    The gibbon rig built from GibbonParams (T-pose rest, Z up).
+    """
+    def __init__(self, gibbon: GibbonParams = ...) -> None:
+        ...
+    def __repr__(self) -> str:
+        ...
+    @property
+    def clavicle_length(self) -> float:
+        ...
+    @property
+    def params(self) -> GibbonParams:
+        ...
+    @property
+    def rest_offsets(self) -> numpy.typing.NDArray[numpy.float64]:
+        ...
+    @property
+    def rest_positions(self) -> numpy.typing.NDArray[numpy.float64]:
+        ...
+class RigPose:
+    """
+    Joint positions (joints x 3) and rotations (joints x 4, x y z w).
+    """
+    def joint(self, name: str) -> tuple[float, float, float]:
+        ...
+    @property
+    def body(self) -> tuple[float, float, float]:
+        ...
+    @property
+    def contact(self) -> tuple:
+        """
+        (left, right): hand on a hold
+        """
+    @property
+    def holds(self) -> tuple:
+        ...
+    @property
+    def positions(self) -> numpy.typing.NDArray[numpy.float64]:
+        ...
+    @property
+    def rotations(self) -> numpy.typing.NDArray[numpy.float64]:
+        ...
+class ContactPose:
+    @property
+    def angle(self) -> float:
+        ...
+    @property
+    def axis(self) -> tuple[float, float, float]:
+        ...
+    @property
+    def body(self) -> tuple[float, float, float]:
+        ...
+    @property
+    def vertical(self) -> bool:
+        ...
+class Swing:
+    weight: float
+    @property
+    def from_hold(self) -> int:
+        ...
+    @property
+    def index(self) -> int:
+        ...
+    @property
+    def leading(self) -> str:
+        ...
+    @property
+    def to_hold(self) -> int:
+        ...
+class SwingDiagnostics:
+    @property
+    def energy_end(self) -> float:
+        ...
+    @property
+    def energy_start(self) -> float:
+        ...
+    @property
+    def loop_arounds(self) -> int:
+        ...
+    @property
+    def max_constraint_error(self) -> float:
+        ...
+    @property
+    def message(self) -> str:
+        ...
+    @property
+    def reached(self) -> bool:
+        ...
+    @property
+    def retries(self) -> int:
+        ...
+class SwingRecord:
+    def __repr__(self) -> str:
+        ...
+    @property
+    def diagnostics(self) -> SwingDiagnostics:
+        ...
+    @property
+    def duration(self) -> float:
+        ...
+    @property
+    def solver(self) -> str:
+        ...
+    @property
+    def start_time(self) -> float:
+        ...
+    @property
+    def swing(self) -> Swing:
+        ...
+class ContactEvent:
+    def __repr__(self) -> str:
+        ...
+    @property
+    def frame(self) -> int:
+        ...
+    @property
+    def hand(self) -> str:
+        ...
+    @property
+    def hold(self) -> int:
+        ...
+    @property
+    def kind(self) -> str:
+        ...
+    @property
+    def swing(self) -> int:
+        ...
+    @property
+    def time(self) -> float:
+        ...
+class SwingSolver:
+    """
+    The interface both solvers implement.
+    """
+    @property
+    def name(self) -> str:
+        ...
+class KeyframeSettings:
+    arm_mass_fraction: float
+    lateral_corrective: float
+    def __init__(self, lateral_corrective: float = 1.0, arm_mass_fraction: float = 0.08) -> None:
+        ...
+class KeyframeSolver(SwingSolver):
+    """
+    Key-based brachiation: contact poses, pendulum timing, IK.
+    """
+    def __init__(self, settings: KeyframeSettings = ...) -> None:
+        ...
+    def __repr__(self) -> str:
+        ...
+    @property
+    def settings(self) -> KeyframeSettings:
+        ...
+class PhysicsSettings:
+    """
+    Character settings of the physics solver.
+    """
+    arm_extension_time: float
+    arrival_speed: float
+    bias: float
+    body_spring: float
+    capture_radius: float
+    controls: bool
+    grasp_time: float
+    hand_damping: float
+    hand_mass_fraction: float
+    hand_spring: float
+    lateral_damping: float
+    max_retries: int
+    near_radius: float
+    retry_energy: float
+    time_step: float
+    def __init__(self) -> None:
+        ...
+class PhysicsSolver(SwingSolver):
+    """
+    Physics-based brachiation: a RATTLE-integrated double pendulum with springs.
+    """
+    def __init__(self, settings: typing.Any = None) -> None:
+        """
+        PhysicsSettings or a preset name
+        """
+    def __repr__(self) -> str:
+        ...
+    @property
+    def settings(self) -> PhysicsSettings:
+        ...
+class BlendSolver(SwingSolver):
+    """
+    Per-swing blend of KeyframeSolver (weight 0) and PhysicsSolver (weight 1).
+    """
+    def __init__(self, keyframe: KeyframeSolver = ..., physics: PhysicsSolver = ...) -> None:
+        ...
+    def __repr__(self) -> str:
+        ...
+class PendulumRun:
+    @property
+    def angle(self) -> numpy.typing.NDArray[numpy.float64]:
+        ...
+    @property
+    def energy(self) -> numpy.typing.NDArray[numpy.float64]:
+        ...
+    @property
+    def period(self) -> float:
+        ...
+    @property
+    def time(self) -> numpy.typing.NDArray[numpy.float64]:
+        ...
+class Animation:
+    """
+    Frames at a fixed rate, contact events and per-swing records.
+    """
+    @staticmethod
+    def _repr_png_(animation) -> bytes | None:
+        ...
+    def __len__(self) -> int:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def frame(self, index: int) -> RigPose:
+        ...
+    def sample(self, time: float) -> RigPose:
+        """
+        The pose at any time (interpolated between frames).
+        """
+    @property
+    def complete(self) -> bool:
+        """
+        every swing reached its hold
+        """
+    @property
+    def end_time(self) -> float:
+        ...
+    @property
+    def events(self) -> list[ContactEvent]:
+        ...
+    @property
+    def fps(self) -> float:
+        ...
+    @property
+    def frame_count(self) -> int:
+        ...
+    @property
+    def positions(self) -> numpy.ndarray:
+        """
+        frames x joints x 3, metres, Z up; a read-only view (no copy)
+        """
+    @property
+    def rig(self) -> Rig:
+        ...
+    @property
+    def swings(self) -> list[SwingRecord]:
+        ...
+    @property
+    def times(self) -> numpy.typing.NDArray[numpy.float64]:
+        ...
+def animate(scene: Scene, path: list[int], solver: SwingSolver | None = None, fps: float = 60.0, first_leading: str = 'left', weights: list[float] = [], default_weight: float = 0.0) -> Animation:
+    """
+    Animates a path (handhold ids) with a solver (default KeyframeSolver).
+    """
+def contact_pose(a: tuple[float, float, float], b: tuple[float, float, float], reach: float, down: tuple[float, float, float] = (0.0, 0.0, -1.0), hint: tuple[float, float, float] = (1.0, 0.0, 0.0)) -> ContactPose:
+    """
+    Body position with both arms one reach long and the span a-b as base (the paper's figure 2).
+    """
+def export_bvh(animation: Animation, path: str | os.PathLike[str]) -> None:
+    """
+    BVH: Y up, centimetres, ZXY rotations.
+    """
+def export_csv(animation: Animation, path: str | os.PathLike[str]) -> None:
+    """
+    Joint world positions per frame (Z up, metres).
+    """
+def export_gltf(animation: Animation, path: str | os.PathLike[str], scene: Scene | None = None, handholds: bool = True, path_only: bool = False, skinned: bool = True) -> None:
+    """
+    glTF 2.0: .glb (binary) or .gltf (embedded buffer), Y up; handholds from `scene` if given; skinned=False gives rigid part meshes under the joints, for viewers without skinning.
+    """
+def export_json(animation: Animation, path: str | os.PathLike[str]) -> None:
+    ...
+def pendulum_half_period(length: float, gravity: float, amplitude: float) -> float:
+    """
+    2 sqrt(L/g) K(sin(amplitude/2)), seconds.
+    """
+def physics_preset(name: str) -> PhysicsSettings:
+    """
+    "lethargic", "normal" or "vigorous".
+    """
+def plan_graph(graph: ReachGraph, start: int, goal: int, algorithm: str = 'astar') -> PlanResult:
+    """
+    Shortest path through a reach graph; returns a PlanResult.
+    """
+def plan_scene(scene: Scene, algorithm: str = 'astar', max_gap: float | None = None) -> PlanResult:
+    ...
+def run_pendulum(length: float, gravity: float, amplitude: float, seconds: float, time_step: float = 0.001) -> PendulumRun:
+    """
+    A passive rigid pendulum integrated with the physics solver's RATTLE step.
+    """
+def sample_scene(box_min: tuple[float, float, float] = (0.0, 0.0, 3.0), box_max: tuple[float, float, float] = (16.0, 5.0, 6.0), cell_size: float = 0.9, empty_probability: float = 0.0, jitter: float = 1.0, seed: int = 1, handhold_radius: float = 0.03, gibbon: GibbonParams | None = None) -> Scene:
+    """
+    Stratified sampling: one jittered handhold per cell of the box, start at box_min and goal at box_max. The same arguments give the same scene on every machine.
+    """
+def sample_until_path(box_min: tuple[float, float, float] = (0.0, 0.0, 3.0), box_max: tuple[float, float, float] = (16.0, 5.0, 6.0), cell_size: float = 0.9, empty_probability: float = 0.0, jitter: float = 1.0, seed: int = 1, gibbon: GibbonParams | None = None, max_attempts: int = 10, algorithm: str = 'astar') -> RegenerateResult:
+    """
+    Samples with seed, seed + 1, ... until a path exists (at most max_attempts scenes).
+    """
+JOINT_NAMES: tuple = ('Hips', 'Spine', 'Neck', 'Head', 'LeftShoulder', 'LeftArm', 'LeftForeArm', 'LeftHand', 'RightShoulder', 'RightArm', 'RightForeArm', 'RightHand', 'LeftUpLeg', 'LeftLeg', 'LeftFoot', 'RightUpLeg', 'RightLeg', 'RightFoot')
+JOINT_PARENTS: tuple = (-1, 0, 1, 2, 0, 4, 5, 6, 0, 8, 9, 10, 0, 12, 13, 0, 15, 16)
+__version__: str = '0.1.0'
