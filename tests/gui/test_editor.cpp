@@ -152,6 +152,30 @@ class EditorTest : public QObject {
     QCOMPARE(w.document()->scene().handholds.size(), n);
   }
 
+  void parameters_and_generation_are_undoable() {
+    MainWindow w;
+    w.show();
+    QVERIFY(w.open_file(kDefault));
+    const double before = w.document()->animation().swings[2].duration;
+    auto* arm = w.findChild<QDoubleSpinBox*>("gibbon_arm_length");
+    QVERIFY(arm);
+    arm->setValue(0.85);
+    emit arm->editingFinished();
+    QCOMPARE(w.document()->scene().gibbon.arm_length, 0.85);
+    QVERIFY(w.document()->animation().swings[2].duration > before);  // a longer pendulum swings slower
+    w.action("undo")->trigger();
+    QCOMPARE(w.document()->scene().gibbon.arm_length, 0.75);
+    SamplingParams p;
+    p.box = {{0, 0, 3}, {8, 3, 5}};
+    p.seed = 3;
+    const std::size_t n = w.document()->scene().handholds.size();
+    w.document()->generate(p);
+    QVERIFY(w.document()->scene().handholds.size() != n);
+    QVERIFY(w.document()->plan().ok());
+    w.action("undo")->trigger();
+    QCOMPARE(w.document()->scene().handholds.size(), n);
+  }
+
   void crash_recovery_restores_the_edits() {
     QTemporaryDir tmp;
     const QString rec = tmp.path() + "/recovery.json";

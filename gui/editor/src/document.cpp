@@ -164,6 +164,21 @@ void Document::set_start_goal(HandholdId start, HandholdId goal) {
   undo_.push(new SceneCommand(this, scene_, after, "Set start and goal"));
 }
 
+void Document::set_gibbon(const GibbonParams& g) {
+  Scene after = scene_;
+  after.gibbon = g;
+  validate(after);
+  after.path.reset();
+  undo_.push(new SceneCommand(this, scene_, after, "Change gibbon parameters"));
+}
+
+void Document::generate(const SamplingParams& p, int attempts) {
+  RegenerateResult r = sample_until_path(p, scene_.gibbon, attempts);
+  Scene after = std::move(r.scene);
+  validate(after);
+  undo_.push(new SceneCommand(this, scene_, after, QString("Generate %1 handholds (seed %2)").arg(after.handholds.size()).arg(r.seed)));
+}
+
 void Document::set_fps(double fps) { undo_.push(new SettingsCommand(this, fps_, preset_, fps, preset_)); }
 void Document::set_preset(const std::string& p) {
   physics_preset(p);  // throws for an unknown name

@@ -42,6 +42,8 @@ class Document : public QObject {
   void set_weights(const std::vector<std::size_t>& swings, double weight);
   void set_start_goal(HandholdId start, HandholdId goal);
   void set_fps(double fps);
+  void set_gibbon(const GibbonParams& g);             // validated first; throws SceneError
+  void generate(const SamplingParams& p, int attempts = 20);  // stratified sampling, undoable
   void set_preset(const std::string& preset);
 
   // Applied by the commands (not undoable by themselves).

@@ -5,6 +5,9 @@
 #include <QCheckBox>
 #include <QCloseEvent>
 #include <QComboBox>
+#include <QDialog>
+#include <QDialogButtonBox>
+#include <QSpinBox>
 #include <QDir>
 #include <QDockWidget>
 #include <QDoubleSpinBox>
@@ -86,6 +89,52 @@ void MainWindow::build_menus() {
     if (!maybe_save()) return;
     const QString f = QFileDialog::getOpenFileName(this, "Open scene", QString(), "Scenes (*.json)");
     if (!f.isEmpty()) open_file(f);
+  });
+  add(file, "generate", "&Generate Handholds...", QKeySequence("Ctrl+G"), [this] {
+    QDialog dlg(this);
+    dlg.setWindowTitle("Generate handholds (stratified sampling)");
+    auto* form = new QFormLayout(&dlg);
+    auto spin = [&](double lo, double hi, double v, double step, int dec) {
+      auto* b = new QDoubleSpinBox(&dlg);
+      b->setRange(lo, hi);
+      b->setValue(v);
+      b->setSingleStep(step);
+      b->setDecimals(dec);
+      return b;
+    };
+    QDoubleSpinBox* len = spin(1, 1000, 16, 1, 1);
+    QDoubleSpinBox* wid = spin(0.5, 1000, 5, 1, 1);
+    QDoubleSpinBox* low = spin(-100, 100, 3, 0.5, 1);
+    QDoubleSpinBox* high = spin(-100, 200, 6, 0.5, 1);
+    QDoubleSpinBox* cell = spin(0.2, 10, 0.9, 0.1, 2);
+    QDoubleSpinBox* empty = spin(0, 0.95, 0.15, 0.05, 2);
+    auto* seed = new QSpinBox(&dlg);
+    seed->setRange(1, 1 << 30);
+    form->addRow("length (x), m", len);
+    form->addRow("width (y), m", wid);
+    form->addRow("lowest hold (z), m", low);
+    form->addRow("highest hold (z), m", high);
+    form->addRow("cell size, m", cell);
+    form->addRow("empty-cell probability", empty);
+    form->addRow("seed", seed);
+    auto* buttons = new QDialogButtonBox(QDialogButtonBox::Ok | QDialogButtonBox::Cancel, &dlg);
+    form->addRow(buttons);
+    connect(buttons, &QDialogButtonBox::accepted, &dlg, &QDialog::accept);
+    connect(buttons, &QDialogButtonBox::rejected, &dlg, &QDialog::reject);
+    if (dlg.exec() != QDialog::Accepted) return;
+    SamplingParams p;
+    p.box = {{0, 0, low->value()}, {len->value(), wid->value(), high->value()}};
+    p.cell_size = cell->value();
+    p.empty_probability = empty->value();
+    p.seed = static_cast<std::uint64_t>(seed->value());
+    try {
+      QApplication::setOverrideCursor(Qt::WaitCursor);
+      doc_.generate(p);
+      QApplication::restoreOverrideCursor();
+    } catch (const std::exception& e) {
+      QApplication::restoreOverrideCursor();
+      show_error(e.what());
+    }
   });
   recent_menu_ = file->addMenu("Open &Recent");
   add_recent(QString());
@@ -202,8 +251,12 @@ void MainWindow::build_docks() {
     doc_.set_weights(rows, weight_all->value());
   });
   connect(swings_, &QTableWidget::cellClicked, this, [this](int row, int) {
-    if (doc_.has_animation() && row < static_cast<int>(doc_.animation().swings.size()))
-      set_time(doc_.animation().swings[static_cast<std::size_t>(row)].start_time);
+    // Selecting a swing frames it: the follow camera at the swing's middle.
+    if (doc_.has_animation() && row < static_cast<int>(doc_.animation().swings.size())) {
+      const SwingRecord& s = doc_.animation().swings[static_cast<std::size_t>(row)];
+      viewport_->set_camera(view::Camera::Follow);
+      set_time(s.start_time + 0.5 * s.duration);
+    }
   });
   auto* sw = new QWidget(swings_dock);
   auto* sl = new QVBoxLayout(sw);
@@ -271,6 +324,31 @@ void MainWindow::build_docks() {
   preset_box_->setCurrentText("normal");
   pf->addRow("frame rate", fps_box_);
   pf->addRow("physics character", preset_box_);
+  auto gibbon_spin = [&](const char* name, double lo, double hi, double step, double GibbonParams::*field) {
+    auto* b = new QDoubleSpinBox(pw);
+    b->setObjectName(QString("gibbon_") + name);
+    b->setRange(lo, hi);
+    b->setSingleStep(step);
+    b->setDecimals(3);
+    pf->addRow(QString(name).replace('_', ' '), b);
+    connect(b, &QDoubleSpinBox::editingFinished, this, [this, b, field] {
+      if (refreshing_) return;
+      GibbonParams g = doc_.scene().gibbon;
+      if (std::abs(g.*field - b->value()) < 1e-12) return;
+      g.*field = b->value();
+      try {
+        doc_.set_gibbon(g);
+      } catch (const std::exception& e) {
+        show_error(e.what());
+        refresh();
+      }
+    });
+    gibbon_boxes_.emplace_back(b, field);
+  };
+  gibbon_spin("arm_length", 0.3, 2.0, 0.01, &GibbonParams::arm_length);
+  gibbon_spin("upper_arm_length", 0.1, 1.0, 0.01, &GibbonParams::upper_arm_length);
+  gibbon_spin("forearm_length", 0.1, 1.0, 0.01, &GibbonParams::forearm_length);
+  gibbon_spin("mass", 1.0, 50.0, 0.1, &GibbonParams::mass);
   connect(fps_box_, QOverload<int>::of(&QComboBox::activated), this,
           [this](int) { doc_.set_fps(fps_box_->currentData().toDouble()); });
   connect(preset_box_, QOverload<int>::of(&QComboBox::activated), this,
@@ -380,6 +458,7 @@ void MainWindow::refresh() {
   }
   if (doc_.has_animation()) time_slider_->setRange(0, static_cast<int>(a.frame_count() - 1));
   fps_box_->setCurrentText(QString::number(static_cast<int>(doc_.fps())));
+  for (auto& [box, field] : gibbon_boxes_) box->setValue(doc_.scene().gibbon.*field);
   preset_box_->setCurrentText(QString::fromStdString(doc_.preset()));
   refreshing_ = false;
   if (doc_.plan().ok()) {

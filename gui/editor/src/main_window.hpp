@@ -2,6 +2,7 @@
 // The brachiate editor's main window: the viewport in the centre, docks around it.
 #include <QMainWindow>
 #include <QTimer>
+#include <vector>
 
 #include "document.hpp"
 
@@ -67,6 +68,7 @@ class MainWindow : public QMainWindow {
   QComboBox* speed_ = nullptr;
   QComboBox* fps_box_ = nullptr;
   QComboBox* preset_box_ = nullptr;
+  std::vector<std::pair<QDoubleSpinBox*, double GibbonParams::*>> gibbon_boxes_;
   QMenu* recent_menu_ = nullptr;
   QTimer play_timer_, autosave_timer_;
   QString autosave_file_;
