@@ -1,5 +1,6 @@
 find_package(Qt5 5.15 REQUIRED COMPONENTS Widgets Test)
-find_package(VTK 9.1 REQUIRED COMPONENTS GUISupportQt RenderingOpenGL2 RenderingCore InteractionStyle CommonCore)
+find_package(VTK 9.1 REQUIRED COMPONENTS GUISupportQt RenderingOpenGL2 RenderingCore InteractionStyle CommonCore
+  ChartsCore ViewsContext2D RenderingContextOpenGL2 CommonDataModel)
 set(CMAKE_AUTOMOC ON)
 # The Python console embeds the interpreter of the project's environment.
 find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Embed)
@@ -13,6 +14,7 @@ add_library(brachiate_editor_lib STATIC
   src/viewport.cpp
   src/main_window.cpp
   src/python_console.cpp
+  src/plots.cpp
 )
 target_include_directories(brachiate_editor_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src PRIVATE ${PROJECT_SOURCE_DIR}/python/src)
 target_link_libraries(brachiate_editor_lib PUBLIC brachiate::view brachiate::core Qt5::Widgets ${VTK_LIBRARIES}

@@ -17,6 +17,7 @@
 #include <QPlainTextEdit>
 
 #include "main_window.hpp"
+#include "plots.hpp"
 #include "python_console.hpp"
 #include "viewport.hpp"
 
@@ -150,6 +151,21 @@ class EditorTest : public QObject {
     QVERIFY(!ok);
     QVERIFY(err.contains("no handhold has id -7"));
     QCOMPARE(w.document()->scene().handholds.size(), n);
+  }
+
+  void plots_follow_the_animation_and_the_time() {
+    MainWindow w;
+    w.show();
+    QVERIFY(w.open_file(kDefault));
+    const Animation& a = w.document()->animation();
+    QCOMPARE(w.plots()->series(0).size(), a.frame_count());
+    // Body height is plotted as the body's z; energy as a height is never below it.
+    for (std::size_t f = 0; f < a.frame_count(); f += 17) {
+      QVERIFY(std::abs(w.plots()->series(1)[f] - a.frames[f].body().z) < 1e-9);
+      QVERIFY(w.plots()->series(3)[f] >= w.plots()->series(1)[f] - 1e-12);
+    }
+    w.set_time(2.5);
+    QCOMPARE(w.plots()->cursor(), 2.5);
   }
 
   void parameters_and_generation_are_undoable() {

@@ -28,6 +28,7 @@
 #include <QVBoxLayout>
 #include <brachiate/view.hpp>
 
+#include "plots.hpp"
 #include "python_console.hpp"
 #include "viewport.hpp"
 
@@ -365,6 +366,16 @@ void MainWindow::build_docks() {
   tabifyDockWidget(par_dock, py_dock);
   par_dock->raise();
 
+  // Plots.
+  auto* plot_dock = new QDockWidget("Plots", this);
+  plot_dock->setObjectName("plots_dock");
+  plots_ = new Plots(&doc_, plot_dock);
+  plots_->setMinimumHeight(160);
+  plot_dock->setWidget(plots_);
+  addDockWidget(Qt::RightDockWidgetArea, plot_dock);
+  tabifyDockWidget(py_dock, plot_dock);
+  par_dock->raise();
+
   // Timeline.
   auto* tl_dock = new QDockWidget("Timeline", this);
   tl_dock->setObjectName("timeline_dock");
@@ -417,6 +428,7 @@ void MainWindow::build_docks() {
 void MainWindow::set_time(double t) {
   time_ = std::max(0.0, t);
   viewport_->set_time(time_);
+  if (plots_) plots_->set_time(time_);
   refreshing_ = true;
   if (doc_.has_animation()) time_slider_->setValue(static_cast<int>(std::lround(time_ * doc_.fps())));
   refreshing_ = false;

@@ -19,6 +19,7 @@ namespace brachiate::editor {
 
 class Viewport;
 class PythonConsole;
+class Plots;
 
 class MainWindow : public QMainWindow {
   Q_OBJECT
@@ -28,6 +29,7 @@ class MainWindow : public QMainWindow {
   Document* document() { return &doc_; }
   Viewport* viewport() { return viewport_; }
   PythonConsole* console() { return console_; }
+  Plots* plots() { return plots_; }
   QTableWidget* swings_table() { return swings_; }
   QDoubleSpinBox* coordinate(int axis) { return coord_[axis]; }
   QSlider* timeline() { return time_slider_; }
@@ -58,6 +60,7 @@ class MainWindow : public QMainWindow {
   Document doc_;
   Viewport* viewport_ = nullptr;
   PythonConsole* console_ = nullptr;
+  Plots* plots_ = nullptr;
   QTableWidget* swings_ = nullptr;
   QDoubleSpinBox* coord_[3] = {nullptr, nullptr, nullptr};
   QLabel* hold_label_ = nullptr;

@@ -1,0 +1,38 @@
+#pragma once
+// The plots dock: body height, speed and mechanical energy (as a height, E / (m g)) over time,
+// with a cursor at the current time and the swing boundaries marked. VTK charts.
+#include <QVTKOpenGLNativeWidget.h>
+
+#include <vector>
+
+class vtkChartXY;
+class vtkContextView;
+class vtkTable;
+
+namespace brachiate::editor {
+
+class Document;
+
+class Plots : public QVTKOpenGLNativeWidget {
+  Q_OBJECT
+ public:
+  explicit Plots(Document* doc, QWidget* parent = nullptr);
+  ~Plots() override;
+  void set_time(double t);
+  // What is plotted, for the tests: per frame time, height, speed, energy height.
+  const std::vector<double>& series(int column) const { return series_[column]; }
+  double cursor() const { return cursor_; }
+
+ private:
+  void rebuild();
+  Document* doc_;
+  vtkContextView* view_;
+  vtkChartXY* chart_;
+  vtkTable* table_;
+  vtkTable* cursor_table_;
+  vtkTable* bounds_table_;
+  std::vector<double> series_[4];
+  double cursor_ = 0.0;
+};
+
+}  // namespace brachiate::editor
