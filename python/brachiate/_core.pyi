@@ -77,6 +77,9 @@ class GibbonParams:
     def mass(self, arg0: float) -> None:
         ...
 class WorldSettings:
+    """
+    Gravity (m/s^2, Z up) and the bounds of the sampled volume.
+    """
     def __init__(self) -> None:
         ...
     @property
@@ -111,7 +114,9 @@ class Scene:
         """
     @staticmethod
     def from_json(text: str, source: str = 'scene') -> Scene:
-        ...
+        """
+        Parses scene JSON; `source` names it in error messages.
+        """
     @staticmethod
     def load(path: str | os.PathLike[str]) -> Scene:
         """
@@ -132,7 +137,9 @@ class Scene:
         Adds a handhold; returns its id.
         """
     def handhold(self, id: int) -> Handhold:
-        ...
+        """
+        The handhold with this id (raises InvalidArgument if none).
+        """
     def move_handhold(self, id: int, position: tuple[float, float, float]) -> None:
         ...
     def save(self, path: str | os.PathLike[str]) -> None:
@@ -140,7 +147,9 @@ class Scene:
         Validates, then writes atomically (the old file survives any failure).
         """
     def to_json(self) -> str:
-        ...
+        """
+        The scene file's JSON text.
+        """
     def validate(self) -> None:
         """
         Raises SceneError naming the first broken rule.
@@ -269,6 +278,9 @@ class NoPath:
     def start(self) -> int:
         ...
 class PlanResult:
+    """
+    A plan that did not raise: the Path, or None and the NoPath diagnostics.
+    """
     @property
     def expanded(self) -> int:
         """
@@ -288,6 +300,9 @@ class PlanResult:
         the Path, or None
         """
 class RegenerateResult:
+    """
+    What sample_until_path found: the scene, its plan, the seed that gave it and the attempts.
+    """
     @property
     def attempts(self) -> int:
         ...
@@ -369,6 +384,9 @@ class RigPose:
     def rotations(self) -> numpy.typing.NDArray[numpy.float64]:
         ...
 class ContactPose:
+    """
+    Where the body hangs when both hands hold: the apex of the isosceles triangle of the two arms.
+    """
     @property
     def angle(self) -> float:
         ...
@@ -382,7 +400,9 @@ class ContactPose:
     def vertical(self) -> bool:
         ...
 class Swing:
-    weight: float
+    """
+    One swing of the plan: from one hold to the next, the leading (free) hand and its blend weight.
+    """
     @property
     def from_hold(self) -> int:
         ...
@@ -395,7 +415,18 @@ class Swing:
     @property
     def to_hold(self) -> int:
         ...
+    @property
+    def weight(self) -> float:
+        """
+        0 key-based, 1 physics
+        """
+    @weight.setter
+    def weight(self, arg0: float) -> None:
+        ...
 class SwingDiagnostics:
+    """
+    How a swing went: reached or not, retries, constraint error, energy, and a message when it failed.
+    """
     @property
     def energy_end(self) -> float:
         ...
@@ -407,7 +438,9 @@ class SwingDiagnostics:
         ...
     @property
     def max_constraint_error(self) -> float:
-        ...
+        """
+        metres
+        """
     @property
     def message(self) -> str:
         ...
@@ -418,6 +451,9 @@ class SwingDiagnostics:
     def retries(self) -> int:
         ...
 class SwingRecord:
+    """
+    A swing as animated: the swing, the solver that made it, its start time, duration and diagnostics.
+    """
     def __repr__(self) -> str:
         ...
     @property
@@ -425,17 +461,24 @@ class SwingRecord:
         ...
     @property
     def duration(self) -> float:
-        ...
+        """
+        seconds
+        """
     @property
     def solver(self) -> str:
         ...
     @property
     def start_time(self) -> float:
-        ...
+        """
+        seconds
+        """
     @property
     def swing(self) -> Swing:
         ...
 class ContactEvent:
+    """
+    A grasp or a release of one hand on one hold, with its time and first frame.
+    """
     def __repr__(self) -> str:
         ...
     @property
@@ -464,9 +507,26 @@ class SwingSolver:
     def name(self) -> str:
         ...
 class KeyframeSettings:
-    arm_mass_fraction: float
-    lateral_corrective: float
+    """
+    Settings of the key-based solver: the lateral corrective (1 the full sideways shift) and each arm's mass fraction.
+    """
     def __init__(self, lateral_corrective: float = 1.0, arm_mass_fraction: float = 0.08) -> None:
+        ...
+    @property
+    def arm_mass_fraction(self) -> float:
+        """
+        of the total mass, per arm
+        """
+    @arm_mass_fraction.setter
+    def arm_mass_fraction(self, arg0: float) -> None:
+        ...
+    @property
+    def lateral_corrective(self) -> float:
+        """
+        0 none, 1 the full sideways shift against the free arm
+        """
+    @lateral_corrective.setter
+    def lateral_corrective(self, arg0: float) -> None:
         ...
 class KeyframeSolver(SwingSolver):
     """
@@ -483,22 +543,127 @@ class PhysicsSettings:
     """
     Character settings of the physics solver.
     """
-    arm_extension_time: float
-    arrival_speed: float
-    bias: float
-    body_spring: float
-    capture_radius: float
-    controls: bool
-    grasp_time: float
-    hand_damping: float
-    hand_mass_fraction: float
-    hand_spring: float
-    lateral_damping: float
-    max_retries: int
-    near_radius: float
-    retry_energy: float
-    time_step: float
     def __init__(self) -> None:
+        ...
+    @property
+    def arm_extension_time(self) -> float:
+        """
+        s: the new locked arm straightens to one reach after a grasp
+        """
+    @arm_extension_time.setter
+    def arm_extension_time(self, arg0: float) -> None:
+        ...
+    @property
+    def arrival_speed(self) -> float:
+        """
+        m/s the controller aims to have left at the contact pose
+        """
+    @arrival_speed.setter
+    def arrival_speed(self, arg0: float) -> None:
+        ...
+    @property
+    def bias(self) -> float:
+        """
+        velocity bias towards the target, in g
+        """
+    @bias.setter
+    def bias(self, arg0: float) -> None:
+        ...
+    @property
+    def body_spring(self) -> float:
+        """
+        1/s^2 per kg, critically damped: holds the body at its contact pose once within near_radius
+        """
+    @body_spring.setter
+    def body_spring(self, arg0: float) -> None:
+        ...
+    @property
+    def capture_radius(self) -> float:
+        """
+        m: a grasp when the free hand is this close to the hold
+        """
+    @capture_radius.setter
+    def capture_radius(self, arg0: float) -> None:
+        ...
+    @property
+    def controls(self) -> bool:
+        """
+        False: a passive double pendulum
+        """
+    @controls.setter
+    def controls(self, arg0: bool) -> None:
+        ...
+    @property
+    def grasp_time(self) -> float:
+        """
+        s the body may wait at the contact pose for the hand
+        """
+    @grasp_time.setter
+    def grasp_time(self, arg0: float) -> None:
+        ...
+    @property
+    def hand_damping(self) -> float:
+        """
+        1/s: free hand relative to the body
+        """
+    @hand_damping.setter
+    def hand_damping(self, arg0: float) -> None:
+        ...
+    @property
+    def hand_mass_fraction(self) -> float:
+        """
+        of the total mass in each hand sphere (the arm's inertia)
+        """
+    @hand_mass_fraction.setter
+    def hand_mass_fraction(self, arg0: float) -> None:
+        ...
+    @property
+    def hand_spring(self) -> float:
+        """
+        1/s^2: pulls the free hand onto the target
+        """
+    @hand_spring.setter
+    def hand_spring(self, arg0: float) -> None:
+        ...
+    @property
+    def lateral_damping(self) -> float:
+        """
+        1/s: the velocity's part across the target direction
+        """
+    @lateral_damping.setter
+    def lateral_damping(self, arg0: float) -> None:
+        ...
+    @property
+    def max_retries(self) -> int:
+        """
+        backswings and new tries after a missed grasp
+        """
+    @max_retries.setter
+    def max_retries(self, arg0: int) -> None:
+        ...
+    @property
+    def near_radius(self) -> float:
+        """
+        m
+        """
+    @near_radius.setter
+    def near_radius(self, arg0: float) -> None:
+        ...
+    @property
+    def retry_energy(self) -> float:
+        """
+        extra energy per retry, as metres of height
+        """
+    @retry_energy.setter
+    def retry_energy(self, arg0: float) -> None:
+        ...
+    @property
+    def time_step(self) -> float:
+        """
+        s; fixed, so results do not depend on the frame rate
+        """
+    @time_step.setter
+    def time_step(self, arg0: float) -> None:
         ...
 class PhysicsSolver(SwingSolver):
     """
@@ -522,6 +687,9 @@ class BlendSolver(SwingSolver):
     def __repr__(self) -> str:
         ...
 class PendulumRun:
+    """
+    A passive pendulum run: time, angle and energy per step, and the measured period.
+    """
     @property
     def angle(self) -> numpy.typing.NDArray[numpy.float64]:
         ...
@@ -603,7 +771,9 @@ def export_gltf(animation: Animation, path: str | os.PathLike[str], scene: Scene
     glTF 2.0: .glb (binary) or .gltf (embedded buffer), Y up; handholds from `scene` if given; skinned=False gives rigid part meshes under the joints, for viewers without skinning.
     """
 def export_json(animation: Animation, path: str | os.PathLike[str]) -> None:
-    ...
+    """
+    Joint positions per frame (Z up, metres) with joint names and parents, contact events and per-swing diagnostics; brachiate info summarises the file.
+    """
 def pendulum_half_period(length: float, gravity: float, amplitude: float) -> float:
     """
     2 sqrt(L/g) K(sin(amplitude/2)), seconds.

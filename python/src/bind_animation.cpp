@@ -92,7 +92,7 @@ void bind_animation(py::module_& m) {
         throw InvalidArgument("no joint is called \"" + name + "\"");
       }, "name"_a);
 
-  py::class_<ContactPose>(m, "ContactPose")
+  py::class_<ContactPose>(m, "ContactPose", "Where the body hangs when both hands hold: the apex of the isosceles triangle of the two arms.")
       .def_readonly("body", &ContactPose::body)
       .def_readonly("axis", &ContactPose::axis)
       .def_readonly("angle", &ContactPose::angle)
@@ -102,27 +102,27 @@ void bind_animation(py::module_& m) {
   m.def("pendulum_half_period", &pendulum_half_period, "length"_a, "gravity"_a, "amplitude"_a,
         "2 sqrt(L/g) K(sin(amplitude/2)), seconds.");
 
-  py::class_<Swing>(m, "Swing")
+  py::class_<Swing>(m, "Swing", "One swing of the plan: from one hold to the next, the leading (free) hand and its blend weight.")
       .def_readonly("index", &Swing::index)
       .def_readonly("from_hold", &Swing::from)
       .def_readonly("to_hold", &Swing::to)
       .def_property_readonly("leading", [](const Swing& s) { return std::string(hand_name(s.leading)); })
-      .def_readwrite("weight", &Swing::weight);
+      .def_readwrite("weight", &Swing::weight, "0 key-based, 1 physics");
 
-  py::class_<SwingDiagnostics>(m, "SwingDiagnostics")
+  py::class_<SwingDiagnostics>(m, "SwingDiagnostics", "How a swing went: reached or not, retries, constraint error, energy, and a message when it failed.")
       .def_readonly("reached", &SwingDiagnostics::reached)
       .def_readonly("retries", &SwingDiagnostics::retries)
       .def_readonly("loop_arounds", &SwingDiagnostics::loop_arounds)
-      .def_readonly("max_constraint_error", &SwingDiagnostics::max_constraint_error)
+      .def_readonly("max_constraint_error", &SwingDiagnostics::max_constraint_error, "metres")
       .def_readonly("energy_start", &SwingDiagnostics::energy_start)
       .def_readonly("energy_end", &SwingDiagnostics::energy_end)
       .def_readonly("message", &SwingDiagnostics::message);
 
-  py::class_<SwingRecord>(m, "SwingRecord")
+  py::class_<SwingRecord>(m, "SwingRecord", "A swing as animated: the swing, the solver that made it, its start time, duration and diagnostics.")
       .def_readonly("swing", &SwingRecord::swing)
       .def_readonly("solver", &SwingRecord::solver)
-      .def_readonly("start_time", &SwingRecord::start_time)
-      .def_readonly("duration", &SwingRecord::duration)
+      .def_readonly("start_time", &SwingRecord::start_time, "seconds")
+      .def_readonly("duration", &SwingRecord::duration, "seconds")
       .def_readonly("diagnostics", &SwingRecord::diagnostics)
       .def("__repr__", [](const SwingRecord& r) {
         char buf[160];
@@ -132,7 +132,7 @@ void bind_animation(py::module_& m) {
         return std::string(buf);
       });
 
-  py::class_<ContactEvent>(m, "ContactEvent")
+  py::class_<ContactEvent>(m, "ContactEvent", "A grasp or a release of one hand on one hold, with its time and first frame.")
       .def_property_readonly("kind", [](const ContactEvent& e) {
         return std::string(e.kind == ContactEvent::Kind::Grasp ? "grasp" : "release");
       })
@@ -152,13 +152,13 @@ void bind_animation(py::module_& m) {
   py::class_<SwingSolver>(m, "SwingSolver", "The interface both solvers implement.")
       .def_property_readonly("name", &SwingSolver::name);
 
-  py::class_<KeyframeSettings>(m, "KeyframeSettings")
+  py::class_<KeyframeSettings>(m, "KeyframeSettings", "Settings of the key-based solver: the lateral corrective (1 the full sideways shift) and each arm's mass fraction.")
       .def(py::init([](double lateral_corrective, double arm_mass_fraction) {
              return KeyframeSettings{lateral_corrective, arm_mass_fraction};
            }),
            "lateral_corrective"_a = 1.0, "arm_mass_fraction"_a = 0.08)
-      .def_readwrite("lateral_corrective", &KeyframeSettings::lateral_corrective)
-      .def_readwrite("arm_mass_fraction", &KeyframeSettings::arm_mass_fraction);
+      .def_readwrite("lateral_corrective", &KeyframeSettings::lateral_corrective, "0 none, 1 the full sideways shift against the free arm")
+      .def_readwrite("arm_mass_fraction", &KeyframeSettings::arm_mass_fraction, "of the total mass, per arm");
 
   py::class_<KeyframeSolver, SwingSolver>(m, "KeyframeSolver",
                                           "Key-based brachiation: contact poses, pendulum timing, IK.")
@@ -168,21 +168,21 @@ void bind_animation(py::module_& m) {
 
   py::class_<PhysicsSettings>(m, "PhysicsSettings", "Character settings of the physics solver.")
       .def(py::init<>())
-      .def_readwrite("time_step", &PhysicsSettings::time_step)
-      .def_readwrite("hand_mass_fraction", &PhysicsSettings::hand_mass_fraction)
-      .def_readwrite("body_spring", &PhysicsSettings::body_spring)
-      .def_readwrite("near_radius", &PhysicsSettings::near_radius)
-      .def_readwrite("grasp_time", &PhysicsSettings::grasp_time)
-      .def_readwrite("hand_spring", &PhysicsSettings::hand_spring)
-      .def_readwrite("hand_damping", &PhysicsSettings::hand_damping)
-      .def_readwrite("bias", &PhysicsSettings::bias)
-      .def_readwrite("lateral_damping", &PhysicsSettings::lateral_damping)
-      .def_readwrite("arrival_speed", &PhysicsSettings::arrival_speed)
-      .def_readwrite("capture_radius", &PhysicsSettings::capture_radius)
-      .def_readwrite("max_retries", &PhysicsSettings::max_retries)
-      .def_readwrite("retry_energy", &PhysicsSettings::retry_energy)
-      .def_readwrite("arm_extension_time", &PhysicsSettings::arm_extension_time)
-      .def_readwrite("controls", &PhysicsSettings::controls);
+      .def_readwrite("time_step", &PhysicsSettings::time_step, "s; fixed, so results do not depend on the frame rate")
+      .def_readwrite("hand_mass_fraction", &PhysicsSettings::hand_mass_fraction, "of the total mass in each hand sphere (the arm's inertia)")
+      .def_readwrite("body_spring", &PhysicsSettings::body_spring, "1/s^2 per kg, critically damped: holds the body at its contact pose once within near_radius")
+      .def_readwrite("near_radius", &PhysicsSettings::near_radius, "m")
+      .def_readwrite("grasp_time", &PhysicsSettings::grasp_time, "s the body may wait at the contact pose for the hand")
+      .def_readwrite("hand_spring", &PhysicsSettings::hand_spring, "1/s^2: pulls the free hand onto the target")
+      .def_readwrite("hand_damping", &PhysicsSettings::hand_damping, "1/s: free hand relative to the body")
+      .def_readwrite("bias", &PhysicsSettings::bias, "velocity bias towards the target, in g")
+      .def_readwrite("lateral_damping", &PhysicsSettings::lateral_damping, "1/s: the velocity's part across the target direction")
+      .def_readwrite("arrival_speed", &PhysicsSettings::arrival_speed, "m/s the controller aims to have left at the contact pose")
+      .def_readwrite("capture_radius", &PhysicsSettings::capture_radius, "m: a grasp when the free hand is this close to the hold")
+      .def_readwrite("max_retries", &PhysicsSettings::max_retries, "backswings and new tries after a missed grasp")
+      .def_readwrite("retry_energy", &PhysicsSettings::retry_energy, "extra energy per retry, as metres of height")
+      .def_readwrite("arm_extension_time", &PhysicsSettings::arm_extension_time, "s: the new locked arm straightens to one reach after a grasp")
+      .def_readwrite("controls", &PhysicsSettings::controls, "False: a passive double pendulum");
   m.def("physics_preset", &physics_preset, "name"_a, "\"lethargic\", \"normal\" or \"vigorous\".");
 
   py::class_<PhysicsSolver, SwingSolver>(m, "PhysicsSolver",
@@ -201,7 +201,7 @@ void bind_animation(py::module_& m) {
       .def(py::init<KeyframeSolver, PhysicsSolver>(), "keyframe"_a = KeyframeSolver{}, "physics"_a = PhysicsSolver{})
       .def("__repr__", [](const BlendSolver&) { return std::string("BlendSolver()"); });
 
-  py::class_<PendulumRun>(m, "PendulumRun")
+  py::class_<PendulumRun>(m, "PendulumRun", "A passive pendulum run: time, angle and energy per step, and the measured period.")
       .def_property_readonly("time", [](const PendulumRun& r) { return py::array_t<double>(static_cast<py::ssize_t>(r.time.size()), r.time.data()); })
       .def_property_readonly("angle", [](const PendulumRun& r) { return py::array_t<double>(static_cast<py::ssize_t>(r.angle.size()), r.angle.data()); })
       .def_property_readonly("energy", [](const PendulumRun& r) { return py::array_t<double>(static_cast<py::ssize_t>(r.energy.size()), r.energy.data()); })
@@ -260,7 +260,9 @@ void bind_animation(py::module_& m) {
         "skinned=False gives rigid part meshes under the joints, for viewers without skinning.");
   m.def("export_bvh", &export_bvh, "animation"_a, "path"_a, "BVH: Y up, centimetres, ZXY rotations.");
   m.def("export_csv", &export_csv, "animation"_a, "path"_a, "Joint world positions per frame (Z up, metres).");
-  m.def("export_json", &export_json, "animation"_a, "path"_a);
+  m.def("export_json", &export_json, "animation"_a, "path"_a,
+        "Joint positions per frame (Z up, metres) with joint names and parents, contact events and per-swing "
+        "diagnostics; brachiate info summarises the file.");
 }
 
 }  // namespace brachiate::python

@@ -69,13 +69,13 @@ void bind_planner(py::module_& m) {
       .def_property_readonly("message", &NoPath::message)
       .def("__repr__", &NoPath::message);
 
-  py::class_<PlanResult>(m, "PlanResult")
+  py::class_<PlanResult>(m, "PlanResult", "A plan that did not raise: the Path, or None and the NoPath diagnostics.")
       .def_readonly("path", &PlanResult::path, "the Path, or None")
       .def_readonly("no_path", &PlanResult::no_path, "diagnostics when path is None")
       .def_readonly("expanded", &PlanResult::expanded, "handholds the search settled")
       .def_property_readonly("ok", &PlanResult::ok);
 
-  py::class_<RegenerateResult>(m, "RegenerateResult")
+  py::class_<RegenerateResult>(m, "RegenerateResult", "What sample_until_path found: the scene, its plan, the seed that gave it and the attempts.")
       .def_readonly("scene", &RegenerateResult::scene)
       .def_readonly("result", &RegenerateResult::result)
       .def_readonly("seed", &RegenerateResult::seed, "the seed that gave the scene")

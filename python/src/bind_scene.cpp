@@ -107,7 +107,7 @@ void bind_scene(py::module_& m) {
         return s.str();
       });
 
-  py::class_<WorldSettings>(m, "WorldSettings")
+  py::class_<WorldSettings>(m, "WorldSettings", "Gravity (m/s^2, Z up) and the bounds of the sampled volume.")
       .def(py::init<>())
       .def_readwrite("gravity", &WorldSettings::gravity, "m/s^2, Z up")
       .def_property(
@@ -125,13 +125,14 @@ void bind_scene(py::module_& m) {
   py::class_<Scene>(m, "Scene", "Handholds, start and goal, the gibbon and the world.")
       .def(py::init<>())
       .def_static("load", &load_scene, "path"_a, "Loads and validates a scene file (raises SceneError).")
-      .def_static("from_json", &parse_scene, "text"_a, "source"_a = "scene")
+      .def_static("from_json", &parse_scene, "text"_a, "source"_a = "scene",
+                  "Parses scene JSON; `source` names it in error messages.")
       .def_static("from_arrays", &scene_from_arrays, "positions"_a, "start"_a, "goal"_a,
                   "ids"_a = py::none(), "radius"_a = 0.03, "gibbon"_a = py::none(),
                   "A scene from an (n, 3) array of positions; ids default to 0..n-1.")
       .def("save", [](const Scene& s, const std::filesystem::path& p) { save_scene(s, p); }, "path"_a,
            "Validates, then writes atomically (the old file survives any failure).")
-      .def("to_json", [](const Scene& s) { return scene_to_json(s); })
+      .def("to_json", [](const Scene& s) { return scene_to_json(s); }, "The scene file's JSON text.")
       .def("validate", [](const Scene& s) { validate(s); }, "Raises SceneError naming the first broken rule.")
       .def_readwrite("handholds", &Scene::handholds, "a copy; assign a list to change it")
       .def_readwrite("start", &Scene::start)
@@ -142,7 +143,7 @@ void bind_scene(py::module_& m) {
       .def_property_readonly("positions", [](const Scene& s) { return positions_array(s.handholds); },
                              "(n, 3) array of handhold positions")
       .def_property_readonly("ids", [](const Scene& s) { return ids_array(s.handholds); })
-      .def("handhold", &Scene::handhold, "id"_a)
+      .def("handhold", &Scene::handhold, "id"_a, "The handhold with this id (raises InvalidArgument if none).")
       .def("add_handhold",
            [](Scene& s, Vec3 position, std::optional<HandholdId> id, double radius) {
              HandholdId new_id = 0;
