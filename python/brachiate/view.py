@@ -1,5 +1,7 @@
 """Offscreen rendering of scenes and animations (VTK; needs an X display or xvfb-run).
 
+Usage::
+
     from brachiate import view
     img = view.render(scene, animation, time=2.0, camera="follow")   # (height, width, 3) uint8
     view.render_mp4(scene, animation, "out/swing.mp4", fps=30)
