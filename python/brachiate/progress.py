@@ -11,7 +11,7 @@ import sys
 import threading
 import time
 from types import TracebackType
-from typing import Callable, Optional, TextIO, Type
+from typing import Optional, TextIO, Type
 
 
 def enabled(stream: Optional[TextIO] = None) -> bool:
@@ -85,6 +85,3 @@ class Busy:
                 self.stream.write("\r\033[K")
                 self.stream.flush()
 
-
-def bar(label: str) -> Callable[[int, int], None]:
-    return Bar(label)

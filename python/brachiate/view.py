@@ -10,13 +10,13 @@ Usage::
 from __future__ import annotations
 
 import os
-import sys
 import tempfile
 from typing import Callable, Optional
 
 import numpy as np
 
 from . import _core
+from .progress import Bar
 
 try:
     from . import _view
@@ -58,16 +58,8 @@ def compare(a: np.ndarray, b: np.ndarray):
 
 
 def _bar(label: str) -> Callable[[int, int], None]:
-    def progress(done: int, total: int) -> None:
-        if not sys.stderr.isatty() and done not in (total,) and done % max(1, total // 10):
-            return
-        width = 30
-        filled = int(width * done / total)
-        sys.stderr.write(f"\r{label} [{'#' * filled}{'.' * (width - filled)}] {done}/{total}")
-        if done == total:
-            sys.stderr.write("\n")
-        sys.stderr.flush()
-    return progress
+    # Drawn on a terminal only (or with BRACHIATE_PROGRESS=1), like the command line's other bars.
+    return Bar(label)
 
 
 def render_mp4(scene, animation, path, fps: float = 30.0, width: int = 1280, height: int = 720,
