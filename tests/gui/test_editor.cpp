@@ -168,6 +168,23 @@ class EditorTest : public QObject {
     QCOMPARE(w.plots()->cursor(), 2.5);
   }
 
+  void ghost_shows_the_other_solvers_pose() {
+    MainWindow w;
+    w.show();
+    QVERIFY(w.open_file(kDefault));
+    w.set_time(2.0);
+    const Animation& phys = w.document()->pure_animation(true);
+    const Animation& key = w.document()->pure_animation(false);
+    QVERIFY(!phys.frames.empty() && !key.frames.empty());
+    QCOMPARE(phys.swings[0].solver, std::string("physics"));
+    // The document's own animation (weights 0) is the key-based one; the ghost is the physics one.
+    QVERIFY(glm::length(key.sample(2.0).body() - w.document()->animation().sample(2.0).body()) < 1e-12);
+    QVERIFY(glm::length(phys.sample(2.0).body() - key.sample(2.0).body()) > 1e-3);
+    w.action("ghost")->setChecked(true);
+    QTest::qWait(100);
+    w.action("ghost")->setChecked(false);
+  }
+
   void parameters_and_generation_are_undoable() {
     MainWindow w;
     w.show();

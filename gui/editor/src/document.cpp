@@ -97,7 +97,23 @@ void Document::apply_settings(double fps, const std::string& preset) {
   recompute();
 }
 
+const Animation& Document::pure_animation(bool physics) {
+  const int i = physics ? 1 : 0;
+  if (!pure_ok_[i]) {
+    pure_[i] = Animation{};
+    if (plan_.ok()) {
+      AnimateOptions o;
+      o.fps = fps_;
+      if (physics) pure_[i] = animate(scene_, *plan_.path, PhysicsSolver{physics_preset(preset_)}, o);
+      else pure_[i] = animate(scene_, *plan_.path, KeyframeSolver{}, o);
+    }
+    pure_ok_[i] = true;
+  }
+  return pure_[i];
+}
+
 void Document::recompute() {
+  pure_ok_[0] = pure_ok_[1] = false;
   plan_ = PlanResult{};
   animation_ = Animation{};
   if (scene_.index_of(scene_.start) < 0 || scene_.index_of(scene_.goal) < 0) {

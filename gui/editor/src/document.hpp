@@ -27,6 +27,9 @@ class Document : public QObject {
   const Animation& animation() const { return animation_; }
   bool has_animation() const { return !animation_.frames.empty(); }
   const std::vector<double>& weights() const { return weights_; }
+  // The path animated by one solver alone (computed when first asked after a change): for the
+  // editor's ghost of the other solver's pose.
+  const Animation& pure_animation(bool physics);
   double weight(std::size_t swing) const { return swing < weights_.size() ? weights_[swing] : default_weight_; }
   double fps() const { return fps_; }
   const std::string& preset() const { return preset_; }
@@ -59,6 +62,8 @@ class Document : public QObject {
   Scene scene_;
   PlanResult plan_;
   Animation animation_;
+  Animation pure_[2];
+  bool pure_ok_[2] = {false, false};
   std::vector<double> weights_;
   double default_weight_ = 0.0;
   double fps_ = 30.0;

@@ -2,6 +2,7 @@
 #include <QApplication>
 #include <QScreen>
 #include <QSurfaceFormat>
+#include <QAction>
 #include <QTimer>
 #include <QVTKOpenGLNativeWidget.h>
 
@@ -25,8 +26,12 @@ int main(int argc, char** argv) {
       screenshot = args[++i];
     } else if (args[i] == "--time" && i + 1 < args.size()) {
       at = args[++i].toDouble();
+    } else if (args[i] == "--ghost") {
+      w.action("ghost")->setChecked(true);
+    } else if (args[i] == "--follow") {
+      w.action("camera_2")->trigger();
     } else if (args[i] == "--help") {
-      std::puts("usage: brachiate-editor [SCENE.json] [--time SECONDS] [--screenshot FILE.png]");
+      std::puts("usage: brachiate-editor [SCENE.json] [--time SECONDS] [--follow] [--ghost] [--screenshot FILE.png]");
       return 0;
     } else {
       w.open_file(args[i]);

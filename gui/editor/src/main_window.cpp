@@ -212,6 +212,9 @@ void MainWindow::build_menus() {
   QAction* edges = add(viewm, "reach_edges", "Reach &edges", QKeySequence("E"), [this] {});
   edges->setCheckable(true);
   connect(edges, &QAction::toggled, this, [this](bool on) { viewport_->set_reach_edges(on); });
+  QAction* ghost = add(viewm, "ghost", "G&host of the other solver", QKeySequence("H"), [this] {});
+  ghost->setCheckable(true);
+  connect(ghost, &QAction::toggled, this, [this](bool on) { viewport_->set_ghost(on); });
   QAction* snap = add(viewm, "grid_snap", "&Grid snap (0.1 m)", QKeySequence("G"), [this] {});
   snap->setCheckable(true);
   connect(snap, &QAction::toggled, this, [this](bool on) { viewport_->set_snap(on ? 0.1 : 0.0); });

@@ -31,6 +31,7 @@ void Viewport::rebuild() {
     const Scene& s = doc_->scene();
     if (s.index_of(s.start) >= 0 && view_->update(s, path, doc_->has_animation() ? &doc_->animation() : nullptr)) {
       view_->set_time(time_);
+      pose_ghost();
       view_->set_selection(selected_);
       if (!doc_->plan().ok() && s.index_of(doc_->plan().no_path.closest_reachable) >= 0)
         view_->set_gap(std::make_pair(s.handhold(doc_->plan().no_path.closest_reachable).position, s.handhold(s.goal).position));
@@ -65,6 +66,7 @@ void Viewport::rebuild() {
   if (keep) renderer_->GetActiveCamera()->DeepCopy(kept);
   camera_set_ = true;
   view_->set_time(time_);
+  pose_ghost();
   view_->set_selection(selected_);
   if (!doc_->plan().ok() && s.index_of(doc_->plan().no_path.closest_reachable) >= 0)
     view_->set_gap(std::make_pair(s.handhold(doc_->plan().no_path.closest_reachable).position, s.handhold(s.goal).position));
@@ -76,6 +78,7 @@ void Viewport::set_time(double t) {
   time_ = t;
   if (view_) {
     view_->set_time(t);
+    pose_ghost();
     renderWindow()->Render();
     update();
   }
@@ -88,6 +91,31 @@ void Viewport::set_camera(view::Camera c) {
     renderWindow()->Render();
     update();
   }
+}
+
+void Viewport::set_ghost(bool on) {
+  ghost_ = on;
+  pose_ghost();
+  if (view_) {
+    renderWindow()->Render();
+    update();
+  }
+}
+
+void Viewport::pose_ghost() {
+  if (!view_) return;
+  if (!ghost_ || !doc_->has_animation()) {
+    view_->set_ghost(std::nullopt);
+    return;
+  }
+  // The other solver: physics where the swing is mostly key-based, key-based where mostly physics.
+  std::size_t swing = 0;
+  const Animation& a = doc_->animation();
+  for (std::size_t i = 0; i < a.swings.size(); ++i)
+    if (a.swings[i].start_time <= time_) swing = i;
+  const Animation& other = doc_->pure_animation(doc_->weight(swing) < 0.5);
+  if (other.frames.empty()) view_->set_ghost(std::nullopt);
+  else view_->set_ghost(other.sample(time_));
 }
 
 void Viewport::set_reach_edges(bool on) {

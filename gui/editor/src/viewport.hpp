@@ -22,6 +22,8 @@ class Viewport : public QVTKOpenGLNativeWidget {
   void set_camera(view::Camera c);
   void set_reach_edges(bool on);
   void set_snap(double grid);  // 0: off
+  // A translucent ghost of the pose the other solver gives at the current time.
+  void set_ghost(bool on);
   void select(HandholdId id);
   HandholdId selected() const { return selected_; }
   // Where a handhold appears in the widget, in Qt pixels (for picking and for the tests).
@@ -45,6 +47,8 @@ class Viewport : public QVTKOpenGLNativeWidget {
   view::Camera camera_ = view::Camera::FrameAll;
   bool camera_set_ = false;
   bool reach_edges_ = false;
+  bool ghost_ = false;
+  void pose_ghost();
   double snap_ = 0.0;
   double time_ = 0.0;
   HandholdId selected_ = -1;

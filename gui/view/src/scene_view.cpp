@@ -79,9 +79,16 @@ struct SceneView::Impl {
     int parent, child;
     vtkSmartPointer<vtkActor> actor;
   };
-  std::vector<Bone> bones;
-  std::vector<std::pair<int, vtkSmartPointer<vtkActor>>> joints;  // joint spheres
-  vtkSmartPointer<vtkActor> torso, head;
+  // A gibbon figure: capsule limbs, round joints, a body ellipsoid and a head.
+  struct Figure {
+    std::vector<Bone> bones;
+    std::vector<std::pair<int, vtkSmartPointer<vtkActor>>> joints;
+    vtkSmartPointer<vtkActor> torso, head;
+    void build(Impl& m, const double fur[3], const double skin[3], double opacity);
+    void pose(Impl& m, const RigPose& p);
+    void show(bool on);
+  };
+  Figure gibbon, ghost;
   vtkSmartPointer<vtkActor> selection, gap;
   vtkNew<vtkPolyData> cloud, path_line, path_holds;
   vtkNew<vtkSphereSource> start_src, goal_src;
@@ -235,35 +242,10 @@ SceneView::SceneView(const Scene& scene, std::optional<Path> path, const Animati
     m.renderer->AddActor(a);
   }
 
-  // The gibbon: a body ellipsoid, a head, capsule limbs and round joints.
-  vtkNew<vtkCylinderSource> cyl;
-  cyl->SetRadius(1.0);
-  cyl->SetHeight(1.0);
-  cyl->SetResolution(16);
-  vtkNew<vtkSphereSource> unit;
-  unit->SetRadius(1.0);
-  unit->SetThetaResolution(18);
-  unit->SetPhiResolution(12);
-  for (std::size_t j = 1; j < kJointCount; ++j) {
-    const double r = bone_radius(static_cast<Joint>(j), m.k);
-    if (r <= 0) continue;
-    auto a = actor_for(cyl->GetOutputPort(), kFur);
-    m.renderer->AddActor(a);
-    m.bones.push_back({joint_parent(static_cast<Joint>(j)), static_cast<int>(j), a});
-    for (int end : {joint_parent(static_cast<Joint>(j)), static_cast<int>(j)}) {
-      const bool hand = end == static_cast<int>(Joint::LeftHand) || end == static_cast<int>(Joint::RightHand) ||
-                        end == static_cast<int>(Joint::LeftFoot) || end == static_cast<int>(Joint::RightFoot);
-      auto s = actor_for(unit->GetOutputPort(), hand ? kSkin : kFur);
-      s->SetScale(hand ? 1.15 * r : r);
-      m.renderer->AddActor(s);
-      m.joints.emplace_back(end, s);
-    }
-  }
-  m.torso = actor_for(unit->GetOutputPort(), kFur);
-  m.renderer->AddActor(m.torso);
-  m.head = actor_for(unit->GetOutputPort(), kFur);
-  m.head->SetScale(0.058 * m.k);
-  m.renderer->AddActor(m.head);
+  m.gibbon.build(m, kFur, kSkin, 1.0);
+  const double ghost_rgb[3] = {0.55, 0.75, 0.95};
+  m.ghost.build(m, ghost_rgb, ghost_rgb, 0.35);
+  m.ghost.show(false);
 
   {
     vtkNew<vtkSphereSource> ring;
@@ -338,30 +320,77 @@ void SceneView::set_time(double t) {
   if (impl_->animation && !impl_->animation->frames.empty()) set_pose(impl_->animation->sample(t));
 }
 
-void SceneView::set_pose(const RigPose& p) {
-  Impl& m = *impl_;
-  for (auto& b : m.bones) {
+void SceneView::Impl::Figure::build(Impl& m, const double fur[3], const double skin[3], double opacity) {
+  vtkNew<vtkCylinderSource> cyl;
+  cyl->SetRadius(1.0);
+  cyl->SetHeight(1.0);
+  cyl->SetResolution(16);
+  vtkNew<vtkSphereSource> unit;
+  unit->SetRadius(1.0);
+  unit->SetThetaResolution(18);
+  unit->SetPhiResolution(12);
+  auto add = [&](vtkSmartPointer<vtkActor> a) {
+    a->GetProperty()->SetOpacity(opacity);
+    m.renderer->AddActor(a);
+    return a;
+  };
+  for (std::size_t j = 1; j < kJointCount; ++j) {
+    const double r = bone_radius(static_cast<Joint>(j), m.k);
+    if (r <= 0) continue;
+    bones.push_back({joint_parent(static_cast<Joint>(j)), static_cast<int>(j), add(actor_for(cyl->GetOutputPort(), fur))});
+    for (int end : {joint_parent(static_cast<Joint>(j)), static_cast<int>(j)}) {
+      const bool hand = end == static_cast<int>(Joint::LeftHand) || end == static_cast<int>(Joint::RightHand) ||
+                        end == static_cast<int>(Joint::LeftFoot) || end == static_cast<int>(Joint::RightFoot);
+      auto sph = add(actor_for(unit->GetOutputPort(), hand ? skin : fur));
+      sph->SetScale(hand ? 1.15 * r : r);
+      joints.emplace_back(end, sph);
+    }
+  }
+  torso = add(actor_for(unit->GetOutputPort(), fur));
+  head = add(actor_for(unit->GetOutputPort(), fur));
+  head->SetScale(0.058 * m.k);
+}
+
+void SceneView::Impl::Figure::show(bool on) {
+  for (auto& b : bones) b.actor->SetVisibility(on);
+  for (auto& [j, a] : joints) a->SetVisibility(on);
+  torso->SetVisibility(on);
+  head->SetVisibility(on);
+}
+
+void SceneView::Impl::Figure::pose(Impl& m, const RigPose& p) {
+  for (auto& b : bones) {
     const double r = bone_radius(static_cast<Joint>(b.child), m.k);
     m.set_transform(b.actor, p.position[static_cast<std::size_t>(b.parent)], p.position[static_cast<std::size_t>(b.child)], r, r);
   }
-  for (auto& [j, a] : m.joints) {
+  for (auto& [j, a] : joints) {
     const Vec3& x = p.position[static_cast<std::size_t>(j)];
     a->SetPosition(x.x, x.y, x.z);
   }
   const Vec3 hips = 0.5 * (p.at(Joint::LeftUpLeg) + p.at(Joint::RightUpLeg));
   const Vec3 neck = p.at(Joint::Neck);
-  // The torso ellipsoid spans hips to neck; 0.5 of that length each way from its centre.
-  const double half = 0.5 * glm::length(neck - hips) + 0.03 * m.k;
-  const double len = 2 * half;
+  // The torso ellipsoid spans hips to neck.
+  const double len = glm::length(neck - hips) + 0.06 * m.k;
   const Vec3 dir = glm::normalize(neck - hips);
-  m.set_transform(m.torso, 0.5 * (hips + neck) - 0.5 * len * dir, 0.5 * (hips + neck) + 0.5 * len * dir, 0.085 * m.k, 0.07 * m.k);
-  // vtkSphereSource has radius 1 along y too: the user matrix's y scale is the full length.
-  vtkMatrix4x4* um = m.torso->GetUserMatrix();
+  m.set_transform(torso, 0.5 * (hips + neck) - 0.5 * len * dir, 0.5 * (hips + neck) + 0.5 * len * dir, 0.085 * m.k, 0.07 * m.k);
+  // vtkSphereSource has radius 1 along y too: halve the user matrix's y scale.
+  vtkMatrix4x4* um = torso->GetUserMatrix();
   for (int r = 0; r < 3; ++r) um->SetElement(r, 1, um->GetElement(r, 1) * 0.5);
-  const Vec3 head = p.at(Joint::Head);
-  m.head->SetPosition(head.x, head.y, head.z);
+  const Vec3 h = p.at(Joint::Head);
+  head->SetPosition(h.x, h.y, h.z);
+}
+
+void SceneView::set_pose(const RigPose& p) {
+  Impl& m = *impl_;
+  m.gibbon.pose(m, p);
   m.body = p.body();
   if (m.options.camera == Camera::Follow) set_camera(Camera::Follow);
+}
+
+void SceneView::set_ghost(const std::optional<RigPose>& p) {
+  Impl& m = *impl_;
+  m.ghost.show(p.has_value());
+  if (p) m.ghost.pose(m, *p);
 }
 
 void SceneView::set_camera(Camera c) {

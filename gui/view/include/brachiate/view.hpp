@@ -60,6 +60,8 @@ class SceneView {
 
   void set_time(double t);         // poses the gibbon from the animation
   void set_pose(const RigPose& p);
+  // A translucent second gibbon (the other solver's pose in the editor); none hides it.
+  void set_ghost(const std::optional<RigPose>& pose);
   void set_camera(Camera c);
   // Editor overlays: a ring round the selected handhold (none: -1), and the gap of a NoPath
   // result drawn as a red line between two points.
