@@ -19,6 +19,7 @@
 #include <QLabel>
 #include <QMenuBar>
 #include <QMessageBox>
+#include <QProgressDialog>
 #include <QPushButton>
 #include <QSettings>
 #include <QSlider>
@@ -533,10 +534,18 @@ bool MainWindow::export_file(const QString& file) {
     else if (ext == "json") export_json(doc_.animation(), f);
     else if (ext == "png") view::render_still(doc_.scene(), &doc_.animation(), time_, {1280, 720}).save_png(f);
     else if (ext == "mp4") {
-      QApplication::setOverrideCursor(Qt::WaitCursor);
+      // A progress dialog that keeps the window responsive and can cancel (rendering itself stays
+      // on this thread: VTK's X windows belong to the GUI thread).
+      QProgressDialog progress("Rendering " + file + " ...", "Cancel", 0, 100, this);
+      progress.setWindowModality(Qt::WindowModal);
+      progress.setMinimumDuration(300);
       view::ViewOptions o{1280, 720, view::Camera::Follow};
-      view::render_mp4(doc_.scene(), doc_.animation(), f, doc_.fps(), o, [](std::size_t, std::size_t) { QApplication::processEvents(); });
-      QApplication::restoreOverrideCursor();
+      view::render_mp4(doc_.scene(), doc_.animation(), f, doc_.fps(), o, [&](std::size_t done, std::size_t total) {
+        progress.setMaximum(static_cast<int>(total));
+        progress.setValue(static_cast<int>(done));
+        QApplication::processEvents();
+        if (progress.wasCanceled()) throw Error("export of " + f + " cancelled; no file was written");
+      });
     } else {
       throw Error("export: " + f + " has no known extension; use .glb, .gltf, .bvh, .csv, .json, .png or .mp4");
     }

@@ -46,14 +46,20 @@ void render_mp4(const Scene& scene, const Animation& animation, const std::files
   FILE* pipe = ::popen(cmd, "w");
   if (!pipe) throw IoError(file.string() + ": cannot start ffmpeg (is it installed?)");
   const std::size_t n = frame_total(animation, fps);
-  for (std::size_t f = 0; f < n; ++f) {
-    v.set_time(static_cast<double>(f) / fps);
-    const Image img = v.render();
-    if (std::fwrite(img.rgb.data(), 1, img.rgb.size(), pipe) != img.rgb.size()) {
-      ::pclose(pipe);
-      throw IoError(file.string() + ": ffmpeg stopped reading frames");
+  try {
+    for (std::size_t f = 0; f < n; ++f) {
+      v.set_time(static_cast<double>(f) / fps);
+      const Image img = v.render();
+      if (std::fwrite(img.rgb.data(), 1, img.rgb.size(), pipe) != img.rgb.size())
+        throw IoError(file.string() + ": ffmpeg stopped reading frames");
+      if (progress) progress(f + 1, n);  // may throw to cancel
     }
-    if (progress) progress(f + 1, n);
+  } catch (...) {
+    // Stopped part way (an error, or the caller cancelled): no half-written video is left.
+    ::pclose(pipe);
+    std::error_code ec;
+    std::filesystem::remove(file, ec);
+    throw;
   }
   if (::pclose(pipe) != 0) throw IoError(file.string() + ": ffmpeg failed to encode the video");
 }
