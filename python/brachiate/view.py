@@ -20,9 +20,9 @@ from .progress import Bar
 
 try:
     from . import _view
-except ImportError as e:  # built without the view library
+except ImportError as e:  # built without the view library, or VTK's libraries are missing
     _view = None  # type: ignore[assignment]
-    _import_error = e
+    _import_error = "BRACHIATE_BUILD_VIEW was OFF" if "cannot import name" in str(e) else str(e)
 
 CAMERAS = ("frame", "follow", "side", "top", "perspective")
 
