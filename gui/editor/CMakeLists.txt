@@ -22,6 +22,7 @@ target_link_libraries(brachiate_editor_lib PUBLIC brachiate::view brachiate::cor
 target_compile_options(brachiate_editor_lib PRIVATE -Wno-conversion -Wno-shadow)
 target_link_libraries(brachiate_editor_lib PUBLIC pybind11::embed)
 target_compile_definitions(brachiate_editor_lib PRIVATE BRACHIATE_PYTHON_DIR="${PROJECT_BINARY_DIR}/python"
+                           BRACHIATE_INSTALLED_PYTHON_DIR="lib/python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/site-packages"
                            BRACHIATE_SITE_PACKAGES="${BRACHIATE_SITE_PACKAGES}")
 vtk_module_autoinit(TARGETS brachiate_editor_lib MODULES ${VTK_LIBRARIES})
 

@@ -5,7 +5,10 @@
 #include "bindings.hpp"  // the Vec3 <-> tuple caster of the brachiate module
 #include "python_console.hpp"
 
+#include <QCoreApplication>
+#include <QDir>
 #include <QFile>
+#include <QFileInfo>
 #include <QLineEdit>
 #include <QPlainTextEdit>
 #include <QVBoxLayout>
@@ -64,9 +67,16 @@ PythonConsole::PythonConsole(MainWindow* window, QWidget* parent) : QWidget(pare
   g_window = window;
   if (!Py_IsInitialized()) {
     py::initialize_interpreter();
+    // Where the brachiate package is: BRACHIATE_PYTHONPATH, else beside an installed editor
+    // (<prefix>/bin -> <prefix>/lib/pythonX.Y/site-packages), else the build tree.
     py::module_ sys = py::module_::import("sys");
-    sys.attr("path").attr("insert")(0, BRACHIATE_PYTHON_DIR);
-    sys.attr("path").attr("insert")(1, BRACHIATE_SITE_PACKAGES);
+    py::list path = sys.attr("path");
+    const QString installed = QDir(QCoreApplication::applicationDirPath() + "/../" BRACHIATE_INSTALLED_PYTHON_DIR).absolutePath();
+    QStringList dirs;
+    if (qEnvironmentVariableIsSet("BRACHIATE_PYTHONPATH")) dirs << qEnvironmentVariable("BRACHIATE_PYTHONPATH");
+    if (QFileInfo::exists(installed + "/brachiate/__init__.py")) dirs << installed;
+    dirs << BRACHIATE_PYTHON_DIR << BRACHIATE_SITE_PACKAGES;
+    for (int i = 0; i < dirs.size(); ++i) path.attr("insert")(i, dirs[i].toStdString());
   }
   output_ = new QPlainTextEdit(this);
   output_->setReadOnly(true);
