@@ -1,2 +1,5 @@
 add_subdirectory(view)
-add_subdirectory(editor)
+option(BRACHIATE_BUILD_EDITOR "Build brachiate-editor (Qt5)" ON)
+if(BRACHIATE_BUILD_EDITOR)
+  add_subdirectory(editor)
+endif()
