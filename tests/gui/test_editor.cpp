@@ -80,6 +80,16 @@ class EditorTest : public QObject {
     QVERIFY(w.document()->plan().ok());
     w.action("undo")->trigger();
     QVERIFY(std::abs(w.document()->scene().handhold(id).position.z - dragged.z) < 1e-12);
+    // Shift-drag moves along the vertical only.
+    const QPoint p2 = vp->screen_position(id);
+    send_mouse(vp, QEvent::MouseButtonPress, p2, Qt::LeftButton, Qt::LeftButton);
+    QMouseEvent mv(QEvent::MouseMove, p2 + QPoint(30, -40), vp->mapToGlobal(p2 + QPoint(30, -40)), Qt::NoButton,
+                   Qt::LeftButton, Qt::ShiftModifier);
+    QApplication::sendEvent(vp, &mv);
+    send_mouse(vp, QEvent::MouseButtonRelease, p2 + QPoint(30, -40), Qt::LeftButton, Qt::NoButton);
+    const Vec3 up = w.document()->scene().handhold(id).position;
+    QVERIFY(std::abs(up.x - dragged.x) < 1e-12 && std::abs(up.y - dragged.y) < 1e-12);
+    QVERIFY(up.z > dragged.z + 0.05);
   }
 
   void a_swing_weight_changes_that_swing_only() {

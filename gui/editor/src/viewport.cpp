@@ -199,7 +199,10 @@ void Viewport::mousePressEvent(QMouseEvent* e) {
 
 void Viewport::mouseMoveEvent(QMouseEvent* e) {
   if (dragging_ && doc_->scene().index_of(selected_) >= 0) {
-    doc_->move_handhold(selected_, world_at(e->pos(), doc_->scene().handhold(selected_).position), gesture_);
+    const Vec3 now = doc_->scene().handhold(selected_).position;
+    Vec3 to = world_at(e->pos(), now);
+    if (e->modifiers() & Qt::ShiftModifier) to = Vec3{now.x, now.y, to.z};  // along the vertical axis only
+    doc_->move_handhold(selected_, to, gesture_);
     return;
   }
   QVTKOpenGLNativeWidget::mouseMoveEvent(e);
