@@ -208,6 +208,17 @@ class EditorTest : public QObject {
     QVERIFY(w.document()->animation().swings[2].duration > before);  // a longer pendulum swings slower
     w.action("undo")->trigger();
     QCOMPARE(w.document()->scene().gibbon.arm_length, 0.75);
+    // A physics spring in the dock changes the physics-blended swings and undoes.
+    w.document()->set_weights({2}, 1.0);
+    const double physics_before = w.document()->animation().swings[2].duration;
+    auto* bias = w.findChild<QDoubleSpinBox*>("physics_bias");
+    QVERIFY(bias);
+    bias->setValue(1.5);
+    emit bias->editingFinished();
+    QCOMPARE(w.document()->physics().bias, 1.5);
+    QVERIFY(w.document()->animation().swings[2].duration != physics_before);
+    w.action("undo")->trigger();
+    QCOMPARE(w.document()->physics().bias, PhysicsSettings{}.bias);
     SamplingParams p;
     p.box = {{0, 0, 3}, {8, 3, 5}};
     p.seed = 3;
@@ -266,6 +277,7 @@ class EditorTest : public QObject {
     }
     const view::Image expected = view::Image::load_png(baseline.toStdString());
     QCOMPARE(img.width, expected.width);
+    QCOMPARE(img.height, expected.height);
     const auto c = view::compare(img, expected);
     if (c.error > 0.05) img.save_png((QDir::tempPath() + "/editor_main.actual.png").toStdString());
     QVERIFY2(c.error <= 0.05, qPrintable(QString("screenshot error %1").arg(c.error)));  // loose: fonts and widgets

@@ -1,6 +1,7 @@
 #include "document.hpp"
 
 #include <QUndoCommand>
+#include <cmath>
 
 namespace brachiate::editor {
 
@@ -53,6 +54,18 @@ class SettingsCommand : public QUndoCommand {
   std::string p0_, p1_;
 };
 
+class PhysicsCommand : public QUndoCommand {
+ public:
+  PhysicsCommand(Document* doc, PhysicsSettings a, PhysicsSettings b)
+      : QUndoCommand("Change physics settings"), doc_(doc), a_(a), b_(b) {}
+  void undo() override { doc_->apply_physics(a_); }
+  void redo() override { doc_->apply_physics(b_); }
+
+ private:
+  Document* doc_;
+  PhysicsSettings a_, b_;
+};
+
 constexpr int kDragMerge = 1000;
 
 }  // namespace
@@ -93,8 +106,20 @@ void Document::apply_weights(std::vector<double> w) {
 
 void Document::apply_settings(double fps, const std::string& preset) {
   fps_ = fps;
+  if (preset != preset_) physics_ = physics_preset(preset);  // a preset resets the springs
   preset_ = preset;
   recompute();
+}
+
+void Document::apply_physics(const PhysicsSettings& p) {
+  physics_ = p;
+  recompute();
+}
+
+void Document::set_physics(const PhysicsSettings& p) {
+  for (double v : {p.body_spring, p.hand_spring, p.bias, p.arrival_speed, p.hand_damping})
+    if (!(v >= 0.0) || !std::isfinite(v)) throw InvalidArgument("physics settings must be finite and not negative");
+  undo_.push(new PhysicsCommand(this, physics_, p));
 }
 
 const Animation& Document::pure_animation(bool physics) {
@@ -104,7 +129,7 @@ const Animation& Document::pure_animation(bool physics) {
     if (plan_.ok()) {
       AnimateOptions o;
       o.fps = fps_;
-      if (physics) pure_[i] = animate(scene_, *plan_.path, PhysicsSolver{physics_preset(preset_)}, o);
+      if (physics) pure_[i] = animate(scene_, *plan_.path, PhysicsSolver{physics_}, o);
       else pure_[i] = animate(scene_, *plan_.path, KeyframeSolver{}, o);
     }
     pure_ok_[i] = true;
@@ -126,7 +151,7 @@ void Document::recompute() {
     o.fps = fps_;
     o.weights = weights_;
     o.default_weight = default_weight_;
-    const BlendSolver solver(KeyframeSolver{}, PhysicsSolver{physics_preset(preset_)});
+    const BlendSolver solver(KeyframeSolver{}, PhysicsSolver{physics_});
     animation_ = animate(scene_, *plan_.path, solver, o);
   }
   emit changed();

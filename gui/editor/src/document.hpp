@@ -33,6 +33,8 @@ class Document : public QObject {
   double weight(std::size_t swing) const { return swing < weights_.size() ? weights_[swing] : default_weight_; }
   double fps() const { return fps_; }
   const std::string& preset() const { return preset_; }
+  const PhysicsSettings& physics() const { return physics_; }
+  void set_physics(const PhysicsSettings& p);  // springs and damping; undoable
   QUndoStack* undo_stack() { return &undo_; }
   bool modified() const { return !undo_.isClean(); }
   QString file() const { return file_; }
@@ -53,6 +55,7 @@ class Document : public QObject {
   void apply_scene(const Scene& scene);
   void apply_weights(std::vector<double> weights);
   void apply_settings(double fps, const std::string& preset);
+  void apply_physics(const PhysicsSettings& p);
 
  signals:
   void changed();
@@ -68,6 +71,7 @@ class Document : public QObject {
   double default_weight_ = 0.0;
   double fps_ = 30.0;
   std::string preset_ = "normal";
+  PhysicsSettings physics_ = physics_preset("normal");
   QUndoStack undo_;
   QString file_;
 };

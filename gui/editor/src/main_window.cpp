@@ -242,7 +242,7 @@ void MainWindow::build_docks() {
   swings_->horizontalHeader()->setStretchLastSection(true);
   swings_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
   swings_->verticalHeader()->setVisible(false);
-  swings_dock->setMinimumWidth(420);
+  swings_dock->setMinimumHeight(170);
   swings_->setSelectionBehavior(QAbstractItemView::SelectRows);
   auto* all = new QPushButton("Weight of selected swings...", swings_dock);
   auto* weight_all = new QDoubleSpinBox(swings_dock);
@@ -271,7 +271,7 @@ void MainWindow::build_docks() {
   row->addWidget(weight_all);
   sl->addLayout(row);
   swings_dock->setWidget(sw);
-  addDockWidget(Qt::RightDockWidgetArea, swings_dock);
+  addDockWidget(Qt::BottomDockWidgetArea, swings_dock);
 
   // Handhold inspector.
   auto* hold_dock = new QDockWidget("Handhold", this);
@@ -354,6 +354,31 @@ void MainWindow::build_docks() {
   gibbon_spin("upper_arm_length", 0.1, 1.0, 0.01, &GibbonParams::upper_arm_length);
   gibbon_spin("forearm_length", 0.1, 1.0, 0.01, &GibbonParams::forearm_length);
   gibbon_spin("mass", 1.0, 50.0, 0.1, &GibbonParams::mass);
+  auto physics_spin = [&](const char* name, double lo, double hi, double step, double PhysicsSettings::*field) {
+    auto* b = new QDoubleSpinBox(pw);
+    b->setObjectName(QString("physics_") + name);
+    b->setRange(lo, hi);
+    b->setSingleStep(step);
+    b->setDecimals(2);
+    pf->addRow(QString(name).replace('_', ' '), b);
+    connect(b, &QDoubleSpinBox::editingFinished, this, [this, b, field] {
+      if (refreshing_) return;
+      PhysicsSettings p = doc_.physics();
+      if (std::abs(p.*field - b->value()) < 1e-12) return;
+      p.*field = b->value();
+      try {
+        doc_.set_physics(p);
+      } catch (const std::exception& e) {
+        show_error(e.what());
+      }
+    });
+    physics_boxes_.emplace_back(b, field);
+  };
+  physics_spin("body_spring", 0, 500, 1, &PhysicsSettings::body_spring);
+  physics_spin("hand_spring", 0, 5000, 10, &PhysicsSettings::hand_spring);
+  physics_spin("hand_damping", 0, 500, 1, &PhysicsSettings::hand_damping);
+  physics_spin("bias", 0, 5, 0.05, &PhysicsSettings::bias);
+  physics_spin("arrival_speed", 0, 5, 0.05, &PhysicsSettings::arrival_speed);
   connect(fps_box_, QOverload<int>::of(&QComboBox::activated), this,
           [this](int) { doc_.set_fps(fps_box_->currentData().toDouble()); });
   connect(preset_box_, QOverload<int>::of(&QComboBox::activated), this,
@@ -427,6 +452,8 @@ void MainWindow::build_docks() {
   tl_dock->setWidget(tw);
   tw->setMaximumHeight(60);
   addDockWidget(Qt::BottomDockWidgetArea, tl_dock);
+  // Swings above the timeline, side by side with nothing: a dope-sheet-like strip.
+  if (auto* swings_dock = findChild<QDockWidget*>("swings_dock")) splitDockWidget(swings_dock, tl_dock, Qt::Vertical);
 }
 
 void MainWindow::set_time(double t) {
@@ -475,6 +502,7 @@ void MainWindow::refresh() {
   if (doc_.has_animation()) time_slider_->setRange(0, static_cast<int>(a.frame_count() - 1));
   fps_box_->setCurrentText(QString::number(static_cast<int>(doc_.fps())));
   for (auto& [box, field] : gibbon_boxes_) box->setValue(doc_.scene().gibbon.*field);
+  for (auto& [box, field] : physics_boxes_) box->setValue(doc_.physics().*field);
   preset_box_->setCurrentText(QString::fromStdString(doc_.preset()));
   refreshing_ = false;
   if (doc_.plan().ok()) {

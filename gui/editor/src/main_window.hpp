@@ -72,6 +72,7 @@ class MainWindow : public QMainWindow {
   QComboBox* fps_box_ = nullptr;
   QComboBox* preset_box_ = nullptr;
   std::vector<std::pair<QDoubleSpinBox*, double GibbonParams::*>> gibbon_boxes_;
+  std::vector<std::pair<QDoubleSpinBox*, double PhysicsSettings::*>> physics_boxes_;
   QMenu* recent_menu_ = nullptr;
   QTimer play_timer_, autosave_timer_;
   QString autosave_file_;
