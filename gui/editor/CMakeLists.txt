@@ -1,4 +1,4 @@
-find_package(Qt5 5.15 REQUIRED COMPONENTS Widgets Test)
+find_package(Qt5 5.15 REQUIRED COMPONENTS Widgets Concurrent Test)
 find_package(VTK 9.1 REQUIRED COMPONENTS GUISupportQt RenderingOpenGL2 RenderingCore InteractionStyle CommonCore
   ChartsCore ViewsContext2D RenderingContextOpenGL2 CommonDataModel)
 set(CMAKE_AUTOMOC ON)
@@ -17,7 +17,7 @@ add_library(brachiate_editor_lib STATIC
   src/plots.cpp
 )
 target_include_directories(brachiate_editor_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src PRIVATE ${PROJECT_SOURCE_DIR}/python/src)
-target_link_libraries(brachiate_editor_lib PUBLIC brachiate::view brachiate::core Qt5::Widgets ${VTK_LIBRARIES}
+target_link_libraries(brachiate_editor_lib PUBLIC brachiate::view brachiate::core Qt5::Widgets Qt5::Concurrent ${VTK_LIBRARIES}
                       PRIVATE brachiate_warnings)
 target_compile_options(brachiate_editor_lib PRIVATE -Wno-conversion -Wno-shadow)
 target_link_libraries(brachiate_editor_lib PUBLIC pybind11::embed)

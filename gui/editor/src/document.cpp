@@ -220,6 +220,11 @@ void Document::generate(const SamplingParams& p, int attempts) {
   undo_.push(new SceneCommand(this, scene_, after, QString("Generate %1 handholds (seed %2)").arg(after.handholds.size()).arg(r.seed)));
 }
 
+void Document::replace_scene(Scene scene, const QString& what) {
+  validate(scene);
+  undo_.push(new SceneCommand(this, scene_, std::move(scene), what));
+}
+
 void Document::set_fps(double fps) { undo_.push(new SettingsCommand(this, fps_, preset_, fps, preset_)); }
 void Document::set_preset(const std::string& p) {
   physics_preset(p);  // throws for an unknown name

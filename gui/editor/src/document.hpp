@@ -49,6 +49,7 @@ class Document : public QObject {
   void set_fps(double fps);
   void set_gibbon(const GibbonParams& g);             // validated first; throws SceneError
   void generate(const SamplingParams& p, int attempts = 20);  // stratified sampling, undoable
+  void replace_scene(Scene scene, const QString& what);      // undoable (a generated forest)
   void set_preset(const std::string& preset);
 
   // Applied by the commands (not undoable by themselves).

@@ -19,7 +19,9 @@
 #include <QLabel>
 #include <QMenuBar>
 #include <QMessageBox>
+#include <QFutureWatcher>
 #include <QProgressDialog>
+#include <QtConcurrent/QtConcurrentRun>
 #include <QPushButton>
 #include <QSettings>
 #include <QSlider>
@@ -129,14 +131,29 @@ void MainWindow::build_menus() {
     p.cell_size = cell->value();
     p.empty_probability = empty->value();
     p.seed = static_cast<std::uint64_t>(seed->value());
-    try {
-      QApplication::setOverrideCursor(Qt::WaitCursor);
-      doc_.generate(p);
-      QApplication::restoreOverrideCursor();
-    } catch (const std::exception& e) {
-      QApplication::restoreOverrideCursor();
-      show_error(e.what());
-    }
+    // Sampling and planning a large forest runs off the GUI thread; Cancel drops the result.
+    const GibbonParams gibbon = doc_.scene().gibbon;
+    auto* watcher = new QFutureWatcher<RegenerateResult>(this);
+    auto* progress = new QProgressDialog("Generating handholds...", "Cancel", 0, 0, this);
+    progress->setWindowModality(Qt::WindowModal);
+    progress->setMinimumDuration(300);
+    connect(progress, &QProgressDialog::canceled, watcher, [watcher, progress] {
+      watcher->disconnect();
+      watcher->deleteLater();
+      progress->deleteLater();
+    });
+    connect(watcher, &QFutureWatcher<RegenerateResult>::finished, this, [this, watcher, progress] {
+      progress->deleteLater();
+      watcher->deleteLater();
+      try {
+        RegenerateResult r = watcher->result();
+        doc_.replace_scene(std::move(r.scene), QString("Generate handholds (seed %1)").arg(r.seed));
+        if (!r.ok()) show_error(QString::fromStdString(r.result.no_path.message()));
+      } catch (const std::exception& e) {
+        show_error(e.what());
+      }
+    });
+    watcher->setFuture(QtConcurrent::run([p, gibbon] { return sample_until_path(p, gibbon, 20); }));
   });
   recent_menu_ = file->addMenu("Open &Recent");
   add_recent(QString());
