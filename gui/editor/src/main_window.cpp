@@ -494,11 +494,18 @@ void MainWindow::refresh() {
     const double gap = glm::length(doc_.scene().handhold(s.swing.to).position - doc_.scene().handhold(s.swing.from).position);
     const QString cells[5] = {QString::number(s.swing.from), QString::number(s.swing.to), hand_name(s.swing.leading),
                               fmt(gap), fmt(s.duration)};
-    for (int c = 0; c < 5; ++c) {
-      auto* item = new QTableWidgetItem(cells[c]);
-      item->setFlags(item->flags() & ~Qt::ItemIsEditable);
-      swings_->setItem(r, c, item);
-    }
+    // Reuse the cells and touch only changed text: a drag refreshes the table many times a second.
+    auto set_cell = [this, r](int c, const QString& text) {
+      QTableWidgetItem* item = swings_->item(r, c);
+      if (!item) {
+        item = new QTableWidgetItem(text);
+        item->setFlags(item->flags() & ~Qt::ItemIsEditable);
+        swings_->setItem(r, c, item);
+      } else if (item->text() != text) {
+        item->setText(text);
+      }
+    };
+    for (int c = 0; c < 5; ++c) set_cell(c, cells[c]);
     auto* w = qobject_cast<QDoubleSpinBox*>(swings_->cellWidget(r, 5));
     if (!w) {
       w = new QDoubleSpinBox(swings_);
@@ -511,10 +518,10 @@ void MainWindow::refresh() {
       });
       swings_->setCellWidget(r, 5, w);
     }
-    w->setValue(doc_.weight(i));
+    if (w->value() != doc_.weight(i)) w->setValue(doc_.weight(i));
     QString status = s.diagnostics.reached ? "reached" : "FAILED: " + QString::fromStdString(s.diagnostics.message);
     if (s.diagnostics.retries) status += QString(", %1 retries").arg(s.diagnostics.retries);
-    swings_->setItem(r, 6, new QTableWidgetItem(status));
+    set_cell(6, status);
   }
   if (doc_.has_animation()) time_slider_->setRange(0, static_cast<int>(a.frame_count() - 1));
   fps_box_->setCurrentText(QString::number(static_cast<int>(doc_.fps())));

@@ -172,7 +172,7 @@ SceneView::SceneView(const Scene& scene, std::optional<Path> path, const Animati
   m.bounds[0] = lo.x, m.bounds[1] = hi.x, m.bounds[2] = lo.y, m.bounds[3] = hi.y, m.bounds[4] = lo.z, m.bounds[5] = hi.z;
   m.cloud->SetPoints(pts);
   vtkNew<vtkSphereSource> ball;
-  const bool big = scene.handholds.size() > 2000;  // lighter spheres for large forests
+  const bool big = scene.handholds.size() > 500;  // lighter spheres for large forests
   ball->SetRadius(0.045);
   ball->SetThetaResolution(big ? 8 : 12);
   ball->SetPhiResolution(big ? 6 : 8);
