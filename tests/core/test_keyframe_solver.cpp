@@ -1,6 +1,8 @@
 #include <brachiate/brachiate.hpp>
 
 #include <catch2/catch.hpp>
+
+#include "courses.hpp"
 #include <cmath>
 #include <random>
 
@@ -10,34 +12,11 @@ namespace {
 
 constexpr double kG = 9.81;
 
-Scene course(const std::vector<Vec3>& holds) {
-  Scene s;
-  for (std::size_t i = 0; i < holds.size(); ++i) s.handholds.push_back({static_cast<HandholdId>(i), holds[i]});
-  s.start = 0;
-  s.goal = static_cast<HandholdId>(holds.size() - 1);
-  return s;
-}
-
-std::vector<HandholdId> all_ids(const Scene& s) {
-  std::vector<HandholdId> p;
-  for (const Handhold& h : s.handholds) p.push_back(h.id);
-  return p;
-}
+using testing::all_ids;
+using testing::course;
 
 // A random 3D course: each hold within [0.5, 1.0] x two reaches of the last, heights varying.
-Scene random_course(std::mt19937_64& rng, int holds) {
-  std::uniform_real_distribution<double> u(0, 1);
-  std::vector<Vec3> h{{0, 0, 5}};
-  double heading = 0;
-  for (int i = 1; i < holds; ++i) {
-    heading += (u(rng) - 0.5) * 1.2;
-    const double gap = (0.5 + 0.5 * u(rng)) * 1.5;
-    const double dz = (u(rng) - 0.5) * 0.6 * gap;
-    const double flat = std::sqrt(gap * gap - dz * dz);
-    h.push_back(h.back() + Vec3{flat * std::cos(heading), flat * std::sin(heading), dz});
-  }
-  return course(h);
-}
+Scene random_course(std::mt19937_64& rng, int holds) { return testing::random_course(rng, holds, 0.5, 0.6); }
 
 double bend_sign(const RigPose& p, const Rig& rig, Hand h) {
   const Vec3 s = p.at(shoulder_joint(h)), e = p.at(elbow_joint(h)), w = p.at(hand_joint(h));

@@ -1,6 +1,8 @@
 #include <brachiate/brachiate.hpp>
 
 #include <catch2/catch.hpp>
+
+#include "courses.hpp"
 #include <cmath>
 #include <random>
 
@@ -8,34 +10,11 @@ using namespace brachiate;
 
 namespace {
 
-Scene course(const std::vector<Vec3>& holds) {
-  Scene s;
-  for (std::size_t i = 0; i < holds.size(); ++i) s.handholds.push_back({static_cast<HandholdId>(i), holds[i]});
-  s.start = 0;
-  s.goal = static_cast<HandholdId>(holds.size() - 1);
-  return s;
-}
+using testing::course;
+inline std::vector<HandholdId> ids(const Scene& s) { return testing::all_ids(s); }
 
-std::vector<HandholdId> ids(const Scene& s) {
-  std::vector<HandholdId> p;
-  for (const Handhold& h : s.handholds) p.push_back(h.id);
-  return p;
-}
-
-// Gaps up to two reaches, heading and height wandering.
-Scene random_course(std::mt19937_64& rng, int holds) {
-  std::uniform_real_distribution<double> u(0, 1);
-  std::vector<Vec3> h{{0, 0, 5}};
-  double heading = 0;
-  for (int i = 1; i < holds; ++i) {
-    heading += (u(rng) - 0.5) * 1.2;
-    const double gap = (0.4 + 0.6 * u(rng)) * 1.5;
-    const double dz = (u(rng) - 0.5) * 0.8 * gap;  // climbs and drops up to 24 degrees
-    const double flat = std::sqrt(gap * gap - dz * dz);
-    h.push_back(h.back() + Vec3{flat * std::cos(heading), flat * std::sin(heading), dz});
-  }
-  return course(h);
-}
+// Gaps up to two reaches, heading wandering, climbs and drops up to 24 degrees.
+Scene random_course(std::mt19937_64& rng, int holds) { return testing::random_course(rng, holds, 0.4, 0.8); }
 
 Scene level(int n, double spacing = 1.2) {
   std::vector<Vec3> h;
