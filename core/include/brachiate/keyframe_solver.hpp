@@ -30,6 +30,8 @@ double pendulum_angle(double length, double gravity, double amplitude, double t)
 struct KeyframeSettings {
   double lateral_corrective = 1.0;  // 1: the body shifts to keep the centre of gravity in the swing plane
   double arm_mass_fraction = 0.08;  // of total mass, one arm (lar forelimbs are heavy)
+
+  bool operator==(const KeyframeSettings&) const = default;
 };
 
 class KeyframeSolver final : public SwingSolver {

@@ -28,6 +28,8 @@ struct PhysicsSettings {
   double retry_energy = 0.2;         // extra energy per retry, as metres of height
   double arm_extension_time = 0.12;  // s: the new locked arm straightens to one reach after a grasp
   bool controls = true;              // false: a passive double pendulum
+
+  bool operator==(const PhysicsSettings&) const = default;
 };
 
 // "lethargic", "normal" (the defaults) or "vigorous" (the paper's section 5.3). Throws

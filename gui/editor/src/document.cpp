@@ -70,6 +70,39 @@ constexpr int kDragMerge = 1000;
 
 }  // namespace
 
+SwingResult SwingMemo::solve(const SwingInput& in) const {
+  // The key: every input the solvers read, as raw bytes (exact equality, no tolerance).
+  std::string key;
+  auto put = [&key](const void* p, std::size_t n) { key.append(static_cast<const char*>(p), n); };
+  const Vec3 a = in.scene->handhold(in.swing.from).position, b = in.scene->handhold(in.swing.to).position;
+  put(&a, sizeof a);
+  put(&b, sizeof b);
+  put(&in.swing.from, sizeof in.swing.from);
+  put(&in.swing.to, sizeof in.swing.to);
+  put(&in.swing.index, sizeof in.swing.index);
+  put(&in.swing.leading, sizeof in.swing.leading);
+  put(&in.swing.weight, sizeof in.swing.weight);
+  put(&in.incoming.body, sizeof in.incoming.body);
+  put(&in.incoming.body_velocity, sizeof in.incoming.body_velocity);
+  put(&in.incoming.orientation, sizeof in.incoming.orientation);
+  for (const HandState& h : in.incoming.hands) {
+    put(&h.position, sizeof h.position);
+    put(&h.hold, sizeof h.hold);
+  }
+  put(&in.sample_rate, sizeof in.sample_rate);
+  put(&in.first_sample, sizeof in.first_sample);
+  put(&in.scene->world.gravity, sizeof in.scene->world.gravity);
+  for (const auto& [k, r] : cache_)
+    if (k == key) {
+      ++hits_;
+      return r;
+    }
+  SwingResult r = inner_->solve(in);
+  if (cache_.size() > 400) cache_.erase(cache_.begin(), cache_.begin() + 200);
+  cache_.emplace_back(std::move(key), r);
+  return r;
+}
+
 Document::Document(QObject* parent) : QObject(parent) {}
 
 void Document::set_scene(Scene scene) {
@@ -151,8 +184,14 @@ void Document::recompute() {
     o.fps = fps_;
     o.weights = weights_;
     o.default_weight = default_weight_;
-    const BlendSolver solver(KeyframeSolver{}, PhysicsSolver{physics_});
-    animation_ = animate(scene_, *plan_.path, solver, o);
+    // Same solver settings: keep the memo (unchanged swings are not solved again).
+    if (!solver_ || !(solver_->physics().settings() == physics_) || !(solver_->keyframe().settings() == KeyframeSettings{}) ||
+        memo_rig_ != scene_.gibbon) {
+      solver_ = std::make_unique<BlendSolver>(KeyframeSolver{}, PhysicsSolver{physics_});
+      memo_ = std::make_unique<SwingMemo>(*solver_);
+      memo_rig_ = scene_.gibbon;
+    }
+    animation_ = animate(scene_, *plan_.path, *memo_, o);
   }
   emit changed();
 }

@@ -6,11 +6,29 @@
 
 #include <QObject>
 #include <QUndoStack>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 namespace brachiate::editor {
+
+// Remembers solved swings by their exact input, so that an edit re-solves only the swings it
+// changes (those before a dragged handhold keep their input bit for bit).
+class SwingMemo : public SwingSolver {
+ public:
+  explicit SwingMemo(const SwingSolver& inner) : inner_(&inner) {}
+  void set_inner(const SwingSolver& inner) { inner_ = &inner; }
+  std::string name() const override { return inner_->name(); }
+  SwingResult solve(const SwingInput& in) const override;
+  void clear() { cache_.clear(); }
+  std::size_t hits() const { return hits_; }
+
+ private:
+  const SwingSolver* inner_;
+  mutable std::vector<std::pair<std::string, SwingResult>> cache_;
+  mutable std::size_t hits_ = 0;
+};
 
 class Document : public QObject {
   Q_OBJECT
@@ -73,6 +91,9 @@ class Document : public QObject {
   double fps_ = 30.0;
   std::string preset_ = "normal";
   PhysicsSettings physics_ = physics_preset("normal");
+  std::unique_ptr<BlendSolver> solver_;
+  std::unique_ptr<SwingMemo> memo_;
+  GibbonParams memo_rig_;
   QUndoStack undo_;
   QString file_;
 };
