@@ -6,6 +6,8 @@
 #include <cstdio>
 #include <numbers>
 
+#include "vector_math.hpp"
+
 namespace brachiate {
 
 namespace {
@@ -14,24 +16,9 @@ constexpr double kPi = std::numbers::pi;
 
 Vec3 horizontal(const Vec3& v, const Vec3& down) { return v - glm::dot(v, down) * down; }
 
-Vec3 any_perpendicular(const Vec3& v) {
-  const Vec3 a = std::abs(v.x) < 0.9 ? Vec3{1, 0, 0} : Vec3{0, 1, 0};
-  return glm::normalize(glm::cross(v, a));
-}
-
-Quat rotation_between(const Vec3& a, const Vec3& b) {
-  const double c = std::clamp(glm::dot(a, b), -1.0, 1.0);
-  if (c > 1.0 - 1e-15) return Quat(1, 0, 0, 0);
-  Vec3 axis = glm::cross(a, b);
-  if (glm::length(axis) < 1e-12) axis = any_perpendicular(a);
-  return glm::angleAxis(std::acos(c), glm::normalize(axis));
-}
-
-double wrap(double a) {  // to (-pi, pi]
-  while (a > kPi) a -= 2 * kPi;
-  while (a <= -kPi) a += 2 * kPi;
-  return a;
-}
+using detail::any_perpendicular;
+using detail::rotation_between;
+constexpr auto wrap = detail::wrap_angle;
 
 // Everything about one swing that does not depend on time.
 struct Plan {

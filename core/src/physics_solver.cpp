@@ -7,27 +7,17 @@
 #include <cstdio>
 #include <numbers>
 
+#include "vector_math.hpp"
+
 namespace brachiate {
 
 namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-Vec3 any_perpendicular(const Vec3& v) {
-  const Vec3 a = std::abs(v.x) < 0.9 ? Vec3{1, 0, 0} : Vec3{0, 1, 0};
-  return glm::normalize(glm::cross(v, a));
-}
-
-Vec3 safe_normalize(const Vec3& v, const Vec3& fallback) {
-  const double n = glm::length(v);
-  return n > 1e-12 ? v / n : fallback;
-}
-
-double wrap(double a) {
-  while (a > kPi) a -= 2 * kPi;
-  while (a <= -kPi) a += 2 * kPi;
-  return a;
-}
+using detail::any_perpendicular;
+using detail::safe_normalize;
+constexpr auto wrap = detail::wrap_angle;
 
 // Smallest-magnitude lambda with |d + lambda g| = len, or 0 if none (g nearly tangent).
 double sphere_lambda(const Vec3& d, const Vec3& g, double len) {

@@ -6,7 +6,12 @@
 #include <glm/gtc/quaternion.hpp>
 #include <glm/mat3x3.hpp>
 
+#include "vector_math.hpp"
+
 namespace brachiate {
+
+using detail::any_perpendicular;
+using detail::rotation_between;
 
 namespace {
 
@@ -17,20 +22,6 @@ constexpr std::array<const char*, kJointCount> kNames = {
 constexpr std::array<int, kJointCount> kParents = {-1, 0, 1, 2, 0, 4, 5, 6, 0, 8, 9, 10, 0, 12, 13, 0, 15, 16};
 
 double side(Hand h) { return h == Hand::Left ? -1.0 : 1.0; }
-
-Vec3 any_perpendicular(const Vec3& v) {
-  const Vec3 a = std::abs(v.x) < 0.9 ? Vec3{1, 0, 0} : Vec3{0, 1, 0};
-  return glm::normalize(glm::cross(v, a));
-}
-
-// Rotation taking unit vector a onto unit vector b by the shortest arc.
-Quat rotation_between(const Vec3& a, const Vec3& b, const Vec3& fallback_axis) {
-  const double c = glm::dot(a, b);
-  if (c > 1.0 - 1e-15) return Quat(1, 0, 0, 0);
-  Vec3 axis = glm::cross(a, b);
-  if (glm::length(axis) < 1e-12) axis = fallback_axis;
-  return glm::angleAxis(std::acos(std::clamp(c, -1.0, 1.0)), glm::normalize(axis));
-}
 
 Quat from_columns(const Vec3& x, const Vec3& y, const Vec3& z) {
   glm::dmat3 m(x, y, z);
