@@ -160,23 +160,11 @@ void MainWindow::build_menus() {
   add(file, "save", "&Save", QKeySequence::Save, [this] {
     QString f = doc_.file();
     if (f.isEmpty()) f = QFileDialog::getSaveFileName(this, "Save scene", "scene.json", "Scenes (*.json)");
-    if (f.isEmpty()) return;
-    try {
-      doc_.save(f);
-      add_recent(f);
-    } catch (const std::exception& e) {
-      show_error(e.what());
-    }
+    if (!f.isEmpty()) save_file(f);
   });
   add(file, "save_as", "Save &As...", QKeySequence::SaveAs, [this] {
     const QString f = QFileDialog::getSaveFileName(this, "Save scene as", "scene.json", "Scenes (*.json)");
-    if (f.isEmpty()) return;
-    try {
-      doc_.save(f);
-      add_recent(f);
-    } catch (const std::exception& e) {
-      show_error(e.what());
-    }
+    if (!f.isEmpty()) save_file(f);
   });
   file->addSeparator();
   const std::pair<const char*, const char*> exports[] = {
@@ -346,13 +334,18 @@ void MainWindow::build_docks() {
   preset_box_->setCurrentText("normal");
   pf->addRow("frame rate", fps_box_);
   pf->addRow("physics character", preset_box_);
-  auto gibbon_spin = [&](const char* name, double lo, double hi, double step, double GibbonParams::*field) {
+  // A labelled spin box in the Parameters form, named prefix_name for scripts and tests.
+  auto form_spin = [&](const QString& prefix, const char* name, double lo, double hi, double step, int decimals) {
     auto* b = new QDoubleSpinBox(pw);
-    b->setObjectName(QString("gibbon_") + name);
+    b->setObjectName(prefix + name);
     b->setRange(lo, hi);
     b->setSingleStep(step);
-    b->setDecimals(3);
+    b->setDecimals(decimals);
     pf->addRow(QString(name).replace('_', ' '), b);
+    return b;
+  };
+  auto gibbon_spin = [&](const char* name, double lo, double hi, double step, double GibbonParams::*field) {
+    auto* b = form_spin("gibbon_", name, lo, hi, step, 3);
     connect(b, &QDoubleSpinBox::editingFinished, this, [this, b, field] {
       if (refreshing_) return;
       GibbonParams g = doc_.scene().gibbon;
@@ -372,12 +365,7 @@ void MainWindow::build_docks() {
   gibbon_spin("forearm_length", 0.1, 1.0, 0.01, &GibbonParams::forearm_length);
   gibbon_spin("mass", 1.0, 50.0, 0.1, &GibbonParams::mass);
   auto physics_spin = [&](const char* name, double lo, double hi, double step, double PhysicsSettings::*field) {
-    auto* b = new QDoubleSpinBox(pw);
-    b->setObjectName(QString("physics_") + name);
-    b->setRange(lo, hi);
-    b->setSingleStep(step);
-    b->setDecimals(2);
-    pf->addRow(QString(name).replace('_', ' '), b);
+    auto* b = form_spin("physics_", name, lo, hi, step, 2);
     connect(b, &QDoubleSpinBox::editingFinished, this, [this, b, field] {
       if (refreshing_) return;
       PhysicsSettings p = doc_.physics();
@@ -571,6 +559,17 @@ bool MainWindow::open_file(const QString& file) {
     return true;
   } catch (const std::exception& e) {
     show_error(e.what());  // the open document is untouched
+    return false;
+  }
+}
+
+bool MainWindow::save_file(const QString& file) {
+  try {
+    doc_.save(file);
+    add_recent(file);
+    return true;
+  } catch (const std::exception& e) {
+    show_error(e.what());  // the file on disk is unchanged: saves are atomic
     return false;
   }
 }

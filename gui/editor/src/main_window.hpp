@@ -36,6 +36,7 @@ class MainWindow : public QMainWindow {
   QAction* action(const QString& name);  // by objectName, e.g. "undo", "export_gltf"
 
   bool open_file(const QString& file);  // false (and a message) when the file is refused
+  bool save_file(const QString& file);    // atomic; false (and a message) on failure
   bool export_file(const QString& file);  // by extension: .glb .gltf .bvh .csv .json .png .mp4
   // Recovery: the autosave file, written every `seconds` while there are unsaved edits.
   void set_autosave(const QString& file, int seconds);
