@@ -111,12 +111,7 @@ void bind_planner(py::module_& m) {
       "sample_until_path",
       [](Vec3 box_min, Vec3 box_max, double cell_size, double empty_probability, double jitter,
          std::uint64_t seed, std::optional<GibbonParams> gibbon, int max_attempts, const std::string& alg) {
-        SamplingParams p;
-        p.box = {box_min, box_max};
-        p.cell_size = cell_size;
-        p.empty_probability = empty_probability;
-        p.jitter = jitter;
-        p.seed = seed;
+        const SamplingParams p = sampling_params(box_min, box_max, cell_size, empty_probability, jitter, seed);
         py::gil_scoped_release release;
         return sample_until_path(p, gibbon.value_or(GibbonParams{}), max_attempts, {algorithm_from(alg)});
       },

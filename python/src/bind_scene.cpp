@@ -24,6 +24,18 @@ py::array_t<double> positions_array(const std::vector<Handhold>& hs) {
   return out;
 }
 
+SamplingParams sampling_params(const Vec3& box_min, const Vec3& box_max, double cell_size, double empty_probability,
+                               double jitter, std::uint64_t seed, double handhold_radius) {
+  SamplingParams p;
+  p.box = {box_min, box_max};
+  p.cell_size = cell_size;
+  p.empty_probability = empty_probability;
+  p.jitter = jitter;
+  p.seed = seed;
+  p.handhold_radius = handhold_radius;
+  return p;
+}
+
 py::array_t<std::int64_t> ids_array(const std::vector<Handhold>& hs) {
   std::vector<std::int64_t> ids(hs.size());
   for (std::size_t i = 0; i < hs.size(); ++i) ids[i] = hs[i].id;
@@ -176,14 +188,8 @@ void bind_scene(py::module_& m) {
       "sample_scene",
       [](Vec3 box_min, Vec3 box_max, double cell_size, double empty_probability, double jitter,
          std::uint64_t seed, double handhold_radius, std::optional<GibbonParams> gibbon) {
-        SamplingParams p;
-        p.box = {box_min, box_max};
-        p.cell_size = cell_size;
-        p.empty_probability = empty_probability;
-        p.jitter = jitter;
-        p.seed = seed;
-        p.handhold_radius = handhold_radius;
-        return sample_scene(p, gibbon.value_or(GibbonParams{}));
+        return sample_scene(sampling_params(box_min, box_max, cell_size, empty_probability, jitter, seed, handhold_radius),
+                            gibbon.value_or(GibbonParams{}));
       },
       "box_min"_a = Vec3{0, 0, 3}, "box_max"_a = Vec3{16, 5, 6}, "cell_size"_a = 0.9,
       "empty_probability"_a = 0.0, "jitter"_a = 1.0, "seed"_a = 1, "handhold_radius"_a = 0.03,

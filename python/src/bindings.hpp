@@ -2,6 +2,7 @@
 // Shared by the binding files: the module's bind_x functions and the Vec3 <-> tuple caster.
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
+#include <brachiate/sampling.hpp>
 #include <brachiate/scene.hpp>
 
 #include <vector>
@@ -33,6 +34,9 @@ struct type_caster<brachiate::Vec3> {
 namespace brachiate::python {
 void bind_errors(pybind11::module_& m);
 pybind11::array_t<double> positions_array(const std::vector<Handhold>& hs);
+// The sampling keyword arguments of sample_scene and sample_until_path, as one value.
+SamplingParams sampling_params(const Vec3& box_min, const Vec3& box_max, double cell_size, double empty_probability,
+                               double jitter, std::uint64_t seed, double handhold_radius = 0.03);
 pybind11::array_t<std::int64_t> ids_array(const std::vector<Handhold>& hs);
 void bind_scene(pybind11::module_& m);
 void bind_graph(pybind11::module_& m);
