@@ -1,11 +1,15 @@
 // Editor responsiveness: dragging one handhold of a 1,000-handhold scene with a 30-swing path.
-// Each drag step re-plans, re-animates and redraws the viewport; the target is one 60 Hz frame
-// (16.7 ms), the budget an artist feels as "live". Also timed: the same update with the physics
-// blend on every swing. Runs under xvfb-run (make bench does that). Prints a table and writes
-// bench/results/editor_drag.json.
+// The drag is driven with real mouse events on the viewport (press on the handhold, moves,
+// release), so it measures what an artist gets: each move re-plans, re-animates and redraws,
+// with the viewport in its interactive mode. The target is one 60 Hz frame (16.7 ms). The peer
+// figure, measured in the same run, is the same edit applied outside a gesture (the inspector's
+// path: still quality, 4x multisampling). Also timed: the parts of a step, and the drag with the
+// physics blend on every swing. Runs under xvfb-run (make bench does that). Prints a table and
+// writes bench/results/editor_drag.json.
 #include <QApplication>
 #include <QElapsedTimer>
 #include <QFile>
+#include <QMouseEvent>
 #include <QSurfaceFormat>
 #include <QVTKOpenGLNativeWidget.h>
 #include <vtkGenericOpenGLRenderWindow.h>
@@ -15,16 +19,30 @@
 #include <cstdio>
 #include <vector>
 
+#include "document.hpp"
 #include "main_window.hpp"
 #include "viewport.hpp"
 
 using namespace brachiate;
 
 namespace {
-double median(std::vector<double> v) {
+
+struct Stats {
+  double median = 0, p90 = 0;
+};
+
+Stats stats(std::vector<double> v) {
   std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
+  return {v[v.size() / 2], v[std::min(v.size() - 1, v.size() * 9 / 10)]};
 }
+
+double ms_since(const QElapsedTimer& t) { return static_cast<double>(t.nsecsElapsed()) * 1e-6; }
+
+void send_mouse(QWidget* w, QEvent::Type type, QPoint p, Qt::MouseButton button, Qt::MouseButtons buttons) {
+  QMouseEvent e(type, p, w->mapToGlobal(p), button, buttons, Qt::NoModifier);
+  QApplication::sendEvent(w, &e);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -43,56 +61,130 @@ int main(int argc, char** argv) {
   QApplication::processEvents();
   w.document()->set_scene(r.scene);
   QApplication::processEvents();
+  editor::Viewport* vp = w.viewport();
   const Path path = *w.document()->plan().path;
   const HandholdId id = path.handholds[path.handholds.size() / 2];
   const Vec3 home = w.document()->scene().handhold(id).position;
 
-  auto run = [&](int steps) {
-    std::vector<double> total, core;
-    for (int i = 0; i < steps; ++i) {
-      const Vec3 to = home + Vec3{0.02 * (i % 10), 0.01 * (i % 7), -0.01 * (i % 5)};
+  // One gesture: press on the handhold, `steps` moves of a few pixels, release.
+  auto drag = [&](int steps) {
+    const QPoint at = vp->screen_position(id);
+    send_mouse(vp, QEvent::MouseButtonPress, at, Qt::LeftButton, Qt::LeftButton);
+    QApplication::processEvents();
+    std::vector<double> step;
+    for (int i = 1; i <= steps; ++i) {
       QElapsedTimer t;
       t.start();
-      w.document()->move_handhold(id, to, 1);  // re-plan, re-animate, viewport rebuild and redraw
-      QApplication::processEvents();
-      total.push_back(t.nsecsElapsed() * 1e-6);
-      QElapsedTimer c;
-      c.start();
-      (void)animate(w.document()->scene(), *plan(w.document()->scene()).path, KeyframeSolver{}, {w.document()->fps()});
-      core.push_back(c.nsecsElapsed() * 1e-6);
+      send_mouse(vp, QEvent::MouseMove, at + QPoint(2 * (i % 10), -(i % 7)), Qt::NoButton, Qt::LeftButton);
+      QApplication::processEvents();  // the repaint
+      step.push_back(ms_since(t));
     }
-    return std::make_pair(median(total), median(core));
+    send_mouse(vp, QEvent::MouseButtonRelease, at, Qt::LeftButton, Qt::NoButton);
+    QApplication::processEvents();
+    return stats(step);
   };
-  const auto key = run(60);
-  std::vector<double> redraw;
-  for (int i = 0; i < 20; ++i) {
-    QElapsedTimer t;
-    t.start();
-    w.viewport()->renderWindow()->Render();
-    redraw.push_back(t.nsecsElapsed() * 1e-6);
-  }
-  const double redraw_ms = median(redraw);
+  // The same edits outside a gesture: still quality.
+  auto edits = [&](int steps) {
+    std::vector<double> step;
+    for (int i = 1; i <= steps; ++i) {
+      QElapsedTimer t;
+      t.start();
+      w.document()->move_handhold(id, home + Vec3{0.02 * (i % 10), 0.0, 0.01 * (i % 7)}, 1);
+      QApplication::processEvents();
+      step.push_back(ms_since(t));
+    }
+    return stats(step);
+  };
+  // The document's own work: a document with no views, the same moves.
+  auto document_only = [&](int steps) {
+    editor::Document d;
+    d.set_scene(w.document()->scene());
+    d.set_weights([&] {
+      std::vector<std::size_t> all(w.document()->animation().swings.size());
+      for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
+      return all;
+    }(), w.document()->weight(0));
+    std::vector<double> step;
+    for (int i = 1; i <= steps; ++i) {
+      QElapsedTimer t;
+      t.start();
+      d.move_handhold(id, home + Vec3{0.02 * (i % 10), 0.0, 0.01 * (i % 7)}, 1);
+      step.push_back(ms_since(t));
+    }
+    return stats(step);
+  };
+  auto renders = [&](int samples) {
+    vtkRenderWindow* rw = vp->renderWindow();
+    const int kept = rw->GetMultiSamples();
+    rw->SetMultiSamples(samples);
+    rw->Render();
+    std::vector<double> v;
+    for (int i = 0; i < 20; ++i) {
+      QElapsedTimer t;
+      t.start();
+      rw->Render();
+      v.push_back(ms_since(t));
+    }
+    rw->SetMultiSamples(kept);
+    return stats(v);
+  };
+  auto repaints = [&] {
+    std::vector<double> v;
+    for (int i = 0; i < 20; ++i) {
+      QElapsedTimer t;
+      t.start();
+      vp->update();
+      QApplication::processEvents();
+      v.push_back(ms_since(t));
+    }
+    return stats(v);
+  };
+
+  const int still_samples = vp->multisamples();
+  drag(10);  // warm-up: shaders for both qualities
+  const Stats key_drag = drag(60);
+  const Stats key_still = edits(60);
+  const Stats key_doc = document_only(60);
+  const Stats render_still = renders(still_samples);
+  const Stats render_live = renders(0);
+  const Stats repaint = repaints();
   w.document()->set_weights([&] {
     std::vector<std::size_t> all(w.document()->animation().swings.size());
     for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
     return all;
   }(), 0.5);
-  const auto blend = run(30);
+  QApplication::processEvents();
+  const Stats blend_drag = drag(30);
+  const Stats blend_still = edits(30);
+  const Stats blend_doc = document_only(30);
+
   const std::size_t holds = w.document()->scene().handholds.size();
   const std::size_t swings = w.document()->animation().swings.size();
-  std::printf("Editor drag step, %zu handholds, %zu-swing path, 1280x800 window (Mesa software rendering); medians\n",
-              holds, swings);
-  std::printf("  %-44s %10s %14s %7s\n", "what", "ms", "60 Hz budget", "ratio");
-  std::printf("  %-44s %10.2f %14.2f %6.2fx\n", "drag step, key-based (plan+animate+redraw)", key.first, 16.67, 16.67 / key.first);
-  std::printf("  %-44s %10.2f %14s %7s\n", "  of which plan + animate", key.second, "-", "-");
-  std::printf("  %-44s %10.2f %14s %7s\n", "  of which one viewport redraw", redraw_ms, "-", "-");
-  std::printf("  %-44s %10.2f %14.2f %6.2fx\n", "drag step, 0.5 physics blend on every swing", blend.first, 16.67, 16.67 / blend.first);
-  std::printf("  %-44s %10.2f %14s %7s\n", "  of which plan + animate (key-based)", blend.second, "-", "-");
+  const int vw = vp->renderWindow()->GetSize()[0], vh = vp->renderWindow()->GetSize()[1];
+  std::printf("Editor drag step, %zu handholds, %zu-swing path, 1280x800 window, %dx%d viewport "
+              "(Mesa software rendering); medians (p90)\n", holds, swings, vw, vh);
+  std::printf("  %-52s %16s %22s %7s\n", "what", "ms", "peer: outside a drag", "ratio");
+  auto row = [](const char* what, Stats a, Stats b) {
+    std::printf("  %-52s %7.2f (%6.2f) %12.2f (%6.2f) %6.2fx\n", what, a.median, a.p90, b.median, b.p90, b.median / a.median);
+  };
+  auto part = [](const char* what, Stats a) { std::printf("  %-52s %7.2f (%6.2f) %22s %7s\n", what, a.median, a.p90, "-", "-"); };
+  row("drag step, key-based (plan+animate+redraw+repaint)", key_drag, key_still);
+  part("  of which the document (re-plan + re-animate)", key_doc);
+  row("  one viewport render, interactive vs still quality", render_live, render_still);
+  part("  one repaint (blit + Qt composition)", repaint);
+  row("drag step, 0.5 physics blend on every swing", blend_drag, blend_still);
+  part("  of which the document", blend_doc);
+  std::printf("  60 Hz budget: 16.67 ms; key-based drag step %.2fx of budget\n", 16.67 / key_drag.median);
   QFile f(QString(BRACHIATE_SOURCE_DIR) + "/bench/results/editor_drag.json");
   if (f.open(QIODevice::WriteOnly)) {
     f.write(QString("{\"benchmark\": \"editor_drag\", \"handholds\": %1, \"swings\": %2, \"drag_ms_keyframe\": %3, "
-                    "\"core_ms_keyframe\": %4, \"drag_ms_blend\": %5, \"redraw_ms\": %6, \"budget_ms\": 16.67}\n")
-                .arg(holds).arg(swings).arg(key.first).arg(key.second).arg(blend.first).arg(redraw_ms).toUtf8());
+                    "\"drag_p90_ms_keyframe\": %4, \"still_edit_ms_keyframe\": %5, \"document_ms_keyframe\": %6, "
+                    "\"render_ms_interactive\": %7, \"render_ms_still\": %8, \"repaint_ms\": %9, "
+                    "\"drag_ms_blend\": %10, \"still_edit_ms_blend\": %11, \"document_ms_blend\": %12, \"budget_ms\": 16.67}\n")
+                .arg(holds).arg(swings).arg(key_drag.median).arg(key_drag.p90).arg(key_still.median).arg(key_doc.median)
+                .arg(render_live.median).arg(render_still.median).arg(repaint.median)
+                .arg(blend_drag.median).arg(blend_still.median).arg(blend_doc.median)
+                .toUtf8());
   }
   return 0;
 }

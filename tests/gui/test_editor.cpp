@@ -12,6 +12,10 @@
 #include <QVTKOpenGLNativeWidget.h>
 #include <QtTest/QtTest>
 #include <brachiate/view.hpp>
+#include <vtkCamera.h>
+#include <vtkRenderWindow.h>
+#include <vtkRenderer.h>
+#include <vtkRendererCollection.h>
 
 #include <QLineEdit>
 #include <QPlainTextEdit>
@@ -31,6 +35,12 @@ const QString kDefault = QString(BRACHIATE_SOURCE_DIR) + "/examples/scenes/defau
 void send_mouse(QWidget* w, QEvent::Type type, QPoint p, Qt::MouseButton button, Qt::MouseButtons buttons) {
   QMouseEvent e(type, p, w->mapToGlobal(p), button, buttons, Qt::NoModifier);
   QApplication::sendEvent(w, &e);
+}
+
+Vec3 camera_position(QVTKOpenGLNativeWidget* w) {
+  double p[3];
+  w->renderWindow()->GetRenderers()->GetFirstRenderer()->GetActiveCamera()->GetPosition(p);
+  return {p[0], p[1], p[2]};
 }
 
 HandholdId middle_of_path(MainWindow& w) {
@@ -58,9 +68,17 @@ class EditorTest : public QObject {
     auto* vp = w.viewport();
     const QPoint at = vp->screen_position(id);
     QCOMPARE(vp->pick(at), id);
+    const Vec3 eye = camera_position(vp);
+    const int still_samples = vp->multisamples();
     send_mouse(vp, QEvent::MouseButtonPress, at, Qt::LeftButton, Qt::LeftButton);
     for (int i = 1; i <= 5; ++i) send_mouse(vp, QEvent::MouseMove, at + QPoint(8 * i, -6 * i), Qt::NoButton, Qt::LeftButton);
+    QCOMPARE(vp->multisamples(), 0);  // interactive quality while dragging
     send_mouse(vp, QEvent::MouseButtonRelease, at + QPoint(40, -30), Qt::LeftButton, Qt::NoButton);
+    QCOMPARE(vp->multisamples(), still_samples);
+    // The drag moved the handhold, not the camera, and the handhold followed the cursor.
+    QVERIFY(glm::length(camera_position(vp) - eye) < 1e-12);
+    const QPoint now = vp->screen_position(id);
+    QVERIFY(std::abs(now.x() - (at.x() + 40)) <= 2 && std::abs(now.y() - (at.y() - 30)) <= 2);
     const Vec3 dragged = w.document()->scene().handhold(id).position;
     QVERIFY(glm::length(dragged - before) > 0.05);
     QCOMPARE(vp->selected(), id);
@@ -90,6 +108,23 @@ class EditorTest : public QObject {
     const Vec3 up = w.document()->scene().handhold(id).position;
     QVERIFY(std::abs(up.x - dragged.x) < 1e-12 && std::abs(up.y - dragged.y) < 1e-12);
     QVERIFY(up.z > dragged.z + 0.05);
+  }
+
+  void dragging_empty_space_turns_the_camera_and_edits_nothing() {
+    MainWindow w;
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    QVERIFY(w.open_file(kDefault));
+    auto* vp = w.viewport();
+    QPoint at(vp->width() / 2, 12);  // sky
+    QCOMPARE(vp->pick(at), HandholdId{-1});
+    const Vec3 eye = camera_position(vp);
+    send_mouse(vp, QEvent::MouseButtonPress, at, Qt::LeftButton, Qt::LeftButton);
+    for (int i = 1; i <= 5; ++i) send_mouse(vp, QEvent::MouseMove, at + QPoint(20 * i, 4 * i), Qt::NoButton, Qt::LeftButton);
+    send_mouse(vp, QEvent::MouseButtonRelease, at + QPoint(100, 20), Qt::LeftButton, Qt::NoButton);
+    QVERIFY(glm::length(camera_position(vp) - eye) > 0.1);  // VTK's trackball turned the view
+    QVERIFY(!w.document()->modified());
+    QCOMPARE(w.document()->undo_stack()->count(), 0);
   }
 
   void a_swing_weight_changes_that_swing_only() {
@@ -176,6 +211,13 @@ class EditorTest : public QObject {
     }
     w.set_time(2.5);
     QCOMPARE(w.plots()->cursor(), 2.5);
+    // An edit updates the series at once and the chart within its redraw interval.
+    const HandholdId id = middle_of_path(w);
+    w.document()->move_handhold(id, w.document()->scene().handhold(id).position + Vec3{0, 0, 0.2});
+    QCOMPARE(w.plots()->series(0).size(), w.document()->animation().frame_count());
+    QVERIFY(std::abs(w.plots()->series(1)[40] - w.document()->animation().frames[40].body().z) < 1e-9);
+    QVERIFY(w.plots()->chart_pending());
+    QTRY_VERIFY_WITH_TIMEOUT(!w.plots()->chart_pending(), 10 * brachiate::editor::Plots::kRedrawIntervalMs);
   }
 
   void ghost_shows_the_other_solvers_pose() {

@@ -9,6 +9,7 @@
 #include <cstdio>
 
 #include "main_window.hpp"
+#include "viewport.hpp"
 
 int main(int argc, char** argv) {
   QSurfaceFormat::setDefaultFormat(QVTKOpenGLNativeWidget::defaultFormat());
@@ -21,22 +22,26 @@ int main(int argc, char** argv) {
   args.removeFirst();
   QString screenshot;
   double at = 0.0;
+  long long select = -1;
   for (int i = 0; i < args.size(); ++i) {
     if (args[i] == "--screenshot" && i + 1 < args.size()) {
       screenshot = args[++i];
     } else if (args[i] == "--time" && i + 1 < args.size()) {
       at = args[++i].toDouble();
+    } else if (args[i] == "--select" && i + 1 < args.size()) {
+      select = args[++i].toLongLong();
     } else if (args[i] == "--ghost") {
       w.action("ghost")->setChecked(true);
     } else if (args[i] == "--follow") {
       w.action("camera_2")->trigger();
     } else if (args[i] == "--help") {
-      std::puts("usage: brachiate-editor [SCENE.json] [--time SECONDS] [--follow] [--ghost] [--screenshot FILE.png]");
+      std::puts("usage: brachiate-editor [SCENE.json] [--time SECONDS] [--follow] [--ghost] [--select HANDHOLD_ID] [--screenshot FILE.png]");
       return 0;
     } else {
       w.open_file(args[i]);
     }
   }
+  if (select >= 0) w.viewport()->select(static_cast<brachiate::HandholdId>(select));
   if (!screenshot.isEmpty()) {
     // Draw, then grab the screen (the viewport's OpenGL pixels included) and quit.
     QTimer::singleShot(1500, [&] {

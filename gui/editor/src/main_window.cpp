@@ -245,7 +245,14 @@ void MainWindow::build_docks() {
   swings_ = new QTableWidget(0, 7, swings_dock);
   swings_->setHorizontalHeaderLabels({"from", "to", "hand", "gap m", "duration s", "weight", "status"});
   swings_->horizontalHeader()->setStretchLastSection(true);
-  swings_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
+  // Fixed starting widths the artist can change: sizing columns to their contents would measure
+  // every cell again each time a drag changes one (a third of a drag step).
+  swings_->horizontalHeader()->setSectionResizeMode(QHeaderView::Interactive);
+  {
+    const QFontMetrics fm(swings_->font());
+    const char* widest[] = {"00000", "00000", "right", "gap m 0", "duration s", "0.00 +-", "reached"};
+    for (int c = 0; c < 7; ++c) swings_->horizontalHeader()->resizeSection(c, fm.horizontalAdvance(widest[c]) + 24);
+  }
   swings_->verticalHeader()->setVisible(false);
   swings_dock->setMinimumHeight(170);
   swings_->setSelectionBehavior(QAbstractItemView::SelectRows);
@@ -458,7 +465,7 @@ void MainWindow::build_docks() {
   tw->setMaximumHeight(60);
   addDockWidget(Qt::BottomDockWidgetArea, tl_dock);
   // Swings above the timeline, side by side with nothing: a dope-sheet-like strip.
-  if (auto* swings_dock = findChild<QDockWidget*>("swings_dock")) splitDockWidget(swings_dock, tl_dock, Qt::Vertical);
+  if (auto* strip = findChild<QDockWidget*>("swings_dock")) splitDockWidget(strip, tl_dock, Qt::Vertical);
 }
 
 void MainWindow::set_time(double t) {

@@ -40,8 +40,15 @@ Plots::Plots(Document* doc, QWidget* parent) : QVTKOpenGLNativeWidget(parent), d
   table_ = vtkTable::New();
   cursor_table_ = vtkTable::New();
   bounds_table_ = vtkTable::New();
-  connect(doc_, &Document::changed, this, [this] { rebuild(); });
+  redraw_.setSingleShot(true);
+  redraw_.setInterval(kRedrawIntervalMs);
+  connect(&redraw_, &QTimer::timeout, this, [this] { redraw_chart(); });
+  connect(doc_, &Document::changed, this, [this] {
+    rebuild();
+    if (!redraw_.isActive()) redraw_.start();  // throttle, not debounce: a long drag still updates
+  });
   rebuild();
+  redraw_chart();
 }
 
 Plots::~Plots() {
@@ -54,21 +61,12 @@ Plots::~Plots() {
 
 void Plots::rebuild() {
   for (auto& s : series_) s.clear();
-  chart_->ClearPlots();
-  if (!doc_->has_animation()) {
-    renderWindow()->Render();
-    return;
-  }
+  if (!doc_->has_animation()) return;
   const Animation& a = doc_->animation();
   const double g = std::max(1e-9, glm::length(doc_->scene().world.gravity));
   const Vec3 up = -doc_->scene().world.gravity / g;
-  table_->Initialize();
-  auto* t = column(table_, "time");
-  auto* h = column(table_, "body height");
-  auto* v = column(table_, "speed");
-  auto* e = column(table_, "energy / mg");
   const std::size_t n = a.frames.size();
-  table_->SetNumberOfRows(static_cast<vtkIdType>(n));
+  for (auto& s : series_) s.reserve(n);
   for (std::size_t f = 0; f < n; ++f) {
     const Vec3 x = a.frames[f].body();
     const Vec3 vel = f + 1 < n ? (a.frames[f + 1].body() - x) * a.fps : (f > 0 ? (x - a.frames[f - 1].body()) * a.fps : Vec3{0.0});
@@ -77,11 +75,22 @@ void Plots::rebuild() {
     const double energy = height + 0.5 * speed * speed / g;  // mechanical energy per m g: metres
     const double row[4] = {a.time(f), height, speed, energy};
     for (int c = 0; c < 4; ++c) series_[c].push_back(row[c]);
-    t->SetValue(static_cast<vtkIdType>(f), static_cast<float>(row[0]));
-    h->SetValue(static_cast<vtkIdType>(f), static_cast<float>(row[1]));
-    v->SetValue(static_cast<vtkIdType>(f), static_cast<float>(row[2]));
-    e->SetValue(static_cast<vtkIdType>(f), static_cast<float>(row[3]));
   }
+}
+
+void Plots::redraw_chart() {
+  chart_->ClearPlots();
+  if (series_[0].empty()) {
+    renderWindow()->Render();
+    return;
+  }
+  table_->Initialize();
+  vtkFloatArray* cols[4] = {column(table_, "time"), column(table_, "body height"), column(table_, "speed"),
+                            column(table_, "energy / mg")};
+  const std::size_t n = series_[0].size();
+  table_->SetNumberOfRows(static_cast<vtkIdType>(n));
+  for (int c = 0; c < 4; ++c)
+    for (std::size_t f = 0; f < n; ++f) cols[c]->SetValue(static_cast<vtkIdType>(f), static_cast<float>(series_[c][f]));
   const unsigned char colours[3][3] = {{40, 110, 200}, {220, 120, 30}, {60, 160, 80}};
   for (int c = 1; c <= 3; ++c) {
     vtkPlot* p = chart_->AddPlot(vtkChart::LINE);
@@ -90,11 +99,11 @@ void Plots::rebuild() {
     p->SetWidth(2.0);
   }
   // Swing boundaries as points on the time axis.
+  const Animation& a = doc_->animation();
   bounds_table_->Initialize();
   auto* bt = column(bounds_table_, "swing start");
   auto* by = column(bounds_table_, "swings");
   bounds_table_->SetNumberOfRows(static_cast<vtkIdType>(a.swings.size()));
-  double lo = *std::min_element(series_[1].begin(), series_[1].end());
   for (std::size_t i = 0; i < a.swings.size(); ++i) {
     bt->SetValue(static_cast<vtkIdType>(i), static_cast<float>(a.swings[i].start_time));
     by->SetValue(static_cast<vtkIdType>(i), static_cast<float>(0.0));
@@ -102,7 +111,6 @@ void Plots::rebuild() {
   vtkPlot* marks = chart_->AddPlot(vtkChart::POINTS);
   marks->SetInputData(bounds_table_, 0, 1);
   marks->SetColor(120, 120, 120, 255);
-  (void)lo;
   // The cursor: a vertical line at the current time.
   cursor_table_->Initialize();
   column(cursor_table_, "t");
@@ -117,7 +125,7 @@ void Plots::rebuild() {
 
 void Plots::set_time(double t) {
   cursor_ = t;
-  if (!doc_->has_animation() || series_[1].empty()) return;
+  if (series_[1].empty() || redraw_.isActive()) return;  // a scheduled redraw shows the cursor
   const double top = std::max(*std::max_element(series_[3].begin(), series_[3].end()),
                               *std::max_element(series_[2].begin(), series_[2].end()));
   cursor_table_->SetValue(0, 0, t);

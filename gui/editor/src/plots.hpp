@@ -1,6 +1,7 @@
 #pragma once
 // The plots dock: body height, speed and mechanical energy (as a height, E / (m g)) over time,
 // with a cursor at the current time and the swing boundaries marked. VTK charts.
+#include <QTimer>
 #include <QVTKOpenGLNativeWidget.h>
 
 #include <vector>
@@ -22,9 +23,13 @@ class Plots : public QVTKOpenGLNativeWidget {
   // What is plotted, for the tests: per frame time, height, speed, energy height.
   const std::vector<double>& series(int column) const { return series_[column]; }
   double cursor() const { return cursor_; }
+  // True while the series are newer than the chart (a redraw is scheduled).
+  bool chart_pending() const { return redraw_.isActive(); }
+  static constexpr int kRedrawIntervalMs = 200;
 
  private:
-  void rebuild();
+  void rebuild();     // the series, at once
+  void redraw_chart(); // the chart from the series
   Document* doc_;
   vtkContextView* view_;
   vtkChartXY* chart_;
@@ -33,6 +38,9 @@ class Plots : public QVTKOpenGLNativeWidget {
   vtkTable* bounds_table_;
   std::vector<double> series_[4];
   double cursor_ = 0.0;
+  // A drag changes the document many times a second; the chart redraws at most every
+  // kRedrawIntervalMs meanwhile, so the viewport keeps the frame budget.
+  QTimer redraw_;
 };
 
 }  // namespace brachiate::editor

@@ -17,6 +17,7 @@ namespace brachiate::editor {
 Viewport::Viewport(Document* doc, QWidget* parent) : QVTKOpenGLNativeWidget(parent), doc_(doc) {
   vtkNew<vtkGenericOpenGLRenderWindow> window;
   setRenderWindow(window);
+  still_samples_ = window->GetMultiSamples();
   connect(doc_, &Document::changed, this, [this] { rebuild(); });
   rebuild();
 }
@@ -73,6 +74,18 @@ void Viewport::rebuild() {
   update();
 }
 
+void Viewport::set_interactive(bool on) {
+  // While a handhold is dragged the viewport draws without multisampling: under a software
+  // rasteriser 4x MSAA doubles the cost of a frame, and edges that shimmer for the length of a
+  // gesture are what DCC viewports trade for a live update. Letting go redraws at full quality.
+  auto* w = renderWindow();
+  w->SetMultiSamples(on ? 0 : still_samples_);
+  if (!on && view_) {
+    w->Render();
+    update();
+  }
+}
+
 void Viewport::set_time(double t) {
   if (t == time_ && view_) return;  // already posed (a rebuild poses at time_): no second render
   time_ = t;
@@ -122,6 +135,8 @@ void Viewport::set_reach_edges(bool on) {
   reach_edges_ = on;
   rebuild();
 }
+
+int Viewport::multisamples() { return renderWindow()->GetMultiSamples(); }
 
 void Viewport::set_snap(double grid) { snap_ = grid; }
 
@@ -175,6 +190,22 @@ Vec3 Viewport::world_at(const QPoint& p, const Vec3& depth_of) {
   return out;
 }
 
+bool Viewport::event(QEvent* e) {
+  // QVTKOpenGLNativeWidget hands every event to VTK's camera interactor before the widget's own
+  // handlers. A press that grabs (or adds) a handhold, and the moves and release of that drag,
+  // belong to the editor only: passed on, they would also turn the camera, and render a second
+  // time, on every move of the drag.
+  bool ours = false;
+  if (e->type() == QEvent::MouseButtonPress && renderer_) {
+    auto* m = static_cast<QMouseEvent*>(e);
+    ours = m->button() == Qt::LeftButton && ((m->modifiers() & Qt::ControlModifier) || pick(m->pos()) >= 0);
+  } else if (e->type() == QEvent::MouseMove || e->type() == QEvent::MouseButtonRelease ||
+             e->type() == QEvent::MouseButtonDblClick) {
+    ours = dragging_;
+  }
+  return ours ? QWidget::event(e) : QVTKOpenGLNativeWidget::event(e);
+}
+
 void Viewport::mousePressEvent(QMouseEvent* e) {
   if (e->button() == Qt::LeftButton && renderer_) {
     if (e->modifiers() & Qt::ControlModifier) {
@@ -190,6 +221,7 @@ void Viewport::mousePressEvent(QMouseEvent* e) {
     if (hit >= 0) {
       select(hit);
       dragging_ = true;
+      set_interactive(true);
       ++gesture_;
       return;
     }
@@ -211,6 +243,7 @@ void Viewport::mouseMoveEvent(QMouseEvent* e) {
 void Viewport::mouseReleaseEvent(QMouseEvent* e) {
   if (dragging_) {
     dragging_ = false;
+    set_interactive(false);
     return;
   }
   QVTKOpenGLNativeWidget::mouseReleaseEvent(e);

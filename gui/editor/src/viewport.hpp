@@ -29,17 +29,22 @@ class Viewport : public QVTKOpenGLNativeWidget {
   // Where a handhold appears in the widget, in Qt pixels (for picking and for the tests).
   QPoint screen_position(HandholdId id);
   HandholdId pick(const QPoint& p, double radius_px = 12.0);
+  // Multisamples of the window now: 0 while a handhold is dragged, the still quality otherwise.
+  int multisamples();
 
  signals:
   void selection_changed(HandholdId id);
 
  protected:
+  bool event(QEvent* e) override;
   void mousePressEvent(QMouseEvent* e) override;
   void mouseMoveEvent(QMouseEvent* e) override;
   void mouseReleaseEvent(QMouseEvent* e) override;
 
  private:
   void rebuild();
+  void set_interactive(bool on);
+  int still_samples_ = 0;
   Vec3 world_at(const QPoint& p, const Vec3& depth_of);
   Document* doc_;
   std::unique_ptr<view::SceneView> view_;

@@ -11,6 +11,7 @@
 #include <vtkLightKit.h>
 #include <vtkMatrix4x4.h>
 #include <vtkNew.h>
+#include <vtkOpenGLSphereMapper.h>
 #include <vtkPlaneSource.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
@@ -171,17 +172,26 @@ SceneView::SceneView(const Scene& scene, std::optional<Path> path, const Animati
   hi += Vec3{0.3, 0.3, 0.3};
   m.bounds[0] = lo.x, m.bounds[1] = hi.x, m.bounds[2] = lo.y, m.bounds[3] = hi.y, m.bounds[4] = lo.z, m.bounds[5] = hi.z;
   m.cloud->SetPoints(pts);
-  vtkNew<vtkSphereSource> ball;
-  const bool big = scene.handholds.size() > 500;  // lighter spheres for large forests
-  ball->SetRadius(0.045);
-  ball->SetThetaResolution(big ? 8 : 12);
-  ball->SetPhiResolution(big ? 6 : 8);
-  vtkNew<vtkGlyph3D> glyphs;
-  glyphs->SetInputData(m.cloud);
-  glyphs->SetSourceConnection(ball->GetOutputPort());
-  glyphs->ScalingOff();
+  {
+    vtkNew<vtkCellArray> verts;
+    for (vtkIdType i = 0; i < pts->GetNumberOfPoints(); ++i) verts->InsertNextCell(1, &i);
+    m.cloud->SetVerts(verts);
+  }
+  // Handholds as sphere impostors: one screen-facing triangle each, shaded and depth-correct in
+  // the fragment shader, so a drag re-uploads 840 points instead of 840 tessellated spheres and
+  // the rasteriser sees 1 triangle a hold instead of about 80.
+  vtkNew<vtkOpenGLSphereMapper> holds_mapper;
+  holds_mapper->SetInputData(m.cloud);
+  holds_mapper->SetRadius(0.045f);
   const double wood[3] = {0.45, 0.36, 0.24};
-  m.renderer->AddActor(actor_for(glyphs->GetOutputPort(), wood));
+  {
+    vtkNew<vtkActor> a;
+    a->SetMapper(holds_mapper);
+    a->GetProperty()->SetColor(wood[0], wood[1], wood[2]);
+    a->GetProperty()->SetSpecular(0.15);
+    a->GetProperty()->SetSpecularPower(20);
+    m.renderer->AddActor(a);
+  }
   const double green[3] = {0.20, 0.70, 0.25}, red[3] = {0.85, 0.22, 0.18}, amber[3] = {0.95, 0.70, 0.20};
   for (auto* src : {m.start_src.Get(), m.goal_src.Get()}) {
     src->SetRadius(0.09);
@@ -195,9 +205,7 @@ SceneView::SceneView(const Scene& scene, std::optional<Path> path, const Animati
   tube->SetInputData(m.path_line);
   tube->SetRadius(0.018);
   tube->SetNumberOfSides(10);
-  auto path_actor = actor_for(tube->GetOutputPort(), amber);
-  path_actor->GetProperty()->SetOpacity(0.8);
-  m.renderer->AddActor(path_actor);
+  m.renderer->AddActor(actor_for(tube->GetOutputPort(), amber));  // opaque: see the selection
   vtkNew<vtkSphereSource> amber_ball;
   amber_ball->SetRadius(0.06);
   amber_ball->SetThetaResolution(16);
@@ -248,13 +256,18 @@ SceneView::SceneView(const Scene& scene, std::optional<Path> path, const Animati
   m.ghost.show(false);
 
   {
+    // The selection: an opaque wire cage round the handhold (a translucent shell would send every
+    // frame of a drag through the order-independent transparency passes, which cost more than
+    // the rest of the scene under a software rasteriser).
     vtkNew<vtkSphereSource> ring;
     ring->SetRadius(0.11);
-    ring->SetThetaResolution(24);
-    ring->SetPhiResolution(16);
+    ring->SetThetaResolution(12);
+    ring->SetPhiResolution(7);
     const double cyan[3] = {0.2, 0.85, 0.95};
     m.selection = actor_for(ring->GetOutputPort(), cyan);
-    m.selection->GetProperty()->SetOpacity(0.45);
+    m.selection->GetProperty()->SetRepresentationToWireframe();
+    m.selection->GetProperty()->SetLineWidth(2);
+    m.selection->GetProperty()->LightingOff();
     m.selection->VisibilityOff();
     m.renderer->AddActor(m.selection);
     const double redline[3] = {0.95, 0.1, 0.1};
