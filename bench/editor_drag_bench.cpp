@@ -66,8 +66,13 @@ int main(int argc, char** argv) {
   const HandholdId id = path.handholds[path.handholds.size() / 2];
   const Vec3 home = w.document()->scene().handhold(id).position;
 
-  // One gesture: press on the handhold, `steps` moves of a few pixels, release.
+  // One gesture: press on the handhold, `steps` moves of a pixel each (never back to a place the
+  // handhold has been, so no step is served from the document's swing memo), release. Also
+  // timed: the release, which solves the physics a drag previews key-based.
+  double release_ms = 0.0;
+  int gestures = 0;
   auto drag = [&](int steps) {
+    const int dir = (gestures++ % 2) ? -1 : 1;  // back and forth over the gestures
     const QPoint at = vp->screen_position(id);
     send_mouse(vp, QEvent::MouseButtonPress, at, Qt::LeftButton, Qt::LeftButton);
     QApplication::processEvents();
@@ -75,12 +80,16 @@ int main(int argc, char** argv) {
     for (int i = 1; i <= steps; ++i) {
       QElapsedTimer t;
       t.start();
-      send_mouse(vp, QEvent::MouseMove, at + QPoint(2 * (i % 10), -(i % 7)), Qt::NoButton, Qt::LeftButton);
+      send_mouse(vp, QEvent::MouseMove, at + QPoint(dir * ((i + 1) / 2), -dir * (i / 2)), Qt::NoButton, Qt::LeftButton);
       QApplication::processEvents();  // the repaint
       step.push_back(ms_since(t));
     }
-    send_mouse(vp, QEvent::MouseButtonRelease, at, Qt::LeftButton, Qt::NoButton);
+    QElapsedTimer t;
+    t.start();
+    send_mouse(vp, QEvent::MouseButtonRelease, at + QPoint(dir * ((steps + 1) / 2), -dir * (steps / 2)), Qt::LeftButton,
+               Qt::NoButton);
     QApplication::processEvents();
+    release_ms = ms_since(t);
     return stats(step);
   };
   // The same edits outside a gesture: still quality.
@@ -89,7 +98,7 @@ int main(int argc, char** argv) {
     for (int i = 1; i <= steps; ++i) {
       QElapsedTimer t;
       t.start();
-      w.document()->move_handhold(id, home + Vec3{0.02 * (i % 10), 0.0, 0.01 * (i % 7)}, 1);
+      w.document()->move_handhold(id, home + Vec3{0.001 * i, 0.0, 0.0005 * i}, 1);
       QApplication::processEvents();
       step.push_back(ms_since(t));
     }
@@ -108,7 +117,7 @@ int main(int argc, char** argv) {
     for (int i = 1; i <= steps; ++i) {
       QElapsedTimer t;
       t.start();
-      d.move_handhold(id, home + Vec3{0.02 * (i % 10), 0.0, 0.01 * (i % 7)}, 1);
+      d.move_handhold(id, home + Vec3{0.001 * i, 0.0, 0.0005 * i}, 1);
       step.push_back(ms_since(t));
     }
     return stats(step);
@@ -143,6 +152,7 @@ int main(int argc, char** argv) {
   const int still_samples = vp->multisamples();
   drag(10);  // warm-up: shaders for both qualities
   const Stats key_drag = drag(60);
+  const double key_release = release_ms;
   const Stats key_still = edits(60);
   const Stats key_doc = document_only(60);
   const Stats render_still = renders(still_samples);
@@ -154,7 +164,9 @@ int main(int argc, char** argv) {
     return all;
   }(), 0.5);
   QApplication::processEvents();
+  drag(4);  // warm-up
   const Stats blend_drag = drag(30);
+  const double blend_release = release_ms;
   const Stats blend_still = edits(30);
   const Stats blend_doc = document_only(30);
 
@@ -172,18 +184,21 @@ int main(int argc, char** argv) {
   part("  of which the document (re-plan + re-animate)", key_doc);
   row("  one viewport render, interactive vs still quality", render_live, render_still);
   part("  one repaint (blit + Qt composition)", repaint);
-  row("drag step, 0.5 physics blend on every swing", blend_drag, blend_still);
-  part("  of which the document", blend_doc);
+  part("  release (full quality redraw)", Stats{key_release, key_release});
+  row("drag step, 0.5 physics blend on every swing (preview)", blend_drag, blend_still);
+  part("  of which the document, outside a drag (physics)", blend_doc);
+  part("  release (solves the previewed physics, redraws)", Stats{blend_release, blend_release});
   std::printf("  60 Hz budget: 16.67 ms; key-based drag step %.2fx of budget\n", 16.67 / key_drag.median);
   QFile f(QString(BRACHIATE_SOURCE_DIR) + "/bench/results/editor_drag.json");
   if (f.open(QIODevice::WriteOnly)) {
     f.write(QString("{\"benchmark\": \"editor_drag\", \"handholds\": %1, \"swings\": %2, \"drag_ms_keyframe\": %3, "
                     "\"drag_p90_ms_keyframe\": %4, \"still_edit_ms_keyframe\": %5, \"document_ms_keyframe\": %6, "
                     "\"render_ms_interactive\": %7, \"render_ms_still\": %8, \"repaint_ms\": %9, "
-                    "\"drag_ms_blend\": %10, \"still_edit_ms_blend\": %11, \"document_ms_blend\": %12, \"budget_ms\": 16.67}\n")
+                    "\"drag_ms_blend\": %10, \"still_edit_ms_blend\": %11, \"document_ms_blend\": %12, \"release_ms_keyframe\": %13, "
+                    "\"release_ms_blend\": %14, \"budget_ms\": 16.67}\n")
                 .arg(holds).arg(swings).arg(key_drag.median).arg(key_drag.p90).arg(key_still.median).arg(key_doc.median)
                 .arg(render_live.median).arg(render_still.median).arg(repaint.median)
-                .arg(blend_drag.median).arg(blend_still.median).arg(blend_doc.median)
+                .arg(blend_drag.median).arg(blend_still.median).arg(blend_doc.median).arg(key_release).arg(blend_release)
                 .toUtf8());
   }
   return 0;

@@ -110,6 +110,52 @@ class EditorTest : public QObject {
     QVERIFY(up.z > dragged.z + 0.05);
   }
 
+  void a_drag_previews_blended_swings_and_solves_them_on_release() {
+    MainWindow w;
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    QVERIFY(w.open_file(kDefault));
+    std::vector<std::size_t> all(w.document()->animation().swings.size());
+    for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
+    w.document()->set_weights(all, 0.5);
+    QVERIFY(!w.document()->previewing());
+    const HandholdId id = middle_of_path(w);
+    auto* vp = w.viewport();
+    const QPoint at = vp->screen_position(id);
+    send_mouse(vp, QEvent::MouseButtonPress, at, Qt::LeftButton, Qt::LeftButton);
+    for (int i = 1; i <= 3; ++i) send_mouse(vp, QEvent::MouseMove, at + QPoint(3 * i, -2 * i), Qt::NoButton, Qt::LeftButton);
+    // Mid-drag: the swings into and out of the dragged handhold are previewed key-based.
+    QVERIFY(w.document()->previewing());
+    const Path& path = *w.document()->plan().path;
+    const auto on_path = std::find(path.handholds.begin(), path.handholds.end(), id) - path.handholds.begin();
+    QVERIFY(on_path > 0);
+    QVERIFY(w.document()->previewed(static_cast<std::size_t>(on_path - 1)));
+    QVERIFY(w.swings_table()->item(static_cast<int>(on_path - 1), 6)->text().startsWith("preview"));
+    QVERIFY(!w.document()->previewed(0));  // before the handhold: still the remembered blend
+    const Animation key = w.document()->pure_animation(false);
+    const std::size_t k = static_cast<std::size_t>(on_path - 1);
+    const double t_key = key.swings[k].start_time + 0.3;  // the same moment of swing k in each
+    const double t_mid = w.document()->animation().swings[k].start_time + 0.3;
+    // Key-based timing (from the blended swing's end state, so to 1 ms) and poses (to the
+    // interpolation between frames: the swings start at different times in the two animations).
+    QVERIFY(std::abs(w.document()->animation().swings[k].duration - key.swings[k].duration) < 1e-3);
+    QVERIFY(glm::length(w.document()->animation().sample(t_mid).body() - key.sample(t_key).body()) < 0.01);
+    send_mouse(vp, QEvent::MouseButtonRelease, at + QPoint(9, -6), Qt::LeftButton, Qt::NoButton);
+    // Released: every swing is the true 0.5 blend, bit for bit.
+    QVERIFY(!w.document()->previewing());
+    AnimateOptions o;
+    o.fps = w.document()->fps();
+    o.default_weight = 0.5;
+    const Animation direct = animate(w.document()->scene(), *w.document()->plan().path,
+                                     BlendSolver(KeyframeSolver{}, PhysicsSolver{w.document()->physics()}), o);
+    const Animation& got = w.document()->animation();
+    QCOMPARE(got.frame_count(), direct.frame_count());
+    for (std::size_t f = 0; f < direct.frame_count(); f += 7)
+      QVERIFY(glm::length(got.frames[f].body() - direct.frames[f].body()) < 1e-12);
+    QVERIFY(std::abs(got.swings[k].duration - key.swings[k].duration) > 0.02);  // the physics is back
+    QCOMPARE(w.document()->undo_stack()->count(), 2);  // the weights, and the drag as one step
+  }
+
   void dragging_empty_space_turns_the_camera_and_edits_nothing() {
     MainWindow w;
     w.show();
@@ -228,7 +274,15 @@ class EditorTest : public QObject {
     const Animation& phys = w.document()->pure_animation(true);
     const Animation& key = w.document()->pure_animation(false);
     QVERIFY(!phys.frames.empty() && !key.frames.empty());
-    QCOMPARE(phys.swings[0].solver, std::string("physics"));
+    // The ghosts come through the document's swing memo; they are the pure solvers' animations.
+    AnimateOptions o;
+    o.fps = w.document()->fps();
+    const Animation direct = animate(w.document()->scene(), *w.document()->plan().path,
+                                     PhysicsSolver{w.document()->physics()}, o);
+    QCOMPARE(phys.frame_count(), direct.frame_count());
+    for (std::size_t f = 0; f < direct.frame_count(); f += 13)
+      for (std::size_t j = 0; j < kJointCount; ++j)
+        QVERIFY(glm::length(phys.frames[f].position[j] - direct.frames[f].position[j]) < 1e-12);
     // The document's own animation (weights 0) is the key-based one; the ghost is the physics one.
     QVERIFY(glm::length(key.sample(2.0).body() - w.document()->animation().sample(2.0).body()) < 1e-12);
     QVERIFY(glm::length(phys.sample(2.0).body() - key.sample(2.0).body()) > 1e-3);

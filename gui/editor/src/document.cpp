@@ -1,6 +1,7 @@
 #include "document.hpp"
 
 #include <QUndoCommand>
+#include <algorithm>
 #include <cmath>
 
 namespace brachiate::editor {
@@ -97,6 +98,12 @@ SwingResult SwingMemo::solve(const SwingInput& in) const {
       ++hits_;
       return r;
     }
+  if (preview_ && in.swing.weight > 0.0) {
+    SwingInput key_based = in;
+    key_based.swing.weight = 0.0;
+    previewed_.push_back(in.swing.index);
+    return solve(key_based);  // remembered under its own (weight 0) key
+  }
   SwingResult r = inner_->solve(in);
   if (cache_.size() > 400) cache_.erase(cache_.begin(), cache_.begin() + 200);
   cache_.emplace_back(std::move(key), r);
@@ -160,20 +167,46 @@ const Animation& Document::pure_animation(bool physics) {
   if (!pure_ok_[i]) {
     pure_[i] = Animation{};
     if (plan_.ok()) {
+      // Through the memo: weight 1 is the physics bit for bit, weight 0 the key-based solver,
+      // and swings a drag did not change are not solved again.
+      ensure_solver();
       AnimateOptions o;
       o.fps = fps_;
-      if (physics) pure_[i] = animate(scene_, *plan_.path, PhysicsSolver{physics_}, o);
-      else pure_[i] = animate(scene_, *plan_.path, KeyframeSolver{}, o);
+      o.default_weight = physics ? 1.0 : 0.0;
+      pure_[i] = animate(scene_, *plan_.path, *memo_, o);
+      memo_->previewed().clear();
     }
     pure_ok_[i] = true;
   }
   return pure_[i];
 }
 
+void Document::ensure_solver() {
+  // Same solver settings: keep the memo (unchanged swings are not solved again).
+  if (!solver_ || !(solver_->physics().settings() == physics_) || !(solver_->keyframe().settings() == KeyframeSettings{}) ||
+      memo_rig_ != scene_.gibbon) {
+    solver_ = std::make_unique<BlendSolver>(KeyframeSolver{}, PhysicsSolver{physics_});
+    memo_ = std::make_unique<SwingMemo>(*solver_);
+    memo_rig_ = scene_.gibbon;
+  }
+  memo_->set_preview(interactive_);
+}
+
+void Document::set_interactive(bool on) {
+  interactive_ = on;
+  if (memo_) memo_->set_preview(on);
+  if (!on && !previewed_.empty()) recompute();  // the physics the drag put off
+}
+
+bool Document::previewed(std::size_t swing) const {
+  return std::find(previewed_.begin(), previewed_.end(), swing) != previewed_.end();
+}
+
 void Document::recompute() {
   pure_ok_[0] = pure_ok_[1] = false;
   plan_ = PlanResult{};
   animation_ = Animation{};
+  previewed_.clear();
   if (scene_.index_of(scene_.start) < 0 || scene_.index_of(scene_.goal) < 0) {
     emit changed();
     return;
@@ -184,14 +217,11 @@ void Document::recompute() {
     o.fps = fps_;
     o.weights = weights_;
     o.default_weight = default_weight_;
-    // Same solver settings: keep the memo (unchanged swings are not solved again).
-    if (!solver_ || !(solver_->physics().settings() == physics_) || !(solver_->keyframe().settings() == KeyframeSettings{}) ||
-        memo_rig_ != scene_.gibbon) {
-      solver_ = std::make_unique<BlendSolver>(KeyframeSolver{}, PhysicsSolver{physics_});
-      memo_ = std::make_unique<SwingMemo>(*solver_);
-      memo_rig_ = scene_.gibbon;
-    }
+    ensure_solver();
+    memo_->previewed().clear();
     animation_ = animate(scene_, *plan_.path, *memo_, o);
+    previewed_ = std::move(memo_->previewed());
+    memo_->previewed().clear();
   }
   emit changed();
 }

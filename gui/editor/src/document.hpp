@@ -23,8 +23,14 @@ class SwingMemo : public SwingSolver {
   SwingResult solve(const SwingInput& in) const override;
   void clear() { cache_.clear(); }
   std::size_t hits() const { return hits_; }
+  // Preview: a swing with a physics weight that is not remembered is solved key-based instead
+  // (a drag shows it at once; the physics follows when the drag ends). Its index is recorded.
+  void set_preview(bool on) { preview_ = on; }
+  std::vector<std::size_t>& previewed() const { return previewed_; }
 
  private:
+  bool preview_ = false;
+  mutable std::vector<std::size_t> previewed_;
   const SwingSolver* inner_;
   mutable std::vector<std::pair<std::string, SwingResult>> cache_;
   mutable std::size_t hits_ = 0;
@@ -57,6 +63,12 @@ class Document : public QObject {
   bool modified() const { return !undo_.isClean(); }
   QString file() const { return file_; }
 
+  // While a drag is under way (interactive), swings whose physics is not solved yet for the new
+  // input are shown key-based and marked previewed; ending it solves them (emits changed()).
+  void set_interactive(bool on);
+  bool previewed(std::size_t swing) const;
+  bool previewing() const { return !previewed_.empty(); }
+
   // Undoable edits.
   // Moves with one `gesture` id (a drag) merge into one undo step; -1 never merges.
   void move_handhold(HandholdId id, const Vec3& to, int gesture = -1);
@@ -81,6 +93,9 @@ class Document : public QObject {
 
  private:
   void recompute();
+  void ensure_solver();
+  std::vector<std::size_t> previewed_;
+  bool interactive_ = false;
   Scene scene_;
   PlanResult plan_;
   Animation animation_;

@@ -516,6 +516,7 @@ void MainWindow::refresh() {
     if (w->value() != doc_.weight(i)) w->setValue(doc_.weight(i));
     QString status = s.diagnostics.reached ? "reached" : "FAILED: " + QString::fromStdString(s.diagnostics.message);
     if (s.diagnostics.retries) status += QString(", %1 retries").arg(s.diagnostics.retries);
+    if (doc_.previewed(i)) status = "preview: key-based until the drag ends";
     set_cell(6, status);
   }
   if (doc_.has_animation()) time_slider_->setRange(0, static_cast<int>(a.frame_count() - 1));

@@ -77,10 +77,13 @@ void Viewport::rebuild() {
 void Viewport::set_interactive(bool on) {
   // While a handhold is dragged the viewport draws without multisampling: under a software
   // rasteriser 4x MSAA doubles the cost of a frame, and edges that shimmer for the length of a
-  // gesture are what DCC viewports trade for a live update. Letting go redraws at full quality.
+  // gesture are what DCC viewports trade for a live update. Letting go redraws at full quality,
+  // after the document has solved the physics the drag put off.
   auto* w = renderWindow();
   w->SetMultiSamples(on ? 0 : still_samples_);
-  if (!on && view_) {
+  const bool solves = !on && doc_->previewing();
+  doc_->set_interactive(on);  // when it solves, changed() redraws the view
+  if (!on && !solves && view_) {
     w->Render();
     update();
   }
