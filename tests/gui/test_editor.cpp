@@ -9,6 +9,9 @@
 #include <QSurfaceFormat>
 #include <QTableWidget>
 #include <QTemporaryDir>
+#include <QProcess>
+#include <QSignalSpy>
+#include <QTimer>
 #include <QVTKOpenGLNativeWidget.h>
 #include <QtTest/QtTest>
 #include <brachiate/view.hpp>
@@ -209,6 +212,53 @@ class EditorTest : public QObject {
     QCOMPARE(std::system(cmd.toUtf8().constData()), 0);  // 0 errors from the Khronos validator
     QVERIFY(!w.export_file(tmp.path() + "/editor.fbx"));  // refused with a message, nothing written
     QVERIFY(!QFileInfo::exists(tmp.path() + "/editor.fbx"));
+  }
+
+  void mp4_export_renders_in_the_background_and_can_be_cancelled() {
+    QTemporaryDir tmp;
+    MainWindow w;
+    w.show();
+    QVERIFY(w.open_file(kDefault));
+    w.set_video_size(320, 180);
+    const QString mp4 = tmp.path() + "/editor.mp4";
+    QSignalSpy finished(&w, &MainWindow::video_finished);
+    QVERIFY(w.export_file(mp4));
+    QVERIFY(w.exporting_video());
+    QVERIFY(!w.export_file(tmp.path() + "/second.mp4"));  // one video at a time
+    // The GUI thread stays free: timers tick and edits go on while the frames render.
+    int ticks = 0;
+    QTimer tick;
+    connect(&tick, &QTimer::timeout, [&] { ++ticks; });
+    tick.start(20);
+    QTRY_VERIFY_WITH_TIMEOUT(w.video_progress().first > 5, 60000);
+    const HandholdId id = middle_of_path(w);
+    const Animation rendered = w.document()->animation();
+    w.document()->move_handhold(id, w.document()->scene().handhold(id).position + Vec3{0, 0, 0.3});
+    QVERIFY(w.exporting_video());
+    QTRY_VERIFY_WITH_TIMEOUT(!w.exporting_video(), 120000);
+    QVERIFY(ticks > 10);
+    QCOMPARE(finished.count(), 1);
+    QCOMPARE(finished.at(0).at(1).toString(), QString());
+    // Every frame of the animation as it was when the export started.
+    QProcess probe;
+    probe.start("ffprobe", {"-v", "error", "-count_frames", "-select_streams", "v:0", "-show_entries",
+                            "stream=nb_read_frames,width,height", "-of", "csv=p=0", mp4});
+    QVERIFY(probe.waitForFinished(60000));
+    const QStringList f = QString::fromUtf8(probe.readAllStandardOutput()).trimmed().split(',');
+    QCOMPARE(f.size(), 3);
+    QCOMPARE(f[0].toInt(), 320);
+    QCOMPARE(f[1].toInt(), 180);
+    const int frames = static_cast<int>(std::floor(rendered.time(rendered.frames.size() - 1) * rendered.fps + 1e-9)) + 1;
+    QCOMPARE(f[2].toInt(), frames);
+    // Cancelled part way: no file, a message, and the next export may start.
+    const QString cut = tmp.path() + "/cut.mp4";
+    QVERIFY(w.export_file(cut));
+    QTRY_VERIFY_WITH_TIMEOUT(w.video_progress().first > 3, 60000);
+    w.cancel_video();
+    QTRY_VERIFY_WITH_TIMEOUT(!w.exporting_video(), 60000);
+    QCOMPARE(finished.count(), 2);
+    QVERIFY(finished.at(1).at(1).toString().contains("cancelled"));
+    QVERIFY(!QFileInfo::exists(cut));
   }
 
   void a_bad_file_leaves_the_document_alone() {

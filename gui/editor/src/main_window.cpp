@@ -16,6 +16,7 @@
 #include <QFormLayout>
 #include <QHBoxLayout>
 #include <QHeaderView>
+#include <QInputDialog>
 #include <QLabel>
 #include <QMenuBar>
 #include <QMessageBox>
@@ -174,7 +175,17 @@ void MainWindow::build_menus() {
     const QString n = name, flt = filter;
     add(file, n, "Export " + flt.section(' ', 0, 0) + "...", QKeySequence(), [this, flt] {
       const QString f = QFileDialog::getSaveFileName(this, "Export", QString(), flt);
-      if (!f.isEmpty()) export_file(f);
+      if (f.isEmpty()) return;
+      if (flt.startsWith("MP4")) {  // the video's size, as a render dialog asks it
+        const QStringList sizes = {"1280x720", "1920x1080", "960x540", "640x360"};
+        const QString now = QString("%1x%2").arg(video_size_.first).arg(video_size_.second);
+        bool ok = false;
+        const QString pick = QInputDialog::getItem(this, "Export MP4", "Video size (follow camera):", sizes,
+                                                   std::max<int>(0, sizes.indexOf(now)), false, &ok);
+        if (!ok) return;
+        set_video_size(pick.section('x', 0, 0).toInt(), pick.section('x', 1, 1).toInt());
+      }
+      export_file(f);
     });
   }
   add(file, "run_script", "&Run Script...", QKeySequence("Ctrl+R"), [this] {
@@ -593,18 +604,8 @@ bool MainWindow::export_file(const QString& file) {
     else if (ext == "json") export_json(doc_.animation(), f);
     else if (ext == "png") view::render_still(doc_.scene(), &doc_.animation(), time_, {1280, 720}).save_png(f);
     else if (ext == "mp4") {
-      // A progress dialog that keeps the window responsive and can cancel (rendering itself stays
-      // on this thread: VTK's X windows belong to the GUI thread).
-      QProgressDialog progress("Rendering " + file + " ...", "Cancel", 0, 100, this);
-      progress.setWindowModality(Qt::WindowModal);
-      progress.setMinimumDuration(300);
-      view::ViewOptions o{1280, 720, view::Camera::Follow};
-      view::render_mp4(doc_.scene(), doc_.animation(), f, doc_.fps(), o, [&](std::size_t done, std::size_t total) {
-        progress.setMaximum(static_cast<int>(total));
-        progress.setValue(static_cast<int>(done));
-        QApplication::processEvents();
-        if (progress.wasCanceled()) throw Error("export of " + f + " cancelled; no file was written");
-      });
+      start_video(file);
+      return true;
     } else {
       throw Error("export: " + f + " has no known extension; use .glb, .gltf, .bvh, .csv, .json, .png or .mp4");
     }
@@ -614,6 +615,77 @@ bool MainWindow::export_file(const QString& file) {
     show_error(e.what());
     return false;
   }
+}
+
+void MainWindow::start_video(const QString& file) {
+  if (video_) throw Error("an MP4 export (" + video_->file.toStdString() + ") is already running; wait for it or cancel it");
+  const view::ViewOptions o{video_size_.first, video_size_.second, view::Camera::Follow};
+  if (o.width % 2 || o.height % 2 || o.width < 16 || o.height < 16)
+    throw InvalidArgument("export: a video needs an even width and height of at least 16 pixels");
+  video_ = std::make_unique<Video>();
+  Video* v = video_.get();
+  v->file = file;
+  // The worker renders copies: the artist may edit, undo or open another scene meanwhile. Its
+  // SceneView has its own offscreen window and X connection, so nothing is shared with the GUI.
+  auto scene = std::make_shared<const Scene>(doc_.scene());
+  auto animation = std::make_shared<const Animation>(doc_.animation());
+  const double fps = doc_.fps();
+  const std::string f = file.toStdString();
+  v->dialog = new QProgressDialog("Rendering " + file + " ...", "Cancel", 0, 0, this);
+  v->dialog->setWindowModality(Qt::NonModal);  // editing goes on while the video renders
+  v->dialog->setMinimumDuration(0);
+  v->dialog->setAutoClose(false);
+  v->dialog->setAutoReset(false);
+  connect(v->dialog, &QProgressDialog::canceled, this, [this] { cancel_video(); });
+  auto* poll = new QTimer(v->dialog);
+  connect(poll, &QTimer::timeout, this, [v] {
+    v->dialog->setMaximum(static_cast<int>(v->total.load()));
+    v->dialog->setValue(static_cast<int>(v->done.load()));
+  });
+  poll->start(100);
+  connect(v->watcher.get(), &QFutureWatcher<QString>::finished, this, [this, v] {
+    const QString error = v->watcher->result();
+    const QString file_name = v->file;
+    v->dialog->deleteLater();
+    v->watcher.release()->deleteLater();  // not deleted inside its own signal
+    video_.reset();
+    if (error.isEmpty()) statusBar()->showMessage("Exported " + file_name);
+    else show_error(error);
+    emit video_finished(file_name, error);
+  });
+  v->watcher->setFuture(QtConcurrent::run([v, scene, animation, fps, f, o]() -> QString {
+    try {
+      view::render_mp4(*scene, *animation, f, fps, o, [v, &f](std::size_t done, std::size_t total) {
+        v->total = total;
+        v->done = done;
+        if (v->cancel) throw Error("export of " + f + " cancelled; no file was written");
+      });
+      return {};
+    } catch (const std::exception& e) {
+      return QString::fromStdString(e.what());
+    }
+  }));
+  statusBar()->showMessage("Rendering " + file + " in the background ...");
+}
+
+MainWindow::~MainWindow() { stop_video(); }
+
+void MainWindow::stop_video() {
+  // Closing stops a video being rendered; the worker removes its partial file.
+  if (!video_) return;
+  video_->cancel = true;
+  video_->watcher->waitForFinished();
+  video_->watcher->disconnect();
+  video_.reset();
+}
+
+void MainWindow::cancel_video() {
+  if (video_) video_->cancel = true;  // the worker stops after its frame and removes the file
+}
+
+std::pair<std::size_t, std::size_t> MainWindow::video_progress() const {
+  if (!video_) return {0, 0};
+  return {video_->done.load(), video_->total.load()};
 }
 
 void MainWindow::set_autosave(const QString& file, int seconds) {
@@ -664,6 +736,7 @@ void MainWindow::closeEvent(QCloseEvent* e) {
     e->ignore();
     return;
   }
+  stop_video();
   if (!autosave_file_.isEmpty()) QFile::remove(autosave_file_);  // a clean exit leaves nothing to recover
   e->accept();
 }

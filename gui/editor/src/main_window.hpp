@@ -1,7 +1,10 @@
 #pragma once
 // The brachiate editor's main window: the viewport in the centre, docks around it.
+#include <QFutureWatcher>
 #include <QMainWindow>
 #include <QTimer>
+#include <atomic>
+#include <memory>
 #include <vector>
 
 #include "document.hpp"
@@ -14,6 +17,7 @@ class QComboBox;
 class QPushButton;
 class QCheckBox;
 class QMenu;
+class QProgressDialog;
 
 namespace brachiate::editor {
 
@@ -25,6 +29,7 @@ class MainWindow : public QMainWindow {
   Q_OBJECT
  public:
   explicit MainWindow(QWidget* parent = nullptr);
+  ~MainWindow() override;  // stops a video being rendered
 
   Document* document() { return &doc_; }
   Viewport* viewport() { return viewport_; }
@@ -37,7 +42,15 @@ class MainWindow : public QMainWindow {
 
   bool open_file(const QString& file);  // false (and a message) when the file is refused
   bool save_file(const QString& file);    // atomic; false (and a message) on failure
-  bool export_file(const QString& file);  // by extension: .glb .gltf .bvh .csv .json .png .mp4
+  // By extension: .glb .gltf .bvh .csv .json .png .mp4. An MP4 renders on a worker thread from a
+  // copy of the animation (editing goes on meanwhile) with a progress dialog that can cancel; true
+  // then means started, and video_finished() reports the end.
+  bool export_file(const QString& file);
+  bool exporting_video() const { return video_ != nullptr; }
+  void cancel_video();  // a cancelled video leaves no file
+  void set_video_size(int width, int height) { video_size_ = {width, height}; }
+  // Frames rendered so far and in all, of the video being exported.
+  std::pair<std::size_t, std::size_t> video_progress() const;
   // Recovery: the autosave file, written every `seconds` while there are unsaved edits.
   void set_autosave(const QString& file, int seconds);
   void autosave_now();
@@ -45,6 +58,9 @@ class MainWindow : public QMainWindow {
   bool offer_recovery(bool ask = true);
   void set_time(double t);
   double time() const { return time_; }
+
+ signals:
+  void video_finished(const QString& file, const QString& error);  // error empty: written
 
  protected:
   void closeEvent(QCloseEvent* e) override;
@@ -79,6 +95,18 @@ class MainWindow : public QMainWindow {
   QString autosave_file_;
   double time_ = 0.0;
   bool refreshing_ = false;
+  // The MP4 export under way, if any.
+  struct Video {
+    std::atomic<std::size_t> done{0}, total{0};
+    std::atomic<bool> cancel{false};
+    std::unique_ptr<QFutureWatcher<QString>> watcher = std::make_unique<QFutureWatcher<QString>>();
+    QProgressDialog* dialog = nullptr;
+    QString file;
+  };
+  std::unique_ptr<Video> video_;
+  std::pair<int, int> video_size_{1280, 720};
+  void start_video(const QString& file);
+  void stop_video();
 };
 
 }  // namespace brachiate::editor
