@@ -259,6 +259,16 @@ class EditorTest : public QObject {
     QCOMPARE(finished.count(), 2);
     QVERIFY(finished.at(1).at(1).toString().contains("cancelled"));
     QVERIFY(!QFileInfo::exists(cut));
+    // From a script: doc.export waits for the video unless told not to.
+    bool ok = false;
+    const QString scripted = tmp.path() + "/scripted.mp4";
+    w.console()->run(QString("doc.export(r'%1', size=(160, 90))").arg(scripted), &ok);
+    QVERIFY(ok);
+    QVERIFY(!w.exporting_video());
+    QVERIFY(QFileInfo(scripted).size() > 1000);
+    const QString err = w.console()->run(QString("doc.export(r'%1', size=(161, 90))").arg(tmp.path() + "/odd.mp4"), &ok);
+    QVERIFY(!ok);
+    QVERIFY(err.contains("even width and height"));
   }
 
   void a_bad_file_leaves_the_document_alone() {

@@ -595,6 +595,16 @@ bool MainWindow::save_file(const QString& file) {
 
 bool MainWindow::export_file(const QString& file) {
   try {
+    export_to(file);
+    return true;
+  } catch (const std::exception& e) {
+    show_error(e.what());
+    return false;
+  }
+}
+
+void MainWindow::export_to(const QString& file) {
+  {
     if (!doc_.has_animation()) throw Error("export: there is no animation (the scene has no path)");
     const std::string f = file.toStdString();
     const QString ext = QFileInfo(file).suffix().toLower();
@@ -605,15 +615,11 @@ bool MainWindow::export_file(const QString& file) {
     else if (ext == "png") view::render_still(doc_.scene(), &doc_.animation(), time_, {1280, 720}).save_png(f);
     else if (ext == "mp4") {
       start_video(file);
-      return true;
+      return;
     } else {
       throw Error("export: " + f + " has no known extension; use .glb, .gltf, .bvh, .csv, .json, .png or .mp4");
     }
     statusBar()->showMessage("Exported " + file);
-    return true;
-  } catch (const std::exception& e) {
-    show_error(e.what());
-    return false;
   }
 }
 
@@ -677,6 +683,17 @@ void MainWindow::stop_video() {
   video_->watcher->waitForFinished();
   video_->watcher->disconnect();
   video_.reset();
+}
+
+QString MainWindow::wait_for_video() {
+  if (!video_) return {};
+  QString error;
+  const QMetaObject::Connection c = connect(this, &MainWindow::video_finished, this,
+                                            [&error](const QString&, const QString& e) { error = e; });
+  video_->watcher->waitForFinished();
+  while (video_) QCoreApplication::processEvents(QEventLoop::ExcludeUserInputEvents);  // delivers finished
+  disconnect(c);
+  return error;
 }
 
 void MainWindow::cancel_video() {

@@ -46,8 +46,10 @@ class MainWindow : public QMainWindow {
   // copy of the animation (editing goes on meanwhile) with a progress dialog that can cancel; true
   // then means started, and video_finished() reports the end.
   bool export_file(const QString& file);
+  void export_to(const QString& file);  // the same, throwing brachiate::Error instead of a message
   bool exporting_video() const { return video_ != nullptr; }
   void cancel_video();  // a cancelled video leaves no file
+  QString wait_for_video();  // blocks until the video is written; its error, or empty
   void set_video_size(int width, int height) { video_size_ = {width, height}; }
   // Frames rendered so far and in all, of the video being exported.
   std::pair<std::size_t, std::size_t> video_progress() const;

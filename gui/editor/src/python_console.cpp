@@ -54,10 +54,18 @@ PYBIND11_EMBEDDED_MODULE(brachiate_editor, m) {
         return py::cast(*doc().plan().path);
       }, "the current path, or None")
       .def_property_readonly("animation", [](Doc&) { return doc().animation(); })
-      .def("export", [](Doc&, const std::string& file) {
-        if (!brachiate::editor::g_window->export_file(QString::fromStdString(file)))
-          throw Error("export to " + file + " failed");
-      }, "path"_a);
+      .def("export", [](Doc&, const std::string& file, bool wait, std::pair<int, int> size) {
+        auto* w = brachiate::editor::g_window;
+        w->set_video_size(size.first, size.second);
+        w->export_to(QString::fromStdString(file));
+        if (wait && w->exporting_video()) {
+          const QString error = w->wait_for_video();
+          if (!error.isEmpty()) throw Error(error.toStdString());
+        }
+      }, "path"_a, "wait"_a = true, "size"_a = std::pair<int, int>{1280, 720},
+      "by extension (.glb .gltf .bvh .csv .json .png .mp4); an .mp4 renders in the background: "
+      "wait=False returns at once, size is the video's width and height")
+      .def_property_readonly("exporting_video", [](Doc&) { return brachiate::editor::g_window->exporting_video(); });
   m.attr("doc") = Doc{};
 }
 
