@@ -644,7 +644,7 @@ void MainWindow::start_video(const QString& file) {
   v->dialog->setAutoReset(false);
   connect(v->dialog, &QProgressDialog::canceled, this, [this] { cancel_video(); });
   auto* poll = new QTimer(v->dialog);
-  connect(poll, &QTimer::timeout, this, [v] {
+  connect(poll, &QTimer::timeout, v->dialog, [v] {
     v->dialog->setMaximum(static_cast<int>(v->total.load()));
     v->dialog->setValue(static_cast<int>(v->done.load()));
   });
@@ -652,7 +652,6 @@ void MainWindow::start_video(const QString& file) {
   connect(v->watcher.get(), &QFutureWatcher<QString>::finished, this, [this, v] {
     const QString error = v->watcher->result();
     const QString file_name = v->file;
-    v->dialog->deleteLater();
     v->watcher.release()->deleteLater();  // not deleted inside its own signal
     video_.reset();
     if (error.isEmpty()) statusBar()->showMessage("Exported " + file_name);
@@ -675,6 +674,8 @@ void MainWindow::start_video(const QString& file) {
 }
 
 MainWindow::~MainWindow() { stop_video(); }
+
+MainWindow::Video::~Video() { delete dialog; }
 
 void MainWindow::stop_video() {
   // Closing stops a video being rendered; the worker removes its partial file.

@@ -2,6 +2,8 @@
 // The brachiate editor's main window: the viewport in the centre, docks around it.
 #include <QFutureWatcher>
 #include <QMainWindow>
+#include <QPointer>
+#include <QProgressDialog>
 #include <QTimer>
 #include <atomic>
 #include <memory>
@@ -17,7 +19,6 @@ class QComboBox;
 class QPushButton;
 class QCheckBox;
 class QMenu;
-class QProgressDialog;
 
 namespace brachiate::editor {
 
@@ -102,8 +103,9 @@ class MainWindow : public QMainWindow {
     std::atomic<std::size_t> done{0}, total{0};
     std::atomic<bool> cancel{false};
     std::unique_ptr<QFutureWatcher<QString>> watcher = std::make_unique<QFutureWatcher<QString>>();
-    QProgressDialog* dialog = nullptr;
+    QPointer<QProgressDialog> dialog;  // deleted with the Video, and with it its polling timer
     QString file;
+    ~Video();
   };
   std::unique_ptr<Video> video_;
   std::pair<int, int> video_size_{1280, 720};
