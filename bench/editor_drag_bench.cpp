@@ -11,7 +11,7 @@
 #include <QFile>
 #include <QMouseEvent>
 #include <QSurfaceFormat>
-#include <QVTKOpenGLNativeWidget.h>
+#include <QVTKOpenGLStereoWidget.h>
 #include <vtkGenericOpenGLRenderWindow.h>
 #include <brachiate/brachiate.hpp>
 
@@ -38,15 +38,16 @@ Stats stats(std::vector<double> v) {
 
 double ms_since(const QElapsedTimer& t) { return static_cast<double>(t.nsecsElapsed()) * 1e-6; }
 
-void send_mouse(QWidget* w, QEvent::Type type, QPoint p, Qt::MouseButton button, Qt::MouseButtons buttons) {
-  QMouseEvent e(type, p, w->mapToGlobal(p), button, buttons, Qt::NoModifier);
-  QApplication::sendEvent(w, &e);
+// Where the window system delivers them: the viewport's embedded OpenGL window.
+void send_mouse(editor::Viewport* vp, QEvent::Type type, QPoint p, Qt::MouseButton button, Qt::MouseButtons buttons) {
+  QMouseEvent e(type, p, vp->mapToGlobal(p), button, buttons, Qt::NoModifier);
+  QApplication::sendEvent(vp->embeddedOpenGLWindow(), &e);
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  QSurfaceFormat::setDefaultFormat(QVTKOpenGLNativeWidget::defaultFormat());
+  QSurfaceFormat::setDefaultFormat(QVTKOpenGLStereoWidget::defaultFormat());
   qputenv("BRACHIATE_NO_DIALOGS", "1");
   QApplication app(argc, argv);
   SamplingParams p;

@@ -1,6 +1,7 @@
 // The editor driven through its real widgets with QTest, under xvfb-run.
 #include <QAction>
 #include <QApplication>
+#include <QDockWidget>
 #include <QDoubleSpinBox>
 #include <QMouseEvent>
 #include <QScreen>
@@ -12,7 +13,7 @@
 #include <QProcess>
 #include <QSignalSpy>
 #include <QTimer>
-#include <QVTKOpenGLNativeWidget.h>
+#include <QVTKOpenGLStereoWidget.h>
 #include <QtTest/QtTest>
 #include <brachiate/view.hpp>
 #include <vtkCamera.h>
@@ -35,12 +36,14 @@ namespace {
 
 const QString kDefault = QString(BRACHIATE_SOURCE_DIR) + "/examples/scenes/default.json";
 
-void send_mouse(QWidget* w, QEvent::Type type, QPoint p, Qt::MouseButton button, Qt::MouseButtons buttons) {
-  QMouseEvent e(type, p, w->mapToGlobal(p), button, buttons, Qt::NoModifier);
-  QApplication::sendEvent(w, &e);
+// Mouse events go where the window system delivers them: the viewport's embedded OpenGL window.
+void send_mouse(editor::Viewport* vp, QEvent::Type type, QPoint p, Qt::MouseButton button, Qt::MouseButtons buttons,
+                Qt::KeyboardModifiers modifiers = Qt::NoModifier) {
+  QMouseEvent e(type, p, vp->mapToGlobal(p), button, buttons, modifiers);
+  QApplication::sendEvent(vp->embeddedOpenGLWindow(), &e);
 }
 
-Vec3 camera_position(QVTKOpenGLNativeWidget* w) {
+Vec3 camera_position(QVTKOpenGLStereoWidget* w) {
   double p[3];
   w->renderWindow()->GetRenderers()->GetFirstRenderer()->GetActiveCamera()->GetPosition(p);
   return {p[0], p[1], p[2]};
@@ -104,9 +107,7 @@ class EditorTest : public QObject {
     // Shift-drag moves along the vertical only.
     const QPoint p2 = vp->screen_position(id);
     send_mouse(vp, QEvent::MouseButtonPress, p2, Qt::LeftButton, Qt::LeftButton);
-    QMouseEvent mv(QEvent::MouseMove, p2 + QPoint(30, -40), vp->mapToGlobal(p2 + QPoint(30, -40)), Qt::NoButton,
-                   Qt::LeftButton, Qt::ShiftModifier);
-    QApplication::sendEvent(vp, &mv);
+    send_mouse(vp, QEvent::MouseMove, p2 + QPoint(30, -40), Qt::NoButton, Qt::LeftButton, Qt::ShiftModifier);
     send_mouse(vp, QEvent::MouseButtonRelease, p2 + QPoint(30, -40), Qt::LeftButton, Qt::NoButton);
     const Vec3 up = w.document()->scene().handhold(id).position;
     QVERIFY(std::abs(up.x - dragged.x) < 1e-12 && std::abs(up.y - dragged.y) < 1e-12);
@@ -157,6 +158,28 @@ class EditorTest : public QObject {
       QVERIFY(glm::length(got.frames[f].body() - direct.frames[f].body()) < 1e-12);
     QVERIFY(std::abs(got.swings[k].duration - key.swings[k].duration) > 0.02);  // the physics is back
     QCOMPARE(w.document()->undo_stack()->count(), 2);  // the weights, and the drag as one step
+  }
+
+  void shortcuts_work_after_clicking_in_the_viewport() {
+    // Through the window system's path (QTest on the QWindow): the click focuses the viewport's
+    // embedded OpenGL window, and the main window's shortcuts must still reach their actions.
+    MainWindow w;
+    w.show();
+    w.activateWindow();
+    QVERIFY(QTest::qWaitForWindowActive(&w));
+    QVERIFY(w.open_file(kDefault));
+    const std::size_t n = w.document()->scene().handholds.size();
+    const HandholdId id = middle_of_path(w);
+    auto* vp = w.viewport();
+    QTest::mouseClick(vp->embeddedOpenGLWindow(), Qt::LeftButton, Qt::NoModifier, vp->screen_position(id));
+    QTRY_COMPARE(vp->selected(), id);
+    QWindow* focus = QGuiApplication::focusWindow() ? QGuiApplication::focusWindow() : w.windowHandle();
+    QTest::keyClick(focus, Qt::Key_Delete);
+    QTRY_COMPARE(w.document()->scene().handholds.size(), n - 1);
+    QVERIFY(w.document()->scene().index_of(id) < 0);
+    focus = QGuiApplication::focusWindow() ? QGuiApplication::focusWindow() : w.windowHandle();
+    QTest::keyClick(focus, Qt::Key_Z, Qt::ControlModifier);
+    QTRY_COMPARE(w.document()->scene().handholds.size(), n);
   }
 
   void dragging_empty_space_turns_the_camera_and_edits_nothing() {
@@ -324,6 +347,26 @@ class EditorTest : public QObject {
     QVERIFY(std::abs(w.plots()->series(1)[40] - w.document()->animation().frames[40].body().z) < 1e-9);
     QVERIFY(w.plots()->chart_pending());
     QTRY_VERIFY_WITH_TIMEOUT(!w.plots()->chart_pending(), 10 * brachiate::editor::Plots::kRedrawIntervalMs);
+    // Shown, the dock draws the chart: the three curves' colours are on screen.
+    auto* dock = w.findChild<QDockWidget*>("plots_dock");
+    QVERIFY(dock);
+    dock->raise();
+    QTRY_VERIFY(w.plots()->isVisible());
+    QTest::qWait(300);
+    const QPoint at = w.plots()->mapToGlobal(QPoint(0, 0));
+    const QImage img =
+        w.screen()->grabWindow(0, at.x(), at.y(), w.plots()->width(), w.plots()->height()).toImage();
+    QVERIFY(img.width() > 100 && img.height() > 100);
+    int blue = 0, orange = 0, green = 0;
+    for (int y = 0; y < img.height(); ++y)
+      for (int x = 0; x < img.width(); ++x) {
+        const QColor c = img.pixelColor(x, y);
+        blue += std::abs(c.red() - 40) < 30 && std::abs(c.green() - 110) < 30 && std::abs(c.blue() - 200) < 30;
+        orange += std::abs(c.red() - 220) < 30 && std::abs(c.green() - 120) < 30 && std::abs(c.blue() - 30) < 30;
+        green += std::abs(c.red() - 60) < 30 && std::abs(c.green() - 160) < 30 && std::abs(c.blue() - 80) < 30;
+      }
+    QVERIFY2(blue > 50 && orange > 50 && green > 50,
+             qPrintable(QString("curve pixels: %1 blue, %2 orange, %3 green").arg(blue).arg(orange).arg(green)));
   }
 
   void ghost_shows_the_other_solvers_pose() {
@@ -441,7 +484,7 @@ class EditorTest : public QObject {
 };
 
 int main(int argc, char** argv) {
-  QSurfaceFormat::setDefaultFormat(QVTKOpenGLNativeWidget::defaultFormat());
+  QSurfaceFormat::setDefaultFormat(QVTKOpenGLStereoWidget::defaultFormat());
   QApplication app(argc, argv);
   EditorTest t;
   return QTest::qExec(&t, argc, argv);

@@ -4,7 +4,7 @@
 #include <QSurfaceFormat>
 #include <QAction>
 #include <QTimer>
-#include <QVTKOpenGLNativeWidget.h>
+#include <QVTKOpenGLStereoWidget.h>
 
 #include <cstdio>
 
@@ -12,7 +12,7 @@
 #include "viewport.hpp"
 
 int main(int argc, char** argv) {
-  QSurfaceFormat::setDefaultFormat(QVTKOpenGLNativeWidget::defaultFormat());
+  QSurfaceFormat::setDefaultFormat(QVTKOpenGLStereoWidget::defaultFormat());
   QApplication app(argc, argv);
   QApplication::setApplicationName("brachiate");
   brachiate::editor::MainWindow w;

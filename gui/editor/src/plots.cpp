@@ -26,7 +26,7 @@ vtkFloatArray* column(vtkTable* t, const char* name) {
 }
 }  // namespace
 
-Plots::Plots(Document* doc, QWidget* parent) : QVTKOpenGLNativeWidget(parent), doc_(doc) {
+Plots::Plots(Document* doc, QWidget* parent) : QVTKOpenGLStereoWidget(parent), doc_(doc) {
   vtkNew<vtkGenericOpenGLRenderWindow> window;
   setRenderWindow(window);
   view_ = vtkContextView::New();

@@ -2,7 +2,7 @@
 // The plots dock: body height, speed and mechanical energy (as a height, E / (m g)) over time,
 // with a cursor at the current time and the swing boundaries marked. VTK charts.
 #include <QTimer>
-#include <QVTKOpenGLNativeWidget.h>
+#include <QVTKOpenGLStereoWidget.h>
 
 #include <vector>
 
@@ -14,7 +14,8 @@ namespace brachiate::editor {
 
 class Document;
 
-class Plots : public QVTKOpenGLNativeWidget {
+// A window container like the viewport (see viewport.hpp): no QOpenGLWidget in the main window.
+class Plots : public QVTKOpenGLStereoWidget {
   Q_OBJECT
  public:
   explicit Plots(Document* doc, QWidget* parent = nullptr);

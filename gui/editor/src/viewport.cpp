@@ -14,9 +14,13 @@
 
 namespace brachiate::editor {
 
-Viewport::Viewport(Document* doc, QWidget* parent) : QVTKOpenGLNativeWidget(parent), doc_(doc) {
+Viewport::Viewport(Document* doc, QWidget* parent) : QVTKOpenGLStereoWidget(parent), doc_(doc) {
   vtkNew<vtkGenericOpenGLRenderWindow> window;
   setRenderWindow(window);
+  embeddedOpenGLWindow()->installEventFilter(this);
+  // The embedded window never takes the keyboard focus: the main window's shortcuts (Delete,
+  // Ctrl+Z, Space ...) keep working after a click in the view.
+  embeddedOpenGLWindow()->setFlag(Qt::WindowDoesNotAcceptFocus, true);
   still_samples_ = window->GetMultiSamples();
   connect(doc_, &Document::changed, this, [this] { rebuild(); });
   rebuild();
@@ -161,7 +165,7 @@ QPoint Viewport::screen_position(HandholdId id) {
   renderer_->WorldToDisplay();
   double d[3];
   renderer_->GetDisplayPoint(d);
-  const double ratio = devicePixelRatioF();
+  const double ratio = effectiveDevicePixelRatio();
   return {static_cast<int>(std::lround(d[0] / ratio)), static_cast<int>(std::lround(height() - d[1] / ratio))};
 }
 
@@ -182,7 +186,7 @@ Vec3 Viewport::world_at(const QPoint& p, const Vec3& depth_of) {
   renderer_->WorldToDisplay();
   double d[3];
   renderer_->GetDisplayPoint(d);
-  const double ratio = devicePixelRatioF();
+  const double ratio = effectiveDevicePixelRatio();
   renderer_->SetDisplayPoint(p.x() * ratio, (height() - p.y()) * ratio, d[2]);
   renderer_->DisplayToWorld();
   double w[4];
@@ -193,63 +197,57 @@ Vec3 Viewport::world_at(const QPoint& p, const Vec3& depth_of) {
   return out;
 }
 
-bool Viewport::event(QEvent* e) {
-  // QVTKOpenGLNativeWidget hands every event to VTK's camera interactor before the widget's own
-  // handlers. A press that grabs (or adds) a handhold, and the moves and release of that drag,
-  // belong to the editor only: passed on, they would also turn the camera, and render a second
-  // time, on every move of the drag.
-  bool ours = false;
-  if (e->type() == QEvent::MouseButtonPress && renderer_) {
-    auto* m = static_cast<QMouseEvent*>(e);
-    ours = m->button() == Qt::LeftButton && ((m->modifiers() & Qt::ControlModifier) || pick(m->pos()) >= 0);
-  } else if (e->type() == QEvent::MouseMove || e->type() == QEvent::MouseButtonRelease ||
-             e->type() == QEvent::MouseButtonDblClick) {
-    ours = dragging_;
-  }
-  return ours ? QWidget::event(e) : QVTKOpenGLNativeWidget::event(e);
-}
-
-void Viewport::mousePressEvent(QMouseEvent* e) {
-  if (e->button() == Qt::LeftButton && renderer_) {
-    if (e->modifiers() & Qt::ControlModifier) {
-      // Ctrl-click adds a handhold at the depth of the selected one (or the scene's focal point).
-      double f[3];
-      renderer_->GetActiveCamera()->GetFocalPoint(f);
-      Vec3 depth{f[0], f[1], f[2]};
-      if (doc_->scene().index_of(selected_) >= 0) depth = doc_->scene().handhold(selected_).position;
-      select(doc_->add_handhold(world_at(e->pos(), depth)));
-      return;
-    }
-    const HandholdId hit = pick(e->pos());
-    if (hit >= 0) {
-      select(hit);
-      dragging_ = true;
-      set_interactive(true);
-      ++gesture_;
-      return;
+bool Viewport::eventFilter(QObject* watched, QEvent* e) {
+  // VTK's camera interactor sees whatever this does not take: a drag that starts on a handhold
+  // (or a Ctrl+click) belongs to the editor only; passed on, it would also turn the camera.
+  if (watched == embeddedOpenGLWindow()) {
+    switch (e->type()) {
+      case QEvent::MouseButtonPress: return press(static_cast<QMouseEvent*>(e));
+      case QEvent::MouseMove: return move(static_cast<QMouseEvent*>(e));
+      case QEvent::MouseButtonRelease: return release(static_cast<QMouseEvent*>(e));
+      case QEvent::MouseButtonDblClick: return dragging_;
+      default: break;
     }
   }
-  QVTKOpenGLNativeWidget::mousePressEvent(e);
+  return QVTKOpenGLStereoWidget::eventFilter(watched, e);
 }
 
-void Viewport::mouseMoveEvent(QMouseEvent* e) {
-  if (dragging_ && doc_->scene().index_of(selected_) >= 0) {
+bool Viewport::press(QMouseEvent* e) {
+  if (e->button() != Qt::LeftButton || !renderer_) return false;
+  if (e->modifiers() & Qt::ControlModifier) {
+    // Ctrl-click adds a handhold at the depth of the selected one (or the scene's focal point).
+    double f[3];
+    renderer_->GetActiveCamera()->GetFocalPoint(f);
+    Vec3 depth{f[0], f[1], f[2]};
+    if (doc_->scene().index_of(selected_) >= 0) depth = doc_->scene().handhold(selected_).position;
+    select(doc_->add_handhold(world_at(e->pos(), depth)));
+    return true;
+  }
+  const HandholdId hit = pick(e->pos());
+  if (hit < 0) return false;
+  select(hit);
+  dragging_ = true;
+  set_interactive(true);
+  ++gesture_;
+  return true;
+}
+
+bool Viewport::move(QMouseEvent* e) {
+  if (!dragging_) return false;
+  if (doc_->scene().index_of(selected_) >= 0) {
     const Vec3 now = doc_->scene().handhold(selected_).position;
     Vec3 to = world_at(e->pos(), now);
     if (e->modifiers() & Qt::ShiftModifier) to = Vec3{now.x, now.y, to.z};  // along the vertical axis only
     doc_->move_handhold(selected_, to, gesture_);
-    return;
   }
-  QVTKOpenGLNativeWidget::mouseMoveEvent(e);
+  return true;
 }
 
-void Viewport::mouseReleaseEvent(QMouseEvent* e) {
-  if (dragging_) {
-    dragging_ = false;
-    set_interactive(false);
-    return;
-  }
-  QVTKOpenGLNativeWidget::mouseReleaseEvent(e);
+bool Viewport::release(QMouseEvent*) {
+  if (!dragging_) return false;
+  dragging_ = false;
+  set_interactive(false);
+  return true;
 }
 
 }  // namespace brachiate::editor

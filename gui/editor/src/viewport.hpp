@@ -1,6 +1,6 @@
 #pragma once
 // The 3D viewport: the view library's scene in a Qt widget, with handhold picking and dragging.
-#include <QVTKOpenGLNativeWidget.h>
+#include <QVTKOpenGLStereoWidget.h>
 #include <brachiate/view.hpp>
 
 #include <memory>
@@ -12,7 +12,12 @@ namespace brachiate::editor {
 
 class Document;
 
-class Viewport : public QVTKOpenGLNativeWidget {
+// A window container (QVTKOpenGLStereoWidget), not a QOpenGLWidget: with no QOpenGLWidget in the
+// main window Qt keeps it a plain raster window, so a viewport frame is one native swap and a
+// changed table cell a small copy, instead of an OpenGL composition of the whole window for
+// either (three times the cost of a drag step under software OpenGL). Mouse events arrive at the
+// embedded QWindow; an event filter takes those of a handhold drag before VTK's interactor.
+class Viewport : public QVTKOpenGLStereoWidget {
   Q_OBJECT
  public:
   explicit Viewport(Document* doc, QWidget* parent = nullptr);
@@ -36,12 +41,13 @@ class Viewport : public QVTKOpenGLNativeWidget {
   void selection_changed(HandholdId id);
 
  protected:
-  bool event(QEvent* e) override;
-  void mousePressEvent(QMouseEvent* e) override;
-  void mouseMoveEvent(QMouseEvent* e) override;
-  void mouseReleaseEvent(QMouseEvent* e) override;
+  bool eventFilter(QObject* watched, QEvent* e) override;
 
  private:
+  // Each returns whether the editor took the event (else VTK's camera interactor gets it).
+  bool press(QMouseEvent* e);
+  bool move(QMouseEvent* e);
+  bool release(QMouseEvent* e);
   void rebuild();
   void set_interactive(bool on);
   int still_samples_ = 0;
