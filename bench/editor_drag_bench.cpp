@@ -108,7 +108,7 @@ int main(int argc, char** argv) {
   // The document's own work: a document with no views, the same moves.
   auto document_only = [&](int steps) {
     editor::Document d;
-    d.set_scene(w.document()->scene());
+    d.set_scene(r.scene);  // the forest as generated: the same path on every run
     d.set_weights([&] {
       std::vector<std::size_t> all(w.document()->animation().swings.size());
       for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;

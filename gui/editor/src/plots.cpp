@@ -78,7 +78,14 @@ void Plots::rebuild() {
   }
 }
 
+void Plots::showEvent(QShowEvent* e) {
+  QVTKOpenGLStereoWidget::showEvent(e);
+  if (stale_) redraw_chart();
+}
+
 void Plots::redraw_chart() {
+  stale_ = !isVisible();  // a hidden tab is drawn when it is shown
+  if (stale_) return;
   chart_->ClearPlots();
   if (series_[0].empty()) {
     renderWindow()->Render();

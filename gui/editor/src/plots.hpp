@@ -29,6 +29,7 @@ class Plots : public QVTKOpenGLStereoWidget {
   static constexpr int kRedrawIntervalMs = 200;
 
  private:
+  void showEvent(QShowEvent* e) override;
   void rebuild();     // the series, at once
   void redraw_chart(); // the chart from the series
   Document* doc_;
@@ -42,6 +43,7 @@ class Plots : public QVTKOpenGLStereoWidget {
   // A drag changes the document many times a second; the chart redraws at most every
   // kRedrawIntervalMs meanwhile, so the viewport keeps the frame budget.
   QTimer redraw_;
+  bool stale_ = false;  // the chart waits for the dock to be shown
 };
 
 }  // namespace brachiate::editor

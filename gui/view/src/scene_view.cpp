@@ -5,6 +5,7 @@
 #include <vtkActor.h>
 #include <vtkCamera.h>
 #include <vtkCellArray.h>
+#include <vtkCullerCollection.h>
 #include <vtkCylinderSource.h>
 #include <vtkGlyph3D.h>
 #include <vtkImageData.h>
@@ -146,6 +147,9 @@ SceneView::SceneView(const Scene& scene, std::optional<Path> path, const Animati
   m.k = scene.gibbon.arm_length / 0.75;
 
   // Sky above, a soft key/fill/back light kit.
+  // A few dozen props, all usually in view: the frustum culler's per-prop bounds cost more than
+  // the drawing it could save.
+  m.renderer->GetCullers()->RemoveAllItems();
   m.renderer->GradientBackgroundOn();
   m.renderer->SetBackground(0.80, 0.86, 0.90);
   m.renderer->SetBackground2(0.42, 0.60, 0.80);
