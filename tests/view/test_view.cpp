@@ -122,6 +122,12 @@ TEST_CASE("PNG round trip and MP4 through ffmpeg", "[view]") {
   view::render_mp4(f.scene, shortanim, mp4, 30, f.small(view::Camera::Follow), [&](std::size_t, std::size_t) { ++calls; });
   CHECK(calls == 12);
   CHECK(fs::file_size(mp4) > 1000);
+  // A file name the shell would misread: quotes, spaces, a dollar sign.
+  const fs::path odd_name = kOutput / "it's a $HOME \"take\".mp4";
+  fs::remove(odd_name);
+  view::render_mp4(f.scene, shortanim, odd_name, 30, f.small(view::Camera::Follow));
+  CHECK(fs::file_size(odd_name) > 1000);
+  fs::remove(odd_name);
   view::ViewOptions odd = f.small(view::Camera::Follow);
   odd.width = 321;
   CHECK_THROWS_WITH(view::render_mp4(f.scene, shortanim, mp4, 30, odd), Catch::Contains("even width and height"));

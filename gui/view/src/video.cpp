@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <string>
 
 namespace brachiate::view {
 
@@ -38,12 +39,17 @@ void render_mp4(const Scene& scene, const Animation& animation, const std::files
     throw InvalidArgument("render: H.264 with yuv420p needs an even width and height, not " +
                           std::to_string(options.width) + "x" + std::to_string(options.height));
   SceneView v(scene, path_of(scene), &animation, options);
-  char cmd[1024];
-  std::snprintf(cmd, sizeof cmd,
+  // popen runs a shell: the file name goes in single quotes, each ' in it as '\''.
+  std::string quoted = "'";
+  for (char c : file.string()) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  quoted += "'";
+  char head[256];
+  std::snprintf(head, sizeof head,
                 "ffmpeg -loglevel error -y -f rawvideo -pix_fmt rgb24 -s %dx%d -r %g -i - -c:v libx264 "
-                "-pix_fmt yuv420p -movflags +faststart '%s'",
-                options.width, options.height, fps, file.string().c_str());
-  FILE* pipe = ::popen(cmd, "w");
+                "-pix_fmt yuv420p -movflags +faststart ",
+                options.width, options.height, fps);
+  const std::string cmd = head + quoted;
+  FILE* pipe = ::popen(cmd.c_str(), "w");
   if (!pipe) throw IoError(file.string() + ": cannot start ffmpeg (is it installed?)");
   const std::size_t n = frame_total(animation, fps);
   try {
