@@ -369,13 +369,13 @@ class EditorTest : public QObject {
              qPrintable(QString("curve pixels: %1 blue, %2 orange, %3 green").arg(blue).arg(orange).arg(green)));
   }
 
-  void ghost_shows_the_other_solvers_pose() {
+  void ghosts_show_each_solvers_pose_for_the_selected_swings() {
+    using G = view::SceneView::Ghost;
     MainWindow w;
     w.show();
     QVERIFY(w.open_file(kDefault));
-    w.set_time(2.0);
-    const Animation& phys = w.document()->pure_animation(true);
-    const Animation& key = w.document()->pure_animation(false);
+    const Animation phys = w.document()->pure_animation(true);
+    const Animation key = w.document()->pure_animation(false);
     QVERIFY(!phys.frames.empty() && !key.frames.empty());
     // The ghosts come through the document's swing memo; they are the pure solvers' animations.
     AnimateOptions o;
@@ -386,12 +386,44 @@ class EditorTest : public QObject {
     for (std::size_t f = 0; f < direct.frame_count(); f += 13)
       for (std::size_t j = 0; j < kJointCount; ++j)
         QVERIFY(glm::length(phys.frames[f].position[j] - direct.frames[f].position[j]) < 1e-12);
-    // The document's own animation (weights 0) is the key-based one; the ghost is the physics one.
-    QVERIFY(glm::length(key.sample(2.0).body() - w.document()->animation().sample(2.0).body()) < 1e-12);
-    QVERIFY(glm::length(phys.sample(2.0).body() - key.sample(2.0).body()) > 1e-3);
+    auto* vp = w.viewport();
+    const std::size_t k = 2;
+    // A third of the way into swing k of the document's animation; the ghosts show the same
+    // moment of swing k in each solver's own animation (their swings start at other times).
+    double local = 0.0;
+    auto go = [&] {
+      const SwingRecord& s = w.document()->animation().swings[k];
+      local = s.duration / 3;
+      w.set_time(s.start_time + local);
+    };
+    auto at = [&](const Animation& a) {
+      return a.sample(a.swings[k].start_time + std::clamp(local, 0.0, a.swings[k].duration)).body();
+    };
+    go();
+    QVERIFY(!vp->ghost_pose(G::KeyBased) && !vp->ghost_pose(G::Physics));  // off
     w.action("ghost")->setChecked(true);
-    QTest::qWait(100);
+    // Weight 0: the gibbon is the key-based pose; the ghost is the physics one.
+    QVERIFY(!vp->ghost_pose(G::KeyBased));
+    QVERIFY(vp->ghost_pose(G::Physics));
+    QVERIFY(glm::length(vp->ghost_pose(G::Physics)->body() - at(phys)) < 1e-12);
+    QVERIFY(glm::length(at(phys) - at(key)) > 1e-3);
+    // A blend: both solvers' ghosts, at the same moment of the swing.
+    w.document()->set_weights({k}, 0.5);
+    go();
+    QVERIFY(vp->ghost_pose(G::KeyBased) && vp->ghost_pose(G::Physics));
+    QVERIFY(glm::length(vp->ghost_pose(G::KeyBased)->body() - at(key)) < 1e-9);
+    QVERIFY(glm::length(vp->ghost_pose(G::Physics)->body() - at(phys)) < 1e-9);
+    // All physics: the key-based ghost only.
+    w.document()->set_weights({k}, 1.0);
+    go();
+    QVERIFY(vp->ghost_pose(G::KeyBased) && !vp->ghost_pose(G::Physics));
+    // With swings selected in the dock, ghosts only during those.
+    w.swings_table()->selectRow(5);
+    QVERIFY(!vp->ghost_pose(G::KeyBased) && !vp->ghost_pose(G::Physics));
+    w.swings_table()->selectRow(static_cast<int>(k));
+    QVERIFY(vp->ghost_pose(G::KeyBased));
     w.action("ghost")->setChecked(false);
+    QVERIFY(!vp->ghost_pose(G::KeyBased) && !vp->ghost_pose(G::Physics));
   }
 
   void parameters_and_generation_are_undoable() {

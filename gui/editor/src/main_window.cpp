@@ -229,7 +229,7 @@ void MainWindow::build_menus() {
   QAction* edges = add(viewm, "reach_edges", "Reach &edges", QKeySequence("E"), [this] {});
   edges->setCheckable(true);
   connect(edges, &QAction::toggled, this, [this](bool on) { viewport_->set_reach_edges(on); });
-  QAction* ghost = add(viewm, "ghost", "G&host of the other solver", QKeySequence("H"), [this] {});
+  QAction* ghost = add(viewm, "ghost", "G&hosts of the key-based and physics poses", QKeySequence("H"), [this] {});
   ghost->setCheckable(true);
   connect(ghost, &QAction::toggled, this, [this](bool on) { viewport_->set_ghost(on); });
   QAction* snap = add(viewm, "grid_snap", "&Grid snap (0.1 m)", QKeySequence("G"), [this] {});
@@ -277,6 +277,11 @@ void MainWindow::build_docks() {
     if (rows.empty())
       for (int r = 0; r < swings_->rowCount(); ++r) rows.push_back(static_cast<std::size_t>(r));
     doc_.set_weights(rows, weight_all->value());
+  });
+  connect(swings_->selectionModel(), &QItemSelectionModel::selectionChanged, this, [this] {
+    std::vector<std::size_t> rows;  // the ghosts follow the selected swings (all when none)
+    for (const QModelIndex& i : swings_->selectionModel()->selectedRows()) rows.push_back(static_cast<std::size_t>(i.row()));
+    viewport_->set_ghost_swings(rows);
   });
   connect(swings_, &QTableWidget::cellClicked, this, [this](int row, int) {
     // Selecting a swing frames it: the follow camera at the swing's middle.

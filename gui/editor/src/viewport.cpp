@@ -8,6 +8,7 @@
 #include <vtkRenderer.h>
 #include <vtkRendererCollection.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "document.hpp"
@@ -122,20 +123,43 @@ void Viewport::set_ghost(bool on) {
   }
 }
 
-void Viewport::pose_ghost() {
-  if (!view_) return;
-  if (!ghost_ || !doc_->has_animation()) {
-    view_->set_ghost(std::nullopt);
-    return;
+void Viewport::set_ghost_swings(std::vector<std::size_t> swings) {
+  ghost_swings_ = std::move(swings);
+  if (!ghost_) return;
+  pose_ghost();
+  if (view_) {
+    renderWindow()->Render();
+    update();
   }
-  // The other solver: physics where the swing is mostly key-based, key-based where mostly physics.
-  std::size_t swing = 0;
-  const Animation& a = doc_->animation();
-  for (std::size_t i = 0; i < a.swings.size(); ++i)
-    if (a.swings[i].start_time <= time_) swing = i;
-  const Animation& other = doc_->pure_animation(doc_->weight(swing) < 0.5);
-  if (other.frames.empty()) view_->set_ghost(std::nullopt);
-  else view_->set_ghost(other.sample(time_));
+}
+
+void Viewport::pose_ghost() {
+  ghost_pose_[0].reset();
+  ghost_pose_[1].reset();
+  if (ghost_ && doc_->has_animation()) {
+    const Animation& a = doc_->animation();
+    std::size_t k = 0;
+    for (std::size_t i = 0; i < a.swings.size(); ++i)
+      if (a.swings[i].start_time <= time_) k = i;
+    const bool shown = ghost_swings_.empty() ||
+                       std::find(ghost_swings_.begin(), ghost_swings_.end(), k) != ghost_swings_.end();
+    const double w = doc_->weight(k);
+    // The same moment of the swing in each solver's own animation (their swings start at other
+    // times, and last as long as that solver makes them).
+    const double local = time_ - a.swings[k].start_time;
+    for (int g = 0; g < 2 && shown; ++g) {
+      const bool physics = g == 1;
+      if (physics ? !(w < 1.0) : !(w > 0.0)) continue;  // the blend already is this solver
+      const Animation& pure = doc_->pure_animation(physics);
+      if (k >= pure.swings.size() || pure.frames.empty()) continue;
+      const SwingRecord& s = pure.swings[k];
+      ghost_pose_[g] = pure.sample(s.start_time + std::clamp(local, 0.0, s.duration));
+    }
+  }
+  if (view_) {
+    view_->set_ghost(view::SceneView::Ghost::KeyBased, ghost_pose_[0]);
+    view_->set_ghost(view::SceneView::Ghost::Physics, ghost_pose_[1]);
+  }
 }
 
 void Viewport::set_reach_edges(bool on) {

@@ -27,8 +27,14 @@ class Viewport : public QVTKOpenGLStereoWidget {
   void set_camera(view::Camera c);
   void set_reach_edges(bool on);
   void set_snap(double grid);  // 0: off
-  // A translucent ghost of the pose the other solver gives at the current time.
+  // Translucent ghosts of the poses the key-based and the physics solver give for the current
+  // moment of the swing: the one(s) the swing's blend is not already all of (weight 0 shows the
+  // physics ghost, 1 the key-based one, between both). Only during `swings` when it is not empty
+  // (the Swings dock's selection).
   void set_ghost(bool on);
+  void set_ghost_swings(std::vector<std::size_t> swings);
+  // What the ghosts show now, for the tests: none when hidden.
+  const std::optional<RigPose>& ghost_pose(view::SceneView::Ghost which) const { return ghost_pose_[static_cast<int>(which)]; }
   void select(HandholdId id);
   HandholdId selected() const { return selected_; }
   // Where a handhold appears in the widget, in Qt pixels (for picking and for the tests).
@@ -59,6 +65,8 @@ class Viewport : public QVTKOpenGLStereoWidget {
   bool camera_set_ = false;
   bool reach_edges_ = false;
   bool ghost_ = false;
+  std::vector<std::size_t> ghost_swings_;
+  std::optional<RigPose> ghost_pose_[2];
   void pose_ghost();
   double snap_ = 0.0;
   double time_ = 0.0;

@@ -90,7 +90,7 @@ struct SceneView::Impl {
     void pose(Impl& m, const RigPose& p);
     void show(bool on);
   };
-  Figure gibbon, ghost;
+  Figure gibbon, ghost[2];
   vtkSmartPointer<vtkActor> selection, gap;
   vtkNew<vtkPolyData> cloud, path_line, path_holds;
   vtkNew<vtkSphereSource> start_src, goal_src;
@@ -255,9 +255,11 @@ SceneView::SceneView(const Scene& scene, std::optional<Path> path, const Animati
   }
 
   m.gibbon.build(m, kFur, kSkin, 1.0);
-  const double ghost_rgb[3] = {0.55, 0.75, 0.95};
-  m.ghost.build(m, ghost_rgb, ghost_rgb, 0.35);
-  m.ghost.show(false);
+  const double key_rgb[3] = {0.55, 0.75, 0.95}, physics_rgb[3] = {0.95, 0.45, 0.80};
+  m.ghost[0].build(m, key_rgb, key_rgb, 0.35);
+  m.ghost[1].build(m, physics_rgb, physics_rgb, 0.35);
+  m.ghost[0].show(false);
+  m.ghost[1].show(false);
 
   {
     // The selection: an opaque wire cage round the handhold (a translucent shell would send every
@@ -404,10 +406,11 @@ void SceneView::set_pose(const RigPose& p) {
   if (m.options.camera == Camera::Follow) set_camera(Camera::Follow);
 }
 
-void SceneView::set_ghost(const std::optional<RigPose>& p) {
+void SceneView::set_ghost(Ghost which, const std::optional<RigPose>& p) {
   Impl& m = *impl_;
-  m.ghost.show(p.has_value());
-  if (p) m.ghost.pose(m, *p);
+  Impl::Figure& g = m.ghost[static_cast<int>(which)];
+  g.show(p.has_value());
+  if (p) g.pose(m, *p);
 }
 
 void SceneView::set_camera(Camera c) {

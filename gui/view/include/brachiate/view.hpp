@@ -60,8 +60,10 @@ class SceneView {
 
   void set_time(double t);         // poses the gibbon from the animation
   void set_pose(const RigPose& p);
-  // A translucent second gibbon (the other solver's pose in the editor); none hides it.
-  void set_ghost(const std::optional<RigPose>& pose);
+  // Translucent gibbons beside the animated one: the pose the key-based solver (blue) and the
+  // physics solver (pink) give for the same moment of the swing, in the editor. None hides one.
+  enum class Ghost { KeyBased = 0, Physics = 1 };
+  void set_ghost(Ghost which, const std::optional<RigPose>& pose);
   void set_camera(Camera c);
   // Editor overlays: a ring round the selected handhold (none: -1), and the gap of a NoPath
   // result drawn as a red line between two points.
