@@ -81,7 +81,7 @@ void Viewport::rebuild() {
 
 void Viewport::set_interactive(bool on) {
   // While a handhold is dragged the viewport draws without multisampling: under a software
-  // rasteriser 4x MSAA doubles the cost of a frame, and edges that shimmer for the length of a
+  // rasteriser 4x MSAA makes a frame about four times as costly, and edges that shimmer for a
   // gesture are what DCC viewports trade for a live update. Letting go redraws at full quality,
   // after the document has solved the physics the drag put off.
   auto* w = renderWindow();
