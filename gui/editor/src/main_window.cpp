@@ -609,30 +609,24 @@ bool MainWindow::export_file(const QString& file) {
 }
 
 void MainWindow::export_to(const QString& file) {
-  {
-    if (!doc_.has_animation()) throw Error("export: there is no animation (the scene has no path)");
-    const std::string f = file.toStdString();
-    const QString ext = QFileInfo(file).suffix().toLower();
-    if (ext == "glb" || ext == "gltf") export_gltf(doc_.animation(), f, &doc_.scene());
-    else if (ext == "bvh") export_bvh(doc_.animation(), f);
-    else if (ext == "csv") export_csv(doc_.animation(), f);
-    else if (ext == "json") export_json(doc_.animation(), f);
-    else if (ext == "png") view::render_still(doc_.scene(), &doc_.animation(), time_, {1280, 720}).save_png(f);
-    else if (ext == "mp4") {
-      start_video(file);
-      return;
-    } else {
-      throw Error("export: " + f + " has no known extension; use .glb, .gltf, .bvh, .csv, .json, .png or .mp4");
-    }
-    statusBar()->showMessage("Exported " + file);
-  }
+  if (!doc_.has_animation()) throw Error("export: there is no animation (the scene has no path)");
+  const std::string f = file.toStdString();
+  const QString ext = QFileInfo(file).suffix().toLower();
+  if (ext == "glb" || ext == "gltf") export_gltf(doc_.animation(), f, &doc_.scene());
+  else if (ext == "bvh") export_bvh(doc_.animation(), f);
+  else if (ext == "csv") export_csv(doc_.animation(), f);
+  else if (ext == "json") export_json(doc_.animation(), f);
+  else if (ext == "png") view::render_still(doc_.scene(), &doc_.animation(), time_, {1280, 720}).save_png(f);
+  else if (ext == "mp4") return start_video(file);  // reports when it is written
+  else throw Error("export: " + f + " has no known extension; use .glb, .gltf, .bvh, .csv, .json, .png or .mp4");
+  statusBar()->showMessage("Exported " + file);
 }
 
 void MainWindow::start_video(const QString& file) {
   if (video_) throw Error("an MP4 export (" + video_->file.toStdString() + ") is already running; wait for it or cancel it");
   const view::ViewOptions o{video_size_.first, video_size_.second, view::Camera::Follow};
-  if (o.width % 2 || o.height % 2 || o.width < 16 || o.height < 16)
-    throw InvalidArgument("export: a video needs an even width and height of at least 16 pixels");
+  view::check_video_size(o);  // here, so a bad size is refused before the worker starts
+  if (o.width < 16 || o.height < 16) throw InvalidArgument("export: a video needs at least 16 x 16 pixels");
   video_ = std::make_unique<Video>();
   Video* v = video_.get();
   v->file = file;

@@ -32,12 +32,16 @@ void render_png_sequence(const Scene& scene, const Animation& animation, const s
   }
 }
 
-void render_mp4(const Scene& scene, const Animation& animation, const std::filesystem::path& file, double fps,
-                const ViewOptions& options, const Progress& progress) {
-  if (!(fps > 0)) throw InvalidArgument("render: fps must be positive");
+void check_video_size(const ViewOptions& options) {
   if (options.width % 2 || options.height % 2)
     throw InvalidArgument("render: H.264 with yuv420p needs an even width and height, not " +
                           std::to_string(options.width) + "x" + std::to_string(options.height));
+}
+
+void render_mp4(const Scene& scene, const Animation& animation, const std::filesystem::path& file, double fps,
+                const ViewOptions& options, const Progress& progress) {
+  if (!(fps > 0)) throw InvalidArgument("render: fps must be positive");
+  check_video_size(options);
   SceneView v(scene, path_of(scene), &animation, options);
   // popen runs a shell: the file name goes in single quotes, each ' in it as '\''.
   std::string quoted = "'";

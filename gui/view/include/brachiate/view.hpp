@@ -92,6 +92,8 @@ using Progress = std::function<void(std::size_t done, std::size_t total)>;
 // H.264 MP4 (yuv420p) by piping raw frames to ffmpeg. Throws IoError when ffmpeg fails.
 void render_png_sequence(const Scene& scene, const Animation& animation, const std::filesystem::path& folder,
                          double fps, const ViewOptions& options = {}, const Progress& progress = {});
+// H.264 with yuv420p needs an even width and height: throws InvalidArgument naming them otherwise.
+void check_video_size(const ViewOptions& options);
 void render_mp4(const Scene& scene, const Animation& animation, const std::filesystem::path& file, double fps,
                 const ViewOptions& options = {}, const Progress& progress = {});
 
