@@ -174,7 +174,7 @@ const Animation& Document::pure_animation(bool physics) {
       o.fps = fps_;
       o.default_weight = physics ? 1.0 : 0.0;
       pure_[i] = animate(scene_, *plan_.path, *memo_, o);
-      memo_->previewed().clear();
+      memo_->take_previewed();  // the ghosts' previews are not the document's
     }
     pure_ok_[i] = true;
   }
@@ -218,10 +218,8 @@ void Document::recompute() {
     o.weights = weights_;
     o.default_weight = default_weight_;
     ensure_solver();
-    memo_->previewed().clear();
     animation_ = animate(scene_, *plan_.path, *memo_, o);
-    previewed_ = std::move(memo_->previewed());
-    memo_->previewed().clear();
+    previewed_ = memo_->take_previewed();
   }
   emit changed();
 }

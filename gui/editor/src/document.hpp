@@ -9,6 +9,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace brachiate::editor {
@@ -26,7 +27,8 @@ class SwingMemo : public SwingSolver {
   // Preview: a swing with a physics weight that is not remembered is solved key-based instead
   // (a drag shows it at once; the physics follows when the drag ends). Its index is recorded.
   void set_preview(bool on) { preview_ = on; }
-  std::vector<std::size_t>& previewed() const { return previewed_; }
+  // The indices previewed since the last call, and forgets them.
+  std::vector<std::size_t> take_previewed() { return std::exchange(previewed_, {}); }
 
  private:
   bool preview_ = false;
