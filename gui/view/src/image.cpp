@@ -7,6 +7,8 @@
 #include <vtkUnsignedCharArray.h>
 #include <vtkPointData.h>
 
+#include "vtk_image.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -34,7 +36,10 @@ Image Image::load_png(const std::filesystem::path& file) {
   if (!r->CanReadFile(file.string().c_str())) throw IoError(file.string() + ": not a PNG file");
   r->SetFileName(file.string().c_str());
   r->Update();
-  vtkImageData* img = r->GetOutput();
+  return image_from_vtk(r->GetOutput());
+}
+
+Image image_from_vtk(vtkImageData* img) {
   int dims[3];
   img->GetDimensions(dims);
   const int comps = img->GetNumberOfScalarComponents();
@@ -43,11 +48,16 @@ Image Image::load_png(const std::filesystem::path& file) {
   out.height = dims[1];
   out.rgb.resize(static_cast<std::size_t>(out.width * out.height * 3));
   const auto* src = static_cast<const std::uint8_t*>(img->GetScalarPointer());
-  for (int y = 0; y < out.height; ++y)
+  for (int y = 0; y < out.height; ++y) {
+    std::uint8_t* row = &out.rgb[static_cast<std::size_t>((out.height - 1 - y) * out.width * 3)];
+    const std::uint8_t* in = src + static_cast<std::size_t>(y * out.width * comps);
+    if (comps == 3) {  // a rendered frame: whole rows at once
+      std::copy_n(in, out.width * 3, row);
+      continue;
+    }
     for (int x = 0; x < out.width; ++x)
-      for (int c = 0; c < 3; ++c)
-        out.rgb[static_cast<std::size_t>(((out.height - 1 - y) * out.width + x) * 3 + c)] =
-            src[static_cast<std::size_t>((y * out.width + x) * comps + std::min(c, comps - 1))];
+      for (int c = 0; c < 3; ++c) row[x * 3 + c] = in[x * comps + std::min(c, comps - 1)];
+  }
   return out;
 }
 

@@ -30,6 +30,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "vtk_image.hpp"
+
 namespace brachiate::view {
 
 namespace {
@@ -466,18 +468,7 @@ Image SceneView::render() {
   grab->SetInputBufferTypeToRGB();
   grab->ReadFrontBufferOff();
   grab->Update();
-  vtkImageData* img = grab->GetOutput();
-  int dims[3];
-  img->GetDimensions(dims);
-  Image out;
-  out.width = dims[0];
-  out.height = dims[1];
-  out.rgb.resize(static_cast<std::size_t>(out.width * out.height * 3));
-  const auto* src = static_cast<const std::uint8_t*>(img->GetScalarPointer());
-  for (int y = 0; y < out.height; ++y)
-    std::copy_n(src + static_cast<std::size_t>(y * out.width * 3), out.width * 3,
-                &out.rgb[static_cast<std::size_t>((out.height - 1 - y) * out.width * 3)]);
-  return out;
+  return image_from_vtk(grab->GetOutput());
 }
 
 Image render_still(const Scene& scene, const Animation* animation, double t, const ViewOptions& options) {
