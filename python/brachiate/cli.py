@@ -203,23 +203,14 @@ def _finish(anim: brachiate.Animation) -> int:
 
 
 def _cmd_animate(args: argparse.Namespace) -> int:
-    if args.out:
-        for out in args.out:
-            _format_of(out, None)
+    """`animate` and `export`: export has --format and needs an --out, animate may have none."""
+    outs = args.out or []
+    for out in outs:
+        _format_of(out, getattr(args, "format", None))  # a bad name is refused before the solve
     scene, anim, code = _animation(args)
     if anim is None or scene is None:
         return code
-    _write(anim, scene, args.out, args)
-    return _finish(anim)
-
-
-def _cmd_export(args: argparse.Namespace) -> int:
-    for out in args.out:
-        _format_of(out, args.format)
-    scene, anim, code = _animation(args)
-    if anim is None or scene is None:
-        return code
-    _write(anim, scene, args.out, args)
+    _write(anim, scene, outs, args)
     return _finish(anim)
 
 
@@ -486,7 +477,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help="glTF: rigid part meshes under the joints instead of a skin (viewers without skinning)")
     e.add_argument("--path-only", action="store_true", help="glTF: only the handholds the animation visits")
     e.add_argument("--no-handholds", action="store_true", help="glTF: no handhold spheres")
-    e.set_defaults(func=_cmd_export)
+    e.set_defaults(func=_cmd_animate)
 
     r = sub.add_parser("render", help="render a still (.png), a PNG sequence (a folder) or a video (.mp4)",
                        formatter_class=raw,
