@@ -119,24 +119,16 @@ def end_to_end(report: Report, name: str, env: dict) -> dict:
     ours = sides["ours"]
     n, edges = ours["handholds"], ours["edges"]
     rows = {
-        "brachiate Dijkstra": dict(
+        f"brachiate {label}": dict(
             sample=med("ours", "sample"),
             graph=med("ours", "graph"),
-            plan=med("ours", "plan_dijkstra"),
-            total=med("ours", "total_dijkstra"),
+            plan=med("ours", f"plan_{algo}"),
+            total=med("ours", f"total_{algo}"),
             peak_mib=ours["peak_rss_mib"],
-            length=ours["path"]["dijkstra"]["length"],
-            expanded=ours["path"]["dijkstra"]["expanded"],
-        ),
-        "brachiate A*": dict(
-            sample=med("ours", "sample"),
-            graph=med("ours", "graph"),
-            plan=med("ours", "plan_astar"),
-            total=med("ours", "total_astar"),
-            peak_mib=ours["peak_rss_mib"],
-            length=ours["path"]["astar"]["length"],
-            expanded=ours["path"]["astar"]["expanded"],
-        ),
+            length=ours["path"][algo]["length"],
+            expanded=ours["path"][algo]["expanded"],
+        )
+        for label, algo in (("Dijkstra", "dijkstra"), ("A*", "astar"))
     }
     for label, side, key in (("brachiate Dijkstra", "ours", "total_dijkstra"), ("brachiate A*", "ours", "total_astar")):
         totals = [r[key] for r in sides[side]["runs"]]
