@@ -51,6 +51,23 @@ void check_range(const std::string& where, const std::string& field, double v, d
                     " and at most " + fmt(hi));
 }
 
+// lo <= v <= hi, inclusive.
+void check_between(const std::string& where, const std::string& field, double v, double lo, double hi,
+                   const char* unit) {
+  check_finite(where, field, v);
+  if (!(v >= lo) || v > hi)
+    fail(where, field + " is " + fmt(v) + " " + unit + "; it must be at least " + fmt(lo) + " and at most " +
+                    fmt(hi));
+}
+
+void check_coordinates(const std::string& where, const std::string& field, const Vec3& v) {
+  check_vec(where, field, v);
+  for (int k = 0; k < 3; ++k)
+    if (std::abs(v[k]) > kMaxCoordinate)
+      fail(where, field + "[" + std::to_string(k) + "] is " + fmt(v[k]) + " m; coordinates must be within " +
+                      fmt(kMaxCoordinate) + " m of the origin (move the scene nearer to it)");
+}
+
 }  // namespace
 
 void validate(const Scene& scene, const std::string& where) {
@@ -67,7 +84,7 @@ void validate(const Scene& scene, const std::string& where) {
     if (!inserted)
       fail(where, f + ".id " + std::to_string(h.id) + " is already used by handholds[" +
                       std::to_string(it->second) + "]; ids must be unique");
-    check_vec(where, f + ".position", h.position);
+    check_coordinates(where, f + ".position", h.position);
     check_range(where, f + ".radius", h.radius, 0.0, 1.0, "m");
     if (h.branch && *h.branch < 0)
       fail(where, f + ".branch is " + std::to_string(*h.branch) + "; it must be 0 or more");
@@ -81,13 +98,13 @@ void validate(const Scene& scene, const std::string& where) {
                     "; pick two different handholds");
 
   const GibbonParams& g = scene.gibbon;
-  check_range(where, "gibbon.mass", g.mass, 0.0, 200.0, "kg");
-  check_range(where, "gibbon.arm_length", g.arm_length, 0.0, 5.0, "m");
-  check_range(where, "gibbon.upper_arm_length", g.upper_arm_length, 0.0, 5.0, "m");
-  check_range(where, "gibbon.forearm_length", g.forearm_length, 0.0, 5.0, "m");
-  check_range(where, "gibbon.shoulder_width", g.shoulder_width, 0.0, 5.0, "m");
-  check_range(where, "gibbon.torso_length", g.torso_length, 0.0, 5.0, "m");
-  check_range(where, "gibbon.leg_length", g.leg_length, 0.0, 5.0, "m");
+  check_between(where, "gibbon.mass", g.mass, kMinMass, kMaxMass, "kg");
+  check_between(where, "gibbon.arm_length", g.arm_length, kMinBodyLength, kMaxBodyLength, "m");
+  check_between(where, "gibbon.upper_arm_length", g.upper_arm_length, kMinBodyLength, kMaxBodyLength, "m");
+  check_between(where, "gibbon.forearm_length", g.forearm_length, kMinBodyLength, kMaxBodyLength, "m");
+  check_between(where, "gibbon.shoulder_width", g.shoulder_width, kMinBodyLength, kMaxBodyLength, "m");
+  check_between(where, "gibbon.torso_length", g.torso_length, kMinBodyLength, kMaxBodyLength, "m");
+  check_between(where, "gibbon.leg_length", g.leg_length, kMinBodyLength, kMaxBodyLength, "m");
   if (g.upper_arm_length + g.forearm_length > g.arm_length)
     fail(where, "gibbon.upper_arm_length + gibbon.forearm_length is " +
                     fmt(g.upper_arm_length + g.forearm_length) +
@@ -95,12 +112,13 @@ void validate(const Scene& scene, const std::string& where) {
                     " m (body centre to hand); shorten the arm segments or raise arm_length");
 
   check_vec(where, "world.gravity", scene.world.gravity);
-  if (glm::length(scene.world.gravity) > 100.0)
-    fail(where, "world.gravity has magnitude " + fmt(glm::length(scene.world.gravity)) +
-                    " m/s^2; it must be at most 100");
+  const double g_len = glm::length(scene.world.gravity);
+  if (!(g_len >= kMinGravity) || g_len > kMaxGravity)
+    fail(where, "world.gravity has magnitude " + fmt(g_len) + " m/s^2; it must be at least " + fmt(kMinGravity) +
+                    " and at most " + fmt(kMaxGravity) + " (Earth's is 9.81)");
   if (scene.world.bounds) {
-    check_vec(where, "world.bounds.min", scene.world.bounds->min);
-    check_vec(where, "world.bounds.max", scene.world.bounds->max);
+    check_coordinates(where, "world.bounds.min", scene.world.bounds->min);
+    check_coordinates(where, "world.bounds.max", scene.world.bounds->max);
     for (int k = 0; k < 3; ++k)
       if (!(scene.world.bounds->min[k] < scene.world.bounds->max[k]))
         fail(where, "world.bounds.min[" + std::to_string(k) + "] is not below world.bounds.max[" +

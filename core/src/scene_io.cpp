@@ -2,10 +2,7 @@
 #include <brachiate/scene_io.hpp>
 
 #include "atomic_file.hpp"
-
-#include <fcntl.h>
-#include <sys/stat.h>
-#include <unistd.h>
+#include "excerpt.hpp"
 
 #include <cerrno>
 #include <cmath>
@@ -44,6 +41,14 @@ class Reader {
     }
   }
 
+  // A value as a message may show it: strings and numbers cut to an excerpt, containers by size.
+  static std::string shown(const json& v) {
+    if (v.is_string()) return "\"" + detail::excerpt(v.get_ref<const std::string&>()) + "\"";
+    if (v.is_array() || v.is_object())
+      return std::string(type_name(v)) + " of " + std::to_string(v.size()) + " entries";
+    return detail::excerpt(v.dump());
+  }
+
   void expect_object(const json& v, const std::string& where,
                      std::initializer_list<const char*> allowed) const {
     if (!v.is_object()) fail(where, std::string("must be an object, not ") + type_name(v));
@@ -53,7 +58,7 @@ class Reader {
       if (!ok) {
         std::string list;
         for (const char* a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
-        fail(where.empty() ? "" : where, "has an unknown field \"" + it.key() +
+        fail(where.empty() ? "" : where, "has an unknown field \"" + detail::excerpt(it.key()) +
                                              "\"; the allowed fields are " + list);
       }
     }
@@ -80,7 +85,7 @@ class Reader {
       return static_cast<std::int64_t>(v.get<std::uint64_t>());
     }
     if (v.is_number_integer()) return v.get<std::int64_t>();
-    if (v.is_number_float()) fail(where, "must be a whole number, not " + v.dump());
+    if (v.is_number_float()) fail(where, "must be a whole number, not " + shown(v));
     fail(where, std::string("must be an integer, not ") + type_name(v));
   }
 
@@ -108,7 +113,7 @@ Scene read_scene(const json& doc, const Reader& r) {
                   {"format", "version", "handholds", "start", "goal", "gibbon", "world", "path"});
   const json& format = r.require(doc, "format", "the top level");
   if (!format.is_string() || format.get<std::string>() != "brachiate-scene")
-    r.fail("format", "is " + format.dump() + "; a scene file has \"format\": \"brachiate-scene\"");
+    r.fail("format", "is " + Reader::shown(format) + "; a scene file has \"format\": \"brachiate-scene\"");
   const json& version = r.require(doc, "version", "the top level");
   const auto v = r.integer(version, "version");
   if (v != kSceneFormatVersion)
@@ -183,6 +188,167 @@ std::string line_col(std::string_view text, std::size_t byte) {
   return "line " + std::to_string(line) + ", column " + std::to_string(col);
 }
 
+// Builds the document from nlohmann's SAX events, so that the reader can refuse what the DOM
+// parser would accept or report without a place: nesting beyond kMaxSceneNesting (a message
+// built from such a value recursed until the stack overflowed), a field given twice (the DOM
+// parser keeps the last), and a number beyond double range (reported with no field or line).
+class DocumentBuilder {
+ public:
+  using number_integer_t = json::number_integer_t;
+  using number_unsigned_t = json::number_unsigned_t;
+  using number_float_t = json::number_float_t;
+  using string_t = json::string_t;
+  using binary_t = json::binary_t;
+
+  bool null() { return put(json(nullptr)); }
+  bool boolean(bool v) { return put(json(v)); }
+  bool number_integer(number_integer_t v) { return put(json(v)); }
+  bool number_unsigned(number_unsigned_t v) { return put(json(v)); }
+  bool number_float(number_float_t v, const string_t&) { return put(json(v)); }
+  bool string(string_t& v) { return put(json(std::move(v))); }
+  bool binary(binary_t& v) { return put(json::binary(std::move(v))); }
+  bool start_object(std::size_t) { return open(json::value_t::object); }
+  bool start_array(std::size_t) { return open(json::value_t::array); }
+  bool end_object() { return close(); }
+  bool end_array() { return close(); }
+  bool key(string_t& k) {
+    Frame& f = stack_.back();
+    if (f.value->contains(k)) {
+      f.key = std::move(k);
+      problem_ = path() + " appears twice; each field may be given once";
+      return false;
+    }
+    f.key = std::move(k);
+    return true;
+  }
+  bool parse_error(std::size_t position, const std::string& token, const nlohmann::detail::exception& e) {
+    error_position_ = position;
+    error_token_ = token;
+    error_id_ = e.id;
+    error_what_ = e.what();
+    error_path_ = path();
+    return false;
+  }
+
+  json& root() { return root_; }
+  const std::string& problem() const { return problem_; }
+  int error_id() const { return error_id_; }
+  std::size_t error_position() const { return error_position_; }
+  const std::string& error_token() const { return error_token_; }
+  const std::string& error_what() const { return error_what_; }
+  const std::string& error_path() const { return error_path_; }
+
+ private:
+  struct Frame {
+    json* value;
+    std::string key;  // of the member being read, in an object
+  };
+
+  json* place(json&& v) {
+    if (stack_.empty()) {
+      root_ = std::move(v);
+      return &root_;
+    }
+    Frame& f = stack_.back();
+    if (f.value->is_array()) {
+      f.value->push_back(std::move(v));
+      return &f.value->back();  // stays valid: nothing is added to this array until it closes
+    }
+    json& slot = (*f.value)[f.key];
+    slot = std::move(v);
+    return &slot;
+  }
+  bool put(json&& v) {
+    place(std::move(v));
+    return true;
+  }
+  bool open(json::value_t t) {
+    if (stack_.size() >= static_cast<std::size_t>(kMaxSceneNesting)) {
+      std::string where = path();
+      if (where.size() > 60) where = where.substr(0, 60) + "...";
+      problem_ = (where.empty() ? std::string("the document") : where) + " is nested deeper than " +
+                 std::to_string(kMaxSceneNesting) + " levels (a scene file nests at most 4)";
+      return false;
+    }
+    stack_.push_back({place(json(t)), {}});
+    return true;
+  }
+  bool close() {
+    stack_.pop_back();
+    return true;
+  }
+  // The place of the value being read now: "handholds[3].position[2]".
+  std::string path() const {
+    std::string p;
+    for (std::size_t i = 0; i < stack_.size(); ++i) {
+      const Frame& f = stack_[i];
+      if (f.value->is_array()) {
+        std::size_t index = f.value->size();
+        if (i + 1 < stack_.size() && index > 0) --index;  // the open child is already in place
+        p += "[" + std::to_string(index) + "]";
+      } else if (!f.key.empty()) {
+        p += (p.empty() ? "" : ".") + detail::excerpt(f.key);
+      }
+    }
+    return p;
+  }
+
+  json root_;
+  std::vector<Frame> stack_;
+  std::string problem_;
+  int error_id_ = 0;
+  std::size_t error_position_ = 0;
+  std::string error_token_, error_what_, error_path_;
+};
+
+// Offset of the first byte that is not part of valid UTF-8, or npos.
+std::size_t first_non_utf8(std::string_view text) {
+  for (std::size_t i = 0; i < text.size();) {
+    if (static_cast<unsigned char>(text[i]) < 0x80) {
+      ++i;
+      continue;
+    }
+    const std::size_t n = detail::utf8_sequence(text, i);
+    if (n == 0) return i;
+    i += n;
+  }
+  return std::string_view::npos;
+}
+
+json parse_document(std::string_view text, const std::string& source) {
+  if (auto bad = first_non_utf8(text); bad != std::string_view::npos) {
+    static const char* hex = "0123456789abcdef";
+    const auto c = static_cast<unsigned char>(text[bad]);
+    throw SceneError(source + ": is not valid JSON at " + line_col(text, bad + 1) + ": byte 0x" + hex[c >> 4] +
+                     hex[c & 15] + " is not UTF-8 (a scene file is UTF-8 text)");
+  }
+  DocumentBuilder b;
+  bool ok = false;
+  try {
+    ok = json::sax_parse(text.begin(), text.end(), &b);
+  } catch (const json::exception& e) {
+    throw SceneError(source + ": is not valid JSON: " + detail::excerpt(e.what(), 200));
+  }
+  if (ok) return std::move(b.root());
+  if (!b.problem().empty()) throw SceneError(source + ": " + b.problem());
+  const std::string where = b.error_path().empty() ? "" : " (in " + b.error_path() + ")";
+  if (b.error_id() == 406) {
+    const std::size_t start =
+        b.error_position() > b.error_token().size() ? b.error_position() - b.error_token().size() : 0;
+    throw SceneError(source + ": " + (b.error_path().empty() ? "the document" : b.error_path()) + " at " +
+                     line_col(text, start + 1) + ": number overflow parsing '" + detail::excerpt(b.error_token()) +
+                     "'; it is too large for a double, write a finite number");
+  }
+  std::string why = b.error_what();
+  if (auto p = why.find("syntax error"); p != std::string::npos) why = why.substr(p);
+  else if (auto q = why.find(": "); q != std::string::npos) why = why.substr(q + 2);
+  if (auto r = why.find("; last read: '"); r != std::string::npos)
+    why = why.substr(0, r) + "; last read: '" + detail::excerpt(b.error_token()) + "'";
+  why = detail::excerpt(why, 240);
+  throw SceneError(source + ": is not valid JSON at " + line_col(text, b.error_position()) + where + ": " + why +
+                   " (NaN and Infinity are not JSON; write numbers)");
+}
+
 ojson vec_json(const Vec3& v) { return ojson::array({v.x, v.y, v.z}); }
 
 }  // namespace
@@ -195,21 +361,7 @@ Scene parse_scene(std::string_view text, const std::string& source) {
   bool blank = true;
   for (char c : text) blank = blank && (c == ' ' || c == '\n' || c == '\r' || c == '\t');
   if (blank) throw SceneError(source + ": is empty; a scene file is a JSON object");
-  json doc;
-  try {
-    doc = json::parse(text.begin(), text.end());
-  } catch (const json::parse_error& e) {
-    std::string why = e.what();
-    if (auto p = why.find("syntax error"); p != std::string::npos) why = why.substr(p);
-    else if (auto q = why.find(": "); q != std::string::npos) why = why.substr(q + 2);
-    throw SceneError(source + ": is not valid JSON at " + line_col(text, e.byte) + ": " + why +
-                     " (NaN and Infinity are not JSON; write numbers)");
-  } catch (const json::exception& e) {
-    // nlohmann reports a number beyond double range as out_of_range.406, without a position.
-    std::string why = e.what();
-    if (auto q = why.find("] "); q != std::string::npos) why = why.substr(q + 2);
-    throw SceneError(source + ": " + why + "; the number is too large for a double, write a finite number");
-  }
+  const json doc = parse_document(text, source);
   Reader r(source);
   Scene s = read_scene(doc, r);
   validate(s, source);
@@ -278,47 +430,6 @@ std::string scene_to_json(const Scene& scene, int indent) {
   out += "\n" + pad + "]\n}\n";
   return out;
 }
-
-namespace detail {
-
-void write_file_atomically(const std::filesystem::path& file, std::string_view text) {
-  const auto dir = file.has_parent_path() ? file.parent_path() : std::filesystem::path(".");
-  std::string tmpl = (dir / ("." + file.filename().string() + ".tmp-XXXXXX")).string();
-  const int fd = ::mkstemp(tmpl.data());
-  if (fd < 0)
-    throw IoError(file.string() + ": cannot write a temporary file in " + dir.string() + ": " +
-                  std::strerror(errno));
-  auto abort_save = [&](const char* what) {
-    const int err = errno;
-    ::close(fd);
-    ::unlink(tmpl.c_str());
-    throw IoError(file.string() + ": " + what + ": " + std::strerror(err) +
-                  "; the existing file is unchanged");
-  };
-  std::size_t done = 0;
-  while (done < text.size()) {
-    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      abort_save("writing failed");
-    }
-    done += static_cast<std::size_t>(n);
-  }
-  if (::fchmod(fd, 0644) != 0) abort_save("cannot set permissions");
-  if (::fsync(fd) != 0) abort_save("flushing to disk failed");
-  if (::close(fd) != 0) {
-    ::unlink(tmpl.c_str());
-    throw IoError(file.string() + ": closing failed; the existing file is unchanged");
-  }
-  if (::rename(tmpl.c_str(), file.c_str()) != 0) {
-    const int err = errno;
-    ::unlink(tmpl.c_str());
-    throw IoError(file.string() + ": cannot replace it: " + std::strerror(err) +
-                  "; the existing file is unchanged");
-  }
-}
-
-}  // namespace detail
 
 void save_scene(const Scene& scene, const std::filesystem::path& file) {
   validate(scene, file.string());

@@ -2,6 +2,8 @@
 
 #include "bindings.hpp"
 
+#include <cstring>
+
 namespace py = pybind11;
 
 namespace brachiate::python {
@@ -13,6 +15,18 @@ PyObject* new_exception(py::module_& m, const char* name, py::tuple bases, const
   if (!cls) throw py::error_already_set();
   m.add_object(name, py::handle(cls));
   return cls;
+}
+// PyErr_SetString decodes the message as strict UTF-8 and raises UnicodeDecodeError instead if it
+// is not; a message quoting a file's bytes must still arrive as the brachiate error.
+void set_error(PyObject* type, const char* message) {
+  PyObject* text = PyUnicode_DecodeUTF8(message, static_cast<Py_ssize_t>(std::strlen(message)), "backslashreplace");
+  if (!text) {
+    PyErr_Clear();
+    PyErr_SetString(type, "(message not readable)");
+    return;
+  }
+  PyErr_SetObject(type, text);
+  Py_DECREF(text);
 }
 }  // namespace
 
@@ -33,13 +47,13 @@ void bind_errors(py::module_& m) {
     try {
       if (p) std::rethrow_exception(p);
     } catch (const SceneError& e) {
-      PyErr_SetString(scene_error, e.what());
+      set_error(scene_error, e.what());
     } catch (const IoError& e) {
-      PyErr_SetString(io_error, e.what());
+      set_error(io_error, e.what());
     } catch (const InvalidArgument& e) {
-      PyErr_SetString(invalid, e.what());
+      set_error(invalid, e.what());
     } catch (const Error& e) {
-      PyErr_SetString(error, e.what());
+      set_error(error, e.what());
     }
   });
 }

@@ -72,7 +72,8 @@ TEST_CASE("a malformed scene is refused with a message that names the place", "[
     std::string t2 = base_doc().dump();
     const auto p = t2.find("\"position\":[") + 12;
     t2.replace(p, t2.find(',', p) - p, "1e999");
-    CHECK_THAT(refusal(t2), Catch::Contains("scene.json: number overflow parsing '1e999'") &&
+    CHECK_THAT(refusal(t2), Catch::Contains("scene.json: handholds[0].position[0] at line 1, column ") &&
+                               Catch::Contains("number overflow parsing '1e999'") &&
                                Catch::Contains("too large for a double"));
   }
   SECTION("missing field") {
@@ -131,7 +132,7 @@ TEST_CASE("a malformed scene is refused with a message that names the place", "[
   SECTION("non-positive lengths and out-of-range values") {
     json d = base_doc();
     d["gibbon"]["arm_length"] = 0;
-    CHECK_THAT(refusal(d), Catch::Contains("gibbon.arm_length is 0 m; it must be greater than 0"));
+    CHECK_THAT(refusal(d), Catch::Contains("gibbon.arm_length is 0 m; it must be at least 0.01 and at most 5"));
     json e = base_doc();
     e["gibbon"]["mass"] = 1000;
     CHECK_THAT(refusal(e), Catch::Contains("gibbon.mass is 1000 kg") && Catch::Contains("at most 200"));
@@ -149,7 +150,8 @@ TEST_CASE("a malformed scene is refused with a message that names the place", "[
     CHECK_THAT(refusal(""), Catch::Contains("scene.json: is empty"));
     CHECK_THAT(refusal("  \n "), Catch::Contains("is empty"));
     const std::string deep = std::string(200000, '[') + std::string(200000, ']');
-    CHECK_THAT(refusal(deep), Catch::Contains("the top level must be an object"));
+    CHECK_THAT(refusal(deep), Catch::Contains("scene.json: [0][0]") &&
+                                  Catch::Contains("is nested deeper than 64 levels"));
     CHECK_THAT(refusal(std::string("\x89PNG\r\n\x1a\n\0\0", 10)), Catch::Contains("not valid JSON"));
   }
   SECTION("path through unknown handholds") {

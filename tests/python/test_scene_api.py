@@ -28,7 +28,7 @@ def test_errors_are_python_exceptions_with_the_core_messages(tmp_path, scene):
     doc["handholds"][3]["position"][1] = 1e999
     f = tmp_path / "bad.json"
     f.write_text(json.dumps(doc).replace("Infinity", "1e999"))
-    with pytest.raises(brachiate.SceneError, match=r"bad.json: number overflow parsing '1e999'"):
+    with pytest.raises(brachiate.SceneError, match=r"bad.json: handholds\[3\].position\[1\] at line 1, column \d+: number overflow parsing '1e999'"):
         brachiate.Scene.load(f)
     doc = json.loads(scene.to_json())
     doc["handholds"][2]["radius"] = "thick"

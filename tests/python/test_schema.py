@@ -40,6 +40,9 @@ def test_saved_scenes_validate_against_the_schema(tmp_path, validator):
         lambda d: d["handholds"][1].update(position=[1, 2]),
         lambda d: d["gibbon"].update(arm_length=0),
         lambda d: d["handholds"][2].update(id=-4),
+        lambda d: d["handholds"][2].update(position=[0, 0, 1e16]),
+        lambda d: d["gibbon"].update(arm_length=1e-300),
+        lambda d: d.update(world={"bounds": {"min": [0, 0, 0], "max": [2e6, 1, 1]}}),
     ],
 )
 def test_schema_and_loader_both_refuse_a_bad_scene(source_dir, validator, mutate):

@@ -65,6 +65,21 @@ struct Scene {
   const Handhold& handhold(HandholdId id) const;  // throws InvalidArgument for an unknown id
 };
 
+// Limits validate() enforces, each because something downstream needs it (docs/guide.md, "Limits"):
+// Handhold and bounds coordinates, metres. At 1e6 m a double still resolves 1.2e-10 m (geometry
+// is held to 1e-9 m); from about 1e16 m a time or position step is lost in rounding and the
+// animation loop never ends, and the reach graph's integer grid cells overflow sooner.
+inline constexpr double kMaxCoordinate = 1e6;
+// Gravity magnitude, m/s^2. A swing's half-period grows as 1/sqrt(g): 8.6 s for the 0.75 m reach
+// at 0.1 m/s^2, but 2.7e6 s (160 million frames) at 1e-12; 100 is about 10 g.
+inline constexpr double kMinGravity = 0.1;
+inline constexpr double kMaxGravity = 100.0;
+// Gibbon lengths (m) and mass (kg): a reach of 1e-300 m makes grid cells of 1e-300 m.
+inline constexpr double kMinBodyLength = 0.01;
+inline constexpr double kMaxBodyLength = 5.0;
+inline constexpr double kMinMass = 0.1;
+inline constexpr double kMaxMass = 200.0;
+
 // Checks every rule of the scene format on an in-memory scene and throws SceneError naming
 // the first broken one ("handholds[3].position[0] is NaN"). `where` prefixes the message.
 void validate(const Scene& scene, const std::string& where = "scene");

@@ -12,9 +12,14 @@ namespace brachiate {
 inline constexpr int kSceneFormatVersion = 1;
 // Larger files are refused before parsing: a 10^6-handhold scene is about 90 MB.
 inline constexpr std::size_t kMaxSceneFileBytes = std::size_t{512} << 20;
+// Deeper JSON nesting is refused while parsing: a scene nests at most 4 levels, and the limit
+// bounds the stack of every step that walks the document (100,000 levels overflowed it).
+inline constexpr int kMaxSceneNesting = 64;
 
 // Parses and validates scene text. `source` names it in messages ("scene.json").
-// Throws SceneError; never returns a partly filled scene.
+// Throws SceneError; never returns a partly filled scene. Refused besides the format's rules:
+// text that is not UTF-8, a field given twice, a number beyond double range (each named by field
+// and line and column), nesting deeper than kMaxSceneNesting. Messages cut values to an excerpt.
 Scene parse_scene(std::string_view text, const std::string& source = "scene");
 Scene load_scene(const std::filesystem::path& file);
 
