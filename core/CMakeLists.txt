@@ -16,6 +16,7 @@ add_library(brachiate_core
   src/export_bvh.cpp
   src/export_table.cpp
   src/export_gltf.cpp
+  src/atomic_file.cpp
 )
 add_library(brachiate::core ALIAS brachiate_core)
 target_include_directories(brachiate_core PUBLIC

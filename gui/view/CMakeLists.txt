@@ -12,6 +12,8 @@ add_library(brachiate_view
 add_library(brachiate::view ALIAS brachiate_view)
 target_include_directories(brachiate_view PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+# The core's atomic file writer (a private header): renders replace a file only once complete.
+target_include_directories(brachiate_view PRIVATE $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/core/src>)
 target_link_libraries(brachiate_view PUBLIC brachiate::core PRIVATE ${VTK_LIBRARIES} $<BUILD_INTERFACE:brachiate_warnings>)
 vtk_module_autoinit(TARGETS brachiate_view MODULES ${VTK_LIBRARIES})
 

@@ -7,6 +7,7 @@
 #include <vtkUnsignedCharArray.h>
 #include <vtkPointData.h>
 
+#include "atomic_file.hpp"
 #include "vtk_image.hpp"
 
 #include <algorithm>
@@ -23,11 +24,18 @@ void Image::save_png(const std::filesystem::path& file) const {
   // VTK images start at the bottom row.
   for (int y = 0; y < height; ++y)
     std::copy_n(&rgb[static_cast<std::size_t>((height - 1 - y) * width * 3)], width * 3, dst + static_cast<std::size_t>(y * width * 3));
+  // Encoded in memory, then written beside the target and renamed over it: a failed write leaves
+  // an existing PNG as it was (vtkPNGWriter deletes it), and VTK prints nothing of its own.
   vtkNew<vtkPNGWriter> w;
-  w->SetFileName(file.string().c_str());
+  w->WriteToMemoryOn();
   w->SetInputData(img);
   w->Write();
-  if (w->GetErrorCode() != 0) throw IoError(file.string() + ": could not write the PNG");
+  vtkUnsignedCharArray* bytes = w->GetResult();
+  if (w->GetErrorCode() != 0 || !bytes || bytes->GetNumberOfValues() == 0)
+    throw IoError(file.string() + ": could not encode the PNG; the existing file is unchanged");
+  detail::write_file_atomically(
+      file, std::string_view(reinterpret_cast<const char*>(bytes->GetPointer(0)),
+                             static_cast<std::size_t>(bytes->GetNumberOfValues())));
 }
 
 Image Image::load_png(const std::filesystem::path& file) {
