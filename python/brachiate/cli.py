@@ -8,9 +8,11 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import os
 import struct
 import sys
+import tempfile
 import textwrap
 import time
 from typing import Any, Dict, List, NoReturn, Optional, Sequence, Tuple
@@ -62,6 +64,28 @@ def _size(text: str) -> Tuple[int, int]:
 
 def _parent_dir(path: str) -> None:
     os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
+
+
+def _check_writable(path: str) -> None:
+    """Refuses an output that cannot be written, before any work or any other file is written.
+
+    Tries a temporary file in the nearest folder that exists (the one the output's missing folders
+    would be made in): permissions, a read-only disk and a file in the way all show up as they
+    will when the output is written."""
+    target = os.path.abspath(path)
+    if os.path.isdir(target):
+        raise brachiate.IoError(f"{path}: is a folder; name a file to write")
+    folder = os.path.dirname(target)
+    while not os.path.exists(folder):
+        folder = os.path.dirname(folder)
+    if not os.path.isdir(folder):
+        raise brachiate.IoError(f"{path}: cannot be written: {folder} is a file, not a folder")
+    try:
+        fd, probe = tempfile.mkstemp(dir=folder, prefix=".brachiate-check-")
+    except OSError as e:
+        raise brachiate.IoError(f"{path}: cannot be written in {folder}: {e.strerror or e}") from None
+    os.close(fd)
+    os.unlink(probe)
 
 
 def _format_of(path: str, forced: Optional[str]) -> str:
@@ -207,6 +231,8 @@ def _cmd_animate(args: argparse.Namespace) -> int:
     outs = args.out or []
     for out in outs:
         _format_of(out, getattr(args, "format", None))  # a bad name is refused before the solve
+    for out in outs:
+        _check_writable(out)  # so no --out is written when a later one cannot be
     scene, anim, code = _animation(args)
     if anim is None or scene is None:
         return code
@@ -214,9 +240,32 @@ def _cmd_animate(args: argparse.Namespace) -> int:
     return _finish(anim)
 
 
+RENDER_KINDS = ".png (a still), .mp4 (a video) or a folder of PNG frames (a name without an extension)"
+
+
+def _render_kind(out: str) -> str:
+    """png, mp4 or folder; anything else is refused before rendering (r.gif was a folder of PNGs)."""
+    lower = out.lower()
+    if lower.endswith(".png"):
+        return "png"
+    if lower.endswith(".mp4"):
+        return "mp4"
+    ext = os.path.splitext(os.path.basename(out.rstrip("/")))[1]
+    if ext and not os.path.isdir(out):
+        raise brachiate.InvalidArgument(f"{out}: render writes {RENDER_KINDS}, not {ext}")
+    if os.path.exists(out) and not os.path.isdir(out):
+        raise brachiate.IoError(f"{out}: is a file; a PNG sequence goes into a folder")
+    return "folder"
+
+
 def _cmd_render(args: argparse.Namespace) -> int:
     from . import view
 
+    kind = _render_kind(args.out)
+    if kind == "folder":
+        _check_writable(os.path.join(args.out, "frame_00000.png"))
+    else:
+        _check_writable(args.out)
     scene = brachiate.Scene.load(args.scene)
     result = brachiate.plan_result(scene)
     if not result.ok:
@@ -228,9 +277,9 @@ def _cmd_render(args: argparse.Namespace) -> int:
     w, h = args.size
     out = args.out
     _parent_dir(out)
-    if out.lower().endswith(".mp4"):
+    if kind == "mp4":
         view.render_mp4(scene, anim, out, fps=args.fps, width=w, height=h, camera=args.camera)
-    elif out.lower().endswith(".png"):
+    elif kind == "png":
         view.save_png(view.render(scene, anim, time=args.time, width=w, height=h, camera=args.camera), out)
     else:
         view.render_pngs(scene, anim, out, fps=args.fps, width=w, height=h, camera=args.camera)
@@ -253,104 +302,261 @@ def _scene_info(scene: brachiate.Scene) -> Dict[str, Any]:
     }
 
 
+# The readers of `info` refuse with the place named, like the scene reader, and with the same
+# nesting limit; any other failure of a reader on a broken file is still a brachiate error.
+MAX_JSON_NESTING = 64
+MAX_INFO_BYTES = 1 << 30
+_READER_ERRORS = (KeyError, TypeError, ValueError, IndexError, AttributeError, OverflowError, ZeroDivisionError,
+                  RecursionError, struct.error)
+
+
+def _excerpt(value: Any, limit: int = 40) -> str:
+    text = value if isinstance(value, str) else repr(value)
+    text = text.encode("utf-8", "backslashreplace").decode("utf-8")
+    return text if len(text) <= limit else f"{text[:limit]}... ({len(text)} characters)"
+
+
+def _refuse_constant(name: str) -> NoReturn:
+    raise ValueError(f"{name} is not JSON; write numbers")
+
+
+def _no_duplicates(pairs: List[Tuple[str, Any]]) -> Dict[str, Any]:
+    doc: Dict[str, Any] = {}
+    for k, v in pairs:
+        if k in doc:
+            raise ValueError(f"the field {_excerpt(k)!r} appears twice; each field may be given once")
+        doc[k] = v
+    return doc
+
+
+def _nesting(doc: Any) -> int:
+    deepest, todo = 0, [(doc, 1)]
+    while todo:
+        v, d = todo.pop()
+        if isinstance(v, (list, dict)):
+            deepest = max(deepest, d)
+            todo.extend((c, d + 1) for c in (v.values() if isinstance(v, dict) else v))
+    return deepest
+
+
+def _parse_json(path: str, data: bytes) -> Any:
+    """JSON text (UTF-8) as Python values; SceneError naming the line and column otherwise."""
+    try:
+        text = data.decode("utf-8")
+    except UnicodeDecodeError as e:
+        raise brachiate.SceneError(f"{path}: is not valid JSON: byte 0x{data[e.start]:02x} at offset {e.start} "
+                                   f"is not UTF-8 (JSON is UTF-8 text)") from None
+    try:
+        doc = json.loads(text, object_pairs_hook=_no_duplicates, parse_constant=_refuse_constant)
+    except json.JSONDecodeError as e:
+        raise brachiate.SceneError(f"{path}: is not valid JSON at line {e.lineno}, column {e.colno}: {e.msg}") from None
+    except RecursionError:
+        raise brachiate.SceneError(f"{path}: is nested deeper than {MAX_JSON_NESTING} levels") from None
+    except ValueError as e:
+        raise brachiate.SceneError(f"{path}: is not valid JSON: {_excerpt(str(e), 120)}") from None
+    if _nesting(doc) > MAX_JSON_NESTING:
+        raise brachiate.SceneError(f"{path}: is nested deeper than {MAX_JSON_NESTING} levels")
+    return doc
+
+
+class _Bad(ValueError):
+    """A field of a file `info` reads that is missing or of the wrong type; the reader says which file kind."""
+
+
+_KIND_NAMES = {list: "an array", dict: "an object", str: "a string", int: "an integer", float: "a number",
+               bool: "a boolean"}
+
+
+def _field(doc: Any, key: str, kind: type, where: str, default: Any = None) -> Any:
+    """doc[key], which must be a `kind`; default (if given) when it is absent."""
+    if not isinstance(doc, dict):
+        raise _Bad(f"{where or 'the top level'} must be an object, not {_excerpt(doc)}")
+    if key not in doc:
+        if default is not None:
+            return default
+        raise _Bad(f"{where or 'the top level'} is missing the field {key!r}")
+    v = doc[key]
+    numbers = (int, float) if kind is float else (kind,)
+    if not isinstance(v, numbers) or isinstance(v, bool) and kind is not bool:
+        raise _Bad(f"{f'{where}.{key}' if where else key} must be {_KIND_NAMES[kind]}, not {_excerpt(v)}")
+    return v
+
+
+def _hold(swing: Dict[str, Any], key: str) -> Any:
+    v = swing.get(key)
+    return v if isinstance(v, int) else _excerpt(v)
+
+
 def _animation_info(doc: Dict[str, Any], source: str) -> Dict[str, Any]:
     """Summary of an animation written by export_json (the file is read with the json module)."""
     try:
-        swings = doc["swings"]
-        frames = doc["frames"]
-        durations = [float(s["duration"]) for s in swings]
-        solvers = sorted({str(s["solver"]) for s in swings})
-        missed = [s for s in swings if not s.get("reached", True)]
+        swings = _field(doc, "swings", list, "")
+        frames = _field(doc, "frames", list, "")
+        joints = _field(doc, "joints", list, "")
+        events = _field(doc, "events", list, "", default=[])
+        fps = _field(doc, "fps", float, "")
+        durations, solvers, retries, errors, missed = [], set(), 0, [], 0
+        for i, s in enumerate(swings):
+            w = f"swings[{i}]"
+            durations.append(float(_field(s, "duration", float, w)))
+            solvers.add(_excerpt(_field(s, "solver", str, w)))
+            missed += not _field(s, "reached", bool, w, default=True)
+            retries += int(_field(s, "retries", int, w, default=0))
+            errors.append(float(_field(s, "max_constraint_error", float, w, default=0.0)))
+        end = float(_field(frames[-1], "time", float, f"frames[{len(frames) - 1}]")) if frames else 0.0
+        values = durations + errors + [end, float(fps)]
+        if not all(math.isfinite(v) for v in values):
+            raise brachiate.SceneError(f"{source}: holds a number that is not finite (a duration, time or fps)")
         return {
             "kind": "animation",
-            "fps": doc["fps"],
+            "fps": fps,
             "frames": len(frames),
-            "duration_s": round(float(frames[-1]["time"]), 4) if frames else 0.0,
-            "joints": len(doc["joints"]),
+            "duration_s": round(end, 4),
+            "joints": len(joints),
             "swings": len(swings),
-            "solvers": solvers,
+            "solvers": sorted(solvers),
             "swing_s": [round(min(durations), 3), round(max(durations), 3)] if durations else None,
-            "retries": sum(int(s.get("retries", 0)) for s in swings),
-            "events": len(doc.get("events", [])),
-            "max_constraint_error_m": max((float(s.get("max_constraint_error", 0.0)) for s in swings), default=0.0),
+            "retries": retries,
+            "events": len(events),
+            "max_constraint_error_m": max(errors, default=0.0),
             "complete": not missed,
-            "holds": [swings[0]["from"], swings[-1]["to"]] if swings else None,
+            "holds": [_hold(swings[0], "from"), _hold(swings[-1], "to")] if swings else None,
         }
-    except (KeyError, TypeError, ValueError, IndexError) as e:
-        raise brachiate.SceneError(f"{source}: not a brachiate animation ({type(e).__name__}: {e})") from None
+    except _READER_ERRORS as e:
+        if isinstance(e, brachiate.Error):
+            raise
+        why = str(e) if isinstance(e, _Bad) else f"{type(e).__name__}: {_excerpt(str(e), 80)}"
+        raise brachiate.SceneError(f"{source}: not a brachiate animation ({why})") from None
 
 
-def _gltf_info(doc: Dict[str, Any], size: int, kind: str) -> Dict[str, Any]:
-    anims = doc.get("animations", [])
-    duration = 0.0
-    for a in anims:
-        for s in a.get("samplers", []):
-            acc = doc["accessors"][s["input"]]
-            duration = max(duration, float(acc.get("max", [0.0])[0]))
-    return {
-        "kind": kind,
-        "bytes": size,
-        "generator": doc.get("asset", {}).get("generator"),
-        "nodes": len(doc.get("nodes", [])),
-        "meshes": len(doc.get("meshes", [])),
-        "skins": len(doc.get("skins", [])),
-        "animations": len(anims),
-        "duration_s": round(duration, 4),
-    }
+def _gltf_info(doc: Any, size: int, kind: str, source: str) -> Dict[str, Any]:
+    if not isinstance(doc, dict):
+        raise brachiate.SceneError(f"{source}: the glTF JSON is {type(doc).__name__}; a glTF document is an object")
+    try:
+        anims = _field(doc, "animations", list, "", default=[])
+        accessors = _field(doc, "accessors", list, "", default=[])
+        duration = 0.0
+        for i, a in enumerate(anims):
+            for j, smp in enumerate(_field(a, "samplers", list, f"animations[{i}]", default=[])):
+                w = f"animations[{i}].samplers[{j}]"
+                index = _field(smp, "input", int, w)
+                if not 0 <= index < len(accessors):
+                    raise brachiate.SceneError(f"{source}: {w}.input is accessor {index}, but the file has "
+                                               f"{len(accessors)} accessors")
+                top = _field(accessors[index], "max", list, f"accessors[{index}]", default=[0.0])
+                t = float(top[0]) if top and isinstance(top[0], (int, float)) else 0.0
+                if not math.isfinite(t):
+                    raise brachiate.SceneError(f"{source}: accessors[{index}].max[0] is {t}; a time must be finite")
+                duration = max(duration, t)
+        asset = _field(doc, "asset", dict, "", default={})
+        generator = asset.get("generator")
+        return {
+            "kind": kind,
+            "bytes": size,
+            "generator": None if generator is None else _excerpt(generator, 80),
+            "nodes": len(_field(doc, "nodes", list, "", default=[])),
+            "meshes": len(_field(doc, "meshes", list, "", default=[])),
+            "skins": len(_field(doc, "skins", list, "", default=[])),
+            "animations": len(anims),
+            "duration_s": round(duration, 4),
+        }
+    except _READER_ERRORS as e:
+        if isinstance(e, brachiate.Error):
+            raise
+        why = str(e) if isinstance(e, _Bad) else f"{type(e).__name__}: {_excerpt(str(e), 80)}"
+        raise brachiate.SceneError(f"{source}: not a glTF file ({why})") from None
 
 
-def _read_glb_json(path: str, data: bytes) -> Dict[str, Any]:
+def _read_glb_json(path: str, data: bytes) -> Any:
     if len(data) < 20 or data[:4] != b"glTF":
         raise brachiate.SceneError(f"{path}: not a binary glTF (no glTF magic)")
     version, length = struct.unpack_from("<II", data, 4)
     chunk_len, chunk_type = struct.unpack_from("<II", data, 12)
     if version != 2 or length != len(data) or chunk_type != 0x4E4F534A:
         raise brachiate.SceneError(f"{path}: broken glb header (version {version}, length {length} of {len(data)})")
-    return json.loads(data[20:20 + chunk_len])
+    if chunk_len > len(data) - 20:
+        raise brachiate.SceneError(f"{path}: broken glb: the JSON chunk of {chunk_len} bytes runs past the end "
+                                   f"of the {len(data)}-byte file")
+    return _parse_json(path, data[20:20 + chunk_len])
 
 
-def _bvh_info(path: str, text: str) -> Dict[str, Any]:
-    joints = sum(1 for line in text.splitlines() if line.split()[:1] in (["ROOT"], ["JOINT"]))
+def _bvh_info(path: str, data: bytes) -> Dict[str, Any]:
+    try:
+        text = data.decode("utf-8")
+    except UnicodeDecodeError as e:
+        raise brachiate.SceneError(f"{path}: not a BVH file: byte 0x{data[e.start]:02x} at offset {e.start} "
+                                   f"is not UTF-8") from None
+    lines = text.splitlines()
+    joints = sum(1 for line in lines if line.split()[:1] in (["ROOT"], ["JOINT"]))
     frames, frame_time = None, None
-    for line in text.splitlines():
+    for n, raw in enumerate(lines, 1):
+        line = raw.strip()
         if line.startswith("Frames:"):
-            frames = int(line.split()[1])
+            parts = line.split()
+            try:
+                frames = int(parts[1])
+            except (IndexError, ValueError):
+                frames = -1
+            if not 0 <= frames < 2**31:
+                raise brachiate.SceneError(f"{path}: line {n}: 'Frames:' must be followed by a whole number of "
+                                           f"frames (0 or more), not {_excerpt(line[7:].strip())!r}")
         elif line.startswith("Frame Time:"):
-            frame_time = float(line.split()[2])
+            parts = line.split()
+            try:
+                frame_time = float(parts[2])
+            except (IndexError, ValueError):
+                frame_time = math.nan
+            if not (math.isfinite(frame_time) and frame_time > 0):
+                raise brachiate.SceneError(f"{path}: line {n}: Frame Time must be a positive number of seconds, "
+                                           f"not {_excerpt(line[11:].strip())!r}")
             break
     if frames is None or frame_time is None:
         raise brachiate.SceneError(f"{path}: not a BVH file (no MOTION header)")
-    return {"kind": "bvh", "joints": joints, "frames": frames, "fps": round(1.0 / frame_time, 3),
-            "duration_s": round((frames - 1) * frame_time, 4)}
+    fps = 1.0 / frame_time
+    if not math.isfinite(fps):
+        raise brachiate.SceneError(f"{path}: Frame Time {frame_time:g} s is too short for a frame rate")
+    return {"kind": "bvh", "joints": joints, "frames": frames, "fps": round(fps, 3),
+            "duration_s": round(max(frames - 1, 0) * frame_time, 4)}
+
+
+def _read_bytes(path: str) -> bytes:
+    try:
+        size = os.path.getsize(path)
+        if size > MAX_INFO_BYTES:
+            raise brachiate.IoError(f"{path}: is {size >> 20} MiB, larger than the {MAX_INFO_BYTES >> 20} MiB "
+                                    f"limit of info")
+        with open(path, "rb") as fh:
+            return fh.read()
+    except FileNotFoundError:
+        raise brachiate.IoError(f"{path}: no such file") from None
+    except IsADirectoryError:
+        raise brachiate.IoError(f"{path}: is a folder, not a file") from None
+    except OSError as e:
+        if isinstance(e, brachiate.Error):
+            raise
+        raise brachiate.IoError(f"{path}: cannot be read ({e.strerror or e})") from None
 
 
 def _info(path: str) -> Dict[str, Any]:
     lower = path.lower()
-    try:
-        if lower.endswith(".glb"):
-            with open(path, "rb") as fh:
-                data = fh.read()
-            return _gltf_info(_read_glb_json(path, data), len(data), "glb")
-        if lower.endswith(".bvh"):
-            with open(path, encoding="utf-8") as fh:
-                return _bvh_info(path, fh.read())
-        if lower.endswith(".json") or lower.endswith(".gltf"):
-            with open(path, encoding="utf-8") as fh:
-                text = fh.read()
-            try:
-                doc = json.loads(text)
-            except json.JSONDecodeError:
-                doc = None
-            if isinstance(doc, dict) and doc.get("format") == "brachiate-animation":
-                return _animation_info(doc, path)
-            if isinstance(doc, dict) and "asset" in doc and "format" not in doc:
-                return _gltf_info(doc, len(text.encode()), "gltf")
-    except FileNotFoundError:
-        raise brachiate.IoError(f"{path}: no such file") from None
-    except (OSError, UnicodeDecodeError, ValueError) as e:
-        if isinstance(e, brachiate.Error):
-            raise
-        raise brachiate.IoError(f"{path}: cannot be read ({e})") from None
+    if lower.endswith(".glb"):
+        data = _read_bytes(path)
+        return _gltf_info(_read_glb_json(path, data), len(data), "glb", path)
+    if lower.endswith(".bvh"):
+        return _bvh_info(path, _read_bytes(path))
+    if lower.endswith(".gltf"):
+        data = _read_bytes(path)
+        return _gltf_info(_parse_json(path, data), len(data), "gltf", path)
+    if lower.endswith(".json"):
+        data = _read_bytes(path)
+        try:
+            doc = _parse_json(path, data)
+        except brachiate.SceneError:
+            doc = None  # the scene reader below says what is wrong, by line and column
+        if isinstance(doc, dict) and doc.get("format") == "brachiate-animation":
+            return _animation_info(doc, path)
+        if isinstance(doc, dict) and "asset" in doc and "format" not in doc:
+            return _gltf_info(doc, len(data), "gltf", path)
     return _scene_info(brachiate.Scene.load(path))  # its errors name the field
 
 
