@@ -3,6 +3,9 @@
 #include <brachiate/brachiate.hpp>
 
 #include <catch2/catch.hpp>
+#include <cstring>
+#include <random>
+#include <vector>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -53,7 +56,7 @@ TEST_CASE("the good base document is accepted", "[scene_io][hostile]") {
   CHECK(refusal(kGood) == "(accepted)");
 }
 
-TEST_CASE("100,000 levels of nesting under format are refused without overflowing the stack", "[scene_io][hostile]") {
+TEST_CASE("100000 levels of nesting under format are refused without overflowing the stack", "[scene_io][hostile]") {
   const std::string deep = with("\"brachiate-scene\"", std::string(100000, '[') + std::string(100000, ']'));
   const std::string m = refusal(deep);
   CHECK_THAT(m, Catch::StartsWith("scene.json: format[0][0]") && Catch::Contains("nested deeper than 64 levels"));
@@ -69,7 +72,7 @@ TEST_CASE("100,000 levels of nesting under format are refused without overflowin
   CHECK_THAT(refusal(objects), Catch::Contains("format.a.a.a") && Catch::Contains("nested deeper than 64"));
 }
 
-TEST_CASE("bytes that are not UTF-8 are a SceneError naming line and column, never echoed raw", "[scene_io][hostile]") {
+TEST_CASE("bytes that are not UTF-8 are a SceneError naming line and column and never echoed raw", "[scene_io][hostile]") {
   CHECK(refusal("\xff") == "scene.json: is not valid JSON at line 1, column 1: byte 0xff is not UTF-8 (a scene file is UTF-8 text)");
   const std::string in_string = with("\"brachiate-scene\"", "\"brach\xc3\x28iate\"");
   CHECK_THAT(refusal(in_string), Catch::Contains("at line 2, column 18: byte 0xc3 is not UTF-8"));
@@ -106,14 +109,14 @@ TEST_CASE("number overflow names the field and the line and column", "[scene_io]
              Catch::Contains("scene.json: gibbon.mass at line 2, column ") && Catch::Contains("'-1e400'"));
 }
 
-TEST_CASE("a field given twice is refused, not last-wins", "[scene_io][hostile]") {
+TEST_CASE("a field given twice is refused and not read as the last", "[scene_io][hostile]") {
   CHECK(refusal(with("\"goal\": 1", "\"goal\": 1, \"goal\": 0")) ==
         "scene.json: goal appears twice; each field may be given once");
   CHECK(refusal(with("{\"id\": 1,", "{\"id\": 1, \"id\": 2,")) ==
         "scene.json: handholds[1].id appears twice; each field may be given once");
 }
 
-TEST_CASE("coordinates beyond 1e6 m are refused, so no step is lost in rounding", "[scene][hostile]") {
+TEST_CASE("coordinates beyond 1e6 m are refused so no step is lost in rounding", "[scene][hostile]") {
   CHECK(refusal(with("[1, 0, 5]", "[1, 0, 1e16]")) ==
         "scene.json: handholds[1].position[2] is 1e+16 m; coordinates must be within 1e+06 m of the origin "
         "(move the scene nearer to it)");
@@ -152,7 +155,7 @@ TEST_CASE("gibbon lengths below 1 cm and masses below 0.1 kg are refused", "[sce
   CHECK(validation(s) == "scene: gibbon.shoulder_width is NaN");
 }
 
-TEST_CASE("every scene in the fuzz corpus is refused or read, never a crash", "[scene_io][hostile][fuzz]") {
+TEST_CASE("every scene in the fuzz corpus is refused or read and never crashes", "[scene_io][hostile][fuzz]") {
   const fs::path dir = fs::path("tests") / "fuzz" / "corpus" / "scene";
   REQUIRE(fs::is_directory(dir));
   int files = 0;
@@ -168,4 +171,60 @@ TEST_CASE("every scene in the fuzz corpus is refused or read, never a crash", "[
     }
   }
   CHECK(files > 0);
+}
+
+namespace {
+
+// Seeded byte-level mutations of a scene file: flips, hostile tokens, cut and repeated runs.
+std::string mutated(std::string text, std::mt19937_64& rng) {
+  static const std::vector<std::string> tokens = {
+      "1e999", "-1e400", "1e16", "1e300", "5e-324", "NaN", "99999999999999999999999", "\xff", "\xc3\x28",
+      "\xed\xa0\x80", std::string(1, '\0'), "\"", "\\", "[", "]", "{", "}", ",", ":", "null", "[[[[[[[[",
+      std::string(70, '['), "{\"a\":{\"a\":{\"a\":", "\"id\": 0, \"id\": 1, ", "\\ud800", "-0", "1e6"};
+  const int edits = 1 + static_cast<int>(rng() % 4);
+  for (int e = 0; e < edits; ++e) {
+    if (text.empty()) text = "{";
+    const std::size_t i = rng() % text.size();
+    switch (rng() % 6) {
+      case 0: text[i] = static_cast<char>(text[i] ^ (1 << (rng() % 8))); break;
+      case 1: text.insert(i, tokens[rng() % tokens.size()]); break;
+      case 2: text.erase(i, 1 + rng() % 64); break;
+      case 3: text.insert(rng() % text.size(), text.substr(i, 1 + rng() % 256)); break;
+      case 4: text.resize(i); break;
+      default: {  // a number in place of a run of digits
+        std::size_t j = i;
+        while (j < text.size() && std::strchr("0123456789.-+eE", text[j]) && text[j] != '\0') ++j;
+        text.replace(i, j - i, tokens[rng() % 7]);
+      }
+    }
+  }
+  return text;
+}
+
+}  // namespace
+
+TEST_CASE("two thousand mutated scene files are refused or read without a crash or undefined behaviour",
+          "[scene_io][hostile][fuzz]") {
+  // In the sanitize build (ASan + UBSan, halting) any memory error or undefined behaviour fails it.
+  std::ifstream in(fs::path("examples") / "scenes" / "default.json", std::ios::binary);
+  const std::vector<std::string> seeds = {
+      std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>()), kGood};
+  REQUIRE(seeds[0].size() > 1000);
+  std::mt19937_64 rng(19);
+  int accepted = 0, refused = 0;
+  for (int n = 0; n < 2000; ++n) {
+    const std::string text = mutated(seeds[n % 2], rng);
+    try {
+      const Scene s = parse_scene(text, "fuzz.json");
+      ++accepted;
+      if (s.handholds.size() <= 400) (void)plan(s);
+    } catch (const SceneError& e) {
+      ++refused;
+      CHECK(std::string(e.what()).size() < 600);
+    } catch (const Error&) {
+      ++refused;
+    }
+  }
+  CHECK(accepted + refused == 2000);
+  CHECK(refused > 0);
 }
