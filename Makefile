@@ -5,7 +5,7 @@ BUILD := build/$(PRESET)
 PY := .venv/bin/python
 JOBS ?= $(shell nproc)
 
-.PHONY: deps configure build demo test bench baselines clean
+.PHONY: deps configure build demo test sanitize fuzz bench baselines clean
 
 # Rendering needs an X display; without one, a virtual X server (Debian's VTK is built for X only).
 XRUN := $(if $(DISPLAY),,xvfb-run -a -s "-screen 0 1280x1024x24")
@@ -37,6 +37,21 @@ demo: build
 
 test: build
 	@ctest --preset $(PRESET) -j $(JOBS)
+	@$(MAKE) --no-print-directory sanitize
+
+# The core and its Catch2 tests under AddressSanitizer and UndefinedBehaviorSanitizer
+# (float-cast-overflow included), halting on the first error.
+sanitize: deps
+	@cmake --preset sanitize >/dev/null
+	@cmake --build --preset sanitize -j $(JOBS)
+	@ctest --preset sanitize -j $(JOBS)
+
+# The mutation fuzzer at length (make test runs 3000 cases); failing inputs go to build/fuzz-findings.
+FUZZ_CASES ?= 100000
+FUZZ_SEED ?= 1
+fuzz: build
+	@PYTHONPATH=$(BUILD)/python $(PY) tests/fuzz/fuzz.py --cases $(FUZZ_CASES) --seed $(FUZZ_SEED) \
+		--workers $(JOBS) --keep build/fuzz-findings
 
 bench: deps
 	@cmake --preset bench >/dev/null
