@@ -99,6 +99,7 @@ def _format_of(path: str, forced: Optional[str]) -> str:
 
 
 def _cmd_sample(args: argparse.Namespace) -> int:
+    _check_writable(args.out)
     t0 = time.perf_counter()
     with Busy(f"sampling (up to {args.regenerate} seeds)"):
         r = brachiate.sample_until_path(
@@ -124,6 +125,8 @@ def _cmd_sample(args: argparse.Namespace) -> int:
 
 
 def _cmd_plan(args: argparse.Namespace) -> int:
+    if args.out:
+        _check_writable(args.out)
     t0 = time.perf_counter()
     scene = brachiate.Scene.load(args.scene)
     t1 = time.perf_counter()
