@@ -2,6 +2,7 @@
 add_library(brachiate_core
   src/scene.cpp
   src/scene_io.cpp
+  src/scene_document.cpp
   src/sampling.cpp
   src/reach_graph.cpp
   src/planner.cpp

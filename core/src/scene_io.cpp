@@ -109,16 +109,24 @@ class Reader {
 };
 
 Scene read_scene(const json& doc, const Reader& r) {
-  r.expect_object(doc, "the top level",
-                  {"format", "version", "handholds", "start", "goal", "gibbon", "world", "path"});
+  if (!doc.is_object()) r.expect_object(doc, "the top level", {});
   const json& format = r.require(doc, "format", "the top level");
   if (!format.is_string() || format.get<std::string>() != "brachiate-scene")
     r.fail("format", "is " + Reader::shown(format) + "; a scene file has \"format\": \"brachiate-scene\"");
   const json& version = r.require(doc, "version", "the top level");
   const auto v = r.integer(version, "version");
-  if (v != kSceneFormatVersion)
-    r.fail("version", "is " + std::to_string(v) + "; this brachiate reads version " +
+  // --- version 2 (editor engineer's part): "plan" and "editor" are read by scene_document.cpp;
+  // version 1 files have neither.
+  if (v < 1 || v > kSceneFormatVersion)
+    r.fail("version", "is " + std::to_string(v) + "; this brachiate reads versions 1 to " +
                           std::to_string(kSceneFormatVersion) + " (update brachiate to open it)");
+  if (v >= 2)
+    r.expect_object(doc, "the top level",
+                    {"format", "version", "handholds", "start", "goal", "gibbon", "world", "path", "plan", "editor"});
+  else
+    r.expect_object(doc, "the top level",
+                    {"format", "version", "handholds", "start", "goal", "gibbon", "world", "path"});
+  // --- end of the version 2 part
 
   Scene s;
   const json& hs = r.require(doc, "handholds", "the top level");

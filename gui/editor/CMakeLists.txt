@@ -15,16 +15,21 @@ add_library(brachiate_editor_lib STATIC
   src/main_window.cpp
   src/python_console.cpp
   src/plots.cpp
+  src/recovery.cpp
+  src/messages_dock.cpp
+  src/startup.cpp
+  src/interrupt.cpp
 )
 target_include_directories(brachiate_editor_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src PRIVATE ${PROJECT_SOURCE_DIR}/python/src)
 target_link_libraries(brachiate_editor_lib PUBLIC brachiate::view brachiate::core Qt5::Widgets Qt5::Concurrent ${VTK_LIBRARIES}
                       PRIVATE brachiate_warnings)
 target_compile_options(brachiate_editor_lib PRIVATE -Wno-conversion -Wno-shadow)
 target_link_libraries(brachiate_editor_lib PUBLIC pybind11::embed)
-target_compile_definitions(brachiate_editor_lib PRIVATE BRACHIATE_PYTHON_DIR="${PROJECT_BINARY_DIR}/python"
+target_compile_definitions(brachiate_editor_lib PRIVATE BRACHIATE_VERSION="${PROJECT_VERSION}" BRACHIATE_PYTHON_DIR="${PROJECT_BINARY_DIR}/python"
                            BRACHIATE_INSTALLED_PYTHON_DIR="lib/python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/site-packages"
                            BRACHIATE_SITE_PACKAGES="${BRACHIATE_SITE_PACKAGES}")
 vtk_module_autoinit(TARGETS brachiate_editor_lib MODULES ${VTK_LIBRARIES})
 
 add_executable(brachiate-editor src/main.cpp)
 target_link_libraries(brachiate-editor PRIVATE brachiate_editor_lib)
+target_compile_definitions(brachiate-editor PRIVATE BRACHIATE_VERSION="${PROJECT_VERSION}")

@@ -3,6 +3,7 @@ add_executable(brachiate_core_tests
   main.cpp
   test_scene_io.cpp
   test_hostile_input.cpp
+  test_scene_document.cpp
   test_sampling.cpp
   test_reach_graph.cpp
   test_planner.cpp

@@ -2,7 +2,9 @@ find_package(Qt5 5.15 REQUIRED COMPONENTS Widgets Test)
 set(CMAKE_AUTOMOC ON)
 add_executable(brachiate_editor_tests test_editor.cpp)
 target_link_libraries(brachiate_editor_tests PRIVATE brachiate_editor_lib Qt5::Test)
-target_compile_definitions(brachiate_editor_tests PRIVATE BRACHIATE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_definitions(brachiate_editor_tests PRIVATE BRACHIATE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                           BRACHIATE_EDITOR_EXE="$<TARGET_FILE:brachiate-editor>")
+add_dependencies(brachiate_editor_tests brachiate-editor)
 target_compile_options(brachiate_editor_tests PRIVATE -Wno-conversion)
 find_program(XVFB_RUN xvfb-run REQUIRED)
 add_test(NAME gui.editor

@@ -25,6 +25,12 @@
 #include <QPlainTextEdit>
 
 #include "main_window.hpp"
+#include "startup.hpp"
+#include "interrupt.hpp"
+#include <QPushButton>
+#include "recovery.hpp"
+#include <brachiate/scene_document.hpp>
+#include <csignal>
 #include "plots.hpp"
 #include "python_console.hpp"
 #include "viewport.hpp"
@@ -52,6 +58,41 @@ Vec3 camera_position(QVTKOpenGLStereoWidget* w) {
 HandholdId middle_of_path(MainWindow& w) {
   const Path& p = *w.document()->plan().path;
   return p.handholds[p.handholds.size() / 2];
+}
+
+HandholdId middle_of_path_of(const QString& file) {
+  const Path p = *brachiate::plan(load_scene(file.toStdString())).path;
+  return p.handholds[p.handholds.size() / 2];
+}
+
+// Starts the real editor on `scene` with a script that moves the middle handhold of the path,
+// waits for its recovery file, kills it with SIGKILL and returns where the handhold went.
+Vec3 run_and_kill_editor(const QString& dir, const QString& recovery, const QString& scene) {
+  const QString script = dir + "/move.py";
+  QFile f(script);
+  if (!f.open(QIODevice::WriteOnly)) return {};
+  f.write("p = doc.plan().handholds\nh = p[len(p) // 2]\nx, y, z = doc.scene.handhold(h).position\n"
+          "doc.move_handhold(h, (x + 0.1, y + 0.2, z - 0.1))\n");
+  f.close();
+  QProcess editor;
+  QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
+  env.insert("BRACHIATE_RECOVERY_DIR", recovery);
+  env.insert("BRACHIATE_NO_DIALOGS", "1");
+  editor.setProcessEnvironment(env);
+  editor.start(BRACHIATE_EDITOR_EXE, {scene, "--script", script});
+  if (!editor.waitForStarted(10000)) return {};
+  QString written;
+  for (int i = 0; i < 600 && written.isEmpty(); ++i) {
+    QTest::qWait(50);
+    const QStringList files = QDir(recovery).entryList({"recovery-*.json"});
+    if (!files.isEmpty()) written = recovery + "/" + files.front();
+  }
+  QTest::qWait(200);  // the atomic rename is done once the name is there; margin for the check below
+  ::kill(static_cast<pid_t>(editor.processId()), SIGKILL);
+  editor.waitForFinished(10000);
+  if (written.isEmpty()) return {};
+  const SceneDocument d = load_scene_document(written.toStdString());
+  return d.scene.handhold(middle_of_path_of(kDefault)).position;
 }
 
 }  // namespace
@@ -305,7 +346,8 @@ class EditorTest : public QObject {
     const std::size_t n = w.document()->scene().handholds.size();
     QVERIFY(!w.open_file(bad.fileName()));
     QCOMPARE(w.document()->scene().handholds.size(), n);
-    QVERIFY(w.statusBar()->currentMessage().contains("not valid JSON"));
+    QVERIFY(w.last_message().contains("not valid JSON"));
+    QVERIFY(w.messages()->text(0).contains("not valid JSON"));
   }
 
   void a_console_script_undoes_as_one_step() {
@@ -316,7 +358,8 @@ class EditorTest : public QObject {
     QLineEdit* in = w.console()->input();
     in->setText("a = doc.add_handhold((1.0, 2.0, 5.0)); b = doc.add_handhold((2.0, 2.0, 5.0)); print(a, b, len(doc.scene))");
     QTest::keyClick(in, Qt::Key_Return);
-    QVERIFY2(w.document()->scene().handholds.size() == n + 2, qPrintable(w.console()->output()->toPlainText()));
+    QTRY_VERIFY2(w.document()->scene().handholds.size() == n + 2 && !w.console()->running(),
+                 qPrintable(w.console()->output()->toPlainText()));
     QVERIFY(w.console()->output()->toPlainText().contains(QString::number(n + 2)));
     w.action("undo")->trigger();  // both additions, one step
     QCOMPARE(w.document()->scene().handholds.size(), n);
@@ -325,6 +368,96 @@ class EditorTest : public QObject {
     QVERIFY(!ok);
     QVERIFY(err.contains("no handhold has id -7"));
     QCOMPARE(w.document()->scene().handholds.size(), n);
+  }
+
+  void python_that_never_ends_keeps_the_window_responsive_and_stops() {
+    MainWindow w;
+    w.show();
+    w.activateWindow();
+    QVERIFY(QTest::qWaitForWindowActive(&w));
+    QVERIFY(w.open_file(kDefault));
+    editor::install_interrupt_handler(&w);
+    editor::PythonConsole* c = w.console();
+    QLineEdit* in = c->input();
+    auto loop_forever = [&] {
+      in->setFocus();
+      in->setText("while True: pass");  // a block: as in the REPL, an empty line runs it
+      QTest::keyClick(in, Qt::Key_Return);
+      QTRY_VERIFY(!c->running());
+      QTest::keyClick(in, Qt::Key_Return);
+      QTRY_VERIFY(c->running());
+      // The event loop goes on: timers fire, the timeline moves, the camera turns.
+      int ticks = 0;
+      QTimer tick;
+      connect(&tick, &QTimer::timeout, [&] { ++ticks; });
+      tick.start(10);
+      QTest::qWait(300);
+      QVERIFY2(ticks > 10, qPrintable(QString("%1 ticks in 300 ms").arg(ticks)));
+      w.set_time(1.0);
+      QCOMPARE(w.timeline()->value(), static_cast<int>(std::lround(1.0 * w.document()->fps())));
+      // Editing waits for the code: its edits are one undo step of their own.
+      QVERIFY(!w.viewport()->editable());
+      QVERIFY(!w.action("delete")->isEnabled());
+      QVERIFY(c->stop_button()->isEnabled());
+    };
+    auto stopped = [&] {
+      QTRY_VERIFY_WITH_TIMEOUT(!c->running(), 5000);
+      QVERIFY(c->output()->toPlainText().contains("KeyboardInterrupt"));
+      QVERIFY(w.viewport()->editable());
+      QVERIFY(w.action("delete")->isEnabled());
+      c->output()->clear();
+    };
+    loop_forever();
+    QTest::mouseClick(c->stop_button(), Qt::LeftButton);  // the Stop button
+    stopped();
+    loop_forever();
+    QTest::keyClick(in, Qt::Key_C, Qt::ControlModifier);  // Ctrl+C in the console
+    stopped();
+    loop_forever();
+    ::raise(SIGINT);  // Ctrl+C in the terminal the editor was started from
+    stopped();
+    QVERIFY(w.isVisible());  // SIGINT stopped the code, not the editor
+    QCOMPARE(w.document()->undo_stack()->count(), 0);  // code that edited nothing left no step
+  }
+
+  void the_console_echoes_values_as_pythons_repl_does() {
+    MainWindow w;
+    w.show();
+    QVERIFY(w.open_file(kDefault));
+    editor::PythonConsole* c = w.console();
+    auto type = [&](const QString& line) {
+      c->input()->setText(line);
+      QTest::keyClick(c->input(), Qt::Key_Return);
+      QTRY_VERIFY(!c->running());
+    };
+    type("6 * 7");
+    QVERIFY2(c->output()->toPlainText().contains(">>> 6 * 7\n42\n"), qPrintable(c->output()->toPlainText()));
+    type("round(doc.animation.end_time, 2)");
+    QVERIFY(c->output()->toPlainText().contains(QString::number(w.document()->animation().end_time, 'f', 2)));
+    type("x = 5");  // a statement echoes nothing
+    QVERIFY(c->output()->toPlainText().endsWith(">>> x = 5\n"));
+    // A block continues on the next line, as in the REPL.
+    type("for i in range(2):");
+    type("    print('swing', i)");
+    type("");
+    QVERIFY2(c->output()->toPlainText().contains("swing 0\nswing 1\n"), qPrintable(c->output()->toPlainText()));
+    type("None");
+    QVERIFY(c->output()->toPlainText().endsWith(">>> None\n"));
+  }
+
+  void a_weight_outside_0_to_1_is_refused_not_clamped() {
+    MainWindow w;
+    QVERIFY(w.open_file(kDefault));
+    bool ok = true;
+    const QString err = w.console()->run("doc.set_weights(7)", &ok);
+    QVERIFY(!ok);
+    QVERIFY2(err.contains("weight 7 is outside [0, 1]"), qPrintable(err));
+    QCOMPARE(w.document()->weight(0), 0.0);
+    QCOMPARE(w.document()->undo_stack()->count(), 0);
+    w.console()->run("doc.set_weights(0.5)", &ok);
+    QVERIFY(ok);
+    QCOMPARE(w.document()->weight(3), 0.5);
+    QCOMPARE(w.document()->undo_stack()->count(), 1);
   }
 
   void plots_follow_the_animation_and_the_time() {
@@ -461,27 +594,99 @@ class EditorTest : public QObject {
     QCOMPARE(w.document()->scene().handholds.size(), n);
   }
 
-  void crash_recovery_restores_the_edits() {
+  void a_killed_editor_leaves_its_edits_for_the_next_start() {
+    // The real program, started with the scene file as an artist starts it, edits (a script
+    // moves a handhold), and is killed with SIGKILL; the next start with the same file has the edit.
     QTemporaryDir tmp;
-    const QString rec = tmp.path() + "/recovery.json";
-    Vec3 moved;
-    HandholdId id;
+    const QString rec = tmp.path() + "/recovery";
+    const QString scene = tmp.path() + "/forest.json";
+    QVERIFY(QFile::copy(kDefault, scene));
+    const Vec3 moved = run_and_kill_editor(tmp.path(), rec, scene);
+    QVERIFY2(moved.x != 0 || moved.z != 0, "no recovery file appeared");
+    qputenv("BRACHIATE_RECOVERY_DIR", rec.toUtf8());
     {
-      auto* w = new MainWindow;
-      w->set_autosave(rec, 3600);
-      QVERIFY(w->open_file(kDefault));
-      id = middle_of_path(*w);
-      moved = w->document()->scene().handhold(id).position + Vec3{0.1, 0.2, -0.1};
-      w->document()->move_handhold(id, moved);
-      w->autosave_now();
-      QVERIFY(QFileInfo::exists(rec));
-      delete w;  // no closeEvent: as if the program had crashed
+      // Another scene file is not offered the edits of this one.
+      const QString other = tmp.path() + "/other.json";
+      QVERIFY(QFile::copy(kDefault, other));
+      MainWindow w;
+      editor::StartOptions o;
+      o.scene = other;
+      editor::start(w, o);
+      QVERIFY(!w.document()->modified());
+      QCOMPARE(w.document()->file(), other);
     }
-    MainWindow again;
-    again.set_autosave(rec, 3600);
-    QVERIFY(again.offer_recovery(false));
-    QVERIFY(glm::length(again.document()->scene().handhold(id).position - moved) < 1e-12);
-    QVERIFY(again.document()->modified());
+    MainWindow w;
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    editor::StartOptions o;
+    o.scene = scene;
+    editor::start(w, o);
+    const HandholdId id = middle_of_path_of(kDefault);
+    QVERIFY(glm::length(w.document()->scene().handhold(id).position - moved) < 1e-12);
+    QCOMPARE(w.document()->file(), scene);  // still the artist's file, with unsaved edits
+    QVERIFY(w.document()->modified());
+    QVERIFY(w.isWindowModified());
+    QVERIFY(w.windowTitle().startsWith("forest.json"));
+    QVERIFY(w.last_message().contains("Recovered"));
+    // The edits moved to this window's own recovery file; the dead editor's are gone.
+    QCOMPARE(QDir(rec).entryList({"recovery-*.json"}).size(), 1);
+    QVERIFY(QFileInfo::exists(w.recovery()->file()));
+    // Saving makes them the file's; the recovery file goes, and a clean exit leaves nothing.
+    QVERIFY(w.save_file(scene));
+    QVERIFY(!QFileInfo::exists(w.recovery()->file()));
+    QVERIFY(glm::length(load_scene(scene.toStdString()).handhold(id).position - moved) < 1e-12);
+    w.close();
+    QCOMPARE(QDir(rec).entryList({"recovery-*.json"}).size(), 0);
+    qunsetenv("BRACHIATE_RECOVERY_DIR");
+  }
+
+  void started_without_a_file_recovery_shows_the_scene_under_its_name() {
+    QTemporaryDir tmp;
+    const QString rec = tmp.path() + "/recovery";
+    const QString scene = tmp.path() + "/forest.json";
+    QVERIFY(QFile::copy(kDefault, scene));
+    const Vec3 moved = run_and_kill_editor(tmp.path(), rec, scene);
+    QVERIFY2(moved.x != 0 || moved.z != 0, "no recovery file appeared");
+    qputenv("BRACHIATE_RECOVERY_DIR", rec.toUtf8());
+    MainWindow w;
+    w.resize(1000, 700);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    editor::start(w, editor::StartOptions{});
+    QVERIFY(glm::length(w.document()->scene().handhold(middle_of_path_of(kDefault)).position - moved) < 1e-12);
+    QCOMPARE(w.document()->file(), QFileInfo(scene).canonicalFilePath());
+    QVERIFY(w.windowTitle().startsWith("forest.json"));
+    QVERIFY(w.isWindowModified());
+    // The viewport draws the recovered scene at once (not black until the first drag).
+    QTest::qWait(300);
+    auto* vp = w.viewport();
+    const QPoint at = vp->mapToGlobal(QPoint(0, 0));
+    const QImage img = w.screen()->grabWindow(0, at.x(), at.y(), vp->width(), vp->height()).toImage();
+    int lit = 0;
+    for (int y = 0; y < img.height(); y += 4)
+      for (int x = 0; x < img.width(); x += 4) lit += qGray(img.pixel(x, y)) > 40;
+    QVERIFY2(lit > img.width() * img.height() / 16 / 4, qPrintable(QString("%1 lit samples").arg(lit)));
+    w.close();
+    qunsetenv("BRACHIATE_RECOVERY_DIR");
+  }
+
+  void a_second_window_does_not_take_the_recovery_of_one_still_running() {
+    QTemporaryDir tmp;
+    MainWindow first;
+    first.set_recovery(tmp.path(), 50);
+    QVERIFY(first.open_file(kDefault));
+    const HandholdId id = middle_of_path(first);
+    first.document()->move_handhold(id, first.document()->scene().handhold(id).position + Vec3{0, 0, 0.2});
+    QTRY_VERIFY(QFileInfo::exists(first.recovery()->file()));  // autosaved soon after the edit
+    MainWindow second;
+    second.set_recovery(tmp.path());
+    QVERIFY(second.open_file(kDefault));
+    QVERIFY(!second.offer_recovery(false));
+    QVERIFY(!second.document()->modified());
+    QVERIFY(QFileInfo::exists(first.recovery()->file()));  // still the first window's
+    // Undone back to the saved state: nothing left to recover.
+    first.action("undo")->trigger();
+    QVERIFY(!QFileInfo::exists(first.recovery()->file()));
   }
 
   void main_window_screenshot_matches_its_baseline() {

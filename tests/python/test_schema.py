@@ -35,7 +35,8 @@ def test_saved_scenes_validate_against_the_schema(tmp_path, validator):
     "mutate",
     [
         lambda d: d.pop("start"),
-        lambda d: d.update(version=2),
+        lambda d: d.update(version=3),
+        lambda d: d.update(plan={"fps": 30}),  # a version 1 file has no plan section
         lambda d: d["handholds"][0].update(colour="red"),
         lambda d: d["handholds"][1].update(position=[1, 2]),
         lambda d: d["gibbon"].update(arm_length=0),
@@ -51,3 +52,16 @@ def test_schema_and_loader_both_refuse_a_bad_scene(source_dir, validator, mutate
     assert list(validator.iter_errors(doc))
     with pytest.raises(brachiate.SceneError):
         brachiate.Scene.from_json(json.dumps(doc))
+
+
+def test_a_version_2_document_with_plan_and_cameras_validates(source_dir, validator):
+    doc = json.loads((source_dir / "examples" / "scenes" / "default.json").read_text())
+    doc["version"] = 2
+    doc["plan"] = {"solver": "blend", "fps": 24, "default_weight": 0.0, "weights": [0.0, 0.5, 1.0],
+                   "physics_preset": "vigorous", "physics": {"bias": 0.8, "max_retries": 4, "controls": True},
+                   "keyframe": {"lateral_corrective": 1.0}}
+    doc["editor"] = {"cameras": [{"name": "side", "position": [8, -12, 5], "focal_point": [8, 2, 4]}]}
+    assert not list(validator.iter_errors(doc))
+    brachiate.Scene.from_json(json.dumps(doc))
+    doc["plan"]["weights"][1] = 7
+    assert list(validator.iter_errors(doc))

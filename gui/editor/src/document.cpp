@@ -30,41 +30,29 @@ class SceneCommand : public QUndoCommand {
   int merge_id_;
 };
 
-class WeightsCommand : public QUndoCommand {
- public:
-  WeightsCommand(Document* doc, std::vector<double> before, std::vector<double> after)
-      : QUndoCommand("Set blend weight"), doc_(doc), before_(std::move(before)), after_(std::move(after)) {}
-  void undo() override { doc_->apply_weights(before_); }
-  void redo() override { doc_->apply_weights(after_); }
-
- private:
-  Document* doc_;
-  std::vector<double> before_, after_;
-};
-
+// Plan settings (weights, solver, frame rate, physics) before and after: one command for all.
 class SettingsCommand : public QUndoCommand {
  public:
-  SettingsCommand(Document* doc, double fps0, std::string p0, double fps1, std::string p1)
-      : QUndoCommand("Change settings"), doc_(doc), fps0_(fps0), fps1_(fps1), p0_(std::move(p0)), p1_(std::move(p1)) {}
-  void undo() override { doc_->apply_settings(fps0_, p0_); }
-  void redo() override { doc_->apply_settings(fps1_, p1_); }
+  SettingsCommand(Document* doc, PlanSettings before, PlanSettings after, const QString& text)
+      : QUndoCommand(text), doc_(doc), before_(std::move(before)), after_(std::move(after)) {}
+  void undo() override { doc_->apply_settings(before_); }
+  void redo() override { doc_->apply_settings(after_); }
 
  private:
   Document* doc_;
-  double fps0_, fps1_;
-  std::string p0_, p1_;
+  PlanSettings before_, after_;
 };
 
-class PhysicsCommand : public QUndoCommand {
+class EditorCommand : public QUndoCommand {
  public:
-  PhysicsCommand(Document* doc, PhysicsSettings a, PhysicsSettings b)
-      : QUndoCommand("Change physics settings"), doc_(doc), a_(a), b_(b) {}
-  void undo() override { doc_->apply_physics(a_); }
-  void redo() override { doc_->apply_physics(b_); }
+  EditorCommand(Document* doc, EditorSettings before, EditorSettings after, const QString& text)
+      : QUndoCommand(text), doc_(doc), before_(std::move(before)), after_(std::move(after)) {}
+  void undo() override { doc_->apply_editor(before_); }
+  void redo() override { doc_->apply_editor(after_); }
 
  private:
   Document* doc_;
-  PhysicsSettings a_, b_;
+  EditorSettings before_, after_;
 };
 
 constexpr int kDragMerge = 1000;
@@ -113,23 +101,32 @@ SwingResult SwingMemo::solve(const SwingInput& in) const {
 Document::Document(QObject* parent) : QObject(parent) {}
 
 void Document::set_scene(Scene scene) {
-  validate(scene);
+  SceneDocument d;
+  d.scene = std::move(scene);
+  set_document(std::move(d), QString());
+}
+
+void Document::set_document(SceneDocument d, const QString& file) {
+  validate(d.scene);
+  validate(d.plan);
   undo_.clear();
-  weights_.clear();
-  scene_ = std::move(scene);
-  file_.clear();
+  scene_ = std::move(d.scene);
+  plan_settings_ = std::move(d.plan);
+  editor_ = std::move(d.editor);
+  editor_.unsaved_edits_of.clear();
+  file_ = file;
   recompute();
+  emit cameras_changed();
 }
 
 void Document::load(const QString& file) {
-  Scene s = load_scene(file.toStdString());  // throws; nothing changed then
-  set_scene(std::move(s));
-  file_ = file;
+  SceneDocument d = load_scene_document(file.toStdString());  // throws; nothing changed then
+  set_document(std::move(d), file);
   undo_.setClean();
 }
 
 void Document::save(const QString& file) {
-  save_scene(scene_, file.toStdString());
+  save_scene_document(document(), file.toStdString());
   file_ = file;
   undo_.setClean();
 }
@@ -139,27 +136,44 @@ void Document::apply_scene(const Scene& scene) {
   recompute();
 }
 
-void Document::apply_weights(std::vector<double> w) {
-  weights_ = std::move(w);
+void Document::apply_settings(const PlanSettings& p) {
+  plan_settings_ = p;
   recompute();
 }
 
-void Document::apply_settings(double fps, const std::string& preset) {
-  fps_ = fps;
-  if (preset != preset_) physics_ = physics_preset(preset);  // a preset resets the springs
-  preset_ = preset;
-  recompute();
+void Document::apply_editor(const EditorSettings& e) {
+  editor_ = e;
+  emit cameras_changed();
 }
 
-void Document::apply_physics(const PhysicsSettings& p) {
-  physics_ = p;
-  recompute();
+double Document::weight(std::size_t swing) const {
+  const PlanSettings& p = plan_settings_;
+  if (p.solver == "keyframe") return 0.0;
+  if (p.solver == "physics") return 1.0;
+  return swing < p.weights.size() ? p.weights[swing] : p.default_weight;
+}
+
+void Document::push(QUndoCommand* c) {
+  if (before_push_) before_push_();
+  undo_.push(c);
+}
+
+void Document::push_settings(PlanSettings after, const QString& what) {
+  validate(after, "settings");  // throws InvalidArgument, nothing changed
+  if (after == plan_settings_) return;
+  push(new SettingsCommand(this, plan_settings_, std::move(after), what));
 }
 
 void Document::set_physics(const PhysicsSettings& p) {
-  for (double v : {p.body_spring, p.hand_spring, p.bias, p.arrival_speed, p.hand_damping})
-    if (!(v >= 0.0) || !std::isfinite(v)) throw InvalidArgument("physics settings must be finite and not negative");
-  undo_.push(new PhysicsCommand(this, physics_, p));
+  PlanSettings after = plan_settings_;
+  after.physics = p;
+  push_settings(std::move(after), "Change physics settings");
+}
+
+void Document::set_cameras(std::vector<CameraBookmark> cameras, const QString& what) {
+  EditorSettings after = editor_;
+  after.cameras = std::move(cameras);
+  push(new EditorCommand(this, editor_, std::move(after), what));
 }
 
 const Animation& Document::pure_animation(bool physics) {
@@ -171,7 +185,7 @@ const Animation& Document::pure_animation(bool physics) {
       // and swings a drag did not change are not solved again.
       ensure_solver();
       AnimateOptions o;
-      o.fps = fps_;
+      o.fps = plan_settings_.fps;
       o.default_weight = physics ? 1.0 : 0.0;
       pure_[i] = animate(scene_, *plan_.path, *memo_, o);
       memo_->take_previewed();  // the ghosts' previews are not the document's
@@ -183,9 +197,10 @@ const Animation& Document::pure_animation(bool physics) {
 
 void Document::ensure_solver() {
   // Same solver settings: keep the memo (unchanged swings are not solved again).
-  if (!solver_ || !(solver_->physics().settings() == physics_) || !(solver_->keyframe().settings() == KeyframeSettings{}) ||
+  const PlanSettings& p = plan_settings_;
+  if (!solver_ || !(solver_->physics().settings() == p.physics) || !(solver_->keyframe().settings() == p.keyframe) ||
       memo_rig_ != scene_.gibbon) {
-    solver_ = std::make_unique<BlendSolver>(KeyframeSolver{}, PhysicsSolver{physics_});
+    solver_ = std::make_unique<BlendSolver>(KeyframeSolver{p.keyframe}, PhysicsSolver{p.physics});
     memo_ = std::make_unique<SwingMemo>(*solver_);
     memo_rig_ = scene_.gibbon;
   }
@@ -213,10 +228,15 @@ void Document::recompute() {
   }
   plan_ = brachiate::plan(scene_);
   if (plan_.ok()) {
+    // The key-based and physics solvers are the blend at weight 0 and 1, bit for bit.
     AnimateOptions o;
-    o.fps = fps_;
-    o.weights = weights_;
-    o.default_weight = default_weight_;
+    o.fps = plan_settings_.fps;
+    if (plan_settings_.solver == "blend") {
+      o.weights = plan_settings_.weights;
+      o.default_weight = plan_settings_.default_weight;
+    } else {
+      o.default_weight = plan_settings_.solver == "physics" ? 1.0 : 0.0;
+    }
     ensure_solver();
     animation_ = animate(scene_, *plan_.path, *memo_, o);
     previewed_ = memo_->take_previewed();
@@ -230,7 +250,7 @@ void Document::move_handhold(HandholdId id, const Vec3& to, int gesture) {
   if (i < 0) throw InvalidArgument("move: no handhold has id " + std::to_string(id));
   after.handholds[static_cast<std::size_t>(i)].position = to;
   after.path.reset();
-  undo_.push(new SceneCommand(this, scene_, after, QString("Move handhold %1").arg(id), gesture < 0 ? -1 : kDragMerge + gesture % 100000));
+  push(new SceneCommand(this, scene_, after, QString("Move handhold %1").arg(id), gesture < 0 ? -1 : kDragMerge + gesture % 100000));
 }
 
 HandholdId Document::add_handhold(const Vec3& at) {
@@ -239,7 +259,7 @@ HandholdId Document::add_handhold(const Vec3& at) {
   for (const Handhold& h : after.handholds) id = std::max(id, h.id + 1);
   after.handholds.push_back(Handhold{id, at, 0.03, std::nullopt});
   after.path.reset();
-  undo_.push(new SceneCommand(this, scene_, after, QString("Add handhold %1").arg(id)));
+  push(new SceneCommand(this, scene_, after, QString("Add handhold %1").arg(id)));
   return id;
 }
 
@@ -251,16 +271,22 @@ void Document::delete_handhold(HandholdId id) {
   if (i < 0) throw InvalidArgument("delete: no handhold has id " + std::to_string(id));
   after.handholds.erase(after.handholds.begin() + i);
   after.path.reset();
-  undo_.push(new SceneCommand(this, scene_, after, QString("Delete handhold %1").arg(id)));
+  push(new SceneCommand(this, scene_, after, QString("Delete handhold %1").arg(id)));
 }
 
 void Document::set_weights(const std::vector<std::size_t>& swings, double weight) {
-  std::vector<double> after = weights_;
+  if (!(weight >= 0.0 && weight <= 1.0))
+    throw InvalidArgument("weight " + QString::number(weight).toStdString() +
+                          " is outside [0, 1]: 0 is key-based, 1 physics, between them a blend");
+  PlanSettings after = plan_settings_;
   const std::size_t n = animation_.swings.size();
-  if (after.size() < n) after.resize(n, default_weight_);
-  for (std::size_t s : swings)
-    if (s < after.size()) after[s] = std::clamp(weight, 0.0, 1.0);
-  undo_.push(new WeightsCommand(this, weights_, after));
+  if (after.weights.size() < n) after.weights.resize(n, after.default_weight);
+  for (std::size_t s : swings) {
+    if (s >= after.weights.size())
+      throw InvalidArgument("swing " + std::to_string(s) + " does not exist; the path has " + std::to_string(n) + " swings");
+    after.weights[s] = weight;
+  }
+  push_settings(std::move(after), "Set blend weight");
 }
 
 void Document::set_start_goal(HandholdId start, HandholdId goal) {
@@ -269,7 +295,7 @@ void Document::set_start_goal(HandholdId start, HandholdId goal) {
   after.goal = goal;
   after.path.reset();
   validate(after);
-  undo_.push(new SceneCommand(this, scene_, after, "Set start and goal"));
+  push(new SceneCommand(this, scene_, after, "Set start and goal"));
 }
 
 void Document::set_gibbon(const GibbonParams& g) {
@@ -277,25 +303,38 @@ void Document::set_gibbon(const GibbonParams& g) {
   after.gibbon = g;
   validate(after);
   after.path.reset();
-  undo_.push(new SceneCommand(this, scene_, after, "Change gibbon parameters"));
+  push(new SceneCommand(this, scene_, after, "Change gibbon parameters"));
 }
 
 void Document::generate(const SamplingParams& p, int attempts) {
   RegenerateResult r = sample_until_path(p, scene_.gibbon, attempts);
   Scene after = std::move(r.scene);
   validate(after);
-  undo_.push(new SceneCommand(this, scene_, after, QString("Generate %1 handholds (seed %2)").arg(after.handholds.size()).arg(r.seed)));
+  push(new SceneCommand(this, scene_, after, QString("Generate %1 handholds (seed %2)").arg(after.handholds.size()).arg(r.seed)));
 }
 
 void Document::replace_scene(Scene scene, const QString& what) {
   validate(scene);
-  undo_.push(new SceneCommand(this, scene_, std::move(scene), what));
+  push(new SceneCommand(this, scene_, std::move(scene), what));
 }
 
-void Document::set_fps(double fps) { undo_.push(new SettingsCommand(this, fps_, preset_, fps, preset_)); }
+void Document::set_fps(double fps) {
+  PlanSettings after = plan_settings_;
+  after.fps = fps;
+  push_settings(std::move(after), "Change frame rate");
+}
+
+void Document::set_solver(const std::string& solver) {
+  PlanSettings after = plan_settings_;
+  after.solver = solver;
+  push_settings(std::move(after), "Change solver");
+}
+
 void Document::set_preset(const std::string& p) {
-  physics_preset(p);  // throws for an unknown name
-  undo_.push(new SettingsCommand(this, fps_, preset_, fps_, p));
+  PlanSettings after = plan_settings_;
+  after.physics = physics_preset(p);  // throws for an unknown name; a preset resets the springs
+  after.physics_preset = p;
+  push_settings(std::move(after), "Change physics preset");
 }
 
 }  // namespace brachiate::editor

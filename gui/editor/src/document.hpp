@@ -3,9 +3,11 @@
 // is a command on the undo stack; after each one the document re-plans and re-animates, and
 // emits changed() for the views to redraw.
 #include <brachiate/brachiate.hpp>
+#include <brachiate/scene_document.hpp>
 
 #include <QObject>
 #include <QUndoStack>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -43,59 +45,80 @@ class Document : public QObject {
  public:
   explicit Document(QObject* parent = nullptr);
 
-  // Loading replaces the scene only when the file is valid; throws brachiate::Error otherwise.
+  // Loading replaces the document only when the file is valid; throws brachiate::Error otherwise.
+  // A scene file keeps the plan settings and camera bookmarks too (format version 2).
   void load(const QString& file);
   void save(const QString& file);  // atomic
   void set_scene(Scene scene);     // a new document (clears the undo stack)
+  // A new document from a whole saved one; `file` is the name it goes by (may be empty).
+  void set_document(SceneDocument d, const QString& file);
+  // The document as it would be saved.
+  SceneDocument document() const { return {scene_, plan_settings_, editor_}; }
 
   const Scene& scene() const { return scene_; }
   const PlanResult& plan() const { return plan_; }
   const Animation& animation() const { return animation_; }
   bool has_animation() const { return !animation_.frames.empty(); }
-  const std::vector<double>& weights() const { return weights_; }
+  bool has_scene() const { return scene_.index_of(scene_.start) >= 0; }
+  const PlanSettings& settings() const { return plan_settings_; }
+  const EditorSettings& editor_settings() const { return editor_; }
   // The path animated by one solver alone (computed when first asked after a change): for the
   // editor's ghost of the other solver's pose.
   const Animation& pure_animation(bool physics);
-  double weight(std::size_t swing) const { return swing < weights_.size() ? weights_[swing] : default_weight_; }
-  double fps() const { return fps_; }
-  const std::string& preset() const { return preset_; }
-  const PhysicsSettings& physics() const { return physics_; }
+  // The weight the swing is animated with: its own under the blend solver, 0 under the key-based
+  // one, 1 under the physics one.
+  double weight(std::size_t swing) const;
+  double fps() const { return plan_settings_.fps; }
+  const std::string& preset() const { return plan_settings_.physics_preset; }
+  const std::string& solver() const { return plan_settings_.solver; }
+  const PhysicsSettings& physics() const { return plan_settings_.physics; }
   void set_physics(const PhysicsSettings& p);  // springs and damping; undoable
   QUndoStack* undo_stack() { return &undo_; }
   bool modified() const { return !undo_.isClean(); }
   QString file() const { return file_; }
+  void set_file(const QString& file) { file_ = file; }
 
   // While a drag is under way (interactive), swings whose physics is not solved yet for the new
   // input are shown key-based and marked previewed; ending it solves them (emits changed()).
   void set_interactive(bool on);
+  bool interactive() const { return interactive_; }
   bool previewed(std::size_t swing) const;
   bool previewing() const { return !previewed_.empty(); }
 
-  // Undoable edits.
+  // Undoable edits. Each throws brachiate::Error (and changes nothing) for a value it refuses.
   // Moves with one `gesture` id (a drag) merge into one undo step; -1 never merges.
   void move_handhold(HandholdId id, const Vec3& to, int gesture = -1);
   HandholdId add_handhold(const Vec3& at);
   void delete_handhold(HandholdId id);
-  void set_weights(const std::vector<std::size_t>& swings, double weight);
+  void set_weights(const std::vector<std::size_t>& swings, double weight);  // weight in [0, 1]
   void set_start_goal(HandholdId start, HandholdId goal);
   void set_fps(double fps);
+  void set_solver(const std::string& solver);  // "keyframe", "physics" or "blend"
   void set_gibbon(const GibbonParams& g);             // validated first; throws SceneError
   void generate(const SamplingParams& p, int attempts = 20);  // stratified sampling, undoable
   void replace_scene(Scene scene, const QString& what);      // undoable (a generated forest)
-  void set_preset(const std::string& preset);
+  void set_preset(const std::string& preset);  // resets the physics settings to the preset's
+  void set_cameras(std::vector<CameraBookmark> cameras, const QString& what);
+
+  // Called before each edit goes on the undo stack (after it was checked): the Python console
+  // opens its undo step there, so code whose edits were all refused leaves no empty step.
+  void set_before_push(std::function<void()> f) { before_push_ = std::move(f); }
 
   // Applied by the commands (not undoable by themselves).
   void apply_scene(const Scene& scene);
-  void apply_weights(std::vector<double> weights);
-  void apply_settings(double fps, const std::string& preset);
-  void apply_physics(const PhysicsSettings& p);
+  void apply_settings(const PlanSettings& p);
+  void apply_editor(const EditorSettings& e);
 
  signals:
   void changed();
+  void cameras_changed();
 
  private:
   void recompute();
   void ensure_solver();
+  void push_settings(PlanSettings after, const QString& what);
+  void push(QUndoCommand* c);
+  std::function<void()> before_push_;
   std::vector<std::size_t> previewed_;
   bool interactive_ = false;
   Scene scene_;
@@ -103,11 +126,8 @@ class Document : public QObject {
   Animation animation_;
   Animation pure_[2];
   bool pure_ok_[2] = {false, false};
-  std::vector<double> weights_;
-  double default_weight_ = 0.0;
-  double fps_ = 30.0;
-  std::string preset_ = "normal";
-  PhysicsSettings physics_ = physics_preset("normal");
+  PlanSettings plan_settings_;
+  EditorSettings editor_;
   std::unique_ptr<BlendSolver> solver_;
   std::unique_ptr<SwingMemo> memo_;
   GibbonParams memo_rig_;

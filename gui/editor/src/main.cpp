@@ -2,56 +2,41 @@
 #include <QApplication>
 #include <QScreen>
 #include <QSurfaceFormat>
-#include <QAction>
 #include <QTimer>
 #include <QVTKOpenGLStereoWidget.h>
 
-#include <cstdio>
-
+#include "interrupt.hpp"
 #include "main_window.hpp"
-#include "viewport.hpp"
+#include "startup.hpp"
 
 int main(int argc, char** argv) {
+  using namespace brachiate::editor;
+  // --help and --version answer without a display.
+  StartOptions o;
+  for (int i = 1; i < argc; ++i)
+    if (std::string(argv[i]) == "--help" || std::string(argv[i]) == "-h" || std::string(argv[i]) == "--version")
+      return parse_arguments(argc, argv, &o);
   QSurfaceFormat::setDefaultFormat(QVTKOpenGLStereoWidget::defaultFormat());
-  QApplication app(argc, argv);
+  QApplication app(argc, argv);  // takes Qt's own options out of argv
   QApplication::setApplicationName("brachiate");
-  brachiate::editor::MainWindow w;
+  QApplication::setApplicationVersion(BRACHIATE_VERSION);
+  if (const int code = parse_arguments(argc, argv, &o); code >= 0) return code;
+  MainWindow w;
+  install_interrupt_handler(&w);  // SIGINT stops a running Python script
   w.show();
-  w.offer_recovery(true);
-  QStringList args = app.arguments();
-  args.removeFirst();
-  QString screenshot;
-  double at = 0.0;
-  long long select = -1;
-  for (int i = 0; i < args.size(); ++i) {
-    if (args[i] == "--screenshot" && i + 1 < args.size()) {
-      screenshot = args[++i];
-    } else if (args[i] == "--time" && i + 1 < args.size()) {
-      at = args[++i].toDouble();
-    } else if (args[i] == "--select" && i + 1 < args.size()) {
-      select = args[++i].toLongLong();
-    } else if (args[i] == "--ghost") {
-      w.action("ghost")->setChecked(true);
-    } else if (args[i] == "--follow") {
-      w.action("camera_2")->trigger();
-    } else if (args[i] == "--help") {
-      std::puts("usage: brachiate-editor [SCENE.json] [--time SECONDS] [--follow] [--ghost] [--select HANDHOLD_ID] [--screenshot FILE.png]");
-      return 0;
-    } else {
-      w.open_file(args[i]);
-    }
-  }
-  if (select >= 0) w.viewport()->select(static_cast<brachiate::HandholdId>(select));
-  if (!screenshot.isEmpty()) {
+  start(w, o);
+  if (!o.screenshot.isEmpty()) {
     // Draw, then grab the screen (the viewport's OpenGL pixels included) and quit.
     QTimer::singleShot(1500, [&] {
-      w.set_time(at);
+      w.set_time(o.time);
       QTimer::singleShot(1000, [&] {
         const QPixmap shot = w.screen()->grabWindow(0, w.geometry().x(), w.geometry().y(), w.width(), w.height());
-        shot.save(screenshot);
+        shot.save(o.screenshot);
         app.quit();
       });
     });
+  } else if (o.time > 0) {
+    w.set_time(o.time);
   }
   return app.exec();
 }

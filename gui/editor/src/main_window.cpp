@@ -34,6 +34,7 @@
 
 #include "plots.hpp"
 #include "python_console.hpp"
+#include "recovery.hpp"
 #include "viewport.hpp"
 
 namespace brachiate::editor {
@@ -47,11 +48,31 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   resize(1280, 800);
   viewport_ = new Viewport(&doc_, this);
   setCentralWidget(viewport_);
+  status_ = new QLabel(this);
+  status_->setObjectName("status_message");
+  status_->setMinimumWidth(200);
+  plan_status_ = new QLabel("no scene", this);
+  plan_status_->setObjectName("plan_status");
+  plan_status_->setToolTip("The planned path: handholds, swings, length (m) and duration (s) of the motion");
+  statusBar()->addPermanentWidget(status_, 3);
+  statusBar()->addPermanentWidget(plan_status_, 2);
+  messages_ = new MessagesDock(this);
   build_menus();
   build_docks();
+  addDockWidget(Qt::RightDockWidgetArea, messages_);
+  if (auto* plots = findChild<QDockWidget*>("plots_dock")) tabifyDockWidget(plots, messages_);
+  if (auto* par = findChild<QDockWidget*>("parameters_dock")) par->raise();
   connect(&doc_, &Document::changed, this, [this] { refresh(); });
   connect(doc_.undo_stack(), &QUndoStack::cleanChanged, this, [this](bool clean) {
-    setWindowModified(!clean);
+    update_title();
+    if (clean && recovery_) recovery_->remove();  // saved, or undone to the saved state
+  });
+  // Autosave soon after each edit (a drag saves once it pauses); back at the saved state, the
+  // recovery file goes.
+  autosave_timer_.setSingleShot(true);
+  connect(doc_.undo_stack(), &QUndoStack::indexChanged, this, [this] {
+    if (doc_.modified()) autosave_timer_.start();
+    else if (recovery_) recovery_->remove();
   });
   connect(viewport_, &Viewport::selection_changed, this, [this](HandholdId id) { refresh_selection(id); });
   connect(&play_timer_, &QTimer::timeout, this, [this] {
@@ -70,9 +91,8 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     set_time(t);
   });
   connect(&autosave_timer_, &QTimer::timeout, this, [this] { autosave_now(); });
-  const QString dir = QStandardPaths::writableLocation(QStandardPaths::AppDataLocation);
-  set_autosave(qEnvironmentVariable("BRACHIATE_RECOVERY_FILE", dir + "/recovery.json"), 30);
-  statusBar()->showMessage("Open a scene (File > Open) or generate one.");
+  set_recovery(Recovery::default_folder());
+  message("Open a scene (File > Open) or generate one (File > New, File > Generate Handholds).");
 }
 
 QAction* MainWindow::action(const QString& name) { return findChild<QAction*>(name); }
@@ -191,9 +211,13 @@ void MainWindow::build_menus() {
   add(file, "run_script", "&Run Script...", QKeySequence("Ctrl+R"), [this] {
     const QString f = QFileDialog::getOpenFileName(this, "Run Python script", QString(), "Python (*.py)");
     if (f.isEmpty()) return;
-    bool ok = false;
-    const QString out = console_->run_file(f, &ok);
-    if (!out.isEmpty()) statusBar()->showMessage(out.trimmed().section('\n', -1));
+    QFile in(f);
+    if (!in.open(QIODevice::ReadOnly)) return show_error(f + ": cannot be read");
+    // In the background, as a console line: the window stays responsive and Stop works.
+    if (!console_->start(QString::fromUtf8(in.readAll()), "Run " + QFileInfo(f).fileName()))
+      return show_error("Python code is running; stop it first (Stop in the Python dock)");
+    if (auto* py = findChild<QDockWidget*>("python_dock")) py->raise();
+    message("Running " + f + " ...");
   });
   file->addSeparator();
   add(file, "quit", "&Quit", QKeySequence::Quit, [this] { close(); });
@@ -419,6 +443,10 @@ void MainWindow::build_docks() {
   py_dock->setObjectName("python_dock");
   console_ = new PythonConsole(this, py_dock);
   py_dock->setWidget(console_);
+  connect(console_, &PythonConsole::running_changed, this, [this](bool running) { set_editing_enabled(!running); });
+  connect(console_, &PythonConsole::finished, this, [this](bool ok, const QString& printed) {
+    if (!ok) message("Python: " + printed.trimmed().section('\n', -1), MessageKind::Error);
+  });
   addDockWidget(Qt::RightDockWidgetArea, py_dock);
   tabifyDockWidget(par_dock, py_dock);
   par_dock->raise();
@@ -548,14 +576,26 @@ void MainWindow::refresh() {
                       .arg(p.swing_count())
                       .arg(fmt(p.length))
                       .arg(fmt(a.end_time));
-    if (!complete(a)) msg += " - " + QString::fromStdString(a.swings.back().diagnostics.message);
-    statusBar()->showMessage(msg);
+    if (!complete(a)) msg += ": " + QString::fromStdString(a.swings.back().diagnostics.message);
+    const bool failed = !complete(a);
+    plan_status_->setText(msg);
+    if (failed) problem(msg);
+    else last_problem_.clear();
+  } else if (doc_.has_scene()) {
+    const QString msg = QString::fromStdString(doc_.plan().no_path.message());
+    plan_status_->setText(msg);
+    problem(msg);
   } else {
-    statusBar()->showMessage(QString::fromStdString(doc_.plan().no_path.message()));
+    plan_status_->setText("no scene");
   }
   refresh_selection(viewport_->selected());
   set_time(std::min(time_, doc_.has_animation() ? a.end_time : 0.0));
-  setWindowTitle(QString("brachiate - %1[*]").arg(doc_.file().isEmpty() ? "untitled" : QFileInfo(doc_.file()).fileName()));
+  update_title();
+}
+
+void MainWindow::update_title() {
+  setWindowTitle(QString("%1[*] - brachiate").arg(doc_.file().isEmpty() ? "untitled" : QFileInfo(doc_.file()).fileName()));
+  setWindowModified(doc_.modified());
 }
 
 void MainWindow::refresh_selection(HandholdId id) {
@@ -569,8 +609,38 @@ void MainWindow::refresh_selection(HandholdId id) {
   refreshing_ = false;
 }
 
+void MainWindow::set_editing_enabled(bool on) {
+  for (const char* dock : {"swings_dock", "handhold_dock", "parameters_dock"})
+    if (auto* d = findChild<QDockWidget*>(dock)) d->widget()->setEnabled(on);
+  for (const char* name : {"undo", "redo", "delete", "new", "open", "generate", "run_script", "save", "save_as"})
+    if (QAction* a = action(name)) a->setEnabled(on);
+  // Undo and redo follow the stack again.
+  action("undo")->setEnabled(on && doc_.undo_stack()->canUndo());
+  action("redo")->setEnabled(on && doc_.undo_stack()->canRedo());
+  recent_menu_->setEnabled(on);
+  viewport_->set_editable(on);
+  if (!on) message("Python code is running: editing is off until it ends (Stop in the Python dock interrupts it)");
+}
+
+void MainWindow::message(const QString& text, MessageKind kind) {
+  last_message_ = text;
+  // One line in the bar, elided; the whole text in its tooltip and in the Messages dock.
+  const QString line = text.section('\n', 0, 0);
+  status_->setText(status_->fontMetrics().elidedText(line, Qt::ElideRight, std::max(200, status_->width())));
+  status_->setToolTip(text);
+  status_->setStyleSheet(kind == MessageKind::Error ? "color: #b01818;" : "");
+  messages_->add(text, kind);
+}
+
+void MainWindow::problem(const QString& text) {
+  // A diagnostic of the plan goes to the Messages once it settles (not at every step of a drag).
+  if (text == last_problem_ || doc_.interactive()) return;
+  last_problem_ = text;
+  message(text, MessageKind::Error);
+}
+
 void MainWindow::show_error(const QString& what) {
-  statusBar()->showMessage(what);
+  message(what, MessageKind::Error);
   if (!qEnvironmentVariableIsSet("BRACHIATE_NO_DIALOGS")) QMessageBox::warning(this, "brachiate", what);
 }
 
@@ -580,6 +650,8 @@ bool MainWindow::open_file(const QString& file) {
     add_recent(file);
     viewport_->select(-1);
     set_time(0);
+    update_title();
+    message("Opened " + QDir::toNativeSeparators(file));
     return true;
   } catch (const std::exception& e) {
     show_error(e.what());  // the open document is untouched
@@ -591,6 +663,9 @@ bool MainWindow::save_file(const QString& file) {
   try {
     doc_.save(file);
     add_recent(file);
+    if (recovery_) recovery_->remove();
+    update_title();
+    message("Saved " + QDir::toNativeSeparators(file));
     return true;
   } catch (const std::exception& e) {
     show_error(e.what());  // the file on disk is unchanged: saves are atomic
@@ -619,7 +694,7 @@ void MainWindow::export_to(const QString& file) {
   else if (ext == "png") view::render_still(doc_.scene(), &doc_.animation(), time_, {1280, 720}).save_png(f);
   else if (ext == "mp4") return start_video(file);  // reports when it is written
   else throw Error("export: " + f + " has no known extension; use .glb, .gltf, .bvh, .csv, .json, .png or .mp4");
-  statusBar()->showMessage("Exported " + file);
+  message("Exported " + file);
 }
 
 void MainWindow::start_video(const QString& file) {
@@ -628,6 +703,7 @@ void MainWindow::start_video(const QString& file) {
   view::check_video_size(o);  // here, so a bad size is refused before the worker starts
   if (o.width < 16 || o.height < 16) throw InvalidArgument("export: a video needs at least 16 x 16 pixels");
   video_ = std::make_unique<Video>();
+  last_video_error_.clear();
   Video* v = video_.get();
   v->file = file;
   // The worker renders copies: the artist may edit, undo or open another scene meanwhile. Its
@@ -650,10 +726,11 @@ void MainWindow::start_video(const QString& file) {
   poll->start(100);
   connect(v->watcher.get(), &QFutureWatcher<QString>::finished, this, [this, v] {
     const QString error = v->watcher->result();
+    last_video_error_ = error;
     const QString file_name = v->file;
     v->watcher.release()->deleteLater();  // not deleted inside its own signal
     video_.reset();
-    if (error.isEmpty()) statusBar()->showMessage("Exported " + file_name);
+    if (error.isEmpty()) message("Exported " + file_name);
     else show_error(error);
     emit video_finished(file_name, error);
   });
@@ -669,10 +746,14 @@ void MainWindow::start_video(const QString& file) {
       return QString::fromStdString(e.what());
     }
   }));
-  statusBar()->showMessage("Rendering " + file + " in the background ...");
+  message("Rendering " + file + " in the background ...");
 }
 
-MainWindow::~MainWindow() { stop_video(); }
+MainWindow::~MainWindow() {
+  doc_.undo_stack()->disconnect(this);  // the document outlives the members its signals reach
+  doc_.disconnect(this);
+  stop_video();
+}
 
 MainWindow::Video::~Video() { delete dialog; }
 
@@ -705,35 +786,63 @@ std::pair<std::size_t, std::size_t> MainWindow::video_progress() const {
   return {video_->done.load(), video_->total.load()};
 }
 
-void MainWindow::set_autosave(const QString& file, int seconds) {
-  autosave_file_ = file;
-  autosave_timer_.start(seconds * 1000);
+void MainWindow::set_recovery(const QString& folder, int delay_ms) {
+  if (recovery_) recovery_->remove();
+  recovery_ = std::make_unique<Recovery>(folder);
+  autosave_timer_.setInterval(delay_ms);
 }
 
 void MainWindow::autosave_now() {
-  if (!doc_.modified() || autosave_file_.isEmpty() || doc_.scene().handholds.size() < 2) return;
+  autosave_timer_.stop();
+  if (!recovery_ || !doc_.modified() || !doc_.has_scene()) return;
   try {
-    QDir().mkpath(QFileInfo(autosave_file_).absolutePath());
-    save_scene(doc_.scene(), autosave_file_.toStdString());
+    recovery_->write(doc_.document(), doc_.file());
   } catch (const std::exception& e) {
-    statusBar()->showMessage(QString("autosave failed: ") + e.what());
+    message(QString("Autosave failed: ") + e.what(), MessageKind::Error);
   }
 }
 
 bool MainWindow::offer_recovery(bool ask) {
-  if (autosave_file_.isEmpty() || !QFileInfo::exists(autosave_file_)) return false;
-  if (ask && QMessageBox::question(this, "Recover", "brachiate did not close cleanly. Recover the unsaved edits?") !=
-                 QMessageBox::Yes)
-    return false;
+  if (!recovery_) return false;
+  const QString open = doc_.file();
+  // With a scene file open, only its own edits; untitled, the edits of any file.
+  const std::vector<Recovery::Orphan> found = recovery_->orphans(open);
+  if (found.empty()) return false;
+  const Recovery::Orphan& o = found.front();
+  const QString what = o.source.isEmpty() ? "an untitled scene" : QFileInfo(o.source).fileName();
+  if (ask && !qEnvironmentVariableIsSet("BRACHIATE_NO_DIALOGS")) {
+    QMessageBox box(QMessageBox::Question, "Recover unsaved edits",
+                    QString("brachiate did not close cleanly. Recover the unsaved edits to %1 (autosaved %2)?")
+                        .arg(what, o.written.toString("yyyy-MM-dd hh:mm:ss")),
+                    QMessageBox::NoButton, this);
+    QPushButton* yes = box.addButton("Recover", QMessageBox::AcceptRole);
+    QPushButton* discard = box.addButton("Discard", QMessageBox::DestructiveRole);
+    box.addButton("Not now", QMessageBox::RejectRole);
+    box.setDefaultButton(yes);
+    box.exec();
+    if (box.clickedButton() == discard) {
+      Recovery::discard(o);
+      message("Discarded the unsaved edits to " + what);
+      return false;
+    }
+    if (box.clickedButton() != yes) return false;  // kept for the next start
+  }
   try {
-    Scene s = load_scene(autosave_file_.toStdString());
-    doc_.set_scene(std::move(s));
-    // Recovered edits are unsaved work: mark the document modified.
+    SceneDocument d = load_scene_document(o.file.toStdString());
+    const QString source = QString::fromStdString(d.editor.unsaved_edits_of);
+    doc_.set_document(std::move(d), source);
+    // Recovered edits are unsaved work: the document is modified, and this window's own
+    // recovery file keeps them before the old one goes.
     doc_.undo_stack()->resetClean();
-    statusBar()->showMessage("Recovered the edits from " + autosave_file_);
+    update_title();
+    autosave_now();
+    Recovery::discard(o);
+    viewport_->select(-1);
+    set_time(0);
+    message("Recovered the unsaved edits to " + what + " (from " + o.file + ")");
     return true;
   } catch (const std::exception& e) {
-    show_error(e.what());
+    show_error(QString("Could not recover ") + o.file + ": " + e.what());
     return false;
   }
 }
@@ -754,7 +863,7 @@ void MainWindow::closeEvent(QCloseEvent* e) {
     return;
   }
   stop_video();
-  if (!autosave_file_.isEmpty()) QFile::remove(autosave_file_);  // a clean exit leaves nothing to recover
+  if (recovery_) recovery_->remove();  // a clean exit leaves nothing to recover
   e->accept();
 }
 

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "document.hpp"
+#include "messages_dock.hpp"
 
 class QTableWidget;
 class QDoubleSpinBox;
@@ -25,6 +26,7 @@ namespace brachiate::editor {
 class Viewport;
 class PythonConsole;
 class Plots;
+class Recovery;
 
 class MainWindow : public QMainWindow {
   Q_OBJECT
@@ -49,18 +51,26 @@ class MainWindow : public QMainWindow {
   bool export_file(const QString& file);
   void export_to(const QString& file);  // the same, throwing brachiate::Error instead of a message
   bool exporting_video() const { return video_ != nullptr; }
+  QString last_video_error() const { return last_video_error_; }  // of the last video finished
   void cancel_video();  // a cancelled video leaves no file
   QString wait_for_video();  // blocks until the video is written; its error, or empty
   void set_video_size(int width, int height) { video_size_ = {width, height}; }
   // Frames rendered so far and in all, of the video being exported.
   std::pair<std::size_t, std::size_t> video_progress() const;
-  // Recovery: the autosave file, written every `seconds` while there are unsaved edits.
-  void set_autosave(const QString& file, int seconds);
+  // Recovery (recovery.hpp): the unsaved document is autosaved `delay_ms` after each edit to
+  // this window's recovery file in `folder` (BRACHIATE_RECOVERY_DIR by default).
+  void set_recovery(const QString& folder, int delay_ms = 1000);
+  Recovery* recovery() { return recovery_.get(); }
   void autosave_now();
-  // Offers the recovery file left by a crashed session; `ask` false accepts without a dialog.
+  // Offers the newest recovery file left by an editor that did not close: of the open scene file
+  // when one is open, else of any. `ask` false recovers without a dialog. True when recovered.
   bool offer_recovery(bool ask = true);
   void set_time(double t);
   double time() const { return time_; }
+  // A status message: shown in the status bar (newest) and kept in full in the Messages dock.
+  void message(const QString& text, MessageKind kind = MessageKind::Info);
+  QString last_message() const { return last_message_; }
+  MessagesDock* messages() { return messages_; }
 
  signals:
   void video_finished(const QString& file, const QString& error);  // error empty: written
@@ -74,8 +84,10 @@ class MainWindow : public QMainWindow {
   void refresh();
   void refresh_selection(HandholdId id);
   void show_error(const QString& what);
+  void problem(const QString& text);
   bool maybe_save();
   void add_recent(const QString& file);
+  void update_title();
 
   Document doc_;
   Viewport* viewport_ = nullptr;
@@ -94,8 +106,12 @@ class MainWindow : public QMainWindow {
   std::vector<std::pair<QDoubleSpinBox*, double GibbonParams::*>> gibbon_boxes_;
   std::vector<std::pair<QDoubleSpinBox*, double PhysicsSettings::*>> physics_boxes_;
   QMenu* recent_menu_ = nullptr;
+  MessagesDock* messages_ = nullptr;
+  QLabel* status_ = nullptr;       // the newest message (a permanent widget: menus do not wipe it)
+  QLabel* plan_status_ = nullptr;  // the path's summary, or why there is none
+  QString last_message_, last_problem_;
   QTimer play_timer_, autosave_timer_;
-  QString autosave_file_;
+  std::unique_ptr<Recovery> recovery_;
   double time_ = 0.0;
   bool refreshing_ = false;
   // The MP4 export under way, if any.
@@ -109,6 +125,9 @@ class MainWindow : public QMainWindow {
   };
   std::unique_ptr<Video> video_;
   std::pair<int, int> video_size_{1280, 720};
+  QString last_video_error_;
+  // Off while Python code runs (its edits are one undo step; the artist's would mix in).
+  void set_editing_enabled(bool on);
   void start_video(const QString& file);
   void stop_video();
 };

@@ -238,7 +238,7 @@ bool Viewport::eventFilter(QObject* watched, QEvent* e) {
 
 bool Viewport::press(QMouseEvent* e) {
   if (e->button() != Qt::LeftButton || !renderer_) return false;
-  if (e->modifiers() & Qt::ControlModifier) {
+  if ((e->modifiers() & Qt::ControlModifier) && editable_) {
     // Ctrl-click adds a handhold at the depth of the selected one (or the scene's focal point).
     double f[3];
     renderer_->GetActiveCamera()->GetFocalPoint(f);
@@ -250,6 +250,7 @@ bool Viewport::press(QMouseEvent* e) {
   const HandholdId hit = pick(e->pos());
   if (hit < 0) return false;
   select(hit);
+  if (!editable_) return true;
   dragging_ = true;
   set_interactive(true);
   ++gesture_;

@@ -27,6 +27,9 @@ class Viewport : public QVTKOpenGLStereoWidget {
   void set_camera(view::Camera c);
   void set_reach_edges(bool on);
   void set_snap(double grid);  // 0: off
+  // Off: clicks select and the camera turns, but nothing is moved, added or deleted.
+  void set_editable(bool on) { editable_ = on; }
+  bool editable() const { return editable_; }
   // Translucent ghosts of the poses the key-based and the physics solver give for the current
   // moment of the swing: the one(s) the swing's blend is not already all of (weight 0 shows the
   // physics ghost, 1 the key-based one, between both). Only during `swings` when it is not empty
@@ -72,6 +75,7 @@ class Viewport : public QVTKOpenGLStereoWidget {
   double time_ = 0.0;
   HandholdId selected_ = -1;
   bool dragging_ = false;
+  bool editable_ = true;
   int gesture_ = 0;
 };
 
