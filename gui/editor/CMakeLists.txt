@@ -13,6 +13,12 @@ add_library(brachiate_editor_lib STATIC
   src/document.cpp
   src/viewport.cpp
   src/main_window.cpp
+  src/menus.cpp
+  src/export.cpp
+  src/swings_dock.cpp
+  src/handhold_dock.cpp
+  src/parameters_dock.cpp
+  src/timeline_dock.cpp
   src/python_console.cpp
   src/plots.cpp
   src/recovery.cpp

@@ -26,6 +26,16 @@
 
 #include "main_window.hpp"
 #include "startup.hpp"
+#include "swings_dock.hpp"
+#include "timeline_dock.hpp"
+#include "parameters_dock.hpp"
+#include <QComboBox>
+#include <QLabel>
+#include <QMenu>
+#include <QMenuBar>
+#include <QListWidget>
+#include <QAbstractButton>
+#include <QElapsedTimer>
 #include "interrupt.hpp"
 #include <QPushButton>
 #include "recovery.hpp"
@@ -175,7 +185,7 @@ class EditorTest : public QObject {
     const auto on_path = std::find(path.handholds.begin(), path.handholds.end(), id) - path.handholds.begin();
     QVERIFY(on_path > 0);
     QVERIFY(w.document()->previewed(static_cast<std::size_t>(on_path - 1)));
-    QVERIFY(w.swings_table()->item(static_cast<int>(on_path - 1), 6)->text().startsWith("preview"));
+    QVERIFY(w.swings_table()->item(static_cast<int>(on_path - 1), editor::SwingsDock::Status)->text().startsWith("preview"));
     QVERIFY(!w.document()->previewed(0));  // before the handhold: still the remembered blend
     const Animation key = w.document()->pure_animation(false);
     const std::size_t k = static_cast<std::size_t>(on_path - 1);
@@ -687,6 +697,321 @@ class EditorTest : public QObject {
     // Undone back to the saved state: nothing left to recover.
     first.action("undo")->trigger();
     QVERIFY(!QFileInfo::exists(first.recovery()->file()));
+  }
+
+  void the_whole_document_is_saved_and_opened_again() {
+    QTemporaryDir tmp;
+    const QString file = tmp.path() + "/tuned.json";
+    PlanSettings tuned;
+    CameraBookmark bookmark;
+    {
+      MainWindow w;
+      w.show();
+      QVERIFY(QTest::qWaitForWindowExposed(&w));
+      QVERIFY(w.open_file(kDefault));
+      w.document()->set_weights({1, 3}, 0.75);
+      w.document()->set_preset("vigorous");
+      PhysicsSettings p = w.document()->physics();
+      p.bias = 0.9;
+      w.document()->set_physics(p);
+      w.document()->set_fps(24);
+      w.action("camera_3")->trigger();
+      w.add_bookmark("side view");
+      QVERIFY(w.save_file(file));
+      QVERIFY(w.windowTitle().startsWith("tuned.json"));
+      QVERIFY(!w.isWindowModified());
+      QVERIFY(w.last_message().startsWith("Saved"));
+      tuned = w.document()->settings();
+      bookmark = w.document()->editor_settings().cameras.at(0);
+    }
+    MainWindow again;
+    again.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&again));
+    QVERIFY(again.open_file(file));
+    QVERIFY(again.document()->settings() == tuned);
+    QCOMPARE(again.document()->weight(3), 0.75);
+    QCOMPARE(again.document()->physics().bias, 0.9);
+    QCOMPARE(again.document()->fps(), 24.0);
+    QCOMPARE(again.document()->preset(), std::string("vigorous"));
+    QVERIFY(again.windowTitle().startsWith("tuned.json"));
+    // The bookmark is in View > Camera Bookmarks, and goes back to the saved view.
+    QAction* go = again.action("bookmark_0");
+    QVERIFY(go);
+    QCOMPARE(go->text(), QString("side view"));
+    go->trigger();
+    QVERIFY(glm::length(camera_position(again.viewport()) - bookmark.position) < 1e-9);
+    // The solver choice too: key-based everywhere, whatever the weights say.
+    again.document()->set_solver("keyframe");
+    QCOMPARE(again.document()->weight(3), 0.0);
+    QVERIFY(again.save_file(file));
+    QCOMPARE(load_scene_document(file.toStdString()).plan.solver, std::string("keyframe"));
+  }
+
+  void keys_go_to_the_view_after_a_field_and_after_a_menu() {
+    MainWindow w;
+    w.show();
+    w.activateWindow();
+    QVERIFY(QTest::qWaitForWindowActive(&w));
+    QVERIFY(w.open_file(kDefault));
+    auto* vp = w.viewport();
+    const HandholdId id = middle_of_path(w);
+    const std::size_t n = w.document()->scene().handholds.size();
+    QTest::mouseClick(vp->embeddedOpenGLWindow(), Qt::LeftButton, Qt::NoModifier, vp->screen_position(id));
+    QTRY_COMPARE(vp->selected(), id);
+    // Touch a field: it has the keys.
+    QDoubleSpinBox* x = w.coordinate(0);
+    QTest::mouseClick(x, Qt::LeftButton);
+    QTRY_VERIFY(x->hasFocus());
+    // A click in the view takes them back: Delete deletes the handhold, not a digit.
+    QTest::mouseClick(vp->embeddedOpenGLWindow(), Qt::LeftButton, Qt::NoModifier, vp->screen_position(id));
+    QTRY_VERIFY(vp->hasFocus());
+    QTest::keyClick(&w, Qt::Key_Delete);
+    QTRY_COMPARE(w.document()->scene().handholds.size(), n - 1);
+    // Esc out of a menu: a letter is the view's shortcut, not a menu's mnemonic.
+    QMenu* view_menu = nullptr;
+    for (QAction* a : w.menuBar()->actions())
+      if (a->text() == "&View") view_menu = a->menu();
+    QVERIFY(view_menu);
+    w.menuBar()->setActiveAction(view_menu->menuAction());
+    QTRY_VERIFY(QApplication::activePopupWidget());
+    QTest::keyClick(QApplication::activePopupWidget(), Qt::Key_Escape);
+    QTRY_VERIFY(!QApplication::activePopupWidget());
+    QTest::qWait(50);
+    QVERIFY(!w.action("reach_edges")->isChecked());
+    QTest::keyClick(QApplication::focusWidget() ? QApplication::focusWidget() : static_cast<QWidget*>(&w), Qt::Key_E);
+    QTRY_VERIFY(w.action("reach_edges")->isChecked());
+    QVERIFY(!QApplication::activePopupWidget());  // no Edit menu opened
+  }
+
+  void frame_selected_centres_the_view_on_the_handhold() {
+    MainWindow w;
+    w.show();
+    w.activateWindow();
+    QVERIFY(QTest::qWaitForWindowActive(&w));
+    QVERIFY(w.open_file(kDefault));
+    auto* vp = w.viewport();
+    const HandholdId id = middle_of_path(w);
+    vp->select(id);
+    vp->setFocus();
+    auto focal = [&] {
+      double f[3];
+      vp->renderWindow()->GetRenderers()->GetFirstRenderer()->GetActiveCamera()->GetFocalPoint(f);
+      return Vec3{f[0], f[1], f[2]};
+    };
+    const Vec3 p = w.document()->scene().handhold(id).position;
+    QVERIFY(glm::length(focal() - p) > 0.5);
+    QTest::keyClick(&w, Qt::Key_F);
+    QTRY_VERIFY(glm::length(focal() - p) < 1e-6);
+    // The handhold is in the middle of the view, and the view is a few reaches across.
+    const QPoint at = vp->screen_position(id);
+    QVERIFY(std::abs(at.x() - vp->width() / 2) <= 2 && std::abs(at.y() - vp->height() / 2) <= 2);
+    w.action("camera_1")->trigger();  // frame all
+    QVERIFY(glm::length(focal() - p) > 0.5);
+    QTest::keyClick(&w, Qt::Key_Period, Qt::KeypadModifier);  // numpad '.', as in Blender
+    QTRY_VERIFY(glm::length(focal() - p) < 1e-6);
+  }
+
+  void redo_answers_ctrl_y_and_ctrl_shift_z() {
+    MainWindow w;
+    w.show();
+    w.activateWindow();
+    QVERIFY(QTest::qWaitForWindowActive(&w));
+    QVERIFY(w.open_file(kDefault));
+    const HandholdId id = middle_of_path(w);
+    const Vec3 p = w.document()->scene().handhold(id).position;
+    w.document()->move_handhold(id, p + Vec3{0, 0, 0.3});
+    for (const QKeySequence& redo : {QKeySequence("Ctrl+Y"), QKeySequence("Ctrl+Shift+Z")}) {
+      QTest::keyClick(&w, Qt::Key_Z, Qt::ControlModifier);
+      QTRY_VERIFY(glm::length(w.document()->scene().handhold(id).position - p) < 1e-12);
+      QTest::keySequence(&w, redo);
+      QTRY_VERIFY(glm::length(w.document()->scene().handhold(id).position - p - Vec3{0, 0, 0.3}) < 1e-12);
+    }
+  }
+
+  void a_click_on_empty_space_deselects_but_a_camera_turn_does_not() {
+    MainWindow w;
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    QVERIFY(w.open_file(kDefault));
+    auto* vp = w.viewport();
+    const HandholdId id = middle_of_path(w);
+    vp->select(id);
+    const QPoint sky(vp->width() / 2, 12);
+    send_mouse(vp, QEvent::MouseButtonPress, sky, Qt::LeftButton, Qt::LeftButton);
+    for (int i = 1; i <= 4; ++i) send_mouse(vp, QEvent::MouseMove, sky + QPoint(15 * i, 3 * i), Qt::NoButton, Qt::LeftButton);
+    send_mouse(vp, QEvent::MouseButtonRelease, sky + QPoint(60, 12), Qt::LeftButton, Qt::NoButton);
+    QCOMPARE(vp->selected(), id);  // the camera turned; the selection stays
+    send_mouse(vp, QEvent::MouseButtonPress, sky, Qt::LeftButton, Qt::LeftButton);
+    send_mouse(vp, QEvent::MouseButtonRelease, sky, Qt::LeftButton, Qt::NoButton);
+    QCOMPARE(vp->selected(), HandholdId{-1});
+    QVERIFY(!w.coordinate(0)->isEnabled());
+  }
+
+  void messages_keep_every_diagnostic_in_full() {
+    MainWindow w;
+    w.resize(900, 700);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    QVERIFY(w.open_file(kDefault));
+    // The goal out of reach: the NoPath diagnostic, longer than the status bar.
+    const HandholdId goal = w.document()->scene().goal;
+    w.document()->move_handhold(goal, w.document()->scene().handhold(goal).position + Vec3{0, 0, 9});
+    QVERIFY(!w.document()->plan().ok());
+    const QString full = QString::fromStdString(w.document()->plan().no_path.message());
+    QCOMPARE(w.messages()->text(0), full);
+    // Hovering a menu item shows its status tip; the message is not lost.
+    QStatusTipEvent tip("Open a scene file (.json)");
+    QApplication::sendEvent(&w, &tip);
+    QCOMPARE(w.findChild<QLabel*>("status_message")->toolTip(), full);
+    // Newest first, and the earlier ones stay.
+    w.message("a later message");
+    QCOMPARE(w.messages()->text(0), QString("a later message"));
+    QCOMPARE(w.messages()->text(1), full);
+    // On screen, wrapped in the dock: the whole text is in the list's item.
+    QVERIFY(w.messages()->list()->item(1)->text().endsWith(full));
+  }
+
+  void playback_keeps_real_time_by_dropping_frames() {
+    MainWindow w;
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    QVERIFY(w.open_file(kDefault));
+    editor::TimelineDock* t = w.timeline_dock();
+    for (double speed : {1.0, 2.0}) {
+      t->speed()->setCurrentIndex(t->speed()->findData(speed));
+      w.set_time(0.0);
+      QElapsedTimer clock;
+      clock.start();
+      QTest::mouseClick(t->play_button(), Qt::LeftButton);
+      QVERIFY(t->playing());
+      QTest::qWait(1500);
+      const double wall = clock.nsecsElapsed() * 1e-9;
+      const double played = w.time();
+      QTest::mouseClick(t->play_button(), Qt::LeftButton);
+      QVERIFY(!t->playing());
+      // Within two frames of drawing and the event loop's slack of real time.
+      QVERIFY2(std::abs(played - wall * speed) < 0.25 * speed,
+               qPrintable(QString("%1 s played in %2 s of wall time at %3x").arg(played).arg(wall).arg(speed)));
+      QVERIFY(t->rate_label()->text().isEmpty());  // cleared when stopped
+    }
+    // While playing, the rate achieved is shown.
+    QTest::mouseClick(t->play_button(), Qt::LeftButton);
+    QTRY_VERIFY(t->rate_label()->text().startsWith("drawn "));
+    QVERIFY(t->achieved_fps() > 0);
+    QTest::mouseClick(t->play_button(), Qt::LeftButton);
+  }
+
+  void ctrl_click_adds_a_handhold_on_the_plane_shown_while_the_mouse_moves() {
+    MainWindow w;
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    QVERIFY(w.open_file(kDefault));
+    auto* vp = w.viewport();
+    QCOMPARE(vp->selected(), HandholdId{-1});
+    // Near a path handhold on screen, with nothing selected.
+    const HandholdId near = middle_of_path(w);
+    const QPoint at = vp->screen_position(near) + QPoint(25, -20);
+    send_mouse(vp, QEvent::MouseMove, at, Qt::NoButton, Qt::NoButton, Qt::ControlModifier);
+    QVERIFY(vp->add_preview());  // drawn while Ctrl is held and the mouse moves
+    const Vec3 shown = *vp->add_preview();
+    send_mouse(vp, QEvent::MouseButtonPress, at, Qt::LeftButton, Qt::LeftButton, Qt::ControlModifier);
+    send_mouse(vp, QEvent::MouseButtonRelease, at, Qt::LeftButton, Qt::NoButton, Qt::ControlModifier);
+    const HandholdId added = vp->selected();
+    QVERIFY(added >= 0 && added != near);
+    const Vec3 p = w.document()->scene().handhold(added).position;
+    QVERIFY(glm::length(p - shown) < 1e-9);  // where the preview showed it
+    // On the plane through the nearest path handhold, facing the camera.
+    double dir[3];
+    vp->renderWindow()->GetRenderers()->GetFirstRenderer()->GetActiveCamera()->GetDirectionOfProjection(dir);
+    const Vec3 n{dir[0], dir[1], dir[2]};
+    QVERIFY2(std::abs(glm::dot(p - w.document()->scene().handhold(near).position, n)) < 1e-6,
+             qPrintable(QString("%1 m off the plane").arg(glm::dot(p - w.document()->scene().handhold(near).position, n))));
+    const QPoint now = vp->screen_position(added);
+    QVERIFY(std::abs(now.x() - at.x()) <= 1 && std::abs(now.y() - at.y()) <= 1);
+    QVERIFY(!vp->add_preview());
+    // Without Ctrl the preview goes.
+    send_mouse(vp, QEvent::MouseMove, at + QPoint(5, 5), Qt::NoButton, Qt::NoButton, Qt::ControlModifier);
+    QVERIFY(vp->add_preview());
+    send_mouse(vp, QEvent::MouseMove, at + QPoint(9, 9), Qt::NoButton, Qt::NoButton);
+    QVERIFY(!vp->add_preview());
+  }
+
+  void every_control_has_a_tooltip_and_parameters_have_units() {
+    MainWindow w;
+    w.show();
+    QVERIFY(w.open_file(kDefault));
+    QStringList missing;
+    for (QWidget* c : w.findChildren<QWidget*>()) {
+      const bool control = qobject_cast<QAbstractSpinBox*>(c) || qobject_cast<QComboBox*>(c) || qobject_cast<QAbstractButton*>(c) ||
+                           qobject_cast<QSlider*>(c) || qobject_cast<QLineEdit*>(c);
+      if (!control || qobject_cast<QLineEdit*>(c->parentWidget()) || qobject_cast<QAbstractSpinBox*>(c->parentWidget())) continue;
+      if (c->inherits("QDockWidgetTitleButton") || c->inherits("QToolButton") || c->inherits("QTableCornerButton")) continue;  // Qt's own
+      if (c->toolTip().isEmpty()) missing << (c->objectName().isEmpty() ? c->metaObject()->className() : c->objectName());
+    }
+    QVERIFY2(missing.isEmpty(), qPrintable("no tooltip: " + missing.join(", ")));
+    const QStringList units = {"gibbon_arm_length:m", "gibbon_mass:kg", "physics_body_spring:1/s²", "physics_hand_damping:1/s",
+                               "physics_bias:g", "physics_arrival_speed:m/s"};
+    for (const QString& u : units) {
+      auto* b = w.findChild<QDoubleSpinBox*>(u.section(':', 0, 0));
+      QVERIFY(b);
+      QVERIFY2(b->suffix().trimmed() == u.section(':', 1) && b->toolTip().contains(u.section(':', 1)), qPrintable(u));
+    }
+  }
+
+  void help_shortcuts_lists_every_key_and_the_mouse() {
+    MainWindow w;
+    w.show();
+    w.action("shortcuts")->trigger();
+    QCOMPARE(w.shortcuts_shown(), static_cast<int>(editor::shortcut_table().size()));
+    QStringList keys;
+    for (const auto& [k, what] : editor::shortcut_table()) keys << k;
+    const QString all = keys.join(" | ");
+    for (const char* k : {"H", "E", "G", "F, numpad .", "Ctrl+Shift+Z, Ctrl+Y", "Delete", "Space", "Ctrl + left click",
+                          "Left drag empty space", "Right drag / wheel", "Ctrl+B"})
+      QVERIFY2(all.contains(k), k);
+    // Every shortcut of a menu action is in the table.
+    for (QAction* a : w.findChildren<QAction*>())
+      for (const QKeySequence& s : a->shortcuts()) {
+        const QString text = s.toString();
+        bool found = false;
+        for (const QString& k : keys) found = found || k.contains(text) || (text == "Ctrl+1" && k.contains("Ctrl+1 ..."));
+        if (QString("Ctrl+2 Ctrl+3 Ctrl+4 Ctrl+5 Ctrl+Shift+S Ctrl+N Ctrl+O Ctrl+S").split(' ').contains(text)) found = true;
+        if (text == "Del") found = all.contains("Delete");
+        if (text == "Esc") found = all.contains("Esc");
+        if (text == "F1") found = all.contains("F1");
+        if (text.endsWith(".")) found = all.contains("numpad .");
+        QVERIFY2(found, qPrintable(a->objectName() + ": " + text));
+      }
+  }
+
+  void the_smaller_things() {
+    MainWindow w;
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    // No document: nothing to edit, so no field is enabled (and no error dialogs).
+    QVERIFY(!w.parameters()->widget()->isEnabled());
+    QVERIFY(!w.coordinate(0)->isEnabled());
+    QVERIFY(w.windowTitle().startsWith("untitled"));
+    QVERIFY(w.open_file(kDefault));
+    QVERIFY(w.parameters()->widget()->isEnabled());
+    // Reach edges draw at once, not at the next edit.
+    const int builds = w.viewport()->reach_edge_builds();
+    w.action("reach_edges")->trigger();
+    QCOMPARE(w.viewport()->reach_edge_builds(), builds + 1);
+    // The Swings dock shows five rows at least.
+    QTableWidget* t = w.swings_table();
+    QVERIFY2(t->viewport()->height() >= 5 * t->rowHeight(0),
+             qPrintable(QString("%1 px for rows of %2 px").arg(t->viewport()->height()).arg(t->rowHeight(0))));
+    // The quality column waits for the core's report.
+    QCOMPARE(t->horizontalHeaderItem(editor::SwingsDock::Quality)->text(), QString("quality"));
+    // Setting the weight of the selected swings is a plain button (no dialog), undoable.
+    auto* dock = w.swings();
+    t->selectRow(2);
+    dock->weight_of_selected()->setValue(0.4);
+    QTest::mouseClick(dock->apply_weight(), Qt::LeftButton);
+    QCOMPARE(w.document()->weight(2), 0.4);
+    QCOMPARE(w.document()->weight(1), 0.0);
+    QVERIFY(!dock->apply_weight()->text().endsWith("..."));
   }
 
   void main_window_screenshot_matches_its_baseline() {

@@ -1,5 +1,7 @@
 #pragma once
-// The brachiate editor's main window: the viewport in the centre, docks around it.
+// The brachiate editor's main window: the viewport in the centre, docks around it (each dock is
+// its own class and file: swings_dock, handhold_dock, parameters_dock, timeline_dock,
+// messages_dock, python_console, plots). Menus are built in menus.cpp, exports in export.cpp.
 #include <QFutureWatcher>
 #include <QMainWindow>
 #include <QPointer>
@@ -16,9 +18,6 @@ class QTableWidget;
 class QDoubleSpinBox;
 class QSlider;
 class QLabel;
-class QComboBox;
-class QPushButton;
-class QCheckBox;
 class QMenu;
 
 namespace brachiate::editor {
@@ -27,6 +26,13 @@ class Viewport;
 class PythonConsole;
 class Plots;
 class Recovery;
+class SwingsDock;
+class HandholdDock;
+class ParametersDock;
+class TimelineDock;
+
+// Help > Shortcuts: every key and mouse action, in the guide's order.
+const std::vector<std::pair<QString, QString>>& shortcut_table();
 
 class MainWindow : public QMainWindow {
   Q_OBJECT
@@ -38,9 +44,12 @@ class MainWindow : public QMainWindow {
   Viewport* viewport() { return viewport_; }
   PythonConsole* console() { return console_; }
   Plots* plots() { return plots_; }
-  QTableWidget* swings_table() { return swings_; }
-  QDoubleSpinBox* coordinate(int axis) { return coord_[axis]; }
-  QSlider* timeline() { return time_slider_; }
+  SwingsDock* swings() { return swings_; }
+  QTableWidget* swings_table();
+  TimelineDock* timeline_dock() { return timeline_; }
+  ParametersDock* parameters() { return parameters_; }
+  QDoubleSpinBox* coordinate(int axis);
+  QSlider* timeline();
   QAction* action(const QString& name);  // by objectName, e.g. "undo", "export_gltf"
 
   bool open_file(const QString& file);  // false (and a message) when the file is refused
@@ -71,9 +80,18 @@ class MainWindow : public QMainWindow {
   void message(const QString& text, MessageKind kind = MessageKind::Info);
   QString last_message() const { return last_message_; }
   MessagesDock* messages() { return messages_; }
+  void show_error(const QString& what);  // a message, and a dialog unless BRACHIATE_NO_DIALOGS
+  // Off while Python code runs (its edits are one undo step; the artist's would mix in).
+  bool editing_enabled() const { return editing_enabled_; }
+  // Samples a forest off the GUI thread (File > Generate Handholds); generated() tells the end.
+  void generate(const SamplingParams& p);
+  void run_script(const QString& file);  // in the console, in the background
+  void add_bookmark(const QString& name);  // the current view, undoable
+  int shortcuts_shown() const { return shortcuts_shown_; }  // rows of the last Help > Shortcuts
 
  signals:
   void video_finished(const QString& file, const QString& error);  // error empty: written
+  void generated();
 
  protected:
   void closeEvent(QCloseEvent* e) override;
@@ -82,38 +100,33 @@ class MainWindow : public QMainWindow {
   void build_menus();
   void build_docks();
   void refresh();
-  void refresh_selection(HandholdId id);
-  void show_error(const QString& what);
+  void update_title();
   void problem(const QString& text);
   bool maybe_save();
   void add_recent(const QString& file);
-  void update_title();
+  void fill_bookmarks();
+  void generate_dialog();
+  void set_editing_enabled(bool on);
 
   Document doc_;
   Viewport* viewport_ = nullptr;
   PythonConsole* console_ = nullptr;
   Plots* plots_ = nullptr;
-  QTableWidget* swings_ = nullptr;
-  QDoubleSpinBox* coord_[3] = {nullptr, nullptr, nullptr};
-  QLabel* hold_label_ = nullptr;
-  QSlider* time_slider_ = nullptr;
-  QLabel* time_label_ = nullptr;
-  QPushButton* play_ = nullptr;
-  QCheckBox* loop_ = nullptr;
-  QComboBox* speed_ = nullptr;
-  QComboBox* fps_box_ = nullptr;
-  QComboBox* preset_box_ = nullptr;
-  std::vector<std::pair<QDoubleSpinBox*, double GibbonParams::*>> gibbon_boxes_;
-  std::vector<std::pair<QDoubleSpinBox*, double PhysicsSettings::*>> physics_boxes_;
-  QMenu* recent_menu_ = nullptr;
+  SwingsDock* swings_ = nullptr;
+  HandholdDock* handhold_ = nullptr;
+  ParametersDock* parameters_ = nullptr;
+  TimelineDock* timeline_ = nullptr;
   MessagesDock* messages_ = nullptr;
+  QMenu* recent_menu_ = nullptr;
+  QMenu* bookmarks_menu_ = nullptr;
   QLabel* status_ = nullptr;       // the newest message (a permanent widget: menus do not wipe it)
   QLabel* plan_status_ = nullptr;  // the path's summary, or why there is none
   QString last_message_, last_problem_;
-  QTimer play_timer_, autosave_timer_;
+  QTimer autosave_timer_;
   std::unique_ptr<Recovery> recovery_;
   double time_ = 0.0;
-  bool refreshing_ = false;
+  bool editing_enabled_ = true;
+  int shortcuts_shown_ = 0;
   // The MP4 export under way, if any.
   struct Video {
     std::atomic<std::size_t> done{0}, total{0};
@@ -126,8 +139,6 @@ class MainWindow : public QMainWindow {
   std::unique_ptr<Video> video_;
   std::pair<int, int> video_size_{1280, 720};
   QString last_video_error_;
-  // Off while Python code runs (its edits are one undo step; the artist's would mix in).
-  void set_editing_enabled(bool on);
   void start_video(const QString& file);
   void stop_video();
 };

@@ -1,6 +1,15 @@
 #include "viewport.hpp"
 
+#include <QApplication>
+#include <QKeyEvent>
+#include <QLineEdit>
 #include <QMouseEvent>
+#include <QPlainTextEdit>
+#include <vtkActor.h>
+#include <vtkPlaneSource.h>
+#include <vtkPolyDataMapper.h>
+#include <vtkProperty.h>
+#include <vtkSphereSource.h>
 #include <brachiate/view_vtk.hpp>
 #include <vtkCamera.h>
 #include <vtkGenericOpenGLRenderWindow.h>
@@ -23,6 +32,27 @@ Viewport::Viewport(Document* doc, QWidget* parent) : QVTKOpenGLStereoWidget(pare
   // Ctrl+Z, Space ...) keep working after a click in the view.
   embeddedOpenGLWindow()->setFlag(Qt::WindowDoesNotAcceptFocus, true);
   still_samples_ = window->GetMultiSamples();
+  // The container takes the keyboard focus on a click (and when the mouse comes over it), so
+  // Delete, F and the other keys act on the view rather than on a field touched before.
+  setFocusPolicy(Qt::StrongFocus);
+  plane_ = vtkSmartPointer<vtkPlaneSource>::New();
+  marker_ = vtkSmartPointer<vtkSphereSource>::New();
+  marker_->SetThetaResolution(16);
+  marker_->SetPhiResolution(12);
+  auto actor = [](vtkPolyDataAlgorithm* src, double r, double g, double b, double opacity) {
+    vtkNew<vtkPolyDataMapper> m;
+    m->SetInputConnection(src->GetOutputPort());
+    auto a = vtkSmartPointer<vtkActor>::New();
+    a->SetMapper(m);
+    a->GetProperty()->SetColor(r, g, b);
+    a->GetProperty()->SetOpacity(opacity);
+    a->GetProperty()->LightingOff();
+    a->PickableOff();
+    a->VisibilityOff();
+    return a;
+  };
+  plane_actor_ = actor(plane_, 0.35, 0.6, 0.95, 0.18);
+  marker_actor_ = actor(marker_, 0.35, 0.75, 1.0, 0.9);
   connect(doc_, &Document::changed, this, [this] { rebuild(); });
   rebuild();
 }
@@ -31,7 +61,7 @@ Viewport::~Viewport() = default;
 
 void Viewport::rebuild() {
   // A moved handhold only updates the view in place; anything else builds it anew.
-  if (view_ && renderer_) {
+  if (view_ && renderer_ && !force_rebuild_) {
     std::optional<Path> path;
     if (doc_->plan().ok()) path = doc_->plan().path;
     const Scene& s = doc_->scene();
@@ -54,10 +84,12 @@ void Viewport::rebuild() {
   renderer_ = nullptr;
   view_.reset();
   const Scene& s = doc_->scene();
+  force_rebuild_ = false;
   if (s.index_of(s.start) < 0) {
     renderWindow()->Render();
     return;
   }
+  if (reach_edges_) ++edge_builds_;
   view::ViewOptions o;
   o.own_window = false;
   o.reach_edges = reach_edges_;
@@ -76,7 +108,16 @@ void Viewport::rebuild() {
   view_->set_selection(selected_);
   if (!doc_->plan().ok() && s.index_of(doc_->plan().no_path.closest_reachable) >= 0)
     view_->set_gap(std::make_pair(s.handhold(doc_->plan().no_path.closest_reachable).position, s.handhold(s.goal).position));
+  attach_overlays();
+  // Drawn now: a new scene (opened, recovered) shows before any other event asks for a frame.
+  if (isVisible()) renderWindow()->Render();
   update();
+}
+
+void Viewport::attach_overlays() {
+  if (!renderer_) return;
+  if (!renderer_->HasViewProp(plane_actor_)) renderer_->AddActor(plane_actor_);
+  if (!renderer_->HasViewProp(marker_actor_)) renderer_->AddActor(marker_actor_);
 }
 
 void Viewport::set_interactive(bool on) {
@@ -164,7 +205,128 @@ void Viewport::pose_ghost() {
 
 void Viewport::set_reach_edges(bool on) {
   reach_edges_ = on;
+  force_rebuild_ = true;  // the edges are built with the view: drawn now, not at the next edit
   rebuild();
+  renderWindow()->Render();
+}
+
+void Viewport::frame_selected() {
+  if (!renderer_) return;
+  const Scene& s = doc_->scene();
+  double b[6] = {1e300, -1e300, 1e300, -1e300, 1e300, -1e300};
+  auto grow = [&b](const Vec3& p, double r) {
+    for (int k = 0; k < 3; ++k) {
+      b[2 * k] = std::min(b[2 * k], p[k] - r);
+      b[2 * k + 1] = std::max(b[2 * k + 1], p[k] + r);
+    }
+  };
+  const double reach = s.gibbon.arm_length;
+  QString what;
+  if (s.index_of(selected_) >= 0) {
+    grow(s.handhold(selected_).position, 2.0 * reach);  // the hold and the swings around it
+    what = QString("handhold %1").arg(selected_);
+  } else if (doc_->plan().ok()) {
+    for (HandholdId id : doc_->plan().path->handholds) grow(s.handhold(id).position, reach);
+    what = "the path";
+  } else {
+    for (const Handhold& h : s.handholds) grow(h.position, 0.0);
+    what = "all handholds";
+  }
+  if (b[0] > b[1]) return;
+  renderer_->ResetCamera(b);
+  renderWindow()->Render();
+  update();
+  emit message("Framed " + what);
+}
+
+CameraBookmark Viewport::camera_bookmark() {
+  CameraBookmark b;
+  if (!renderer_) return b;
+  vtkCamera* c = renderer_->GetActiveCamera();
+  double v[3];
+  c->GetPosition(v);
+  b.position = {v[0], v[1], v[2]};
+  c->GetFocalPoint(v);
+  b.focal_point = {v[0], v[1], v[2]};
+  c->GetViewUp(v);
+  b.view_up = {v[0], v[1], v[2]};
+  b.view_angle = c->GetViewAngle();
+  return b;
+}
+
+void Viewport::set_camera_bookmark(const CameraBookmark& b) {
+  if (!renderer_) return;
+  vtkCamera* c = renderer_->GetActiveCamera();
+  c->SetPosition(b.position.x, b.position.y, b.position.z);
+  c->SetFocalPoint(b.focal_point.x, b.focal_point.y, b.focal_point.z);
+  c->SetViewUp(b.view_up.x, b.view_up.y, b.view_up.z);
+  c->SetViewAngle(b.view_angle);
+  renderer_->ResetCameraClippingRange();
+  renderWindow()->Render();
+  update();
+}
+
+std::optional<Vec3> Viewport::add_point(const QPoint& p) {
+  if (!renderer_) return std::nullopt;
+  const Scene& s = doc_->scene();
+  Vec3 anchor;
+  if (s.index_of(selected_) >= 0) {
+    anchor = s.handhold(selected_).position;
+  } else if (doc_->plan().ok()) {
+    double best = 1e300;
+    for (HandholdId id : doc_->plan().path->handholds) {
+      const QPoint q = screen_position(id);
+      const double d = std::hypot(q.x() - p.x(), q.y() - p.y());
+      if (d < best) best = d, anchor = s.handhold(id).position;
+    }
+  } else {
+    double f[3];
+    renderer_->GetActiveCamera()->GetFocalPoint(f);
+    anchor = {f[0], f[1], f[2]};
+  }
+  // A constant display depth is a plane facing the camera: the one through the anchor.
+  const Vec3 at = world_at(p, anchor);
+  show_add_preview(at, anchor);
+  return at;
+}
+
+void Viewport::show_add_preview(const std::optional<Vec3>& at, const Vec3& anchor) {
+  preview_ = at;
+  if (!at) {
+    if (plane_actor_->GetVisibility()) {
+      plane_actor_->VisibilityOff();
+      marker_actor_->VisibilityOff();
+      renderWindow()->Render();
+      update();
+    }
+    return;
+  }
+  attach_overlays();
+  // A square of four reaches around the anchor, in the plane facing the camera.
+  double dir[3], up[3];
+  vtkCamera* c = renderer_->GetActiveCamera();
+  c->GetDirectionOfProjection(dir);
+  c->GetViewUp(up);
+  const Vec3 n{dir[0], dir[1], dir[2]};
+  Vec3 u{up[0], up[1], up[2]};
+  u = glm::normalize(u - glm::dot(u, n) * n);
+  const Vec3 r = glm::normalize(glm::cross(n, u));
+  const double half = 2.0 * doc_->scene().gibbon.arm_length;
+  const Vec3 o = anchor - half * r - half * u, p1 = anchor + half * r - half * u, p2 = anchor - half * r + half * u;
+  plane_->SetOrigin(o.x, o.y, o.z);
+  plane_->SetPoint1(p1.x, p1.y, p1.z);
+  plane_->SetPoint2(p2.x, p2.y, p2.z);
+  marker_->SetCenter(at->x, at->y, at->z);
+  marker_->SetRadius(0.06);
+  plane_actor_->VisibilityOn();
+  marker_actor_->VisibilityOn();
+  renderWindow()->Render();
+  update();
+}
+
+void Viewport::keyReleaseEvent(QKeyEvent* e) {
+  if (e->key() == Qt::Key_Control) show_add_preview(std::nullopt, {});
+  QVTKOpenGLStereoWidget::keyReleaseEvent(e);
 }
 
 int Viewport::multisamples() { return renderWindow()->GetMultiSamples(); }
@@ -230,6 +392,13 @@ bool Viewport::eventFilter(QObject* watched, QEvent* e) {
       case QEvent::MouseMove: return move(static_cast<QMouseEvent*>(e));
       case QEvent::MouseButtonRelease: return release(static_cast<QMouseEvent*>(e));
       case QEvent::MouseButtonDblClick: return dragging_;
+      case QEvent::Enter: {
+        // Keys go to the view under the mouse, except while text is being typed elsewhere.
+        QWidget* f = QApplication::focusWidget();
+        if (!qobject_cast<QLineEdit*>(f) && !qobject_cast<QPlainTextEdit*>(f)) setFocus(Qt::MouseFocusReason);
+        break;
+      }
+      case QEvent::Leave: show_add_preview(std::nullopt, {}); break;
       default: break;
     }
   }
@@ -237,18 +406,29 @@ bool Viewport::eventFilter(QObject* watched, QEvent* e) {
 }
 
 bool Viewport::press(QMouseEvent* e) {
+  setFocus(Qt::MouseFocusReason);  // a click in the view takes the keys from any field
+  empty_press_.reset();
   if (e->button() != Qt::LeftButton || !renderer_) return false;
   if ((e->modifiers() & Qt::ControlModifier) && editable_) {
-    // Ctrl-click adds a handhold at the depth of the selected one (or the scene's focal point).
-    double f[3];
-    renderer_->GetActiveCamera()->GetFocalPoint(f);
-    Vec3 depth{f[0], f[1], f[2]};
-    if (doc_->scene().index_of(selected_) >= 0) depth = doc_->scene().handhold(selected_).position;
-    select(doc_->add_handhold(world_at(e->pos(), depth)));
+    // Ctrl+click adds a handhold where the preview shows it: on the plane facing the camera
+    // through the selected (or nearest path) handhold.
+    if (const std::optional<Vec3> at = add_point(e->pos())) {
+      try {
+        const HandholdId id = doc_->add_handhold(*at);
+        show_add_preview(std::nullopt, {});
+        select(id);
+        emit message(QString("Added handhold %1 at (%2, %3, %4) m").arg(id).arg(at->x, 0, 'f', 2).arg(at->y, 0, 'f', 2).arg(at->z, 0, 'f', 2));
+      } catch (const std::exception& ex) {
+        emit message(ex.what());
+      }
+    }
     return true;
   }
   const HandholdId hit = pick(e->pos());
-  if (hit < 0) return false;
+  if (hit < 0) {
+    empty_press_ = e->pos();
+    return false;  // the camera turns
+  }
   select(hit);
   if (!editable_) return true;
   dragging_ = true;
@@ -258,7 +438,11 @@ bool Viewport::press(QMouseEvent* e) {
 }
 
 bool Viewport::move(QMouseEvent* e) {
-  if (!dragging_) return false;
+  if (!dragging_) {
+    if ((e->modifiers() & Qt::ControlModifier) && editable_ && !(e->buttons() & Qt::LeftButton)) add_point(e->pos());
+    else if (preview_) show_add_preview(std::nullopt, {});
+    return false;
+  }
   if (doc_->scene().index_of(selected_) >= 0) {
     const Vec3 now = doc_->scene().handhold(selected_).position;
     Vec3 to = world_at(e->pos(), now);
@@ -268,7 +452,14 @@ bool Viewport::move(QMouseEvent* e) {
   return true;
 }
 
-bool Viewport::release(QMouseEvent*) {
+bool Viewport::release(QMouseEvent* e) {
+  if (empty_press_) {
+    // A click on empty space (not a camera turn) deselects, as in Blender, Maya and ParaView.
+    const QPoint d = e->pos() - *empty_press_;
+    if (e->button() == Qt::LeftButton && d.manhattanLength() <= 3 && selected_ >= 0) select(-1);
+    empty_press_.reset();
+    return false;
+  }
   if (!dragging_) return false;
   dragging_ = false;
   set_interactive(false);

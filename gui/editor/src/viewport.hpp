@@ -3,10 +3,16 @@
 #include <QVTKOpenGLStereoWidget.h>
 #include <brachiate/view.hpp>
 
+#include <brachiate/scene_document.hpp>
 #include <memory>
+#include <optional>
+#include <vtkSmartPointer.h>
 
 class vtkGenericOpenGLRenderWindow;
 class vtkRenderer;
+class vtkActor;
+class vtkPlaneSource;
+class vtkSphereSource;
 
 namespace brachiate::editor {
 
@@ -25,6 +31,11 @@ class Viewport : public QVTKOpenGLStereoWidget {
 
   void set_time(double t);
   void set_camera(view::Camera c);
+  // Centres the view on the selected handhold, a few reaches across (on the path when none is
+  // selected), keeping the viewing direction.
+  void frame_selected();
+  CameraBookmark camera_bookmark();  // the camera now (no name)
+  void set_camera_bookmark(const CameraBookmark& b);
   void set_reach_edges(bool on);
   void set_snap(double grid);  // 0: off
   // Off: clicks select and the camera turns, but nothing is moved, added or deleted.
@@ -45,12 +56,21 @@ class Viewport : public QVTKOpenGLStereoWidget {
   HandholdId pick(const QPoint& p, double radius_px = 12.0);
   // Multisamples of the window now: 0 while a handhold is dragged, the still quality otherwise.
   int multisamples();
+  // Where a Ctrl+click at `p` adds a handhold: on the plane facing the camera through the
+  // selected handhold, else through the path handhold nearest the cursor on screen.
+  std::optional<Vec3> add_point(const QPoint& p);
+  // The Ctrl+click preview (the plane and the new hold, drawn while the mouse moves with Ctrl
+  // held): where it is, or nothing when hidden.
+  std::optional<Vec3> add_preview() const { return preview_; }
+  int reach_edge_builds() const { return edge_builds_; }  // full rebuilds with reach edges on
 
  signals:
   void selection_changed(HandholdId id);
+  void message(const QString& text);
 
  protected:
   bool eventFilter(QObject* watched, QEvent* e) override;
+  void keyReleaseEvent(QKeyEvent* e) override;
 
  private:
   // Each returns whether the editor took the event (else VTK's camera interactor gets it).
@@ -75,6 +95,16 @@ class Viewport : public QVTKOpenGLStereoWidget {
   double time_ = 0.0;
   HandholdId selected_ = -1;
   bool dragging_ = false;
+  // A press on empty space: deselects on release unless the mouse moved (a camera turn).
+  std::optional<QPoint> empty_press_;
+  bool force_rebuild_ = false;
+  int edge_builds_ = 0;
+  void show_add_preview(const std::optional<Vec3>& at, const Vec3& anchor);
+  void attach_overlays();
+  std::optional<Vec3> preview_;
+  vtkSmartPointer<vtkPlaneSource> plane_;
+  vtkSmartPointer<vtkSphereSource> marker_;
+  vtkSmartPointer<vtkActor> plane_actor_, marker_actor_;
   bool editable_ = true;
   int gesture_ = 0;
 };
