@@ -1,4 +1,6 @@
-// Editor responsiveness: dragging one handhold of a 1,000-handhold scene with a 30-swing path.
+// Editor responsiveness: dragging one handhold of a sampled forest with a 30-odd-swing path, at
+// about 840 and at about 10,000 handholds in the same run (the larger forest is the same strip,
+// twelve times as wide, so the path is as long and the difference is the scene's size).
 // The drag is driven with real mouse events on the viewport (press on the handhold, moves,
 // release), so it measures what an artist gets: each move re-plans, re-animates and redraws,
 // with the viewport in its interactive mode. The target is one 60 Hz frame (16.7 ms). The peer
@@ -44,18 +46,15 @@ void send_mouse(editor::Viewport* vp, QEvent::Type type, QPoint p, Qt::MouseButt
   QApplication::sendEvent(vp->embeddedOpenGLWindow(), &e);
 }
 
-}  // namespace
 
-int main(int argc, char** argv) {
-  QSurfaceFormat::setDefaultFormat(QVTKOpenGLStereoWidget::defaultFormat());
-  qputenv("BRACHIATE_NO_DIALOGS", "1");
-  QApplication app(argc, argv);
-  SamplingParams p;
-  p.box = {{0, 0, 3}, {40, 6, 6}};
-  p.cell_size = 0.9;
-  p.empty_probability = 0.1;
-  p.seed = 5;
-  const RegenerateResult r = sample_until_path(p, {}, 20);
+struct Result {
+  std::size_t holds = 0, swings = 0;
+  Stats key_drag, key_still, key_doc, render_still, render_live, repaint, blend_drag, blend_still, blend_doc;
+  double key_release = 0, blend_release = 0;
+  int vw = 0, vh = 0;
+};
+
+Result run(const RegenerateResult& r) {
   editor::MainWindow w;
   w.resize(1280, 800);
   w.show();
@@ -171,36 +170,82 @@ int main(int argc, char** argv) {
   const Stats blend_still = edits(30);
   const Stats blend_doc = document_only(30);
 
-  const std::size_t holds = w.document()->scene().handholds.size();
-  const std::size_t swings = w.document()->animation().swings.size();
-  const int vw = vp->renderWindow()->GetSize()[0], vh = vp->renderWindow()->GetSize()[1];
+  Result out;
+  out.holds = w.document()->scene().handholds.size();
+  out.swings = w.document()->animation().swings.size();
+  out.vw = vp->renderWindow()->GetSize()[0];
+  out.vh = vp->renderWindow()->GetSize()[1];
+  out.key_drag = key_drag;
+  out.key_still = key_still;
+  out.key_doc = key_doc;
+  out.render_still = render_still;
+  out.render_live = render_live;
+  out.repaint = repaint;
+  out.blend_drag = blend_drag;
+  out.blend_still = blend_still;
+  out.blend_doc = blend_doc;
+  out.key_release = key_release;
+  out.blend_release = blend_release;
+  return out;
+}
+
+RegenerateResult forest(double width) {
+  SamplingParams p;
+  p.box = {{0, 0, 3}, {40, width, 6}};
+  p.cell_size = 0.9;
+  p.empty_probability = 0.1;
+  p.seed = 5;
+  return sample_until_path(p, {}, 20);
+}
+
+void print(const Result& a) {
   std::printf("Editor drag step, %zu handholds, %zu-swing path, 1280x800 window, %dx%d viewport "
-              "(Mesa software rendering); medians (p90)\n", holds, swings, vw, vh);
+              "(Mesa software rendering); medians (p90)\n", a.holds, a.swings, a.vw, a.vh);
   std::printf("  %-52s %16s %22s %7s\n", "what", "ms", "peer: outside a drag", "ratio");
-  auto row = [](const char* what, Stats a, Stats b) {
-    std::printf("  %-52s %7.2f (%6.2f) %12.2f (%6.2f) %6.2fx\n", what, a.median, a.p90, b.median, b.p90, b.median / a.median);
+  auto row = [](const char* what, Stats x, Stats y) {
+    std::printf("  %-52s %7.2f (%6.2f) %12.2f (%6.2f) %6.2fx\n", what, x.median, x.p90, y.median, y.p90, y.median / x.median);
   };
-  auto part = [](const char* what, Stats a) { std::printf("  %-52s %7.2f (%6.2f) %22s %7s\n", what, a.median, a.p90, "-", "-"); };
-  row("drag step, key-based (plan+animate+redraw+repaint)", key_drag, key_still);
-  part("  of which the document (re-plan + re-animate)", key_doc);
-  row("  one viewport render, interactive vs still quality", render_live, render_still);
-  part("  one repaint (blit + Qt composition)", repaint);
-  part("  release (full quality redraw)", Stats{key_release, key_release});
-  row("drag step, 0.5 physics blend on every swing (preview)", blend_drag, blend_still);
-  part("  of which the document, outside a drag (physics)", blend_doc);
-  part("  release (solves the previewed physics, redraws)", Stats{blend_release, blend_release});
-  std::printf("  60 Hz budget: 16.67 ms; key-based drag step %.2fx of budget\n", 16.67 / key_drag.median);
+  auto part = [](const char* what, Stats x) { std::printf("  %-52s %7.2f (%6.2f) %22s %7s\n", what, x.median, x.p90, "-", "-"); };
+  row("drag step, key-based (plan+animate+redraw+repaint)", a.key_drag, a.key_still);
+  part("  of which the document (re-plan + re-animate)", a.key_doc);
+  row("  one viewport render, interactive vs still quality", a.render_live, a.render_still);
+  part("  one repaint (blit + Qt composition)", a.repaint);
+  part("  release (full quality redraw)", Stats{a.key_release, a.key_release});
+  row("drag step, 0.5 physics blend on every swing (preview)", a.blend_drag, a.blend_still);
+  part("  of which the document, outside a drag (physics)", a.blend_doc);
+  part("  release (solves the previewed physics, redraws)", Stats{a.blend_release, a.blend_release});
+  std::printf("  60 Hz budget: 16.67 ms; key-based drag step %.2fx of budget\n", 16.67 / a.key_drag.median);
+}
+
+QString json(const Result& a) {
+  return QString("{\"handholds\": %1, \"swings\": %2, \"drag_ms_keyframe\": %3, "
+                 "\"drag_p90_ms_keyframe\": %4, \"still_edit_ms_keyframe\": %5, \"document_ms_keyframe\": %6, "
+                 "\"render_ms_interactive\": %7, \"render_ms_still\": %8, \"repaint_ms\": %9, "
+                 "\"drag_ms_blend\": %10, \"still_edit_ms_blend\": %11, \"document_ms_blend\": %12, \"release_ms_keyframe\": %13, "
+                 "\"release_ms_blend\": %14}")
+      .arg(a.holds).arg(a.swings).arg(a.key_drag.median).arg(a.key_drag.p90).arg(a.key_still.median).arg(a.key_doc.median)
+      .arg(a.render_live.median).arg(a.render_still.median).arg(a.repaint.median)
+      .arg(a.blend_drag.median).arg(a.blend_still.median).arg(a.blend_doc.median).arg(a.key_release).arg(a.blend_release);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  QSurfaceFormat::setDefaultFormat(QVTKOpenGLStereoWidget::defaultFormat());
+  qputenv("BRACHIATE_NO_DIALOGS", "1");
+  QApplication app(argc, argv);
+  const Result small = run(forest(6.0));
+  const Result large = run(forest(76.0));
+  print(small);
+  print(large);
+  const double ratio = large.key_drag.median / small.key_drag.median;
+  std::printf("Drag step at %zu vs %zu handholds: %.2f vs %.2f ms key-based (%.2fx; target within 1.5x), "
+              "%.2f vs %.2f ms blended (%.2fx)\n",
+              large.holds, small.holds, large.key_drag.median, small.key_drag.median, ratio, large.blend_drag.median,
+              small.blend_drag.median, large.blend_drag.median / small.blend_drag.median);
   QFile f(QString(BRACHIATE_SOURCE_DIR) + "/bench/results/editor_drag.json");
-  if (f.open(QIODevice::WriteOnly)) {
-    f.write(QString("{\"benchmark\": \"editor_drag\", \"handholds\": %1, \"swings\": %2, \"drag_ms_keyframe\": %3, "
-                    "\"drag_p90_ms_keyframe\": %4, \"still_edit_ms_keyframe\": %5, \"document_ms_keyframe\": %6, "
-                    "\"render_ms_interactive\": %7, \"render_ms_still\": %8, \"repaint_ms\": %9, "
-                    "\"drag_ms_blend\": %10, \"still_edit_ms_blend\": %11, \"document_ms_blend\": %12, \"release_ms_keyframe\": %13, "
-                    "\"release_ms_blend\": %14, \"budget_ms\": 16.67}\n")
-                .arg(holds).arg(swings).arg(key_drag.median).arg(key_drag.p90).arg(key_still.median).arg(key_doc.median)
-                .arg(render_live.median).arg(render_still.median).arg(repaint.median)
-                .arg(blend_drag.median).arg(blend_still.median).arg(blend_doc.median).arg(key_release).arg(blend_release)
-                .toUtf8());
-  }
+  if (f.open(QIODevice::WriteOnly))
+    f.write(("{\"benchmark\": \"editor_drag\", \"budget_ms\": 16.67, \"small\": " + json(small) + ", \"large\": " +
+             json(large) + QString(", \"large_over_small_keyframe\": %1}\n").arg(ratio)).toUtf8());
   return 0;
 }

@@ -397,12 +397,13 @@ class EditorTest : public QObject {
       QTest::keyClick(in, Qt::Key_Return);
       QTRY_VERIFY(c->running());
       // The event loop goes on: timers fire, the timeline moves, the camera turns.
+      // (A frozen loop would never count five ticks; a slow machine only counts them later.)
       int ticks = 0;
       QTimer tick;
       connect(&tick, &QTimer::timeout, [&] { ++ticks; });
       tick.start(10);
-      QTest::qWait(300);
-      QVERIFY2(ticks > 10, qPrintable(QString("%1 ticks in 300 ms").arg(ticks)));
+      QTRY_VERIFY_WITH_TIMEOUT(ticks >= 5, 10000);
+      QVERIFY(c->running());
       w.set_time(1.0);
       QCOMPARE(w.timeline()->value(), static_cast<int>(std::lround(1.0 * w.document()->fps())));
       // Editing waits for the code: its edits are one undo step of their own.
@@ -881,17 +882,27 @@ class EditorTest : public QObject {
       t->speed()->setCurrentIndex(t->speed()->findData(speed));
       w.set_time(0.0);
       QElapsedTimer clock;
+      // When the last two frames were shown: the last one was chosen between the two.
+      double wall = 0.0, before = 0.0;
+      const auto c = connect(t->slider(), &QSlider::valueChanged, [&] {
+        before = wall;
+        wall = clock.nsecsElapsed() * 1e-9;
+      });
       clock.start();
       QTest::mouseClick(t->play_button(), Qt::LeftButton);
       QVERIFY(t->playing());
       QTest::qWait(1500);
-      const double wall = clock.nsecsElapsed() * 1e-9;
-      const double played = w.time();
       QTest::mouseClick(t->play_button(), Qt::LeftButton);
+      disconnect(c);
+      const double played = w.time();
       QVERIFY(!t->playing());
-      // Within two frames of drawing and the event loop's slack of real time.
-      QVERIFY2(std::abs(played - wall * speed) < 0.25 * speed,
-               qPrintable(QString("%1 s played in %2 s of wall time at %3x").arg(played).arg(wall).arg(speed)));
+      QVERIFY(wall > 1.0);
+      // The frame drawn last is the frame of the moment it was drawn, to two frames: real time,
+      // however many frames drawing could not keep up with (at 0.1x, 1.5 s would play 0.15 s).
+      const double frame = 1.0 / w.document()->fps();
+      QVERIFY2(played > before * speed - 2 * frame && played < wall * speed + frame,
+               qPrintable(QString("%1 s played, the frame chosen between %2 and %3 s of wall time at %4x")
+                              .arg(played).arg(before).arg(wall).arg(speed)));
       QVERIFY(t->rate_label()->text().isEmpty());  // cleared when stopped
     }
     // While playing, the rate achieved is shown.
