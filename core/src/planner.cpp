@@ -8,14 +8,36 @@
 
 namespace brachiate {
 
-std::string NoPath::message() const {
+namespace {
+// A distance with the digits it needs: "2.31 m", "4.2 mm", "3.1e-06 m", "1.2e+13 m".
+std::string metres(double x) {
+  char buf[48];
+  if (x >= 0.01 && x < 1e7) std::snprintf(buf, sizeof buf, "%.2f m", x);
+  else if (x >= 1e-5 && x < 0.01) std::snprintf(buf, sizeof buf, "%.3g mm", x * 1e3);
+  else if (x == 0.0) std::snprintf(buf, sizeof buf, "0 m");
+  else std::snprintf(buf, sizeof buf, "%.3g m", x);
+  return buf;
+}
+
+[[noreturn]] void overflow(HandholdId from, HandholdId to, double so_far, double c) {
   char buf[320];
   std::snprintf(buf, sizeof buf,
-                "no path: goal %lld is %.2f m from the nearest reachable handhold %lld (max gap "
-                "%.2f m); %zu handholds are reachable from start %lld. Add or move a handhold "
-                "into the gap, or regenerate the scene",
-                static_cast<long long>(goal), gap, static_cast<long long>(closest_reachable),
-                max_gap, reachable_count, static_cast<long long>(start));
+                "plan: path costs overflow: %g to reach handhold %lld, plus %g for the swing to %lld, "
+                "is beyond the largest double; scale the cost model down",
+                so_far, static_cast<long long>(from), c, static_cast<long long>(to));
+  throw InvalidArgument(buf);
+}
+}  // namespace
+
+std::string NoPath::message() const {
+  const std::string reach = reachable_count == 1 ? "1 handhold is reachable"
+                                                 : std::to_string(reachable_count) + " handholds are reachable";
+  char buf[400];
+  std::snprintf(buf, sizeof buf,
+                "no path: goal %lld is %s from the nearest reachable handhold %lld (max gap %s); %s "
+                "from start %lld. Add or move a handhold into the gap, or regenerate the scene",
+                static_cast<long long>(goal), metres(gap).c_str(), static_cast<long long>(closest_reachable),
+                metres(max_gap).c_str(), reach.c_str(), static_cast<long long>(start));
   return buf;
 }
 
@@ -32,8 +54,9 @@ PlanResult plan(const ReachGraph& graph, HandholdId start, HandholdId goal,
   const Vec3 goal_pos = holds[static_cast<std::size_t>(g)].position;
   const CostModel& model = graph.cost_model();
   const bool distance_cost = model.is_distance();
-  // A* stays exact while h never overestimates: h = (lower bound of cost per metre) x distance.
-  const double h_scale = options.algorithm == Algorithm::AStar ? std::max(0.0, model.min_cost_per_metre) : 0.0;
+  // A* stays exact while h never overestimates: h = (least cost per metre over the graph's edges)
+  // x distance, a lower bound of any path's cost by the triangle inequality.
+  const double h_scale = options.algorithm == Algorithm::AStar ? graph.min_cost_per_metre() : 0.0;
   auto h = [&](std::size_t i) { return h_scale * glm::length(pos[i] - goal_pos); };
 
   constexpr double inf = std::numeric_limits<double>::infinity();
@@ -69,6 +92,7 @@ PlanResult plan(const ReachGraph& graph, HandholdId start, HandholdId goal,
                                 "; costs must be finite and not negative");
       }
       const double nd = dist[u] + c;
+      if (nd == inf) overflow(holds[u].id, holds[v].id, dist[u], c);
       if (nd < dist[v]) {
         dist[v] = nd;
         parent[v] = u;

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <string>
 #include <thread>
 #include <unordered_map>
@@ -24,6 +25,7 @@ struct ReachGraph::Impl {
   std::unordered_map<HandholdId, std::uint32_t> index;
   std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> cells;
   std::size_t edges = 0;
+  double bound = 1.0;  // least cost per metre over the edges (see min_cost_per_metre())
   std::uint64_t version = 0;
   HandholdId last_edited = -1;
 
@@ -49,11 +51,55 @@ struct ReachGraph::Impl {
     return dx * dx + dy * dy + dz * dz <= gap2;
   }
 
+  // Cell coordinates stay within +-2^50, so that they fit an int64 with room for the +-1 of
+  // a neighbour query, and doubles still tell neighbouring cells apart.
+  static constexpr double kMaxCells = 1125899906842624.0;  // 2^50
+
   void check_position(const Handhold& h) const {
-    for (int k = 0; k < 3; ++k)
+    for (int k = 0; k < 3; ++k) {
       if (!std::isfinite(h.position[k]))
         throw InvalidArgument("handhold " + std::to_string(h.id) + ": position[" +
                               std::to_string(k) + "] is not a finite number");
+      if (!(std::abs(h.position[k]) * inv_cell <= kMaxCells)) {
+        char buf[200];
+        std::snprintf(buf, sizeof buf,
+                      "handhold %lld: position[%d] is %.6g m; the reach graph takes coordinates up to "
+                      "%.3g m from the origin (2^50 max gaps of %g m)",
+                      static_cast<long long>(h.id), k, h.position[k], kMaxCells * max_gap, max_gap);
+        throw InvalidArgument(buf);
+      }
+    }
+  }
+
+  // The custom cost of the swing a -> b, checked; folds its cost per metre into the bound.
+  double checked_cost(const Handhold& a, const Handhold& b) {
+    const double c = cost.cost(a, b);
+    if (!(c >= 0.0) || !std::isfinite(c)) {
+      char buf[240];
+      std::snprintf(buf, sizeof buf,
+                    "reach graph: the cost model gave %g for the swing %lld -> %lld; costs must be "
+                    "finite and not negative",
+                    c, static_cast<long long>(a.id), static_cast<long long>(b.id));
+      throw InvalidArgument(buf);
+    }
+    const double d = glm::length(a.position - b.position);
+    if (d > 0.0) bound = std::min(bound, c / d);
+    return c;
+  }
+
+  // Evaluates the cost both ways for each of i's neighbours (i at `at`), before anything changes.
+  void check_costs(const Handhold& at, const std::vector<std::uint32_t>& nbs) {
+    if (cost.is_distance()) return;
+    const double before = bound;
+    try {
+      for (std::uint32_t j : nbs) {
+        checked_cost(at, holds[j]);
+        checked_cost(holds[j], at);
+      }
+    } catch (...) {
+      bound = before;
+      throw;
+    }
   }
 
   void build() {
@@ -150,6 +196,13 @@ struct ReachGraph::Impl {
         adj[b].push_back(a);
       }
     edges = total;
+    bound = 1.0;
+    if (!cost.is_distance()) {
+      bound = std::numeric_limits<double>::infinity();
+      for (std::size_t i = 0; i < n; ++i)
+        for (std::uint32_t j : adj[i]) checked_cost(holds[i], holds[j]);
+      if (!std::isfinite(bound)) bound = 0.0;  // no edge with a length: nothing to bound
+    }
   }
 
   template <class F>
@@ -187,13 +240,20 @@ struct ReachGraph::Impl {
     if (it->second.empty()) cells.erase(it);
   }
 
-  void link(std::uint32_t i) {
-    for_each_near(holds[i].position, [&](std::uint32_t j) {
-      if (j == i) return;
+  std::vector<std::uint32_t> near(const Vec3& p, std::uint32_t self) const {
+    std::vector<std::uint32_t> out;
+    for_each_near(p, [&](std::uint32_t j) {
+      if (j != self) out.push_back(j);
+    });
+    return out;
+  }
+
+  void link(std::uint32_t i, const std::vector<std::uint32_t>& nbs) {
+    for (std::uint32_t j : nbs) {
       adj[i].push_back(j);
       adj[j].push_back(i);
       ++edges;
-    });
+    }
     cells[key(cell_of(holds[i].position))].push_back(i);
   }
 
@@ -206,18 +266,32 @@ struct ReachGraph::Impl {
 };
 
 namespace {
-double checked_gap(double max_gap, const Scene* scene) {
-  if (max_gap <= 0.0 && scene) max_gap = 2.0 * scene->gibbon.arm_length;
-  if (!std::isfinite(max_gap) || max_gap <= 0.0)
-    throw InvalidArgument("reach graph: max_gap is " + std::to_string(max_gap) +
-                          "; it must be a positive distance in metres");
+double checked_gap(double max_gap) {
+  if (!std::isfinite(max_gap) || max_gap <= 0.0) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "reach graph: max_gap is %g; it must be a positive, finite distance in metres",
+                  max_gap);
+    throw InvalidArgument(buf);
+  }
   return max_gap;
+}
+double checked_cap(double cap) {
+  if (std::isnan(cap) || cap < 0.0) {
+    char buf[200];
+    std::snprintf(buf, sizeof buf,
+                  "reach graph: min_cost_per_metre is %g; it must be a number >= 0 (a cap on the bound "
+                  "the graph measures), or infinity for none",
+                  cap);
+    throw InvalidArgument(buf);
+  }
+  return cap;
 }
 }  // namespace
 
 ReachGraph::ReachGraph(std::vector<Handhold> handholds, double max_gap, CostModel cost)
     : impl_(std::make_unique<Impl>()) {
-  impl_->max_gap = checked_gap(max_gap, nullptr);
+  impl_->max_gap = checked_gap(max_gap);
+  checked_cap(cost.min_cost_per_metre);
   impl_->gap2 = impl_->max_gap * impl_->max_gap;
   impl_->inv_cell = 1.0 / impl_->max_gap;
   impl_->cost = std::move(cost);
@@ -231,8 +305,8 @@ void ReachGraph::bind_views() {
   pos_ = &impl_->pos;
 }
 
-ReachGraph::ReachGraph(const Scene& scene, double max_gap, CostModel cost)
-    : ReachGraph(scene.handholds, checked_gap(max_gap, &scene), std::move(cost)) {}
+ReachGraph::ReachGraph(const Scene& scene, std::optional<double> max_gap, CostModel cost)
+    : ReachGraph(scene.handholds, max_gap.value_or(2.0 * scene.gibbon.arm_length), std::move(cost)) {}
 
 ReachGraph::ReachGraph(const ReachGraph& o) : impl_(std::make_unique<Impl>(*o.impl_)) { bind_views(); }
 ReachGraph& ReachGraph::operator=(const ReachGraph& o) {
@@ -251,6 +325,9 @@ std::size_t ReachGraph::handhold_count() const { return impl_->holds.size(); }
 std::size_t ReachGraph::edge_count() const { return impl_->edges; }
 const std::vector<Handhold>& ReachGraph::handholds() const { return impl_->holds; }
 const CostModel& ReachGraph::cost_model() const { return impl_->cost; }
+double ReachGraph::min_cost_per_metre() const {
+  return std::min(impl_->bound, impl_->cost.min_cost_per_metre);
+}
 
 std::ptrdiff_t ReachGraph::index_of(HandholdId id) const {
   auto it = impl_->index.find(id);
@@ -284,10 +361,12 @@ void ReachGraph::move(HandholdId id, const Vec3& position) {
   Handhold moved = impl_->holds[i];
   moved.position = position;
   impl_->check_position(moved);
+  std::vector<std::uint32_t> nbs = impl_->near(position, i);
+  impl_->check_costs(moved, nbs);
   impl_->unlink(i);
   impl_->holds[i].position = position;
   impl_->pos[i] = position;
-  impl_->link(i);
+  impl_->link(i, nbs);
   ++impl_->version;
   impl_->last_edited = id;
 }
@@ -297,11 +376,14 @@ void ReachGraph::add(const Handhold& h) {
   if (impl_->index.count(h.id))
     throw InvalidArgument("reach graph: handhold id " + std::to_string(h.id) + " is already used");
   const auto i = static_cast<std::uint32_t>(impl_->holds.size());
+  if (i == UINT32_MAX) throw InvalidArgument("reach graph: more than 2^32 handholds");
+  std::vector<std::uint32_t> nbs = impl_->near(h.position, i);
+  impl_->check_costs(h, nbs);
   impl_->holds.push_back(h);
   impl_->pos.push_back(h.position);
   impl_->adj.emplace_back();
   impl_->index.emplace(h.id, i);
-  impl_->link(i);
+  impl_->link(i, nbs);
   ++impl_->version;
   impl_->last_edited = h.id;
 }

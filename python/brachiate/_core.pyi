@@ -182,9 +182,9 @@ class ReachGraph:
     """
     Edges between every two handholds at most max_gap apart (default two arm lengths). Edits in place: move, add, remove.
     """
-    def __init__(self, scene: Scene, max_gap: float | None = None, cost: typing.Callable[[Handhold, Handhold], float] | None = None, min_cost_per_metre: float = 1.0) -> None:
+    def __init__(self, scene: Scene, max_gap: float | None = None, cost: typing.Callable[[Handhold, Handhold], float] | None = None, min_cost_per_metre: float | None = None) -> None:
         """
-        cost(a, b) -> float replaces the distance cost; min_cost_per_metre is a lower bound of cost / distance that keeps A* exact (0 if unknown).
+        cost(a, b) -> float replaces the distance cost; it is called once for each direction of every edge (and again for the edges an edit makes) and must return a finite float >= 0. A* stays exact with any cost: the graph measures the least cost per metre over its edges. min_cost_per_metre, if given, caps that bound (0: A* searches as Dijkstra does).
         """
     def __len__(self) -> int:
         ...
@@ -221,6 +221,11 @@ class ReachGraph:
     @property
     def max_gap(self) -> float:
         ...
+    @property
+    def min_cost_per_metre(self) -> float:
+        """
+        the least cost per metre over the edges (1 for the distance cost), the bound A*'s heuristic uses
+        """
     @property
     def positions(self) -> numpy.typing.NDArray[numpy.float64]:
         ...

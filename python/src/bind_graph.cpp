@@ -1,6 +1,9 @@
+#include <brachiate/error.hpp>
 #include <brachiate/reach_graph.hpp>
-#include <pybind11/functional.h>
 #include <pybind11/stl.h>
+
+#include <cmath>
+#include <memory>
 
 #include "bindings.hpp"
 
@@ -8,13 +11,71 @@ namespace py = pybind11;
 using namespace py::literals;
 
 namespace brachiate::python {
+// A Python cost callable, taken as any object so that a wrong one is refused with a message
+// rather than pybind11's "incompatible function arguments".
+struct PyCost {
+  py::object f;
+};
+}  // namespace brachiate::python
+
+namespace pybind11::detail {
+template <>
+struct type_caster<brachiate::python::PyCost> {
+  PYBIND11_TYPE_CASTER(brachiate::python::PyCost,
+                       const_name("Callable[[brachiate._core.Handhold, brachiate._core.Handhold], float]"));
+  bool load(handle src, bool) {
+    if (!src) return false;
+    value.f = reinterpret_borrow<object>(src);
+    return true;
+  }
+  static handle cast(const brachiate::python::PyCost& c, return_value_policy, handle) { return c.f.inc_ref(); }
+};
+}  // namespace pybind11::detail
+
+namespace brachiate::python {
 
 namespace {
-CostModel make_cost(std::optional<std::function<double(const Handhold&, const Handhold&)>> cost,
-                    double min_cost_per_metre) {
+std::string type_name(py::handle o) { return py::str(py::type::handle_of(o).attr("__name__")); }
+
+std::string excerpt(py::handle o) {
+  std::string r = py::repr(o);
+  return r.size() > 40 ? r.substr(0, 37) + "..." : r;
+}
+
+// The callable as a C++ cost: a result that is not a number is refused with what it was.
+std::function<double(const Handhold&, const Handhold&)> cost_function(const py::object& f) {
+  if (!PyCallable_Check(f.ptr()))
+    throw InvalidArgument("ReachGraph: cost is " + type_name(f) + " " + excerpt(f) +
+                          "; it must be a callable cost(a, b) -> float of two Handholds");
+  // The object is released under the GIL, whichever thread drops the last copy.
+  auto held = std::shared_ptr<py::object>(new py::object(f), [](py::object* o) {
+    py::gil_scoped_acquire gil;
+    delete o;
+  });
+  return [held](const Handhold& a, const Handhold& b) -> double {
+    py::gil_scoped_acquire gil;
+    py::object r = (*held)(a, b);
+    const bool number = !PyBool_Check(r.ptr()) &&
+                        (PyFloat_Check(r.ptr()) || PyLong_Check(r.ptr()) || PyObject_HasAttrString(r.ptr(), "__float__"));
+    if (number) {
+      const double c = PyFloat_AsDouble(r.ptr());
+      if (!(c == -1.0 && PyErr_Occurred())) return c;
+      PyErr_Clear();
+    }
+    throw InvalidArgument("ReachGraph: cost(a, b) returned " + type_name(r) + " " + excerpt(r) + " for the swing " +
+                          std::to_string(a.id) + " -> " + std::to_string(b.id) + "; it must return a float");
+  };
+}
+
+CostModel make_cost(const std::optional<PyCost>& cost, std::optional<double> min_cost_per_metre) {
   CostModel m;
-  if (cost) m.cost = *cost;
-  m.min_cost_per_metre = min_cost_per_metre;
+  if (cost) m.cost = cost_function(cost->f);
+  if (min_cost_per_metre) {
+    if (!std::isfinite(*min_cost_per_metre) || *min_cost_per_metre < 0.0)
+      throw InvalidArgument("ReachGraph: min_cost_per_metre is " + py::repr(py::float_(*min_cost_per_metre)).cast<std::string>() +
+                            "; it must be a finite number >= 0, or None (the graph measures the bound itself)");
+    m.min_cost_per_metre = *min_cost_per_metre;
+  }
   return m;
 }
 }  // namespace
@@ -23,15 +84,19 @@ void bind_graph(py::module_& m) {
   py::class_<ReachGraph>(m, "ReachGraph",
                          "Edges between every two handholds at most max_gap apart "
                          "(default two arm lengths). Edits in place: move, add, remove.")
-      .def(py::init([](const Scene& scene, std::optional<double> max_gap,
-                       std::optional<std::function<double(const Handhold&, const Handhold&)>> cost,
-                       double min_cost_per_metre) {
-             return ReachGraph(scene, max_gap.value_or(0.0), make_cost(cost, min_cost_per_metre));
+      .def(py::init([](const Scene& scene, std::optional<double> max_gap, std::optional<PyCost> cost,
+                       std::optional<double> min_cost_per_metre) {
+             return ReachGraph(scene, max_gap, make_cost(cost, min_cost_per_metre));
            }),
-           "scene"_a, "max_gap"_a = py::none(), "cost"_a = py::none(), "min_cost_per_metre"_a = 1.0,
-           "cost(a, b) -> float replaces the distance cost; min_cost_per_metre is a lower bound "
-           "of cost / distance that keeps A* exact (0 if unknown).")
+           "scene"_a, "max_gap"_a = py::none(), "cost"_a = py::none(), "min_cost_per_metre"_a = py::none(),
+           "cost(a, b) -> float replaces the distance cost; it is called once for each direction of every edge "
+           "(and again for the edges an edit makes) and must return a finite float >= 0. A* stays exact with "
+           "any cost: the graph measures the least cost per metre over its edges. min_cost_per_metre, if given, "
+           "caps that bound (0: A* searches as Dijkstra does).")
       .def_property_readonly("max_gap", &ReachGraph::max_gap)
+      .def_property_readonly("min_cost_per_metre", &ReachGraph::min_cost_per_metre,
+                             "the least cost per metre over the edges (1 for the distance cost), the bound "
+                             "A*'s heuristic uses")
       .def_property_readonly("edge_count", &ReachGraph::edge_count)
       .def_property_readonly("handhold_count", &ReachGraph::handhold_count)
       .def_property_readonly("handholds", &ReachGraph::handholds)

@@ -103,7 +103,7 @@ void bind_planner(py::module_& m) {
       "plan_scene",
       [](const Scene& s, const std::string& alg, std::optional<double> max_gap) {
         validate(s);
-        const ReachGraph g(s, max_gap.value_or(0.0));
+        const ReachGraph g(s, max_gap);
         return plan_graph(g, s.start, s.goal, alg);
       },
       "scene"_a, "algorithm"_a = "astar", "max_gap"_a = py::none());

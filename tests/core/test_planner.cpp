@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <random>
 
 using namespace brachiate;
@@ -132,7 +133,7 @@ TEST_CASE("a custom cost model changes the path and A* stays exact", "[planner]"
     return glm::length(a.position - b.position) + 4.0 * std::abs(a.position.z - b.position.z);
   };
   const ReachGraph plain(s);
-  const ReachGraph g(s, 0.0, climb);
+  const ReachGraph g(s, std::nullopt, climb);
   const PlanResult d = plan(g, s.start, s.goal, {Algorithm::Dijkstra});
   const PlanResult a = plan(g, s.start, s.goal, {Algorithm::AStar});
   REQUIRE(d.ok());
@@ -148,8 +149,7 @@ TEST_CASE("a custom cost model changes the path and A* stays exact", "[planner]"
 
   CostModel negative;
   negative.cost = [](const Handhold&, const Handhold&) { return -1.0; };
-  const ReachGraph bad(s, 0.0, negative);
-  CHECK_THROWS_WITH(plan(bad, s.start, s.goal), Catch::Contains("costs must be finite and not negative"));
+  CHECK_THROWS_WITH(ReachGraph(s, std::nullopt, negative), Catch::Contains("costs must be finite and not negative"));
 }
 
 TEST_CASE("planning from an unknown handhold is refused", "[planner]") {
@@ -157,4 +157,163 @@ TEST_CASE("planning from an unknown handhold is refused", "[planner]") {
   const ReachGraph g(s);
   CHECK_THROWS_WITH(plan(g, 123456, s.goal), Catch::Contains("start 123456 is not a handhold"));
   CHECK_THROWS_WITH(plan(g, s.start, -2), Catch::Contains("goal -2 is not a handhold"));
+}
+
+namespace {
+
+// The cost models of the property test: each can fall below the distance somewhere.
+std::vector<std::pair<const char*, CostModel::Fn>> random_costs(std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u(0.05, 3.0);
+  const double k = u(rng), climb = u(rng), base = u(rng);
+  return {
+      {"per hop", [](const Handhold&, const Handhold&) { return 1.0; }},
+      {"fraction of the distance",
+       [k](const Handhold& a, const Handhold& b) { return k * glm::length(a.position - b.position); }},
+      {"squared distance",
+       [](const Handhold& a, const Handhold& b) {
+         const Vec3 d = a.position - b.position;
+         return glm::dot(d, d);
+       }},
+      {"climb penalty, asymmetric",
+       [k, climb](const Handhold& a, const Handhold& b) {
+         return k * glm::length(a.position - b.position) + climb * std::max(0.0, b.position.z - a.position.z);
+       }},
+      {"fixed cost per swing plus a fraction",
+       [k, base](const Handhold& a, const Handhold& b) { return base + 0.1 * k * glm::length(a.position - b.position); }},
+      {"random per pair",
+       [seed = rng()](const Handhold& a, const Handhold& b) {
+         std::mt19937_64 r(seed ^ static_cast<std::uint64_t>(a.id * 1000003 + b.id));
+         return std::uniform_real_distribution<double>(0.0, 2.0)(r) * glm::length(a.position - b.position);
+       }},
+  };
+}
+
+// Bellman-Ford over directed custom costs.
+double bellman_ford(const ReachGraph& g, HandholdId s, HandholdId t, const CostModel::Fn& cost) {
+  std::map<HandholdId, double> d;
+  for (const Handhold& h : g.handholds()) d[h.id] = std::numeric_limits<double>::infinity();
+  d[s] = 0;
+  const auto edges = g.edges();
+  for (std::size_t round = 0; round < g.handhold_count(); ++round) {
+    bool changed = false;
+    for (const auto& [a, b] : edges) {
+      const double ab = cost(g.handhold(a), g.handhold(b)), ba = cost(g.handhold(b), g.handhold(a));
+      if (d[a] + ab < d[b]) d[b] = d[a] + ab, changed = true;
+      if (d[b] + ba < d[a]) d[a] = d[b] + ba, changed = true;
+    }
+    if (!changed) break;
+  }
+  return d[t];
+}
+
+}  // namespace
+
+TEST_CASE("A* equals Dijkstra and Bellman-Ford for random cost models, also after edits", "[planner]") {
+  std::mt19937_64 rng(77);
+  int cases = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    const Scene s = sample_scene(random_params(rng));
+    for (const auto& [name, fn] : random_costs(rng)) {
+      INFO(name << ", trial " << trial);
+      CostModel model;
+      model.cost = fn;
+      ReachGraph g(s, std::nullopt, model);
+      std::uniform_real_distribution<double> u(-0.4, 0.4);
+      for (int edit = 0; edit < 3; ++edit) {
+        const PlanResult d = plan(g, s.start, s.goal, {Algorithm::Dijkstra});
+        const PlanResult a = plan(g, s.start, s.goal, {Algorithm::AStar});
+        REQUIRE(d.ok() == a.ok());
+        if (d.ok()) {
+          ++cases;
+          REQUIRE(a.path->length == Approx(d.path->length).epsilon(1e-12));
+          if (trial % 8 == 0) CHECK(d.path->length == Approx(bellman_ford(g, s.start, s.goal, fn)).epsilon(1e-12));
+          double sum = 0;
+          for (std::size_t i = 0; i + 1 < a.path->handholds.size(); ++i)
+            sum += fn(g.handhold(a.path->handholds[i]), g.handhold(a.path->handholds[i + 1]));
+          CHECK(sum == Approx(a.path->length).epsilon(1e-12));
+        }
+        // The bound A* uses holds on every edge of the edited graph.
+        if (trial % 4 == 0)
+          for (const auto& [x, y] : g.edges()) {
+            const double len = glm::length(g.handhold(x).position - g.handhold(y).position);
+            REQUIRE(fn(g.handhold(x), g.handhold(y)) >= g.min_cost_per_metre() * len * (1 - 1e-12));
+            REQUIRE(fn(g.handhold(y), g.handhold(x)) >= g.min_cost_per_metre() * len * (1 - 1e-12));
+          }
+        // Move a few handholds, so edits bring in new (possibly cheaper) edges.
+        const auto& hs = g.handholds();
+        for (int m = 0; m < 5; ++m) {
+          const Handhold& h = hs[std::uniform_int_distribution<std::size_t>(0, hs.size() - 1)(rng)];
+          g.move(h.id, h.position + Vec3{u(rng), u(rng), u(rng)});
+        }
+      }
+    }
+  }
+  CHECK(cases > 300);
+}
+
+TEST_CASE("the distance cost keeps the bound 1; a cap lowers it", "[planner]") {
+  const Scene s = sample_scene({});
+  CHECK(ReachGraph(s).min_cost_per_metre() == 1.0);
+  CostModel capped;
+  capped.min_cost_per_metre = 0.25;
+  const ReachGraph g(s, std::nullopt, capped);
+  CHECK(g.min_cost_per_metre() == 0.25);
+  CHECK(plan(g, s.start, s.goal).path->length == Approx(plan(ReachGraph(s), s.start, s.goal).path->length).epsilon(1e-12));
+  for (double bad : {-1.0, std::numeric_limits<double>::quiet_NaN()}) {
+    CostModel m;
+    m.min_cost_per_metre = bad;
+    CHECK_THROWS_AS(ReachGraph(s, std::nullopt, m), InvalidArgument);
+  }
+}
+
+TEST_CASE("a cost model giving a bad number is refused when the graph is built or edited", "[planner]") {
+  Scene s;
+  for (int i = 0; i < 5; ++i) s.handholds.push_back({i, {1.0 * i, 0, 5}});
+  s.goal = 4;
+  CostModel nan_far;  // NaN only for swings that end beyond x = 4.5
+  nan_far.cost = [](const Handhold&, const Handhold& b) {
+    return b.position.x > 4.5 ? std::numeric_limits<double>::quiet_NaN() : 1.0;
+  };
+  ReachGraph g(s, std::nullopt, nan_far);
+  const auto before = g.edges();
+  CHECK_THROWS_WITH(g.add(Handhold{9, {5.0, 0, 5}}), Catch::Contains("gave nan for the swing 4 -> 9"));
+  CHECK_THROWS_AS(g.move(3, {5.2, 0, 5}), InvalidArgument);
+  CHECK(g.edges() == before);  // refused edits change nothing
+  CHECK(g.handhold_count() == 5);
+  CHECK(g.handhold(3).position.x == 3.0);
+  CostModel inf_cost;
+  inf_cost.cost = [](const Handhold&, const Handhold&) { return std::numeric_limits<double>::infinity(); };
+  CHECK_THROWS_WITH(ReachGraph(s, std::nullopt, inf_cost), Catch::Contains("costs must be finite and not negative"));
+}
+
+TEST_CASE("costs whose sum overflows are refused, not reported as no path", "[planner]") {
+  Scene s;
+  for (int i = 0; i < 4; ++i) s.handholds.push_back({i, {1.0 * i, 0, 5}});
+  s.goal = 3;
+  CostModel huge;
+  huge.cost = [](const Handhold&, const Handhold&) { return 1e308; };
+  const ReachGraph g(s, std::nullopt, huge);
+  for (Algorithm alg : {Algorithm::Dijkstra, Algorithm::AStar})
+    CHECK_THROWS_WITH(plan(g, s.start, s.goal, {alg}), Catch::Contains("path costs overflow"));
+  Replanner r(s.start, s.goal);
+  CHECK_THROWS_WITH(r.plan(g), Catch::Contains("path costs overflow"));
+}
+
+TEST_CASE("NoPath messages give tiny gaps in mm and count one handhold in the singular", "[planner]") {
+  NoPath np;
+  np.start = 1;
+  np.goal = 2;
+  np.reachable_count = 1;
+  np.closest_reachable = 1;
+  np.gap = 0.0042;
+  np.max_gap = 0.003;
+  CHECK(np.message().find("goal 2 is 4.2 mm from the nearest reachable handhold 1 (max gap 3 mm); "
+                          "1 handhold is reachable from start 1") != std::string::npos);
+  np.reachable_count = 2;
+  np.gap = 2.3149;
+  np.max_gap = 1.5;
+  CHECK(np.message().find("is 2.31 m from") != std::string::npos);
+  CHECK(np.message().find("2 handholds are reachable") != std::string::npos);
+  np.gap = 3e-9;
+  CHECK(np.message().find("is 3e-09 m from") != std::string::npos);
 }

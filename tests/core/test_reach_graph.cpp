@@ -92,3 +92,42 @@ TEST_CASE("bad edits are refused and change nothing", "[reach_graph]") {
   CHECK(g.handhold_count() == 100);
   CHECK_THROWS_WITH(ReachGraph(hs, -1.0), Catch::Contains("max_gap is -1"));
 }
+
+TEST_CASE("coordinates too far out for the grid are refused at build, add and move", "[reach_graph]") {
+  // Beyond 2^50 cells from the origin the cell index would overflow its integer (undefined
+  // behaviour before); the limit is 1.69e15 m at the default gap of 1.5 m.
+  std::vector<Handhold> hs = {{0, {0, 0, 0}}, {1, {1, 0, 0}}, {2, {2, 0, 0}}};
+  for (double far : {1e300, -1e300, 1e16, std::numeric_limits<double>::max()}) {
+    std::vector<Handhold> bad = hs;
+    bad[1].position.y = far;
+    CHECK_THROWS_WITH(ReachGraph(bad, 1.5), Catch::Contains("handhold 1: position[1] is") &&
+                                                Catch::Contains("takes coordinates up to 1.69e+15 m"));
+  }
+  ReachGraph g(hs, 1.5);
+  const auto before = g.edges();
+  CHECK_THROWS_AS(g.move(1, {1e300, 0, 0}), InvalidArgument);
+  CHECK_THROWS_AS(g.move(2, {0, 0, -1e300}), InvalidArgument);
+  CHECK_THROWS_AS(g.add(Handhold{7, {0, 1e300, 0}}), InvalidArgument);
+  CHECK(g.edges() == before);
+  // Far but within the limit: handled, with the right edges.
+  g.move(1, {1e15, 0, 0});
+  g.add(Handhold{7, {1e15 + 1.0, 0, 0}});
+  g.add(Handhold{8, {-1e15, -1e15, 1e15}});
+  CHECK(g.neighbour_ids(1) == std::vector<HandholdId>{7});
+  CHECK(g.neighbour_ids(0).empty());
+  CHECK(g.neighbour_ids(8).empty());
+  CHECK(g.edges() == ReachGraph(g.handholds(), 1.5).edges());
+  // A max gap so small that ordinary coordinates are out of range is refused the same way.
+  CHECK_THROWS_AS(ReachGraph(hs, 1e-300), InvalidArgument);
+}
+
+TEST_CASE("a max gap that is not a positive finite distance is refused", "[reach_graph]") {
+  std::vector<Handhold> hs = {{0, {0, 0, 0}}, {1, {1, 0, 0}}};
+  for (double bad : {0.0, -1.0, std::numeric_limits<double>::infinity(), std::numeric_limits<double>::quiet_NaN()})
+    CHECK_THROWS_WITH(ReachGraph(hs, bad), Catch::Contains("max_gap is") && Catch::Contains("positive, finite"));
+  Scene s;
+  s.handholds = hs;
+  s.goal = 1;
+  CHECK_THROWS_AS(ReachGraph(s, 0.0), InvalidArgument);  // 0 is not "the default"
+  CHECK(ReachGraph(s).max_gap() == Approx(1.5));
+}

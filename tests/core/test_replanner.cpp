@@ -75,3 +75,44 @@ TEST_CASE("other edits fall back to a full search and stay exact", "[replanner]"
   CHECK_FALSE(r.last_was_fast());
   CHECK(a.path->length == Approx(plan(g, s.start, s.goal).path->length).epsilon(1e-12));
 }
+
+TEST_CASE("a drag on a graph with a custom cost re-plans to Dijkstra's length", "[replanner]") {
+  std::mt19937_64 rng(8);
+  const std::vector<CostModel::Fn> costs = {
+      [](const Handhold&, const Handhold&) { return 1.0; },
+      [](const Handhold& a, const Handhold& b) { return 0.3 * glm::length(a.position - b.position); },
+      [](const Handhold& a, const Handhold& b) {
+        const Vec3 d = a.position - b.position;
+        return glm::dot(d, d) + 2.0 * std::max(0.0, b.position.z - a.position.z);
+      },
+  };
+  for (std::size_t c = 0; c < costs.size(); ++c) {
+    SamplingParams p;
+    p.box = {{0, 0, 0}, {12, 4, 2}};
+    p.cell_size = 0.7;
+    p.seed = 40 + c;
+    const Scene s = sample_scene(p);
+    CostModel model;
+    model.cost = costs[c];
+    ReachGraph g(s, std::nullopt, model);
+    Replanner r(s.start, s.goal);
+    const PlanResult first = r.plan(g);
+    REQUIRE(first.ok());
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    for (HandholdId dragged : {first.path->handholds[first.path->handholds.size() / 2], HandholdId{5}}) {
+      const Vec3 home = g.handhold(dragged).position;
+      for (int step = 0; step < 30; ++step) {
+        g.move(dragged, home + Vec3{u(rng), u(rng), u(rng)});
+        const PlanResult got = r.replan(g, dragged);
+        const PlanResult want = plan(g, s.start, s.goal, {Algorithm::Dijkstra});
+        REQUIRE(got.ok() == want.ok());
+        if (!want.ok()) continue;
+        REQUIRE(got.path->length == Approx(want.path->length).epsilon(1e-12));
+        double sum = 0;
+        const auto& ids = got.path->handholds;
+        for (std::size_t i = 0; i + 1 < ids.size(); ++i) sum += costs[c](g.handhold(ids[i]), g.handhold(ids[i + 1]));
+        REQUIRE(sum == Approx(got.path->length).epsilon(1e-12));
+      }
+    }
+  }
+}

@@ -6,24 +6,32 @@
 
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <memory>
+#include <optional>
 #include <span>
 #include <vector>
 
 namespace brachiate {
 
-// Cost of the swing between two handholds. `min_cost_per_metre` is a lower bound of
-// cost / distance; A* uses it to stay exact (leave 0 if no bound is known).
+// Cost of the swing between two handholds. The graph evaluates a custom cost once for each
+// direction of every edge when it builds or edits, refuses one that is negative or not finite,
+// and keeps the least cost per metre over its edges: the bound that keeps A* exact for any cost.
 struct CostModel {
-  std::function<double(const Handhold& from, const Handhold& to)> cost;  // empty: distance
-  double min_cost_per_metre = 1.0;
+  using Fn = std::function<double(const Handhold& from, const Handhold& to)>;
+  Fn cost;  // empty: distance
+  // A cap on that bound (A* uses the lesser of the two; 0 makes A* search as Dijkstra does). It
+  // can only make A* more cautious, never inexact. Infinity: no cap. NaN or negative: refused.
+  double min_cost_per_metre = std::numeric_limits<double>::infinity();
   bool is_distance() const { return !cost; }
 };
 
 class ReachGraph {
  public:
-  // max_gap <= 0 means 2 x scene.gibbon.arm_length.
-  explicit ReachGraph(const Scene& scene, double max_gap = 0.0, CostModel cost = {});
+  // No max_gap: 2 x scene.gibbon.arm_length. A max_gap that is not a positive finite distance,
+  // a handhold coordinate beyond 2^50 max gaps from the origin (where doubles no longer tell
+  // the grid's cells apart) and a bad cost are refused with InvalidArgument.
+  explicit ReachGraph(const Scene& scene, std::optional<double> max_gap = std::nullopt, CostModel cost = {});
   ReachGraph(std::vector<Handhold> handholds, double max_gap, CostModel cost = {});
   ReachGraph(const ReachGraph&);
   ReachGraph& operator=(const ReachGraph&);
@@ -47,6 +55,10 @@ class ReachGraph {
   bool has_edge(HandholdId a, HandholdId b) const;
   double cost(std::size_t from_index, std::size_t to_index) const;
   const CostModel& cost_model() const;
+  // The lower bound of cost / distance over every edge (1 for the distance cost), capped by
+  // cost_model().min_cost_per_metre; A*'s heuristic is this times the distance to the goal.
+  // Edits lower it when a new edge is cheaper and leave it when one goes (still a bound).
+  double min_cost_per_metre() const;
 
   // Edits, each touching only the cells and edges near the handhold.
   void move(HandholdId id, const Vec3& position);
