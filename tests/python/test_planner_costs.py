@@ -109,10 +109,13 @@ def test_no_path_message_for_a_tiny_gap_and_a_single_handhold():
 
 
 def test_far_coordinates_and_overflowing_costs_are_refused():
-    far = brachiate.Scene.from_arrays([[0, 0, 0], [1e300, 0, 0]], 0, 1)
-    with pytest.raises(brachiate.InvalidArgument, match="position\\[0\\] is 1e\\+300 m"):
-        brachiate.ReachGraph(far)
     row = brachiate.Scene.from_arrays([[0, 0, 0], [1, 0, 0], [2, 0, 0]], 0, 2)
+    graph = brachiate.ReachGraph(row)  # scenes stop at 1e6 m; a graph edit may go further
+    with pytest.raises(brachiate.InvalidArgument, match="position\\[0\\] is 1e\\+300 m"):
+        graph.move(1, (1e300, 0, 0))
+    with pytest.raises(brachiate.InvalidArgument, match="position\\[2\\] is -1e\\+300 m"):
+        graph.add(5, (0, 0, -1e300))
+    assert graph.edge_count == 2
     graph = brachiate.ReachGraph(row, cost=lambda a, b: 1e308)
     with pytest.raises(brachiate.InvalidArgument, match="path costs overflow"):
         brachiate.plan(graph, 0, 2)
