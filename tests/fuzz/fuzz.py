@@ -305,8 +305,16 @@ def animate_spec(rng: random.Random, seeds: Dict[str, bytes]) -> Dict[str, Any]:
     return spec
 
 
+MAX_CASE_BYTES = 4 << 20  # repeated array growth made inputs of 360 MB: slow to read, not more telling
+
+
 def make_case(target: str, seed: int, index: int, seeds: Dict[str, bytes]) -> Tuple[bytes, str]:
-    """The input of case `index` of `target` and its file extension."""
+    """The input of case `index` of `target` and its file extension (cut to MAX_CASE_BYTES)."""
+    data, ext = _make_case(target, seed, index, seeds)
+    return data[:MAX_CASE_BYTES], ext
+
+
+def _make_case(target: str, seed: int, index: int, seeds: Dict[str, bytes]) -> Tuple[bytes, str]:
     rng = random.Random(f"{seed}:{target}:{index}")
     if target == "scene":
         base = seeds[rng.choice(["scene-default.json", "scene-small.json", "scene-small.json", "scene-full.json"])]
@@ -568,7 +576,7 @@ def main(argv: Optional[List[str]] = None) -> int:
     p.add_argument("--cases", type=int, default=3000, help="number of cases over all targets")
     p.add_argument("--seed", type=int, default=19)
     p.add_argument("--workers", type=int, default=os.cpu_count() or 2)
-    p.add_argument("--timeout", type=float, default=10.0, help="seconds a case may take before it is a hang")
+    p.add_argument("--timeout", type=float, default=5.0, help="seconds a case may take before it is a hang")
     p.add_argument("--mix", default="scene=5,animate=2,info=3", help="share of each target")
     p.add_argument("--keep", help="folder where the input of every failing case is written")
     p.add_argument("--tolerate", default="", help="TARGET:OUTCOME,... counted and kept but not failing")
