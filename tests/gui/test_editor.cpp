@@ -16,6 +16,7 @@
 #include <QVTKOpenGLStereoWidget.h>
 #include <QtTest/QtTest>
 #include <brachiate/view.hpp>
+#include <vtkAxis.h>
 #include <vtkCamera.h>
 #include <vtkRenderWindow.h>
 #include <vtkRenderer.h>
@@ -509,6 +510,10 @@ class EditorTest : public QObject {
         orange += std::abs(c.red() - 220) < 30 && std::abs(c.green() - 120) < 30 && std::abs(c.blue() - 30) < 30;
         green += std::abs(c.red() - 60) < 30 && std::abs(c.green() - 160) < 30 && std::abs(c.blue() - 80) < 30;
       }
+    // Each axis says its unit (metres left, speed right); the legend is off the curves.
+    QCOMPARE(w.plots()->axis_title(vtkAxis::LEFT), std::string("height and E / mg, m"));
+    QCOMPARE(w.plots()->axis_title(vtkAxis::RIGHT), std::string("speed, m/s"));
+    QCOMPARE(w.plots()->speed_axis_corner(), 1);
     QVERIFY2(blue > 50 && orange > 50 && green > 50,
              qPrintable(QString("curve pixels: %1 blue, %2 orange, %3 green").arg(blue).arg(orange).arg(green)));
   }
@@ -888,8 +893,12 @@ class EditorTest : public QObject {
         before = wall;
         wall = clock.nsecsElapsed() * 1e-9;
       });
-      clock.start();
+      // The clock starts as playback does (the click itself may wait for a repaint).
+      const auto started = connect(t->play_button(), &QPushButton::clicked, [&] {
+        if (t->playing()) clock.start();
+      });
       QTest::mouseClick(t->play_button(), Qt::LeftButton);
+      disconnect(started);
       QVERIFY(t->playing());
       QTest::qWait(1500);
       QTest::mouseClick(t->play_button(), Qt::LeftButton);

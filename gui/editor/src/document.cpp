@@ -115,6 +115,7 @@ void Document::set_document(SceneDocument d, const QString& file) {
   editor_ = std::move(d.editor);
   editor_.unsaved_edits_of.clear();
   file_ = file;
+  moved_.reset();
   recompute();
   emit cameras_changed();
 }
@@ -131,9 +132,42 @@ void Document::save(const QString& file) {
   undo_.setClean();
 }
 
+namespace {
+// The handhold `after` moved, when that is the only change from `before` the graph can see.
+std::optional<HandholdId> single_move(const Scene& before, const Scene& after) {
+  if (before.handholds.size() != after.handholds.size() || before.start != after.start || before.goal != after.goal ||
+      before.gibbon != after.gibbon)
+    return std::nullopt;
+  std::optional<HandholdId> moved;
+  for (std::size_t i = 0; i < after.handholds.size(); ++i) {
+    const Handhold &a = before.handholds[i], &b = after.handholds[i];
+    if (a.id != b.id || a.radius != b.radius || a.branch != b.branch) return std::nullopt;
+    if (a.position != b.position) {
+      if (moved) return std::nullopt;
+      moved = b.id;
+    }
+  }
+  return moved;
+}
+}  // namespace
+
 void Document::apply_scene(const Scene& scene) {
+  moved_ = single_move(scene_, scene);
   scene_ = scene;
   recompute();
+}
+
+void Document::replan() {
+  if (moved_ && graph_ && replanner_) {
+    graph_->move(*moved_, scene_.handhold(*moved_).position);
+    plan_ = replanner_->replan(*graph_, *moved_);
+  } else {
+    validate(scene_);
+    graph_ = std::make_unique<ReachGraph>(scene_);
+    replanner_ = std::make_unique<Replanner>(scene_.start, scene_.goal);
+    plan_ = replanner_->plan(*graph_);
+  }
+  moved_.reset();
 }
 
 void Document::apply_settings(const PlanSettings& p) {
@@ -223,10 +257,12 @@ void Document::recompute() {
   animation_ = Animation{};
   previewed_.clear();
   if (scene_.index_of(scene_.start) < 0 || scene_.index_of(scene_.goal) < 0) {
+    graph_.reset();  // built anew for the next scene that has both
+    moved_.reset();
     emit changed();
     return;
   }
-  plan_ = brachiate::plan(scene_);
+  replan();
   if (plan_.ok()) {
     // The key-based and physics solvers are the blend at weight 0 and 1, bit for bit.
     AnimateOptions o;

@@ -115,7 +115,14 @@ class Document : public QObject {
 
  private:
   void recompute();
+  void replan();
   void ensure_solver();
+  // The reach graph and re-planner kept across edits: an edit that moved one handhold (each step
+  // of a drag) moves it in the graph and re-plans through it, two short searches, instead of
+  // building the graph of the whole scene again and searching all of it.
+  std::unique_ptr<ReachGraph> graph_;
+  std::unique_ptr<Replanner> replanner_;
+  std::optional<HandholdId> moved_;  // the one handhold the last applied scene moved
   void push_settings(PlanSettings after, const QString& what);
   void push(QUndoCommand* c);
   std::function<void()> before_push_;

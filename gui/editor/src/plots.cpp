@@ -34,8 +34,13 @@ Plots::Plots(Document* doc, QWidget* parent) : QVTKOpenGLStereoWidget(parent), d
   view_->GetRenderer()->SetBackground(1, 1, 1);
   chart_ = vtkChartXY::New();
   chart_->SetShowLegend(true);
+  // The legend above the plot area, not over the curves; speed on its own axis at the right.
+  chart_->GetLegend()->SetInline(false);
+  chart_->GetLegend()->SetHorizontalAlignment(vtkChartLegend::CENTER);
+  chart_->GetLegend()->SetVerticalAlignment(vtkChartLegend::TOP);
   chart_->GetAxis(vtkAxis::BOTTOM)->SetTitle("time, s");
-  chart_->GetAxis(vtkAxis::LEFT)->SetTitle("m, m/s");
+  chart_->GetAxis(vtkAxis::LEFT)->SetTitle("height and E / mg, m");
+  chart_->GetAxis(vtkAxis::RIGHT)->SetTitle("speed, m/s");
   view_->GetScene()->AddItem(chart_);
   table_ = vtkTable::New();
   cursor_table_ = vtkTable::New();
@@ -50,6 +55,9 @@ Plots::Plots(Document* doc, QWidget* parent) : QVTKOpenGLStereoWidget(parent), d
   rebuild();
   redraw_chart();
 }
+
+std::string Plots::axis_title(int axis) const { return chart_->GetAxis(axis)->GetTitle(); }
+int Plots::speed_axis_corner() const { return chart_->GetNumberOfPlots() > 1 ? chart_->GetPlotCorner(chart_->GetPlot(1)) : -1; }
 
 Plots::~Plots() {
   table_->Delete();
@@ -104,6 +112,7 @@ void Plots::redraw_chart() {
     p->SetInputData(table_, 0, c);
     p->SetColor(colours[c - 1][0], colours[c - 1][1], colours[c - 1][2], 255);
     p->SetWidth(2.0);
+    if (c == 2) chart_->SetPlotCorner(p, 1);  // speed: bottom and right axes
   }
   // Swing boundaries as points on the time axis.
   const Animation& a = doc_->animation();
@@ -118,6 +127,7 @@ void Plots::redraw_chart() {
   vtkPlot* marks = chart_->AddPlot(vtkChart::POINTS);
   marks->SetInputData(bounds_table_, 0, 1);
   marks->SetColor(120, 120, 120, 255);
+  marks->SetLegendVisibility(false);
   // The cursor: a vertical line at the current time.
   cursor_table_->Initialize();
   column(cursor_table_, "t");
@@ -127,14 +137,14 @@ void Plots::redraw_chart() {
   cur->SetInputData(cursor_table_, 0, 1);
   cur->SetColor(200, 30, 30, 255);
   cur->SetWidth(1.5);
+  cur->SetLegendVisibility(false);
   set_time(cursor_);
 }
 
 void Plots::set_time(double t) {
   cursor_ = t;
   if (series_[1].empty() || redraw_.isActive()) return;  // a scheduled redraw shows the cursor
-  const double top = std::max(*std::max_element(series_[3].begin(), series_[3].end()),
-                              *std::max_element(series_[2].begin(), series_[2].end()));
+  const double top = *std::max_element(series_[3].begin(), series_[3].end());  // energy, the highest left-axis curve
   cursor_table_->SetValue(0, 0, t);
   cursor_table_->SetValue(0, 1, 0.0);
   cursor_table_->SetValue(1, 0, t);

@@ -1,9 +1,11 @@
 #pragma once
-// The plots dock: body height, speed and mechanical energy (as a height, E / (m g)) over time,
-// with a cursor at the current time and the swing boundaries marked. VTK charts.
+// The plots dock: body height and mechanical energy (as a height, E / (m g)) in metres on the
+// left axis, speed in m/s on the right, over time, with a cursor at the current time and the swing
+// boundaries marked; the legend sits above the curves. VTK charts.
 #include <QTimer>
 #include <QVTKOpenGLStereoWidget.h>
 
+#include <string>
 #include <vector>
 
 class vtkChartXY;
@@ -24,6 +26,8 @@ class Plots : public QVTKOpenGLStereoWidget {
   // What is plotted, for the tests: per frame time, height, speed, energy height.
   const std::vector<double>& series(int column) const { return series_[column]; }
   double cursor() const { return cursor_; }
+  std::string axis_title(int vtk_axis) const;  // vtkAxis::LEFT, RIGHT, BOTTOM
+  int speed_axis_corner() const;               // 1: the speed curve is on the right axis
   // True while the series are newer than the chart (a redraw is scheduled).
   bool chart_pending() const { return redraw_.isActive(); }
   static constexpr int kRedrawIntervalMs = 200;
