@@ -1,5 +1,6 @@
 """One side of the end-to-end benchmark on one scene, in its own process: sample, build the reach
-graph, plan from start to goal, `repeats` times. Prints one JSON object: per-phase times of every
+graph, plan from start to goal, `repeats` times. (The clustered scene's points come from numpy on
+both sides; brachiate's "sample" is that plus Scene.from_arrays.) Prints one JSON object: per-phase times of every
 repeat, the path, the edge count and the process's peak memory.
 
     python bench/end_to_end.py --side ours|scipy|scipy-symmetric --scene 1e5 [--repeats N]
@@ -18,7 +19,7 @@ from time import perf_counter
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from memory import peak_rss_mib, rss_mib, ru_maxrss_mib
-from scenes import MAX_GAP, SCENES, SEED
+from scenes import MAX_GAP, SCENES, SEED, ClusteredScene
 
 
 def run_ours(scene_spec, repeats: int) -> dict:
@@ -66,11 +67,15 @@ def run_scipy(scene_spec, repeats: int, symmetric: bool) -> dict:
     for _ in range(repeats):
         times: dict = {}
         t0 = perf_counter()
-        points = stratified_points(scene_spec.box_min, scene_spec.box_max, scene_spec.cell_size, seed=SEED)
+        if isinstance(scene_spec, ClusteredScene):  # the same numpy points as brachiate's side
+            points, start, goal = scene_spec.points_and_ends(SEED)
+        else:
+            points = stratified_points(scene_spec.box_min, scene_spec.box_max, scene_spec.cell_size, seed=SEED)
+            start, goal = 0, len(points) - 1
         t1 = perf_counter()
         graph = reach_csgraph(points, MAX_GAP, symmetric, times)
         t2 = perf_counter()
-        length, path = shortest_path(graph, 0, len(points) - 1)
+        length, path = shortest_path(graph, start, goal)
         t3 = perf_counter()
         times.update(sample=t1 - t0, graph=t2 - t1, plan_dijkstra=t3 - t2, total_dijkstra=t3 - t0)
         runs.append(times)

@@ -11,6 +11,8 @@
 2. Move and replan (move_replan.py) on 1e5: ReachGraph.move + A* from scratch, and a drag with
    Replanner, beside full rebuilds (ours and scipy's).
 3. Reach graph edge set (reach_graph_peers.cpp): the hash grid beside CGAL's Kd_tree.
+4. The physics solver beside MuJoCo (physics_vs_mujoco.py): per step, and a 100-swing course.
+Then key-based animation, rendering and the editor's drag (--parts picks among them).
 Then the issue's targets, each met or not. Exits non-zero when two sides disagree on a result
 (points, edges, path length); a missed target is reported, not an error.
 """
@@ -35,9 +37,13 @@ sys.path.insert(0, str(HERE))
 from machine import machine_info
 from scenes import SCENES, SEED
 
-TARGET_SPEEDUP_1E6 = 3.0  # at least 3x faster than scipy end to end at 1e6
-TARGET_TOTAL_1E6_S = 2.0  # under 2 s end to end at 1e6
+TARGET_SPEEDUP_1E6 = 4.0  # at least 4x faster than scipy end to end at 1e6 (box and clustered)
+TARGET_TOTAL_1E6_S = 1.0  # under 1 s end to end at 1e6 (box and clustered)
+TARGET_PHYSICS_RATIO = 10.0  # PhysicsSolver steps per second / MuJoCo rollout's
 TARGET_REPLAN_1E5_S = 0.005  # moving one handhold and re-planning on 1e5 under 5 ms
+
+# What a run measures (--parts): the planner's three tables, then the rest.
+PARTS = ("end_to_end", "replan", "cgal", "animation", "physics", "render", "editor")
 
 SIDES = {
     "ours": "brachiate",
@@ -90,10 +96,13 @@ def check_same_points(report: Report, names: list[str]) -> None:
 
     for name in names:
         spec = SCENES[name]
+        if not hasattr(spec, "cells"):
+            continue  # a scene made with numpy for both sides
         ours = spec.sample().positions
         peer = stratified_points(spec.box_min, spec.box_max, spec.cell_size, seed=SEED)
         report.check(np.array_equal(ours, peer), f"{name}: numpy sampler gives brachiate's points bit for bit")
-    report(f"same points on both sides (numpy replay of brachiate's sampler, bit for bit): {', '.join(names)}")
+    boxes = [n for n in names if hasattr(SCENES[n], "cells")]
+    report(f"same points on both sides (numpy replay of brachiate's sampler, bit for bit): {', '.join(boxes)}")
 
 
 def end_to_end(report: Report, name: str, env: dict) -> dict:
@@ -152,10 +161,15 @@ def end_to_end(report: Report, name: str, env: dict) -> dict:
         )
 
     report()
+    shape = (
+        f"cell {spec.cell_size} m, box {' x '.join(f'{v:g}' for v in spec.box_max)} m"
+        if hasattr(spec, "cells")
+        else f"{spec.trees[0]} x {spec.trees[1]} tree crowns {spec.spacing:g} m apart, sigma "
+        f"{' x '.join(f'{v:g}' for v in spec.crown_sigma)} m"
+    )
     report(
         f"End to end, {name}: {n:,} handholds, {edges:,} edges, mean {2 * edges / n:.2f} neighbours "
-        f"(cell {spec.cell_size} m, box {' x '.join(f'{v:g}' for v in spec.box_max)} m); "
-        f"medians of {spec.repeats} runs, one process each"
+        f"({shape}); medians of {spec.repeats} runs, one process each"
     )
     report(
         f"  {'side':<28}{'sample s':>10}{'graph s':>10}{'plan s':>10}{'total s':>10}{'min-max s':>16}"
@@ -199,7 +213,7 @@ def end_to_end(report: Report, name: str, env: dict) -> dict:
         )
     return {
         "spec": {
-            "cells": spec.cells,
+            "cells": getattr(spec, "cells", None),
             "cell_size": spec.cell_size,
             "box_max": spec.box_max,
             "repeats": spec.repeats,
@@ -309,7 +323,8 @@ def reach_graph_peers(report: Report, build: Path, names: list[str], out: Path) 
     args = [str(exe), "--seed", str(SEED), "--json", str(out)]
     for name in names:
         s = SCENES[name]
-        args += ["--scene", *map(str, s.cells), repr(s.cell_size), str(s.repeats)]
+        if hasattr(s, "cells"):  # the box scenes (the tool samples them itself)
+            args += ["--scene", *map(str, s.cells), repr(s.cell_size), str(s.repeats)]
     done = subprocess.run(args, check=False, capture_output=True, text=True)
     for line in done.stdout.splitlines():
         report(line if line.startswith("reach") else "  " + line)
@@ -319,19 +334,36 @@ def reach_graph_peers(report: Report, build: Path, names: list[str], out: Path) 
     return json.loads(out.read_text()) if out.exists() else None
 
 
-def targets(report: Report, e2e: dict, replan: dict | None, cgal: list | None) -> list[dict]:
+def physics_vs_mujoco(report: Report, env: dict, out: Path) -> dict | None:
+    """The physics solver beside MuJoCo (physics_vs_mujoco.py), its table and physics.json."""
+    report()
+    done = subprocess.run([sys.executable, str(HERE / "physics_vs_mujoco.py")], env=env, capture_output=True, text=True)
+    lines = done.stdout.strip().splitlines()
+    for line in lines[:-1]:
+        report(line)
+    if done.returncode != 0 or not lines:
+        report.failures.append("physics_vs_mujoco.py failed: " + (done.stderr.strip().splitlines() or ["?"])[-1])
+        return None
+    result = json.loads(lines[-1])
+    out.write_text(json.dumps(result, indent=1))
+    return result
+
+
+def targets(report: Report, e2e: dict, replan: dict | None, cgal: list | None, physics: dict | None = None) -> list[dict]:
     rows = []
 
     def target(what: str, measured: str, met: bool, note: str = "") -> None:
         rows.append({"target": what, "measured": measured, "met": met, "note": note})
 
-    if "1e6" in e2e:
-        m = e2e["1e6"]["medians"]
+    for scene in ("1e6", "clustered"):
+        if scene not in e2e:
+            continue
+        m = e2e[scene]["medians"]
         peer = min(m[SIDES["scipy"]]["total"], m[SIDES["scipy-symmetric"]]["total"])
         for label in ("brachiate Dijkstra", "brachiate A*"):
             ratio = peer / m[label]["total"]
             target(
-                f">= {TARGET_SPEEDUP_1E6:g}x faster than scipy end to end at 1e6 ({label})",
+                f">= {TARGET_SPEEDUP_1E6:g}x faster than scipy end to end, {scene} ({label})",
                 f"{ratio:.2f}x (scipy {peer:.3f} s / ours {m[label]['total']:.3f} s)",
                 ratio >= TARGET_SPEEDUP_1E6,
                 "against the faster scipy variant",
@@ -339,10 +371,18 @@ def targets(report: Report, e2e: dict, replan: dict | None, cgal: list | None) -
         for label in ("brachiate Dijkstra", "brachiate A*"):
             total = m[label]["total"]
             target(
-                f"end to end under {TARGET_TOTAL_1E6_S:g} s at 1e6 ({label})",
+                f"end to end under {TARGET_TOTAL_1E6_S:g} s, {scene} ({label})",
                 f"{total:.3f} s",
                 total < TARGET_TOTAL_1E6_S,
             )
+    if physics:
+        r = physics["ratio_physics_over_rollout"]
+        target(
+            f"PhysicsSolver >= {TARGET_PHYSICS_RATIO:g}x MuJoCo rollout per step (100-swing course)",
+            f"{r:.2f}x ({physics['steps_per_s']['brachiate PhysicsSolver, course'] / 1e6:.2f} M steps/s vs "
+            f"{physics['steps_per_s']['MuJoCo rollout'] / 1e6:.2f} M)",
+            r >= TARGET_PHYSICS_RATIO,
+        )
     if replan:
         drag = replan["ours"].get("replanner")
         if drag:
@@ -380,12 +420,16 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--build", type=Path, default=ROOT / "build" / "bench", help="the bench preset's build folder")
     ap.add_argument("--out", type=Path, default=HERE / "results", help="where the JSON results go")
-    ap.add_argument("--sizes", default="1e4,1e5,1e6", help="comma-separated scenes among " + ",".join(SCENES))
+    ap.add_argument("--sizes", default="1e4,1e5,1e6,clustered", help="comma-separated scenes among " + ",".join(SCENES))
     ap.add_argument("--moves", type=int, default=200)
     ap.add_argument("--drags", type=int, default=20, help="handholds dragged with a Replanner")
     ap.add_argument("--steps", type=int, default=10, help="moves per drag")
     ap.add_argument("--rebuilds", type=int, default=20)
+    ap.add_argument("--parts", default=",".join(PARTS), help="comma-separated parts among " + ",".join(PARTS))
     args = ap.parse_args()
+    parts = set(p for p in args.parts.split(",") if p)
+    if parts - set(PARTS):
+        ap.error(f"unknown part(s) {sorted(parts - set(PARTS))}; choose among {list(PARTS)}")
     names = [s for s in args.sizes.split(",") if s]
     unknown = [s for s in names if s not in SCENES]
     if unknown:
@@ -406,38 +450,46 @@ def main() -> None:
         f"Python {machine['python']}; build {args.build} ({machine.get('build_type')})"
     )
     report("load average (1, 5, 15 min) at the start: " + ", ".join(f"{v:.2f}" for v in machine["load_average_1_5_15"]))
-    check_same_points(report, names)
+    e2e, replan, cgal, physics = {}, None, None, None
+    if "end_to_end" in parts:
+        check_same_points(report, names)
+        e2e = {name: end_to_end(report, name, env) for name in names}
+        (args.out / "end_to_end.json").write_text(json.dumps({"machine": machine, "scenes": e2e}, indent=1))
 
-    e2e = {name: end_to_end(report, name, env) for name in names}
-    (args.out / "end_to_end.json").write_text(json.dumps({"machine": machine, "scenes": e2e}, indent=1))
+    if "replan" in parts:
+        replan = move_replan(report, env, args.moves, args.drags, args.steps, args.rebuilds)
+        (args.out / "move_replan.json").write_text(json.dumps({"machine": machine, **replan}, indent=1))
 
-    replan = move_replan(report, env, args.moves, args.drags, args.steps, args.rebuilds)
-    (args.out / "move_replan.json").write_text(json.dumps({"machine": machine, **replan}, indent=1))
+    if "cgal" in parts:
+        cgal_json = args.out / "reach_graph_peers.json"
+        cgal = reach_graph_peers(report, args.build, names, cgal_json)
+        if cgal is not None:
+            cgal_json.write_text(json.dumps({"machine": machine, "scenes": cgal}, indent=1))
 
-    cgal_json = args.out / "reach_graph_peers.json"
-    cgal = reach_graph_peers(report, args.build, names, cgal_json)
-    if cgal is not None:
-        cgal_json.write_text(json.dumps({"machine": machine, "scenes": cgal}, indent=1))
+    if "physics" in parts:
+        physics = physics_vs_mujoco(report, env, args.out / "physics.json")
 
-    rows = targets(report, e2e, replan, cgal)
+    rows = targets(report, e2e, replan, cgal, physics)
     report()
-    # Key-based animation and export of a 100-swing path (its own table and animation.json).
-    anim = subprocess.run([sys.executable, str(HERE / "animation_bench.py")], env=env, capture_output=True, text=True)
-    for line in anim.stdout.splitlines():
-        report(line)
-    if anim.returncode != 0:
-        report.failures.append("animation_bench.py failed: " + anim.stderr.strip().splitlines()[-1])
-    report()
+    if "animation" in parts:
+        # Key-based animation and export of a 100-swing path (its own table and animation.json).
+        anim = subprocess.run([sys.executable, str(HERE / "animation_bench.py")], env=env, capture_output=True, text=True)
+        for line in anim.stdout.splitlines():
+            report(line)
+        if anim.returncode != 0:
+            report.failures.append("animation_bench.py failed: " + anim.stderr.strip().splitlines()[-1])
+        report()
     # Rendering (needs X: a virtual server unless there is a display).
     xrun = [] if os.environ.get("DISPLAY") else ["xvfb-run", "-a", "-s", "-screen 0 1280x1024x24"]
-    rend = subprocess.run(xrun + [sys.executable, str(HERE / "render_bench.py")], env=env, capture_output=True, text=True)
-    for line in rend.stdout.splitlines():
-        report(line)
-    if rend.returncode != 0:
-        report.failures.append("render_bench.py failed: " + (rend.stderr.strip().splitlines() or ["?"])[-1])
-    report()
+    if "render" in parts:
+        rend = subprocess.run(xrun + [sys.executable, str(HERE / "render_bench.py")], env=env, capture_output=True, text=True)
+        for line in rend.stdout.splitlines():
+            report(line)
+        if rend.returncode != 0:
+            report.failures.append("render_bench.py failed: " + (rend.stderr.strip().splitlines() or ["?"])[-1])
+        report()
     drag_bin = args.build / "bench" / "editor_drag_bench"
-    if drag_bin.exists():
+    if "editor" in parts and drag_bin.exists():
         drag = subprocess.run(xrun[:-1] + ["-screen 0 1600x1000x24"] + [str(drag_bin)] if xrun else [str(drag_bin)],
                               env=env, capture_output=True, text=True)
         for line in drag.stdout.splitlines():

@@ -4,7 +4,9 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
-#include <queue>
+#include <algorithm>
+
+#include "search_heap.hpp"
 
 namespace brachiate {
 
@@ -17,15 +19,6 @@ std::string metres(double x) {
   else if (x == 0.0) std::snprintf(buf, sizeof buf, "0 m");
   else std::snprintf(buf, sizeof buf, "%.3g m", x);
   return buf;
-}
-
-[[noreturn]] void overflow(HandholdId from, HandholdId to, double so_far, double c) {
-  char buf[320];
-  std::snprintf(buf, sizeof buf,
-                "plan: path costs overflow: %g to reach handhold %lld, plus %g for the swing to %lld, "
-                "is beyond the largest double; scale the cost model down",
-                so_far, static_cast<long long>(from), c, static_cast<long long>(to));
-  throw InvalidArgument(buf);
 }
 }  // namespace
 
@@ -41,76 +34,89 @@ std::string NoPath::message() const {
   return buf;
 }
 
-PlanResult plan(const ReachGraph& graph, HandholdId start, HandholdId goal,
-                const PlanOptions& options) {
-  const std::ptrdiff_t s = graph.index_of(start);
-  const std::ptrdiff_t g = graph.index_of(goal);
-  if (s < 0) throw InvalidArgument("plan: start " + std::to_string(start) + " is not a handhold of the graph");
-  if (g < 0) throw InvalidArgument("plan: goal " + std::to_string(goal) + " is not a handhold of the graph");
+namespace {
 
-  const auto& holds = graph.handholds();
-  const std::span<const Vec3> pos = graph.positions();
-  const std::size_t n = holds.size();
-  const Vec3 goal_pos = holds[static_cast<std::size_t>(g)].position;
-  const CostModel& model = graph.cost_model();
-  const bool distance_cost = model.is_distance();
-  // A* stays exact while h never overestimates: h = (least cost per metre over the graph's edges)
-  // x distance, a lower bound of any path's cost by the triangle inequality.
-  const double h_scale = options.algorithm == Algorithm::AStar ? graph.min_cost_per_metre() : 0.0;
-  auto h = [&](std::size_t i) { return h_scale * glm::length(pos[i] - goal_pos); };
-
+// Dijkstra or A* from slot s to slot t. h_scale x distance to the goal is the heuristic (0 for
+// Dijkstra); it never overestimates (see ReachGraph::min_cost_per_metre()), so the first time
+// the goal is settled its distance is exact.
+template <bool Custom, bool Heuristic>
+void search(const ReachGraph& graph, std::uint32_t s, std::uint32_t t, double h_scale, std::vector<double>& dist,
+            std::vector<std::uint32_t>& parent, std::vector<std::uint32_t>& settled) {
   constexpr double inf = std::numeric_limits<double>::infinity();
-  constexpr std::uint32_t none = std::numeric_limits<std::uint32_t>::max();
-  std::vector<double> dist(n, inf);
-  std::vector<std::uint32_t> parent(n, none);
-  std::vector<char> done(n, 0);
-  using Item = std::pair<double, std::uint32_t>;  // (f, node)
-  std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
-
-  dist[static_cast<std::size_t>(s)] = 0.0;
-  open.emplace(h(static_cast<std::size_t>(s)), static_cast<std::uint32_t>(s));
-  PlanResult result;
-  std::vector<std::uint32_t> settled;
+  const Vec3* pos = graph.positions().data();
+  const Vec3 goal_pos = pos[t];
+  auto h = [&](std::uint32_t v) { return Heuristic ? h_scale * glm::length(pos[v] - goal_pos) : 0.0; };
+  detail::SearchHeap open;
+  dist[s] = 0.0;
+  open.push(h(s), s);
   while (!open.empty()) {
-    const auto [f, u] = open.top();
-    open.pop();
-    if (done[u]) continue;
-    done[u] = 1;
+    const std::uint32_t u = open.pop().slot;
+    const double du = dist[u];
+    // Settled already (its distance negated): a stale entry. An entry of an unsettled slot
+    // pops no earlier than its latest, lowest one, so it carries the slot's current distance.
+    if (std::signbit(du)) continue;
+    dist[u] = -du;
     settled.push_back(u);
-    if (u == static_cast<std::uint32_t>(g)) break;
+    if (u == t) break;
     const Vec3 pu = pos[u];
-    for (std::uint32_t v : graph.neighbours(u)) {
-      if (done[v]) continue;
-      double c;
-      if (distance_cost) {
-        c = glm::length(pos[v] - pu);
-      } else {
-        c = model.cost(holds[u], holds[v]);
-        if (!(c >= 0.0) || !std::isfinite(c))
-          throw InvalidArgument("plan: the cost model gave " + std::to_string(c) + " for the swing " +
-                                std::to_string(holds[u].id) + " -> " + std::to_string(holds[v].id) +
-                                "; costs must be finite and not negative");
-      }
-      const double nd = dist[u] + c;
-      if (nd == inf) overflow(holds[u].id, holds[v].id, dist[u], c);
-      if (nd < dist[v]) {
+    const auto nbs = graph.neighbours(u);
+    const double* cost = Custom ? graph.costs_out(u) : nullptr;
+    for (std::size_t k = 0; k < nbs.size(); ++k) {
+      const std::uint32_t v = nbs[k];
+      const double nd = du + (Custom ? cost[k] : glm::length(pos[v] - pu));
+      if (nd < dist[v]) {  // a settled v has a negative distance
         dist[v] = nd;
         parent[v] = u;
-        open.emplace(nd + h(v), v);
+        open.push(nd + h(v), v);
+      } else if (Custom && nd == inf && dist[v] == inf) {
+        char buf[320];
+        std::snprintf(buf, sizeof buf,
+                      "plan: path costs overflow: %g to reach handhold %lld, plus %g for the swing to %lld, "
+                      "is beyond the largest double; scale the cost model down",
+                      du, static_cast<long long>(graph.handhold_at(u).id), cost[k],
+                      static_cast<long long>(graph.handhold_at(v).id));
+        throw InvalidArgument(buf);
       }
     }
   }
-  result.expanded = settled.size();
+}
 
-  if (done[static_cast<std::size_t>(g)]) {
+}  // namespace
+
+PlanResult plan(const ReachGraph& graph, HandholdId start, HandholdId goal, const PlanOptions& options) {
+  const std::ptrdiff_t s = graph.slot_of(start);
+  const std::ptrdiff_t g = graph.slot_of(goal);
+  if (s < 0) throw InvalidArgument("plan: start " + std::to_string(start) + " is not a handhold of the graph");
+  if (g < 0) throw InvalidArgument("plan: goal " + std::to_string(goal) + " is not a handhold of the graph");
+  const auto ss = static_cast<std::uint32_t>(s), gs = static_cast<std::uint32_t>(g);
+
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  constexpr std::uint32_t none = std::numeric_limits<std::uint32_t>::max();
+  const std::size_t n = graph.slot_count();
+  std::vector<double> dist(n, inf);  // negated once settled (-0.0 for the start)
+  std::vector<std::uint32_t> parent(n, none);
+  std::vector<std::uint32_t> settled;
+  const bool custom = !graph.cost_model().is_distance();
+  const double h_scale = options.algorithm == Algorithm::AStar ? graph.min_cost_per_metre() : 0.0;
+  if (h_scale > 0.0) {
+    if (custom) search<true, true>(graph, ss, gs, h_scale, dist, parent, settled);
+    else search<false, true>(graph, ss, gs, h_scale, dist, parent, settled);
+  } else {
+    if (custom) search<true, false>(graph, ss, gs, 0.0, dist, parent, settled);
+    else search<false, false>(graph, ss, gs, 0.0, dist, parent, settled);
+  }
+
+  PlanResult result;
+  result.expanded = settled.size();
+  if (std::signbit(dist[gs])) {
     Path p;
-    for (std::uint32_t v = static_cast<std::uint32_t>(g); v != none; v = parent[v]) {
-      p.handholds.push_back(holds[v].id);
-      p.positions.push_back(holds[v].position);
+    for (std::uint32_t v = gs; v != none; v = parent[v]) {
+      p.handholds.push_back(graph.handhold_at(v).id);
+      p.positions.push_back(graph.handhold_at(v).position);
     }
     std::reverse(p.handholds.begin(), p.handholds.end());
     std::reverse(p.positions.begin(), p.positions.end());
-    p.length = dist[static_cast<std::size_t>(g)];
+    p.length = -dist[gs];
     result.path = std::move(p);
     return result;
   }
@@ -120,12 +126,13 @@ PlanResult plan(const ReachGraph& graph, HandholdId start, HandholdId goal,
   np.goal = goal;
   np.max_gap = graph.max_gap();
   np.reachable_count = settled.size();
+  const Vec3 goal_pos = graph.positions()[gs];
   double best = inf;
   for (std::uint32_t v : settled) {
-    const double d = glm::length(holds[v].position - goal_pos);
+    const double d = glm::length(graph.positions()[v] - goal_pos);
     if (d < best) {
       best = d;
-      np.closest_reachable = holds[v].id;
+      np.closest_reachable = graph.handhold_at(v).id;
     }
   }
   np.gap = best;

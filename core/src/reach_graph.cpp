@@ -2,64 +2,187 @@
 #include <brachiate/reach_graph.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <new>
 #include <string>
 #include <thread>
 #include <unordered_map>
 
 namespace brachiate {
 
-// A uniform hash grid with cells of edge max_gap: every neighbour of a point lies in the 27
-// cells around it. For the fixed-radius query the graph needs this beats a k-d tree (see
-// bench/reach_graph_peers.cpp, which measures CGAL's Kd_tree on the same points), and it edits
-// in O(neighbours) when a handhold moves.
+namespace {
+
+constexpr std::uint32_t kNone = UINT32_MAX;
+
+// Cell coordinates stay within +-2^50, so that they fit an int64 with room for the +-1 of a
+// neighbour query, and doubles still tell neighbouring cells apart.
+constexpr double kMaxCells = 1125899906842624.0;  // 2^50
+
+struct Cell {
+  std::int64_t x, y, z;
+  bool operator==(const Cell&) const = default;
+};
+struct CellHash {
+  std::size_t operator()(const Cell& c) const {
+    std::uint64_t h = static_cast<std::uint64_t>(c.x) * 0x9E3779B97F4A7C15ull;
+    h ^= static_cast<std::uint64_t>(c.y) * 0xC2B2AE3D27D4EB4Full + (h << 6) + (h >> 2);
+    h ^= static_cast<std::uint64_t>(c.z) * 0x165667B19E3779F9ull + (h << 6) + (h >> 2);
+    return static_cast<std::size_t>(h ^ (h >> 29));
+  }
+};
+
+struct Range {
+  std::uint32_t begin = 0, end = 0;
+};
+
+// A growable array of neighbour slots that, unlike std::vector, does not zero what it reserves
+// (the row fill writes every candidate and keeps the hits) and shrinks in place when done.
+class Row {
+ public:
+  Row() = default;
+  Row(Row&& o) noexcept : data_(o.data_), size_(o.size_), cap_(o.cap_) { o.data_ = nullptr, o.size_ = o.cap_ = 0; }
+  Row& operator=(Row&& o) noexcept {
+    std::swap(data_, o.data_), std::swap(size_, o.size_), std::swap(cap_, o.cap_);
+    return *this;
+  }
+  Row(const Row&) = delete;
+  ~Row() { std::free(data_); }
+  std::uint32_t* room(std::size_t more) {  // space for `more` past the end
+    if (size_ + more > cap_) resize_to(std::max(size_ + more, cap_ * 2 + 1024));
+    return data_ + size_;
+  }
+  void grow(std::size_t k) { size_ += k; }
+  void shrink_to_fit() { resize_to(size_); }
+  std::size_t size() const { return size_; }
+  const std::uint32_t* data() const { return data_; }
+
+ private:
+  void resize_to(std::size_t cap) {
+    void* p = std::realloc(data_, std::max<std::size_t>(cap, 1) * sizeof(std::uint32_t));
+    if (!p) throw std::bad_alloc();
+    data_ = static_cast<std::uint32_t*>(p);
+    cap_ = cap;
+  }
+  std::uint32_t* data_ = nullptr;
+  std::size_t size_ = 0, cap_ = 0;
+};
+
+// Handhold id -> index. Ids 0..n-1 (what sampling gives) use a table; other ids a hash map,
+// which then holds only ids outside the table.
+class IdIndex {
+ public:
+  void reset(const std::vector<Handhold>& holds) {
+    table_.clear();
+    map_.clear();
+    HandholdId lo = 0, hi = -1;
+    for (const Handhold& h : holds) lo = std::min(lo, h.id), hi = std::max(hi, h.id);
+    if (lo >= 0 && hi < static_cast<HandholdId>(4 * holds.size() + 1024))
+      table_.assign(static_cast<std::size_t>(hi + 1), kNone);
+  }
+  std::uint32_t find(HandholdId id) const {
+    if (id >= 0 && static_cast<std::uint64_t>(id) < table_.size()) return table_[static_cast<std::size_t>(id)];
+    auto it = map_.find(id);
+    return it == map_.end() ? kNone : it->second;
+  }
+  bool insert(HandholdId id, std::uint32_t i) {
+    if (find(id) != kNone) return false;
+    set(id, i);
+    return true;
+  }
+  void set(HandholdId id, std::uint32_t i) {
+    if (id >= 0 && static_cast<std::uint64_t>(id) >= table_.size() && map_.empty() &&
+        static_cast<std::uint64_t>(id) < 2 * table_.size() + 1024)
+      table_.resize(static_cast<std::size_t>(id) + 1, kNone);
+    if (id >= 0 && static_cast<std::uint64_t>(id) < table_.size())
+      table_[static_cast<std::size_t>(id)] = i;
+    else
+      map_[id] = i;
+  }
+  void erase(HandholdId id) {
+    if (id >= 0 && static_cast<std::uint64_t>(id) < table_.size())
+      table_[static_cast<std::size_t>(id)] = kNone;
+    else
+      map_.erase(id);
+  }
+
+ private:
+  std::vector<std::uint32_t> table_;
+  std::unordered_map<HandholdId, std::uint32_t> map_;
+};
+
+}  // namespace
+
+// The searches' layout: nodes ("slots") numbered in the order of the grid's cells, so that the
+// neighbours of a node sit near it in memory, and neighbour lists in compressed rows (a few
+// contiguous chunks, one per build thread), with custom costs computed once beside them. An edit
+// gives the handholds it touches their own lists (the overlay) and leaves the rows alone; when
+// the overlay grows past a quarter of the graph, the graph is rebuilt in cell order.
+//
+// The grid has cells of edge max_gap, so every neighbour of a point lies in the 27 cells around
+// it. A scene whose cells fill their bounding box densely enough (every sampled scene) indexes
+// them with an array, where a row of three cells along x is one run of slots; a sparse one (a
+// 60 m column, two far-apart clusters) with a hash map. This beats a k-d tree for the fixed
+// radius query (bench/reach_graph_peers.cpp measures CGAL's Kd_tree on the same points).
 struct ReachGraph::Impl {
   double max_gap = 1.5;
   double gap2 = 2.25;
   double inv_cell = 1.0 / 1.5;
   CostModel cost;
-  std::vector<Handhold> holds;
-  std::vector<Vec3> pos;  // holds[i].position, packed
-  std::vector<std::vector<std::uint32_t>> adj;
-  std::unordered_map<HandholdId, std::uint32_t> index;
-  std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> cells;
-  std::size_t edges = 0;
   double bound = 1.0;  // least cost per metre over the edges (see min_cost_per_metre())
-  std::uint64_t version = 0;
+
+  // Public order: as given, the last taking the place of a removed one.
+  std::vector<Handhold> holds;
+  std::vector<std::uint32_t> slot_of_pub;
+  IdIndex index;
+
+  // Slots.
+  std::vector<Vec3> pos;
+  std::vector<std::uint32_t> pub_of_slot;  // kNone for a removed handhold's slot
+  std::vector<const std::uint32_t*> nb;
+  std::vector<std::uint32_t> deg;
+  std::vector<const double*> cw, cwi;  // costs out of and into the slot, custom costs only
+  std::vector<Row> rows;
+  std::vector<std::vector<double>> rows_cw, rows_cwi;
+  struct Own {
+    std::vector<std::uint32_t> nb;
+    std::vector<double> cw, cwi;
+  };
+  std::unordered_map<std::uint32_t, Own> overlay;
+
+  // Grid of the last build: each cell's run of slots; then the slots edited since, by cell.
+  bool dense = false;
+  Cell lo{0, 0, 0};
+  std::int64_t ex = 0, ey = 0, ez = 0;
+  std::vector<std::uint32_t> cell_start;  // dense: ex*ey*ez + 1 entries
+  std::unordered_map<Cell, Range, CellHash> runs;  // sparse
+  std::vector<char> displaced;                     // slot no longer where its run says
+  std::unordered_map<Cell, std::vector<std::uint32_t>, CellHash> edited_cells;
+  std::size_t built_slots = 0, removed_slots = 0;
+
+  std::size_t edges = 0;
+  std::uint64_t version = 0, layout = 0;
   HandholdId last_edited = -1;
 
-  struct Cell {
-    std::int64_t x, y, z;
-  };
+  bool custom() const { return !cost.is_distance(); }
+
   Cell cell_of(const Vec3& p) const {
-    return {static_cast<std::int64_t>(std::floor(p.x * inv_cell)),
-            static_cast<std::int64_t>(std::floor(p.y * inv_cell)),
+    return {static_cast<std::int64_t>(std::floor(p.x * inv_cell)), static_cast<std::int64_t>(std::floor(p.y * inv_cell)),
             static_cast<std::int64_t>(std::floor(p.z * inv_cell))};
   }
-  // 21 bits an axis. Far-apart cells may share a key; that only adds candidates, which the
-  // distance test then rejects.
-  static std::uint64_t key(std::int64_t x, std::int64_t y, std::int64_t z) {
-    const std::uint64_t m = (1ull << 21) - 1;
-    return ((static_cast<std::uint64_t>(x) & m) << 42) | ((static_cast<std::uint64_t>(y) & m) << 21) |
-           (static_cast<std::uint64_t>(z) & m);
-  }
-  static std::uint64_t key(const Cell& c) { return key(c.x, c.y, c.z); }
 
   bool close(const Vec3& a, const Vec3& b) const {
     const double dx = a.x - b.x, dy = a.y - b.y, dz = a.z - b.z;
     return dx * dx + dy * dy + dz * dz <= gap2;
   }
 
-  // Cell coordinates stay within +-2^50, so that they fit an int64 with room for the +-1 of
-  // a neighbour query, and doubles still tell neighbouring cells apart.
-  static constexpr double kMaxCells = 1125899906842624.0;  // 2^50
-
   void check_position(const Handhold& h) const {
     for (int k = 0; k < 3; ++k) {
       if (!std::isfinite(h.position[k]))
-        throw InvalidArgument("handhold " + std::to_string(h.id) + ": position[" +
-                              std::to_string(k) + "] is not a finite number");
+        throw InvalidArgument("handhold " + std::to_string(h.id) + ": position[" + std::to_string(k) +
+                              "] is not a finite number");
       if (!(std::abs(h.position[k]) * inv_cell <= kMaxCells)) {
         char buf[200];
         std::snprintf(buf, sizeof buf,
@@ -71,8 +194,8 @@ struct ReachGraph::Impl {
     }
   }
 
-  // The custom cost of the swing a -> b, checked; folds its cost per metre into the bound.
-  double checked_cost(const Handhold& a, const Handhold& b) {
+  // The custom cost of the swing a -> b, checked; folds its cost per metre into `least`.
+  double checked_cost(const Handhold& a, const Handhold& b, double& least) const {
     const double c = cost.cost(a, b);
     if (!(c >= 0.0) || !std::isfinite(c)) {
       char buf[240];
@@ -83,185 +206,312 @@ struct ReachGraph::Impl {
       throw InvalidArgument(buf);
     }
     const double d = glm::length(a.position - b.position);
-    if (d > 0.0) bound = std::min(bound, c / d);
+    if (d > 0.0) least = std::min(least, c / d);
     return c;
   }
 
-  // Evaluates the cost both ways for each of i's neighbours (i at `at`), before anything changes.
-  void check_costs(const Handhold& at, const std::vector<std::uint32_t>& nbs) {
-    if (cost.is_distance()) return;
-    const double before = bound;
-    try {
-      for (std::uint32_t j : nbs) {
-        checked_cost(at, holds[j]);
-        checked_cost(holds[j], at);
-      }
-    } catch (...) {
-      bound = before;
-      throw;
-    }
-  }
+  const Handhold& at_slot(std::uint32_t s) const { return holds[pub_of_slot[s]]; }
+
+  // ---- build -------------------------------------------------------------------------------
 
   void build() {
     const std::size_t n = holds.size();
-    if (n >= UINT32_MAX) throw InvalidArgument("reach graph: more than 2^32 handholds");
-    index.clear();
-    index.reserve(n);
-    pos.resize(n);
-    for (std::size_t i = 0; i < n; ++i) pos[i] = holds[i].position;
-    for (std::size_t i = 0; i < n; ++i) {
-      check_position(holds[i]);
-      if (!index.emplace(holds[i].id, static_cast<std::uint32_t>(i)).second)
-        throw InvalidArgument("reach graph: handhold id " + std::to_string(holds[i].id) +
-                              " appears twice");
-    }
-    // Sort the points by cell so that each cell's points are contiguous in memory.
-    std::vector<std::pair<std::uint64_t, std::uint32_t>> order(n);
+    if (n >= kNone) throw InvalidArgument("reach graph: more than 2^32 - 1 handholds");
+    for (const Handhold& h : holds) check_position(h);
+    index.reset(holds);
     for (std::size_t i = 0; i < n; ++i)
-      order[i] = {key(cell_of(holds[i].position)), static_cast<std::uint32_t>(i)};
-    std::sort(order.begin(), order.end());
-    std::vector<Vec3> spos(n);
-    for (std::size_t k = 0; k < n; ++k) spos[k] = holds[order[k].second].position;
+      if (!index.insert(holds[i].id, static_cast<std::uint32_t>(i)))
+        throw InvalidArgument("reach graph: handhold id " + std::to_string(holds[i].id) + " appears twice");
 
-    struct Run {
-      std::uint32_t begin, end;
-    };
-    std::unordered_map<std::uint64_t, Run> runs;
-    std::vector<std::uint64_t> run_keys;
-    for (std::size_t k = 0; k < n;) {
-      std::size_t e = k;
-      while (e < n && order[e].first == order[k].first) ++e;
-      runs.emplace(order[k].first, Run{static_cast<std::uint32_t>(k), static_cast<std::uint32_t>(e)});
-      run_keys.push_back(order[k].first);
-      k = e;
+    std::vector<Cell> cells(n);
+    Cell hi{0, 0, 0};
+    lo = {0, 0, 0};
+    for (std::size_t i = 0; i < n; ++i) {
+      cells[i] = cell_of(holds[i].position);
+      if (i == 0) lo = hi = cells[0];
+      lo = {std::min(lo.x, cells[i].x), std::min(lo.y, cells[i].y), std::min(lo.z, cells[i].z)};
+      hi = {std::max(hi.x, cells[i].x), std::max(hi.y, cells[i].y), std::max(hi.z, cells[i].z)};
     }
-    cells.clear();
-    cells.reserve(runs.size());
-    for (const auto& [k, r] : runs) {
-      auto& v = cells[k];
-      v.reserve(r.end - r.begin);
-      for (std::uint32_t j = r.begin; j < r.end; ++j) v.push_back(order[j].second);
-    }
+    const double volume = (static_cast<double>(hi.x - lo.x) + 1) * (static_cast<double>(hi.y - lo.y) + 1) *
+                          (static_cast<double>(hi.z - lo.z) + 1);
+    dense = volume <= 2.0 * static_cast<double>(n) + 4096.0;
 
-    // Each pair once: a cell with itself and with the 13 neighbour cells "after" it.
-    // Each pair once: a cell with itself and with the 13 neighbour cells "after" it. Large
-    // scenes split the cells between threads, each collecting its own pairs.
-    using Pairs = std::vector<std::pair<std::uint32_t, std::uint32_t>>;
-    auto collect = [&](std::size_t first, std::size_t last, Pairs& pairs) {
-      pairs.reserve((last - first) * 128);
-      for (std::size_t ri = first; ri < last; ++ri) {
-        const std::uint64_t k = run_keys[ri];
-        const Run r = runs.find(k)->second;
-        const Cell c = cell_of(spos[r.begin]);
-        for (std::uint32_t a = r.begin; a < r.end; ++a)
-          for (std::uint32_t b = a + 1; b < r.end; ++b)
-            if (close(spos[a], spos[b])) pairs.emplace_back(order[a].second, order[b].second);
-        for (int dz = 0; dz <= 1; ++dz)
-          for (int dy = (dz ? -1 : 0); dy <= 1; ++dy)
-            for (int dx = (dz || dy ? -1 : 1); dx <= 1; ++dx) {
-              auto it = runs.find(key(c.x + dx, c.y + dy, c.z + dz));
-              if (it == runs.end() || it->first == k) continue;
-              const Run o = it->second;
-              for (std::uint32_t a = r.begin; a < r.end; ++a)
-                for (std::uint32_t b = o.begin; b < o.end; ++b)
-                  if (close(spos[a], spos[b])) pairs.emplace_back(order[a].second, order[b].second);
-            }
+    // Slot order: by cell, z then y then x, so a row of cells along x is one run of slots.
+    std::vector<std::uint32_t> order(n);
+    runs.clear();
+    cell_start.clear();
+    if (dense) {
+      ex = hi.x - lo.x + 1, ey = hi.y - lo.y + 1, ez = hi.z - lo.z + 1;
+      const auto cell_count = static_cast<std::size_t>(ex * ey * ez);
+      cell_start.assign(cell_count + 1, 0);
+      std::vector<std::size_t> lin(n);
+      for (std::size_t i = 0; i < n; ++i) {
+        lin[i] = static_cast<std::size_t>(((cells[i].z - lo.z) * ey + (cells[i].y - lo.y)) * ex + (cells[i].x - lo.x));
+        ++cell_start[lin[i] + 1];
       }
-    };
-    const std::size_t threads =
-        n < 50000 ? 1 : std::clamp<std::size_t>(std::thread::hardware_concurrency(), 1, 8);
-    std::vector<Pairs> parts(threads);
+      for (std::size_t c = 0; c < cell_count; ++c) cell_start[c + 1] += cell_start[c];
+      std::vector<std::uint32_t> fill(cell_start.begin(), cell_start.end() - 1);
+      for (std::size_t i = 0; i < n; ++i) order[fill[lin[i]]++] = static_cast<std::uint32_t>(i);
+    } else {
+      for (std::size_t i = 0; i < n; ++i) order[i] = static_cast<std::uint32_t>(i);
+      auto before = [&](std::uint32_t a, std::uint32_t b) {
+        const Cell &p = cells[a], &q = cells[b];
+        return p.z != q.z ? p.z < q.z : p.y != q.y ? p.y < q.y : p.x != q.x ? p.x < q.x : a < b;
+      };
+      std::sort(order.begin(), order.end(), before);
+      for (std::size_t k = 0; k < n;) {
+        std::size_t e = k;
+        while (e < n && cells[order[e]] == cells[order[k]]) ++e;
+        runs.emplace(cells[order[k]], Range{static_cast<std::uint32_t>(k), static_cast<std::uint32_t>(e)});
+        k = e;
+      }
+    }
+
+    pos.resize(n);
+    pub_of_slot = order;
+    slot_of_pub.assign(n, kNone);
+    for (std::size_t s = 0; s < n; ++s) {
+      pos[s] = holds[order[s]].position;
+      slot_of_pub[order[s]] = static_cast<std::uint32_t>(s);
+    }
+    std::vector<Cell>().swap(cells);
+    displaced.assign(n, 0);
+    edited_cells.clear();
+    overlay.clear();
+    built_slots = n;
+    removed_slots = 0;
+    ++layout;
+
+    // Neighbour rows, threads taking contiguous slot ranges (whole cells).
+    const std::size_t threads = n < 50000 ? 1 : std::clamp<std::size_t>(std::thread::hardware_concurrency(), 1, 8);
+    rows.clear();
+    rows.resize(threads);
+    nb.assign(n, nullptr);
+    deg.assign(n, 0);
+    std::vector<std::size_t> first(threads + 1, n);
+    first[0] = 0;
+    for (std::size_t t = 1; t < threads; ++t) {
+      std::size_t s = n * t / threads;
+      const Cell c = cell_of(pos[s]);
+      while (s > first[t - 1] && cell_of(pos[s - 1]) == c) --s;  // start at a cell's first slot
+      first[t] = s;
+    }
     {
       std::vector<std::thread> pool;
-      const std::size_t runs_n = run_keys.size();
-      for (std::size_t t = 1; t < threads; ++t)
-        pool.emplace_back(collect, runs_n * t / threads, runs_n * (t + 1) / threads, std::ref(parts[t]));
-      collect(0, runs_n / threads, parts[0]);
+      for (std::size_t t = 1; t < threads; ++t) pool.emplace_back([this, t, &first] { fill_rows(first[t], first[t + 1], rows[t]); });
+      fill_rows(first[0], first[1], rows[0]);
       for (auto& th : pool) th.join();
     }
-    std::vector<std::uint32_t> degree(n, 0);
     std::size_t total = 0;
-    for (const Pairs& pairs : parts) {
-      total += pairs.size();
-      for (const auto& [a, b] : pairs) {
-        ++degree[a];
-        ++degree[b];
+    for (std::size_t t = 0; t < threads; ++t) {
+      const std::uint32_t* p = rows[t].data();
+      for (std::size_t s = first[t]; s < first[t + 1]; ++s) {
+        nb[s] = p;
+        p += deg[s];
       }
+      total += rows[t].size();
     }
-    adj.assign(n, {});
-    for (std::size_t i = 0; i < n; ++i) adj[i].reserve(degree[i]);
-    for (const Pairs& pairs : parts)
-      for (const auto& [a, b] : pairs) {
-        adj[a].push_back(b);
-        adj[b].push_back(a);
-      }
-    edges = total;
+    edges = total / 2;
+
+    cw.clear();
+    cwi.clear();
+    rows_cw.clear();
+    rows_cwi.clear();
     bound = 1.0;
-    if (!cost.is_distance()) {
-      bound = std::numeric_limits<double>::infinity();
-      for (std::size_t i = 0; i < n; ++i)
-        for (std::uint32_t j : adj[i]) checked_cost(holds[i], holds[j]);
-      if (!std::isfinite(bound)) bound = 0.0;  // no edge with a length: nothing to bound
+    if (custom()) {
+      double least = std::numeric_limits<double>::infinity();
+      cw.assign(n, nullptr);
+      cwi.assign(n, nullptr);
+      rows_cw.assign(threads, {});
+      rows_cwi.assign(threads, {});
+      for (std::size_t t = 0; t < threads; ++t) {
+        rows_cw[t].resize(rows[t].size());
+        rows_cwi[t].resize(rows[t].size());
+        std::size_t k = 0;
+        for (std::size_t s = first[t]; s < first[t + 1]; ++s) {
+          cw[s] = rows_cw[t].data() + k;
+          cwi[s] = rows_cwi[t].data() + k;
+          for (std::uint32_t j = 0; j < deg[s]; ++j, ++k) {
+            rows_cw[t][k] = checked_cost(at_slot(static_cast<std::uint32_t>(s)), at_slot(nb[s][j]), least);
+            rows_cwi[t][k] = checked_cost(at_slot(nb[s][j]), at_slot(static_cast<std::uint32_t>(s)), least);
+          }
+        }
+      }
+      bound = std::isfinite(least) ? least : 0.0;  // no edge with a length: nothing to bound
     }
   }
+
+  // The runs of slots that may hold neighbours of a point in cell c (built grid only).
+  int near_runs(const Cell& c, std::array<Range, 27>& out) const {
+    int k = 0;
+    if (dense) {
+      const std::int64_t x0 = std::max(c.x - 1, lo.x) - lo.x, x1 = std::min(c.x + 1, lo.x + ex - 1) - lo.x;
+      if (x0 > x1) return 0;
+      for (std::int64_t z = std::max(c.z - 1, lo.z); z <= std::min(c.z + 1, lo.z + ez - 1); ++z)
+        for (std::int64_t y = std::max(c.y - 1, lo.y); y <= std::min(c.y + 1, lo.y + ey - 1); ++y) {
+          const std::int64_t row = ((z - lo.z) * ey + (y - lo.y)) * ex;
+          const Range r{cell_start[static_cast<std::size_t>(row + x0)], cell_start[static_cast<std::size_t>(row + x1 + 1)]};
+          if (r.begin < r.end) out[k++] = r;
+        }
+    } else {
+      for (std::int64_t dz = -1; dz <= 1; ++dz)
+        for (std::int64_t dy = -1; dy <= 1; ++dy)
+          for (std::int64_t dx = -1; dx <= 1; ++dx) {
+            auto it = runs.find(Cell{c.x + dx, c.y + dy, c.z + dz});
+            if (it != runs.end()) out[k++] = it->second;
+          }
+    }
+    return k;
+  }
+
+  // Neighbour lists of slots [first, last), which start and end at cell boundaries.
+  void fill_rows(std::size_t first, std::size_t last, Row& out) {
+    out.room((last - first) * 36);
+    std::array<Range, 27> near{};
+    for (std::size_t s = first; s < last;) {
+      const Cell c = cell_of(pos[s]);
+      std::size_t e = s + 1;
+      while (e < last && cell_of(pos[e]) == c) ++e;
+      const int k = near_runs(c, near);
+      for (; s < e; ++s) {
+        const Vec3 p = pos[s];
+        const std::size_t before = out.size();
+        for (int r = 0; r < k; ++r) {
+          const std::uint32_t b = near[r].begin, n = near[r].end - b;
+          std::uint32_t* w = out.room(n);
+          std::uint32_t m = 0;
+          for (std::uint32_t j = 0; j < n; ++j) {  // branch-free: write always, keep the hits
+            const std::uint32_t t = b + j;
+            w[m] = t;
+            m += static_cast<std::uint32_t>(close(p, pos[t]) & (t != s));
+          }
+          out.grow(m);
+        }
+        deg[s] = static_cast<std::uint32_t>(out.size() - before);
+      }
+    }
+    out.shrink_to_fit();
+  }
+
+  // ---- edits -------------------------------------------------------------------------------
 
   template <class F>
   void for_each_near(const Vec3& p, F&& f) const {
     const Cell c = cell_of(p);
-    for (int dz = -1; dz <= 1; ++dz)
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dx = -1; dx <= 1; ++dx) {
-          auto it = cells.find(key(c.x + dx, c.y + dy, c.z + dz));
-          if (it == cells.end()) continue;
-          for (std::uint32_t j : it->second)
-            if (close(p, pos[j])) f(j);
+    std::array<Range, 27> near{};
+    const int k = near_runs(c, near);
+    for (int r = 0; r < k; ++r)
+      for (std::uint32_t t = near[r].begin; t < near[r].end; ++t)
+        if (!displaced[t] && close(p, pos[t])) f(t);
+    for (std::int64_t dz = -1; dz <= 1; ++dz)
+      for (std::int64_t dy = -1; dy <= 1; ++dy)
+        for (std::int64_t dx = -1; dx <= 1; ++dx) {
+          auto it = edited_cells.find(Cell{c.x + dx, c.y + dy, c.z + dz});
+          if (it == edited_cells.end()) continue;
+          for (std::uint32_t t : it->second)
+            if (close(p, pos[t])) f(t);
         }
   }
 
-  static void erase_value(std::vector<std::uint32_t>& v, std::uint32_t x) {
-    auto it = std::find(v.begin(), v.end(), x);
-    if (it != v.end()) {
-      *it = v.back();
-      v.pop_back();
+  // Slot s's own list, copied from its row the first time.
+  Own& own(std::uint32_t s) {
+    auto [it, fresh] = overlay.try_emplace(s);
+    if (fresh) {
+      it->second.nb.assign(nb[s], nb[s] + deg[s]);
+      if (custom()) {
+        it->second.cw.assign(cw[s], cw[s] + deg[s]);
+        it->second.cwi.assign(cwi[s], cwi[s] + deg[s]);
+      }
     }
-  }
-  static void replace_value(std::vector<std::uint32_t>& v, std::uint32_t from, std::uint32_t to) {
-    auto it = std::find(v.begin(), v.end(), from);
-    if (it != v.end()) *it = to;
-  }
-
-  void unlink(std::uint32_t i) {
-    for (std::uint32_t nb : adj[i]) erase_value(adj[nb], i);
-    edges -= adj[i].size();
-    adj[i].clear();
-    const std::uint64_t k = key(cell_of(holds[i].position));
-    auto it = cells.find(k);
-    erase_value(it->second, i);
-    if (it->second.empty()) cells.erase(it);
-  }
-
-  std::vector<std::uint32_t> near(const Vec3& p, std::uint32_t self) const {
-    std::vector<std::uint32_t> out;
-    for_each_near(p, [&](std::uint32_t j) {
-      if (j != self) out.push_back(j);
-    });
-    return out;
-  }
-
-  void link(std::uint32_t i, const std::vector<std::uint32_t>& nbs) {
-    for (std::uint32_t j : nbs) {
-      adj[i].push_back(j);
-      adj[j].push_back(i);
-      ++edges;
-    }
-    cells[key(cell_of(holds[i].position))].push_back(i);
-  }
-
-  std::uint32_t at(HandholdId id) const {
-    auto it = index.find(id);
-    if (it == index.end())
-      throw InvalidArgument("reach graph: no handhold has id " + std::to_string(id));
     return it->second;
+  }
+  void point(std::uint32_t s, const Own& o) {
+    nb[s] = o.nb.data();
+    deg[s] = static_cast<std::uint32_t>(o.nb.size());
+    if (custom()) {
+      cw[s] = o.cw.data();
+      cwi[s] = o.cwi.data();
+    }
+  }
+  void drop_neighbour(std::uint32_t s, std::uint32_t t) {
+    Own& o = own(s);
+    for (std::size_t k = 0; k < o.nb.size(); ++k)
+      if (o.nb[k] == t) {
+        o.nb[k] = o.nb.back();
+        o.nb.pop_back();
+        if (custom()) {
+          o.cw[k] = o.cw.back(), o.cw.pop_back();
+          o.cwi[k] = o.cwi.back(), o.cwi.pop_back();
+        }
+        break;
+      }
+    point(s, o);
+  }
+  void add_neighbour(std::uint32_t s, std::uint32_t t, double c_out, double c_in) {
+    Own& o = own(s);
+    o.nb.push_back(t);
+    if (custom()) o.cw.push_back(c_out), o.cwi.push_back(c_in);
+    point(s, o);
+  }
+
+  void leave_cell(std::uint32_t s) {
+    if (s < built_slots && !displaced[s]) {
+      displaced[s] = 1;
+      return;
+    }
+    auto it = edited_cells.find(cell_of(pos[s]));
+    auto& v = it->second;
+    v.erase(std::find(v.begin(), v.end(), s));
+    if (v.empty()) edited_cells.erase(it);
+  }
+
+  void unlink(std::uint32_t s) {
+    for (std::uint32_t k = 0; k < deg[s]; ++k) drop_neighbour(nb[s][k], s);
+    edges -= deg[s];
+    Own& o = own(s);
+    o.nb.clear(), o.cw.clear(), o.cwi.clear();
+    point(s, o);
+    leave_cell(s);
+  }
+
+  // Links slot s, now at h.position, to `near` with costs out/in computed beforehand.
+  void link(std::uint32_t s, const std::vector<std::uint32_t>& near, const std::vector<double>& out,
+            const std::vector<double>& in) {
+    Own& o = own(s);
+    o.nb = near;
+    if (custom()) o.cw = out, o.cwi = in;
+    point(s, o);
+    for (std::size_t k = 0; k < near.size(); ++k)
+      add_neighbour(near[k], s, custom() ? in[k] : 0.0, custom() ? out[k] : 0.0);
+    edges += near.size();
+    edited_cells[cell_of(pos[s])].push_back(s);
+  }
+
+  // Neighbours of slot s placed as h, and their costs, before anything changes (a bad cost
+  // leaves the graph as it was).
+  void prepare(const Handhold& h, std::uint32_t s, std::vector<std::uint32_t>& near, std::vector<double>& out,
+               std::vector<double>& in, double& least) const {
+    for_each_near(h.position, [&](std::uint32_t t) {
+      if (t != s) near.push_back(t);
+    });
+    if (!custom()) return;
+    least = bound;
+    for (std::uint32_t t : near) {
+      out.push_back(checked_cost(h, at_slot(t), least));
+      in.push_back(checked_cost(at_slot(t), h, least));
+    }
+  }
+
+  void maybe_compact() {
+    const std::size_t slots = pos.size();
+    const std::size_t limit = std::max<std::size_t>(4096, slots / 4);
+    if (overlay.size() > limit || removed_slots + (slots - built_slots) > limit) build();
+  }
+
+  std::uint32_t pub(HandholdId id) const {
+    const std::uint32_t i = index.find(id);
+    if (i == kNone) throw InvalidArgument("reach graph: no handhold has id " + std::to_string(id));
+    return i;
   }
 };
 
@@ -301,19 +551,26 @@ ReachGraph::ReachGraph(std::vector<Handhold> handholds, double max_gap, CostMode
 }
 
 void ReachGraph::bind_views() {
-  adj_ = &impl_->adj;
-  pos_ = &impl_->pos;
+  const Impl& m = *impl_;
+  nb_ = m.nb.data();
+  deg_ = m.deg.data();
+  cw_ = m.custom() ? m.cw.data() : nullptr;
+  cwi_ = m.custom() ? m.cwi.data() : nullptr;
+  pos_ = m.pos.data();
+  slots_ = m.pos.size();
 }
 
 ReachGraph::ReachGraph(const Scene& scene, std::optional<double> max_gap, CostModel cost)
     : ReachGraph(scene.handholds, max_gap.value_or(2.0 * scene.gibbon.arm_length), std::move(cost)) {}
 
-ReachGraph::ReachGraph(const ReachGraph& o) : impl_(std::make_unique<Impl>(*o.impl_)) { bind_views(); }
+// A copy is built anew from the handholds (its slots are its own); costs are computed again.
+ReachGraph::ReachGraph(const ReachGraph& o) : ReachGraph(o.impl_->holds, o.impl_->max_gap, o.impl_->cost) {
+  impl_->bound = std::min(impl_->bound, o.impl_->bound);
+  impl_->version = o.impl_->version;
+  impl_->last_edited = o.impl_->last_edited;
+}
 ReachGraph& ReachGraph::operator=(const ReachGraph& o) {
-  if (this != &o) {
-    impl_ = std::make_unique<Impl>(*o.impl_);
-    bind_views();
-  }
+  if (this != &o) *this = ReachGraph(o);
   return *this;
 }
 ReachGraph::ReachGraph(ReachGraph&&) noexcept = default;
@@ -325,28 +582,32 @@ std::size_t ReachGraph::handhold_count() const { return impl_->holds.size(); }
 std::size_t ReachGraph::edge_count() const { return impl_->edges; }
 const std::vector<Handhold>& ReachGraph::handholds() const { return impl_->holds; }
 const CostModel& ReachGraph::cost_model() const { return impl_->cost; }
-double ReachGraph::min_cost_per_metre() const {
-  return std::min(impl_->bound, impl_->cost.min_cost_per_metre);
-}
+double ReachGraph::min_cost_per_metre() const { return std::min(impl_->bound, impl_->cost.min_cost_per_metre); }
 
 std::ptrdiff_t ReachGraph::index_of(HandholdId id) const {
-  auto it = impl_->index.find(id);
-  return it == impl_->index.end() ? -1 : static_cast<std::ptrdiff_t>(it->second);
+  const std::uint32_t i = impl_->index.find(id);
+  return i == kNone ? -1 : static_cast<std::ptrdiff_t>(i);
 }
-const Handhold& ReachGraph::handhold(HandholdId id) const { return impl_->holds[impl_->at(id)]; }
-
+std::ptrdiff_t ReachGraph::slot_of(HandholdId id) const {
+  const std::uint32_t i = impl_->index.find(id);
+  return i == kNone ? -1 : static_cast<std::ptrdiff_t>(impl_->slot_of_pub[i]);
+}
+const Handhold& ReachGraph::handhold(HandholdId id) const { return impl_->holds[impl_->pub(id)]; }
+const Handhold& ReachGraph::handhold_at(std::uint32_t slot) const { return impl_->at_slot(slot); }
+std::uint64_t ReachGraph::layout_version() const { return impl_->layout; }
 
 std::vector<HandholdId> ReachGraph::neighbour_ids(HandholdId id) const {
+  const std::uint32_t s = impl_->slot_of_pub[impl_->pub(id)];
   std::vector<HandholdId> out;
-  for (std::uint32_t j : impl_->adj[impl_->at(id)]) out.push_back(impl_->holds[j].id);
+  for (std::uint32_t t : neighbours(s)) out.push_back(impl_->at_slot(t).id);
   std::sort(out.begin(), out.end());
   return out;
 }
 
 bool ReachGraph::has_edge(HandholdId a, HandholdId b) const {
-  const auto& v = impl_->adj[impl_->at(a)];
-  const std::uint32_t j = impl_->at(b);
-  return std::find(v.begin(), v.end(), j) != v.end();
+  const std::uint32_t sa = impl_->slot_of_pub[impl_->pub(a)], sb = impl_->slot_of_pub[impl_->pub(b)];
+  const auto n = neighbours(sa);
+  return std::find(n.begin(), n.end(), sb) != n.end();
 }
 
 double ReachGraph::cost(std::size_t from, std::size_t to) const {
@@ -357,58 +618,81 @@ double ReachGraph::cost(std::size_t from, std::size_t to) const {
 }
 
 void ReachGraph::move(HandholdId id, const Vec3& position) {
-  const std::uint32_t i = impl_->at(id);
-  Handhold moved = impl_->holds[i];
+  Impl& m = *impl_;
+  const std::uint32_t i = m.pub(id);
+  const std::uint32_t s = m.slot_of_pub[i];
+  Handhold moved = m.holds[i];
   moved.position = position;
-  impl_->check_position(moved);
-  std::vector<std::uint32_t> nbs = impl_->near(position, i);
-  impl_->check_costs(moved, nbs);
-  impl_->unlink(i);
-  impl_->holds[i].position = position;
-  impl_->pos[i] = position;
-  impl_->link(i, nbs);
-  ++impl_->version;
-  impl_->last_edited = id;
+  m.check_position(moved);
+  std::vector<std::uint32_t> near;
+  std::vector<double> out, in;
+  double least = m.bound;
+  m.prepare(moved, s, near, out, in, least);
+  m.unlink(s);
+  m.holds[i].position = position;
+  m.pos[s] = position;
+  m.link(s, near, out, in);
+  m.bound = least;
+  ++m.version;
+  m.last_edited = id;
+  m.maybe_compact();
+  bind_views();
 }
 
 void ReachGraph::add(const Handhold& h) {
-  impl_->check_position(h);
-  if (impl_->index.count(h.id))
+  Impl& m = *impl_;
+  m.check_position(h);
+  if (m.index.find(h.id) != kNone)
     throw InvalidArgument("reach graph: handhold id " + std::to_string(h.id) + " is already used");
-  const auto i = static_cast<std::uint32_t>(impl_->holds.size());
-  if (i == UINT32_MAX) throw InvalidArgument("reach graph: more than 2^32 handholds");
-  std::vector<std::uint32_t> nbs = impl_->near(h.position, i);
-  impl_->check_costs(h, nbs);
-  impl_->holds.push_back(h);
-  impl_->pos.push_back(h.position);
-  impl_->adj.emplace_back();
-  impl_->index.emplace(h.id, i);
-  impl_->link(i, nbs);
-  ++impl_->version;
-  impl_->last_edited = h.id;
+  if (m.pos.size() + 1 >= kNone) throw InvalidArgument("reach graph: more than 2^32 - 1 handholds");
+  const auto s = static_cast<std::uint32_t>(m.pos.size());
+  std::vector<std::uint32_t> near;
+  std::vector<double> out, in;
+  double least = m.bound;
+  m.prepare(h, s, near, out, in, least);
+  const auto i = static_cast<std::uint32_t>(m.holds.size());
+  m.holds.push_back(h);
+  m.slot_of_pub.push_back(s);
+  m.index.insert(h.id, i);
+  m.pos.push_back(h.position);
+  m.pub_of_slot.push_back(i);
+  m.nb.push_back(nullptr);
+  m.deg.push_back(0);
+  m.displaced.push_back(1);
+  if (m.custom()) m.cw.push_back(nullptr), m.cwi.push_back(nullptr);
+  m.link(s, near, out, in);
+  m.bound = least;
+  ++m.version;
+  m.last_edited = h.id;
+  m.maybe_compact();
+  bind_views();
 }
 
 void ReachGraph::remove(HandholdId id) {
   Impl& m = *impl_;
-  const std::uint32_t i = m.at(id);
-  m.unlink(i);
+  const std::uint32_t i = m.pub(id);
+  const std::uint32_t s = m.slot_of_pub[i];
+  m.unlink(s);
+  m.overlay.erase(s);
+  m.nb[s] = nullptr;
+  m.deg[s] = 0;
+  m.pub_of_slot[s] = kNone;
+  ++m.removed_slots;
+  // The last handhold takes the freed public place.
   const auto last = static_cast<std::uint32_t>(m.holds.size() - 1);
   if (i != last) {
-    // The last handhold takes the freed slot; rename it wherever it is referenced.
-    for (std::uint32_t nb : m.adj[last]) Impl::replace_value(m.adj[nb], last, i);
-    auto& cell = m.cells[Impl::key(m.cell_of(m.holds[last].position))];
-    Impl::replace_value(cell, last, i);
     m.holds[i] = m.holds[last];
-    m.pos[i] = m.pos[last];
-    m.adj[i] = std::move(m.adj[last]);
-    m.index[m.holds[i].id] = i;
+    m.slot_of_pub[i] = m.slot_of_pub[last];
+    m.pub_of_slot[m.slot_of_pub[i]] = i;
+    m.index.set(m.holds[i].id, i);
   }
   m.index.erase(id);
   m.holds.pop_back();
-  m.pos.pop_back();
-  m.adj.pop_back();
+  m.slot_of_pub.pop_back();
   ++m.version;
   m.last_edited = id;
+  m.maybe_compact();
+  bind_views();
 }
 
 std::uint64_t ReachGraph::version() const { return impl_->version; }
@@ -417,11 +701,14 @@ HandholdId ReachGraph::last_edited() const { return impl_->last_edited; }
 std::vector<std::pair<HandholdId, HandholdId>> ReachGraph::edges() const {
   std::vector<std::pair<HandholdId, HandholdId>> out;
   out.reserve(impl_->edges);
-  for (std::size_t i = 0; i < impl_->holds.size(); ++i)
-    for (std::uint32_t j : impl_->adj[i]) {
-      const HandholdId a = impl_->holds[i].id, b = impl_->holds[j].id;
+  for (std::uint32_t s = 0; s < slots_; ++s) {
+    if (impl_->pub_of_slot[s] == kNone) continue;
+    const HandholdId a = impl_->at_slot(s).id;
+    for (std::uint32_t t : neighbours(s)) {
+      const HandholdId b = impl_->at_slot(t).id;
       if (a < b) out.emplace_back(a, b);
     }
+  }
   std::sort(out.begin(), out.end());
   return out;
 }

@@ -3,7 +3,8 @@
 
 #include <algorithm>
 #include <limits>
-#include <queue>
+
+#include "search_heap.hpp"
 
 namespace brachiate {
 
@@ -39,69 +40,76 @@ struct Search {
   }
 };
 
-double dist(const ReachGraph& g, std::uint32_t a, std::uint32_t b) {
-  return glm::length(g.handholds()[a].position - g.handholds()[b].position);
+// Cost of entry k of u's neighbour list: forward (u -> v) or, for a search that runs from the
+// target back towards the source, reverse (v -> u).
+template <bool Reverse>
+double entry_cost(const ReachGraph& g, std::uint32_t u, std::size_t k, std::uint32_t v, const Vec3& pu) {
+  const double* c = Reverse ? g.costs_in(u) : g.costs_out(u);
+  return c ? c[k] : glm::length(g.positions()[v] - pu);
 }
 
-// A* from several sources (node, initial cost) to `target`, never entering `excluded`. Gives up
+// A* from several sources (slot, initial cost) to `target`, never entering `excluded`. Gives up
 // (returns infinity) once the best open f reaches `bound`.
-template <class H>
+template <bool Reverse, class H>
 double astar(const ReachGraph& graph, Search& s, const std::vector<std::pair<std::uint32_t, double>>& sources,
              std::uint32_t target, std::uint32_t excluded, const H& h, double bound, std::size_t& expanded) {
-  s.prepare(graph.handhold_count());
-  using Item = std::pair<double, std::uint32_t>;
-  std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
+  s.prepare(graph.slot_count());
+  detail::SearchHeap open;
   for (const auto& [v, g0] : sources)
     if (v != excluded && g0 < s.g[v]) {
       s.relax(v, g0, kNone);
-      open.emplace(g0 + h(v), v);
+      open.push(g0 + h(v), v);
     }
-  const std::span<const Vec3> holds = graph.positions();
+  const Vec3* pos = graph.positions().data();
   while (!open.empty()) {
-    const auto [f, u] = open.top();
-    open.pop();
+    const auto [f, u] = open.pop();
     if (s.closed[u]) continue;
     if (f >= bound) return kInf;
     s.closed[u] = 1;
     ++expanded;
     if (u == target) return s.g[u];
-    const Vec3 pu = holds[u];
-    for (std::uint32_t v : graph.neighbours(u)) {
+    const Vec3 pu = pos[u];
+    const auto nbs = graph.neighbours(u);
+    for (std::size_t k = 0; k < nbs.size(); ++k) {
+      const std::uint32_t v = nbs[k];
       if (v == excluded || s.closed[v]) continue;
-      const double nd = s.g[u] + glm::length(holds[v] - pu);
+      const double nd = s.g[u] + entry_cost<Reverse>(graph, u, k, v, pu);
       if (nd < s.g[v]) {
         s.relax(v, nd, u);
-        open.emplace(nd + h(v), v);
+        open.push(nd + h(v), v);
       }
     }
   }
   return kInf;
 }
 
+// Distances from `source` to every slot (Reverse: from every slot to `source`).
+template <bool Reverse>
 void dijkstra_all(const ReachGraph& graph, std::uint32_t source, std::vector<double>& d,
                   std::vector<std::uint32_t>* parent, std::size_t& expanded) {
-  const std::size_t n = graph.handhold_count();
+  const std::size_t n = graph.slot_count();
   d.assign(n, kInf);
   if (parent) parent->assign(n, kNone);
   std::vector<char> closed(n, 0);
-  using Item = std::pair<double, std::uint32_t>;
-  std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
+  detail::SearchHeap open;
   d[source] = 0;
-  open.emplace(0.0, source);
-  const std::span<const Vec3> holds = graph.positions();
+  open.push(0.0, source);
+  const Vec3* pos = graph.positions().data();
   while (!open.empty()) {
-    const auto [du, u] = open.top();
-    open.pop();
+    const std::uint32_t u = open.pop().slot;
     if (closed[u]) continue;
     closed[u] = 1;
     ++expanded;
-    const Vec3 pu = holds[u];
-    for (std::uint32_t v : graph.neighbours(u)) {
-      const double nd = du + glm::length(holds[v] - pu);
+    const double du = d[u];
+    const Vec3 pu = pos[u];
+    const auto nbs = graph.neighbours(u);
+    for (std::size_t k = 0; k < nbs.size(); ++k) {
+      const std::uint32_t v = nbs[k];
+      const double nd = du + entry_cost<Reverse>(graph, u, k, v, pu);
       if (nd < d[v]) {
         d[v] = nd;
         if (parent) (*parent)[v] = u;
-        open.emplace(nd, v);
+        open.push(nd, v);
       }
     }
   }
@@ -112,7 +120,7 @@ void dijkstra_all(const ReachGraph& graph, std::uint32_t source, std::vector<dou
 struct Replanner::Impl {
   HandholdId start, goal;
   const ReachGraph* graph = nullptr;
-  std::uint64_t seen_version = 0;
+  std::uint64_t seen_version = 0, seen_layout = 0;
   std::size_t count = 0;
   std::vector<double> from_start, to_goal;  // exact on the graph as it was at the full search
   std::vector<std::uint32_t> path0;         // indices, start first
@@ -128,8 +136,8 @@ struct Replanner::Impl {
     PlanResult r;
     Path p;
     for (std::uint32_t v : idx) {
-      p.handholds.push_back(g.handholds()[v].id);
-      p.positions.push_back(g.handholds()[v].position);
+      p.handholds.push_back(g.handhold_at(v).id);
+      p.positions.push_back(g.handhold_at(v).position);
     }
     p.length = length;
     r.path = std::move(p);
@@ -155,22 +163,24 @@ PlanResult Replanner::plan(const ReachGraph& graph) {
   m.expanded = 0;
   m.graph = &graph;
   m.seen_version = graph.version();
+  m.seen_layout = graph.layout_version();
   m.count = graph.handhold_count();
   m.floating = -1;
   m.search = Search{};
-  const std::ptrdiff_t s = graph.index_of(m.start), t = graph.index_of(m.goal);
-  if (s < 0 || t < 0 || !graph.cost_model().is_distance()) {
-    m.graph = nullptr;  // no caches: every call is a full search
+  const std::ptrdiff_t s = graph.slot_of(m.start), t = graph.slot_of(m.goal);
+  if (s < 0 || t < 0) {
+    m.graph = nullptr;  // no caches: every call is a full search (which says what is missing)
     return brachiate::plan(graph, m.start, m.goal);
   }
   std::vector<std::uint32_t> parent;
-  dijkstra_all(graph, static_cast<std::uint32_t>(s), m.from_start, &parent, m.expanded);
-  dijkstra_all(graph, static_cast<std::uint32_t>(t), m.to_goal, nullptr, m.expanded);
+  dijkstra_all<false>(graph, static_cast<std::uint32_t>(s), m.from_start, &parent, m.expanded);
+  dijkstra_all<true>(graph, static_cast<std::uint32_t>(t), m.to_goal, nullptr, m.expanded);
   m.length0 = m.from_start[static_cast<std::size_t>(t)];
   m.path0.clear();
   if (m.length0 == kInf) {
     m.graph = nullptr;
-    PlanResult r = brachiate::plan(graph, m.start, m.goal);  // for the NoPath diagnostics
+    // For the NoPath diagnostics (or the error of costs whose sum overflows).
+    PlanResult r = brachiate::plan(graph, m.start, m.goal);
     return r;
   }
   for (std::uint32_t v = static_cast<std::uint32_t>(t); v != kNone; v = parent[v]) m.path0.push_back(v);
@@ -181,16 +191,17 @@ PlanResult Replanner::plan(const ReachGraph& graph) {
 PlanResult Replanner::replan(const ReachGraph& graph, HandholdId changed) {
   Impl& m = *impl_;
   const bool fast_ok = m.graph == &graph && graph.version() == m.seen_version + 1 &&
+                       graph.layout_version() == m.seen_layout &&
                        graph.last_edited() == changed && changed != m.start && changed != m.goal &&
                        (m.floating < 0 || m.floating == changed) && graph.handhold_count() == m.count &&
-                       graph.index_of(changed) >= 0;
+                       graph.slot_of(changed) >= 0;
   if (!fast_ok) return plan(graph);
   m.seen_version = graph.version();
   m.fast = true;
   m.expanded = 0;
-  const auto im = static_cast<std::uint32_t>(graph.index_of(changed));
-  const auto s = static_cast<std::uint32_t>(graph.index_of(m.start));
-  const auto t = static_cast<std::uint32_t>(graph.index_of(m.goal));
+  const auto im = static_cast<std::uint32_t>(graph.slot_of(changed));
+  const auto s = static_cast<std::uint32_t>(graph.slot_of(m.start));
+  const auto t = static_cast<std::uint32_t>(graph.slot_of(m.goal));
   auto h_start = [&](std::uint32_t v) { return m.from_start[v]; };
   auto h_goal = [&](std::uint32_t v) { return m.to_goal[v]; };
 
@@ -201,7 +212,7 @@ PlanResult Replanner::replan(const ReachGraph& graph, HandholdId changed) {
       m.avoid_path = m.path0;
       m.avoid_length = m.length0;
     } else {
-      m.avoid_length = astar(graph, m.search, {{s, 0.0}}, t, im, h_goal, kInf, m.expanded);
+      m.avoid_length = astar<false>(graph, m.search, {{s, 0.0}}, t, im, h_goal, kInf, m.expanded);
       m.avoid_path.clear();
       if (m.avoid_length < kInf) {
         for (std::uint32_t v = t; v != kNone; v = m.search.parent[v]) m.avoid_path.push_back(v);
@@ -210,21 +221,26 @@ PlanResult Replanner::replan(const ReachGraph& graph, HandholdId changed) {
     }
   }
 
-  // The best path through the dragged handhold: start ... n1 - moved - n2 ... goal.
-  std::vector<std::pair<std::uint32_t, double>> sources;
+  // The best path through the dragged handhold: start ... n1 - moved - n2 ... goal. The first
+  // half is searched from the moved handhold's neighbours back to the start (swings n1 -> moved),
+  // the second from them on to the goal (swings moved -> n2).
+  std::vector<std::pair<std::uint32_t, double>> into, out_of;
   double to_goal_bound = kInf;
-  for (std::uint32_t n : graph.neighbours(im)) {
-    const double c = dist(graph, im, n);
-    sources.emplace_back(n, c);
-    to_goal_bound = std::min(to_goal_bound, c + m.to_goal[n]);
+  const auto nbs = graph.neighbours(im);
+  const Vec3 pm = graph.positions()[im];
+  for (std::size_t k = 0; k < nbs.size(); ++k) {
+    const double c_in = entry_cost<true>(graph, im, k, nbs[k], pm), c_out = entry_cost<false>(graph, im, k, nbs[k], pm);
+    into.emplace_back(nbs[k], c_in);
+    out_of.emplace_back(nbs[k], c_out);
+    to_goal_bound = std::min(to_goal_bound, c_out + m.to_goal[nbs[k]]);
   }
   double through = kInf;
   std::vector<std::uint32_t> first, second;
-  if (!sources.empty()) {
-    const double d1 = astar(graph, m.search, sources, s, im, h_start, m.avoid_length - to_goal_bound, m.expanded);
+  if (!into.empty()) {
+    const double d1 = astar<true>(graph, m.search, into, s, im, h_start, m.avoid_length - to_goal_bound, m.expanded);
     if (d1 < kInf) {
       for (std::uint32_t v = s; v != kNone; v = m.search.parent[v]) first.push_back(v);  // start .. n1
-      const double d2 = astar(graph, m.search, sources, t, im, h_goal, m.avoid_length - d1, m.expanded);
+      const double d2 = astar<false>(graph, m.search, out_of, t, im, h_goal, m.avoid_length - d1, m.expanded);
       if (d2 < kInf) {
         for (std::uint32_t v = t; v != kNone; v = m.search.parent[v]) second.push_back(v);  // goal .. n2
         through = d1 + d2;

@@ -131,3 +131,37 @@ TEST_CASE("a max gap that is not a positive finite distance is refused", "[reach
   CHECK_THROWS_AS(ReachGraph(s, 0.0), InvalidArgument);  // 0 is not "the default"
   CHECK(ReachGraph(s).max_gap() == Approx(1.5));
 }
+
+TEST_CASE("edits past the overlay's limit compact the graph, which still equals a rebuild", "[reach_graph]") {
+  std::mt19937_64 rng(21);
+  auto hs = random_holds(rng, 6000, 30.0);
+  CostModel climb;  // a custom cost, so that compaction recomputes stored costs too
+  climb.cost = [](const Handhold& a, const Handhold& b) {
+    return glm::length(a.position - b.position) + std::max(0.0, b.position.z - a.position.z);
+  };
+  for (const CostModel& model : {CostModel{}, climb}) {
+    ReachGraph g(hs, 1.5, model);
+    const std::uint64_t layout = g.layout_version();
+    std::uniform_real_distribution<double> u(-15.0, 30.0);
+    HandholdId next_id = 1000000;
+    for (int step = 0; step < 3000; ++step) {
+      const auto& cur = g.handholds();
+      const auto pick = cur[std::uniform_int_distribution<std::size_t>(0, cur.size() - 1)(rng)].id;
+      switch (step % 4) {
+        case 0:
+        case 1: g.move(pick, {u(rng), u(rng), u(rng) * 0.5}); break;
+        case 2: g.add(Handhold{next_id++, {u(rng), u(rng), u(rng) * 0.5}}); break;
+        case 3: g.remove(pick); break;
+      }
+    }
+    CHECK(g.layout_version() > layout);  // it compacted at least once
+    const ReachGraph rebuilt(g.handholds(), g.max_gap(), model);
+    REQUIRE(g.edges() == rebuilt.edges());
+    CHECK(g.edge_count() == rebuilt.edge_count());
+    CHECK(g.min_cost_per_metre() <= rebuilt.min_cost_per_metre());
+    const HandholdId s = g.handholds().front().id, t = g.handholds().back().id;
+    const PlanResult a = plan(g, s, t), b = plan(rebuilt, s, t, {Algorithm::Dijkstra});
+    REQUIRE(a.ok() == b.ok());
+    if (a.ok()) CHECK(a.path->length == Approx(b.path->length).epsilon(1e-12));
+  }
+}

@@ -43,24 +43,37 @@ class ReachGraph {
   std::size_t handhold_count() const;
   std::size_t edge_count() const;  // undirected edges
 
-  const std::vector<Handhold>& handholds() const;  // dense; order changes on remove
-  std::ptrdiff_t index_of(HandholdId id) const;     // -1 when absent
+  const std::vector<Handhold>& handholds() const;  // in the order given; order changes on remove
+  std::ptrdiff_t index_of(HandholdId id) const;     // into handholds(), -1 when absent
   const Handhold& handhold(HandholdId id) const;    // throws InvalidArgument
-  // Neighbour indices (into handholds()) of the handhold at `index`, in no set order. Inline:
-  // the planners call it for every settled handhold.
-  std::span<const std::uint32_t> neighbours(std::size_t index) const { return (*adj_)[index]; }
-  // Handhold positions by index, packed (the planners' hot loop reads these).
-  std::span<const Vec3> positions() const { return *pos_; }
+
+  // The searches' view. Handholds are numbered by "slot", in the order of the grid's cells, so
+  // that neighbours sit near each other in memory; neighbour lists are compressed rows, with a
+  // custom cost computed once for each entry (both directions). Slots of removed handholds stay
+  // empty until the graph compacts itself, which renumbers the slots and changes layout_version().
+  // Inline: the planners call these for every settled handhold.
+  std::size_t slot_count() const { return slots_; }
+  std::span<const std::uint32_t> neighbours(std::uint32_t slot) const { return {nb_[slot], deg_[slot]}; }
+  // Costs along neighbours(slot): out of the slot (to each neighbour) and into it (from each);
+  // nullptr with the distance cost, which the planners compute from positions().
+  const double* costs_out(std::uint32_t slot) const { return cw_ ? cw_[slot] : nullptr; }
+  const double* costs_in(std::uint32_t slot) const { return cwi_ ? cwi_[slot] : nullptr; }
+  std::span<const Vec3> positions() const { return {pos_, slots_}; }  // by slot
+  std::ptrdiff_t slot_of(HandholdId id) const;                        // -1 when absent
+  const Handhold& handhold_at(std::uint32_t slot) const;
+  std::uint64_t layout_version() const;
+
   std::vector<HandholdId> neighbour_ids(HandholdId id) const;
   bool has_edge(HandholdId a, HandholdId b) const;
-  double cost(std::size_t from_index, std::size_t to_index) const;
+  double cost(std::size_t from_index, std::size_t to_index) const;  // indices into handholds()
   const CostModel& cost_model() const;
   // The lower bound of cost / distance over every edge (1 for the distance cost), capped by
   // cost_model().min_cost_per_metre; A*'s heuristic is this times the distance to the goal.
   // Edits lower it when a new edge is cheaper and leave it when one goes (still a bound).
   double min_cost_per_metre() const;
 
-  // Edits, each touching only the cells and edges near the handhold.
+  // Edits, each touching only the cells and edges near the handhold (and, with a custom cost,
+  // calling it for the new edges before anything changes: a bad cost leaves the graph as it was).
   void move(HandholdId id, const Vec3& position);
   void add(const Handhold& handhold);  // throws InvalidArgument for a duplicate id or NaN
   void remove(HandholdId id);          // throws InvalidArgument for an unknown id
@@ -75,9 +88,13 @@ class ReachGraph {
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
-  // Views into impl_, whose address survives moves of the ReachGraph.
-  const std::vector<std::vector<std::uint32_t>>* adj_ = nullptr;
-  const std::vector<Vec3>* pos_ = nullptr;
+  // Views into impl_ (whose address survives moves of the ReachGraph), renewed by every edit.
+  const std::uint32_t* const* nb_ = nullptr;
+  const std::uint32_t* deg_ = nullptr;
+  const double* const* cw_ = nullptr;
+  const double* const* cwi_ = nullptr;
+  const Vec3* pos_ = nullptr;
+  std::size_t slots_ = 0;
   void bind_views();
 };
 
