@@ -77,7 +77,7 @@ SwingResult BlendSolver::solve(const SwingInput& in) const {
     std::array<Vec3, 2> targets;
     targets[static_cast<std::size_t>(locked)] = A;
     targets[static_cast<std::size_t>(lead)] = end ? B : glm::mix(k.free_hand, p.free_hand, w);
-    RigPose pose = pose_rig(*in.rig, body, o, targets);
+    RigPose pose = pose_rig(*in.rig, body, o, targets, locked);
     const RigPose& ref = end ? key.end_pose : (u <= 0 && !key.poses.empty() ? key.poses.front() : key.end_pose);
     pose.contact = {false, false};
     pose.hold = {-1, -1};

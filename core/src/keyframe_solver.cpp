@@ -190,7 +190,9 @@ RigPose make_pose(const Plan& p, const Frame& f, const SwingInput& in, double t)
   std::array<Vec3, 2> targets;
   targets[static_cast<std::size_t>(p.locked)] = p.a;
   targets[static_cast<std::size_t>(p.lead)] = f.free_hand;
-  RigPose pose = pose_rig(*p.rig, f.body, f.orientation, targets);
+  // At the grasp the hand taking the new hold is the one the rig must land exactly: beyond the
+  // span both arms can hold at once (about 1.2 m) the old hold's hand is the one left short.
+  RigPose pose = pose_rig(*p.rig, f.body, f.orientation, targets, t >= p.duration ? p.lead : p.locked);
   const auto L = static_cast<std::size_t>(p.locked), F = static_cast<std::size_t>(p.lead);
   pose.contact[L] = true;
   pose.hold[L] = in.swing.from;
@@ -290,7 +292,7 @@ SwingResult KeyframeSolver::solve(const SwingInput& in) const {
     const auto L = static_cast<std::size_t>(other(in.swing.leading)), F = static_cast<std::size_t>(in.swing.leading);
     targets[L] = in.scene->handhold(in.swing.from).position;
     targets[F] = in.incoming.hands[F].position;
-    r.end_pose = pose_rig(*in.rig, in.incoming.body, in.incoming.orientation, targets);
+    r.end_pose = pose_rig(*in.rig, in.incoming.body, in.incoming.orientation, targets, other(in.swing.leading));
     r.end_pose.contact[L] = true;
     r.end_pose.hold[L] = in.swing.from;
     r.outgoing = in.incoming;
@@ -323,7 +325,7 @@ SwingResult KeyframeSolver::solve(const SwingInput& in) const {
   }
   const Frame end = evaluate(p, p.duration);
   r.end_pose = make_pose(p, end, in, p.duration);
-  track(r.end_pose);
+  max_err = std::max(max_err, std::abs(glm::length(r.end_pose.body() - p.a) - p.reach));
   max_err = std::max(max_err, glm::length(r.end_pose.position[index(hand_joint(p.lead))] - p.b));
 
   SwingState& out = r.outgoing;

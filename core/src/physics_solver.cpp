@@ -394,7 +394,7 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
     std::array<Vec3, 2> targets;
     targets[Lk] = A;
     targets[F] = xh;
-    RigPose p = pose_rig(rig, sm.xb, o, targets);
+    RigPose p = pose_rig(rig, sm.xb, o, targets, locked);
     p.contact[Lk] = true;
     p.hold[Lk] = in.swing.from;
     if (free_on_hold) {

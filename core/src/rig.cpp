@@ -5,6 +5,7 @@
 #include <cmath>
 #include <glm/gtc/quaternion.hpp>
 #include <glm/mat3x3.hpp>
+#include <sstream>
 
 #include "vector_math.hpp"
 
@@ -19,7 +20,8 @@ constexpr std::array<const char*, kJointCount> kNames = {
     "Hips",          "Spine",    "Neck",         "Head",          "LeftShoulder", "LeftArm",
     "LeftForeArm",   "LeftHand", "RightShoulder", "RightArm",     "RightForeArm", "RightHand",
     "LeftUpLeg",     "LeftLeg",  "LeftFoot",      "RightUpLeg",   "RightLeg",     "RightFoot"};
-constexpr std::array<int, kJointCount> kParents = {-1, 0, 1, 2, 0, 4, 5, 6, 0, 8, 9, 10, 0, 12, 13, 0, 15, 16};
+// Clavicles hang from the Spine (the thorax), not the pelvis: the shoulders go where the chest goes.
+constexpr std::array<int, kJointCount> kParents = {-1, 0, 1, 2, 1, 4, 5, 6, 1, 8, 9, 10, 0, 12, 13, 0, 15, 16};
 
 double side(Hand h) { return h == Hand::Left ? -1.0 : 1.0; }
 
@@ -42,6 +44,72 @@ glm::dmat3 segment_frame(const Vec3& dir, const Vec3& n) {
   return glm::dmat3(dir, glm::cross(m, dir), m);
 }
 
+std::string fmt(double v) {
+  std::ostringstream s;
+  s.precision(4);
+  s << v;
+  return s.str();
+}
+
+// A finite value in [lo, hi] (lo excluded when open_lo), or an InvalidArgument naming the field.
+void check(const char* field, double v, double lo, double hi, bool open_lo = true) {
+  if (!std::isfinite(v) || (open_lo ? v <= lo : v < lo) || v > hi)
+    throw InvalidArgument("rig: gibbon." + std::string(field) + " is " + fmt(v) + "; it must be in " +
+                          (open_lo ? "(" : "[") + fmt(lo) + ", " + fmt(hi) + "] m");
+}
+
+// The thorax in a pose: where the Spine joint is and how the chest is turned (rest -> world).
+struct Chest {
+  Vec3 spine;
+  Quat q;
+};
+
+Vec3 chest_point(const Rig& r, const Chest& c, Joint j) {
+  return c.spine + c.q * (r.rest_position[index(j)] - r.rest_position[index(Joint::Spine)]);
+}
+
+// The clavicle for one hand: its rotation (world, applied after the chest's) and the shoulder
+// position it gives.
+struct Girdle {
+  Quat turn{1, 0, 0, 0};
+  Vec3 shoulder{0.0};
+  bool reaches = false;  // the target is within max_arm_extension of the shoulder
+};
+
+Girdle girdle(const Rig& r, const Chest& c, Hand h, const Vec3& target, bool as_far_as_allowed) {
+  const Vec3 root = chest_point(r, c, clavicle_joint(h));
+  const Vec3 d0 = c.q * r.clavicle_rest_dir(h);
+  const Vec3 to_t = target - root;
+  const double limit = r.max_arm_extension * (r.params.upper_arm_length + r.params.forearm_length);
+  const double dist = glm::length(to_t);
+  const Vec3 dir = dist > 1e-12 ? to_t / dist : d0;
+  const double angle = std::acos(std::clamp(glm::dot(d0, dir), -1.0, 1.0));
+  Vec3 axis = glm::cross(d0, dir);
+  axis = glm::length(axis) > 1e-12 ? glm::normalize(axis) : any_perpendicular(d0);
+  const double amax = angle > 1e-12 ? std::min(1.0, r.girdle_max_angle / angle) : 0.0;
+  auto at = [&](double a) {
+    Girdle g;
+    g.turn = glm::angleAxis(a * angle, axis);
+    g.shoulder = root + r.clavicle_length * (g.turn * d0);
+    g.reaches = glm::length(target - g.shoulder) <= limit;
+    return g;
+  };
+  if (as_far_as_allowed) return at(amax);
+  // The clavicle follows the arm part of the way; further only as far as the hand needs (the
+  // distance to the target falls monotonically as the clavicle turns towards it).
+  double a = std::min(r.girdle_follow, amax);
+  Girdle g = at(a);
+  if (g.reaches) return g;
+  Girdle far = at(amax);
+  if (!far.reaches) return far;
+  double lo = a, hi = amax;
+  for (int it = 0; it < 60; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (at(mid).reaches ? hi : lo) = mid;
+  }
+  return at(hi);
+}
+
 }  // namespace
 
 const char* hand_name(Hand h) { return h == Hand::Left ? "left" : "right"; }
@@ -53,56 +121,83 @@ Joint elbow_joint(Hand h) { return h == Hand::Left ? Joint::LeftForeArm : Joint:
 Joint hand_joint(Hand h) { return h == Hand::Left ? Joint::LeftHand : Joint::RightHand; }
 
 Vec3 Rig::clavicle_rest_dir(Hand h) const {
-  const double half = 0.5 * params.shoulder_width;
-  const double up = std::sqrt(std::max(clavicle_length * clavicle_length - half * half,
-                                       0.09 * clavicle_length * clavicle_length));
-  return glm::normalize(Vec3{side(h) * half, 0.0, up});
+  return glm::normalize(rest_position[index(shoulder_joint(h))] - rest_position[index(clavicle_joint(h))]);
 }
 
 // Elbows point back and a little outwards, as a hanging gibbon's do.
 Vec3 Rig::pole_local(Hand h) const { return glm::normalize(Vec3{0.3 * side(h), -1.0, 0.0}); }
 
+double Rig::max_reach() const {
+  // Straight down from the body centre, where the thorax must turn right round to face the
+  // target: every direction reaches at least as far (the thorax turns on the body centre, and
+  // facing the target is the same turned girdle in every direction). By bisection.
+  double lo = 0.0, hi = 2.0 * (shoulder_height + clavicle_length + params.upper_arm_length + params.forearm_length);
+  for (int it = 0; it < 60; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    const Vec3 t{0, 0, -mid};
+    const RigPose p = pose_rig(*this, Vec3{0.0}, Quat(1, 0, 0, 0), {t, Vec3{-0.3, 0, 0}}, Hand::Left);
+    (glm::length(p.at(Joint::LeftHand) - t) < 1e-12 ? lo : hi) = mid;
+  }
+  return lo;
+}
+
 Rig make_rig(const GibbonParams& p) {
+  check("mass", p.mass, 0.0, 200.0);
+  check("arm_length", p.arm_length, 0.0, 5.0);
+  check("upper_arm_length", p.upper_arm_length, 0.0, 5.0);
+  check("forearm_length", p.forearm_length, 0.0, 5.0);
+  check("shoulder_width", p.shoulder_width, 0.0, 5.0);
+  check("torso_length", p.torso_length, 0.0, 5.0);
+  check("leg_length", p.leg_length, 0.0, 5.0);
   Rig r;
   r.params = p;
-  const double arm = p.upper_arm_length + p.forearm_length;
-  // Long enough that a hand one reach from the body centre is within max_arm_extension of the
-  // shoulder once the clavicle points at it: c + 0.9 (upper + fore) = reach.
-  r.clavicle_length = std::max(p.arm_length - r.max_arm_extension * arm, 0.25 * p.shoulder_width);
-  if (r.clavicle_length + r.max_arm_extension * arm < p.arm_length - 1e-12)
-    throw InvalidArgument("rig: arm_length is longer than the clavicle and arm can reach");
+  const double T = p.torso_length, W = p.shoulder_width;
+  // The body centre (the pendulum point) sits low in the trunk of a gibbon hanging with its legs
+  // tucked: the shoulders 0.8 of the torso above it, the hip joints the rest below.
+  r.shoulder_height = 0.8 * T;
 
   auto& P = r.rest_position;
   P[index(Joint::Hips)] = {0, 0, 0};
+  // The thorax turns on the pelvis about the body centre, so a hand reaches equally far in every
+  // direction once the chest faces it.
+  P[index(Joint::Spine)] = {0, 0, 0};
+  P[index(Joint::Neck)] = {0, -0.02 * T, r.shoulder_height + 0.1 * W};
+  P[index(Joint::Head)] = P[index(Joint::Neck)] + Vec3{0, 0.05 * T, 0.18 * T};
   for (Hand h : {Hand::Left, Hand::Right}) {
     const double s = side(h);
-    P[index(clavicle_joint(h))] = {0, 0, 0};
-    P[index(shoulder_joint(h))] = r.clavicle_length * r.clavicle_rest_dir(h);
+    // Sternoclavicular joints: at the top of the sternum, in front, close to the midline, a little
+    // above the shoulder joints; the girdle runs out, back and down to the humeral head, so that
+    // turning it up (a gibbon's shrug) lifts the shoulder towards the ears.
+    P[index(clavicle_joint(h))] = {s * 0.11 * W, 0.15 * W, r.shoulder_height + 0.23 * W};
+    P[index(shoulder_joint(h))] = {s * 0.5 * W, 0, r.shoulder_height};
     P[index(elbow_joint(h))] = P[index(shoulder_joint(h))] + Vec3{s * p.upper_arm_length, 0, 0};
     P[index(hand_joint(h))] = P[index(elbow_joint(h))] + Vec3{s * p.forearm_length, 0, 0};
   }
-  const double shoulder_height = P[index(Joint::LeftArm)].z;
-  P[index(Joint::Spine)] = {0, 0, 0.5 * shoulder_height};
-  P[index(Joint::Neck)] = {0, 0, shoulder_height};
-  P[index(Joint::Head)] = P[index(Joint::Neck)] + Vec3{0, 0.2, 1.0} * (0.3 * p.torso_length);
-  // Hips joints sit at the bottom of the torso; legs are tucked: thighs forward, shins down.
-  const double hip_drop = std::max(p.torso_length - shoulder_height, 0.1 * p.torso_length);
-  const double thigh = 0.5 * p.leg_length, shin = 0.5 * p.leg_length;
-  const Vec3 thigh_dir = glm::normalize(Vec3{0, 0.8, -0.6});
-  const Vec3 shin_dir = glm::normalize(Vec3{0, -0.2, -1.0});
+  // Legs tucked as a brachiating gibbon holds them: thighs drawn up forward, shins down.
+  const double hip_drop = T - r.shoulder_height;
+  const double thigh = 0.5 * p.leg_length, shin = 0.5 * p.leg_length;  // femur about as long as tibia
   const Joint up_leg[2] = {Joint::LeftUpLeg, Joint::RightUpLeg};
   const Joint leg[2] = {Joint::LeftLeg, Joint::RightLeg};
   const Joint foot[2] = {Joint::LeftFoot, Joint::RightFoot};
   for (int i = 0; i < 2; ++i) {
     const double s = i == 0 ? -1.0 : 1.0;
-    P[index(up_leg[i])] = {s * 0.35 * p.shoulder_width, 0, -hip_drop};
-    P[index(leg[i])] = P[index(up_leg[i])] + thigh * (thigh_dir + Vec3{s * 0.15, 0, 0});
-    P[index(foot[i])] = P[index(leg[i])] + shin * shin_dir;
+    P[index(up_leg[i])] = {s * 0.3 * W, 0, -hip_drop};
+    P[index(leg[i])] = P[index(up_leg[i])] + thigh * glm::normalize(Vec3{s * 0.25, 0.85, -0.3});
+    P[index(foot[i])] = P[index(leg[i])] + shin * glm::normalize(Vec3{s * 0.05, -0.3, -1.0});
   }
   for (std::size_t j = 0; j < kJointCount; ++j) {
     const int parent = kParents[j];
     r.rest_offset[j] = parent < 0 ? P[j] : P[j] - P[static_cast<std::size_t>(parent)];
   }
+  r.clavicle_length = glm::length(r.rest_offset[index(Joint::LeftArm)]);
+  // The shoulder moves at most a chord of the clavicle's turn from its rest place.
+  r.shoulder_zone_radius = 2.0 * r.clavicle_length * std::sin(0.5 * r.girdle_max_angle) + 1e-3;
+  const double reach = r.max_reach();
+  if (p.arm_length > reach)
+    throw InvalidArgument("rig: gibbon.arm_length is " + fmt(p.arm_length) + " m; it must be in (0, " + fmt(reach) +
+                          "] m, the farthest the shoulder girdle and arm (upper_arm_length + forearm_length = " +
+                          fmt(p.upper_arm_length + p.forearm_length) +
+                          " m) reach from the body centre; lengthen the arm segments or shorten arm_length");
   return r;
 }
 
@@ -125,56 +220,69 @@ Vec3 two_bone_elbow(const Vec3& s, const Vec3& t, double a, double b, const Vec3
 }
 
 RigPose pose_rig(const Rig& rig, const Vec3& body, const Quat& orientation,
-                 const std::array<Vec3, 2>& hand_targets) {
+                 const std::array<Vec3, 2>& hand_targets, std::optional<Hand> pinned) {
   const GibbonParams& p = rig.params;
   const double a = p.upper_arm_length, b = p.forearm_length;
-  const double reach_limit = rig.max_arm_extension * (a + b);
+  const Vec3 up = orientation * Vec3{0, 0, 1};
+  auto target = [&](Hand h) { return hand_targets[static_cast<std::size_t>(h)]; };
+  auto off_up = [&](Hand h) {
+    const Vec3 d = target(h) - body;
+    const double n = glm::length(d);
+    return n > 1e-12 ? glm::dot(d, up) / n : 1.0;
+  };
+  const Hand pin = pinned ? *pinned : (off_up(Hand::Left) >= off_up(Hand::Right) ? Hand::Left : Hand::Right);
+
+  // The thorax turns on the pelvis only if the pinned hand is out of reach with the girdle raised
+  // as far as it goes: towards the target, just as far as needed (monotone in the turn).
+  Chest chest{body + orientation * rig.rest_position[index(Joint::Spine)], orientation};
+  if (!girdle(rig, chest, pin, target(pin), true).reaches) {
+    const Vec3 from = glm::normalize(orientation * (rig.rest_position[index(shoulder_joint(pin))] -
+                                                    rig.rest_position[index(Joint::Spine)]));
+    const Vec3 to = detail::safe_normalize(target(pin) - chest.spine, from);
+    const Quat full = rotation_between(from, to, orientation * Vec3{0, 1, 0});
+    auto chest_at = [&](double beta) {
+      return Chest{chest.spine, glm::normalize(glm::slerp(Quat(1, 0, 0, 0), full, beta) * orientation)};
+    };
+    double lo = 0.0, hi = 1.0;
+    for (int it = 0; it < 60; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      (girdle(rig, chest_at(mid), pin, target(pin), true).reaches ? hi : lo) = mid;
+    }
+    chest = chest_at(hi);
+  }
+
   RigPose pose;
   for (std::size_t j = 0; j < kJointCount; ++j) {
     pose.position[j] = body + orientation * rig.rest_position[j];
     pose.rotation[j] = orientation;
   }
+  for (Joint j : {Joint::Spine, Joint::Neck, Joint::Head, Joint::LeftShoulder, Joint::RightShoulder}) {
+    pose.position[index(j)] = chest_point(rig, chest, j);
+    pose.rotation[index(j)] = chest.q;
+  }
+  const double reach_limit = rig.max_arm_extension * (a + b);
   for (Hand h : {Hand::Left, Hand::Right}) {
-    Vec3 t = hand_targets[static_cast<std::size_t>(h)];
-    const double max_reach = rig.clavicle_length + reach_limit;
-    Vec3 to_t = t - body;
-    double dist = glm::length(to_t);
-    const Vec3 rest_dir = orientation * rig.clavicle_rest_dir(h);
-    const Vec3 toward = dist > 1e-12 ? to_t / dist : rest_dir;
-    if (dist > max_reach) {  // out of reach: the hand stops at full reach towards its target
-      t = body + max_reach * toward;
-      dist = max_reach;
-    }
-    const Vec3 body_y = orientation * Vec3{0, 1, 0};
-    const Quat full = rotation_between(rest_dir, toward, body_y);
-    auto clavicle_dir = [&](double alpha) { return glm::slerp(Quat(1, 0, 0, 0), full, alpha) * rest_dir; };
-    auto gap = [&](double alpha) { return glm::length(t - (body + rig.clavicle_length * clavicle_dir(alpha))); };
-    // The clavicle turns only as far as it must: the smallest alpha that brings the hand in reach.
-    double alpha = 0.0;
-    if (gap(0.0) > reach_limit) {
-      double lo = 0.0, hi = 1.0;
-      for (int it = 0; it < 60; ++it) {
-        const double mid = 0.5 * (lo + hi);
-        (gap(mid) > reach_limit ? lo : hi) = mid;
-      }
-      alpha = hi;
-    }
-    const Vec3 cdir = clavicle_dir(alpha);
-    const Vec3 shoulder = body + rig.clavicle_length * cdir;
-    const Vec3 pole = orientation * rig.pole_local(h);
+    Vec3 t = target(h);
+    const Girdle g = girdle(rig, chest, h, t, false);
+    const Vec3 shoulder = g.shoulder;
+    const double dist = glm::length(t - shoulder);
+    // Out of reach: the hand stops at full reach towards its target; closer to the shoulder than
+    // the arm can fold (|upper - fore|), at the folded length.
+    const double fold = std::abs(a - b) + 1e-9;
+    if (dist > reach_limit || dist < fold)
+      t = shoulder + std::clamp(dist, fold, reach_limit) * detail::safe_normalize(t - shoulder, chest.q * Vec3{side(h), 0, 0});
+    const Vec3 pole = chest.q * rig.pole_local(h);
     const Vec3 elbow = two_bone_elbow(shoulder, t, a, b, pole);
-    // The hand lies exactly on the target when reachable; otherwise at the end of the arm.
-    const Vec3 hand = glm::length(t - shoulder) <= a + b
-                          ? t
-                          : elbow + b * glm::normalize(t - elbow);
+    // The hand lies exactly on the target when reachable.
+    const Vec3 hand = t;
     pose.position[index(shoulder_joint(h))] = shoulder;
     pose.position[index(elbow_joint(h))] = elbow;
     pose.position[index(hand_joint(h))] = hand;
 
-    pose.rotation[index(clavicle_joint(h))] = glm::normalize(glm::slerp(Quat(1, 0, 0, 0), full, alpha) * orientation);
+    pose.rotation[index(clavicle_joint(h))] = glm::normalize(g.turn * chest.q);
     const Vec3 rest_arm = Vec3{side(h), 0, 0};
     const glm::dmat3 rest = segment_frame(rest_arm, bend_normal(rest_arm, rig.pole_local(h)));
-    const Vec3 n = bend_normal(glm::normalize(hand - shoulder), pole);
+    const Vec3 n = bend_normal(detail::safe_normalize(hand - shoulder, chest.q * rest_arm), pole);
     const glm::dmat3 upper = segment_frame(glm::normalize(elbow - shoulder), n);
     const glm::dmat3 fore = segment_frame(glm::normalize(hand - elbow), n);
     const Quat qu = glm::normalize(glm::quat_cast(upper * glm::transpose(rest)));
@@ -184,6 +292,15 @@ RigPose pose_rig(const Rig& rig, const Vec3& body, const Quat& orientation,
     pose.rotation[index(hand_joint(h))] = qf;
   }
   return pose;
+}
+
+double shoulder_detachment(const Rig& rig, const RigPose& pose, Hand h) {
+  const Vec3 spine_rest = rig.rest_position[index(Joint::Spine)];
+  const Vec3 local = glm::inverse(pose.rotation[index(Joint::Spine)]) *
+                         (pose.at(shoulder_joint(h)) - pose.at(Joint::Spine)) + spine_rest;
+  const Vec3 l = rig.rest_position[index(Joint::LeftArm)], r = rig.rest_position[index(Joint::RightArm)];
+  const double u = std::clamp(glm::dot(local - l, r - l) / glm::dot(r - l, r - l), 0.0, 1.0);
+  return std::max(0.0, glm::length(local - (l + u * (r - l))) - rig.shoulder_zone_radius);
 }
 
 }  // namespace brachiate

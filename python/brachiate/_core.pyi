@@ -56,7 +56,7 @@ class GibbonParams:
     upper_arm_length: float
     def __eq__(self, other: object) -> bool:
         ...
-    def __init__(self, mass: float = 5.5, arm_length: float = 0.75, upper_arm_length: float = 0.26, forearm_length: float = 0.28, shoulder_width: float = 0.16, torso_length: float = 0.3, leg_length: float = 0.36) -> None:
+    def __init__(self, mass: float = 5.5, arm_length: float = 0.75, upper_arm_length: float = 0.26, forearm_length: float = 0.28, shoulder_width: float = 0.16, torso_length: float = 0.3, leg_length: float = 0.415) -> None:
         ...
     def __repr__(self) -> str:
         ...
@@ -806,5 +806,5 @@ def sample_until_path(box_min: tuple[float, float, float] = (0.0, 0.0, 3.0), box
     Samples with seed, seed + 1, ... until a path exists (at most max_attempts scenes).
     """
 JOINT_NAMES: tuple = ('Hips', 'Spine', 'Neck', 'Head', 'LeftShoulder', 'LeftArm', 'LeftForeArm', 'LeftHand', 'RightShoulder', 'RightArm', 'RightForeArm', 'RightHand', 'LeftUpLeg', 'LeftLeg', 'LeftFoot', 'RightUpLeg', 'RightLeg', 'RightFoot')
-JOINT_PARENTS: tuple = (-1, 0, 1, 2, 0, 4, 5, 6, 0, 8, 9, 10, 0, 12, 13, 0, 15, 16)
+JOINT_PARENTS: tuple = (-1, 0, 1, 2, 1, 4, 5, 6, 1, 8, 9, 10, 0, 12, 13, 0, 15, 16)
 __version__: str = '0.1.0'

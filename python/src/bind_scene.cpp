@@ -104,7 +104,7 @@ void bind_scene(py::module_& m) {
            }),
            "mass"_a = 5.5, "arm_length"_a = 0.75, "upper_arm_length"_a = 0.26,
            "forearm_length"_a = 0.28, "shoulder_width"_a = 0.16, "torso_length"_a = 0.30,
-           "leg_length"_a = 0.36)
+           "leg_length"_a = 0.415)
       .def_readwrite("mass", &GibbonParams::mass, "kg")
       .def_readwrite("arm_length", &GibbonParams::arm_length, "body centre to hand, m")
       .def_readwrite("upper_arm_length", &GibbonParams::upper_arm_length)

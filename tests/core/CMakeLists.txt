@@ -10,6 +10,7 @@ add_executable(brachiate_core_tests
   test_keyframe_solver.cpp
   test_replanner.cpp
   test_physics_solver.cpp
+  test_rig.cpp
 )
 target_link_libraries(brachiate_core_tests PRIVATE brachiate::core nlohmann_json::nlohmann_json Catch2::Catch2 brachiate_warnings)
 include(Catch)

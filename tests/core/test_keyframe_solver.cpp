@@ -70,11 +70,12 @@ TEST_CASE("contact pose keeps both arms one reach long, below the span", "[keyfr
     REQUIRE(glm::length(c.body - b) == Approx(L).margin(1e-9));
     CHECK(c.body.z < 0.5 * (a.z + b.z) + 1e-12);  // below the span
     CHECK(glm::dot(c.axis, b - a) == Approx(0).margin(1e-9));
-    // The rig puts both hands exactly on their holds.
+    // The rig puts the pinned hand exactly on its hold, and both up to the 1.2 m spacing of
+    // continuous-contact brachiation (wider, no gibbon's two arms span the triangle).
     const Quat o = body_orientation(glm::normalize(a - c.body) + glm::normalize(b - c.body), b - a);
-    const RigPose p = pose_rig(rig, c.body, o, {a, b});
+    const RigPose p = pose_rig(rig, c.body, o, {a, b}, Hand::Left);
     CHECK(glm::length(p.at(Joint::LeftHand) - a) < 1e-9);
-    CHECK(glm::length(p.at(Joint::RightHand) - b) < 1e-9);
+    if (glm::length(b - a) <= 1.2) CHECK(glm::length(p.at(Joint::RightHand) - b) < 1e-9);
   }
 }
 

@@ -47,7 +47,9 @@ def test_rig_follows_the_gibbon_parameters():
     i = brachiate.JOINT_NAMES.index
     assert np.linalg.norm(rest[i("LeftForeArm")] - rest[i("LeftArm")]) == pytest.approx(0.2)
     assert np.linalg.norm(rest[i("LeftHand")] - rest[i("LeftForeArm")]) == pytest.approx(0.22)
-    assert small.clavicle_length == pytest.approx(0.6 - 0.9 * 0.42)
+    # The clavicle runs from the top of the sternum to the shoulder joint, on the thorax.
+    assert np.linalg.norm(rest[i("LeftArm")] - rest[i("LeftShoulder")]) == pytest.approx(small.clavicle_length)
+    assert 0.05 < small.clavicle_length < 0.1
 
 
 def test_bad_animate_input_raises(level):

@@ -1,7 +1,8 @@
 #pragma once
 // The gibbon rig: the paper's five parts (torso, two upper arms, two forearms) with joints at
-// shoulders, elbows and hands, plus clavicles (the gibbon's very mobile shoulder girdle), a head
-// and tucked legs that follow the body, so that exports look like a gibbon.
+// shoulders, elbows and hands, plus a shoulder girdle (clavicles rooted at the top of the thorax,
+// the gibbon's very mobile shoulders), a spine that lets the thorax turn on the pelvis, a neck and
+// head, and tucked legs, so that exports look like a gibbon.
 //
 // Body frame: X to the gibbon's right, Y forward (out of the chest), Z up the spine; right-handed.
 #include <brachiate/scene.hpp>
@@ -9,6 +10,7 @@
 
 #include <array>
 #include <cstddef>
+#include <optional>
 #include <string_view>
 
 namespace brachiate {
@@ -21,11 +23,11 @@ const char* hand_name(Hand h);  // "left", "right"
 
 // Joint names follow the convention Blender, Maya and Unreal retargeting tools recognise.
 enum class Joint : int {
-  Hips,  // root: the body centre, the pendulum point one reach from the locked hold
-  Spine,
-  Neck,
+  Hips,  // root: the body centre, the pendulum point one reach from the locked hold; the pelvis
+  Spine,  // lower back: the thorax turns on the pelvis here
+  Neck,   // top of the thorax
   Head,
-  LeftShoulder,  // clavicle: pivots at the body centre
+  LeftShoulder,  // clavicle: rooted at the top of the sternum (a child of Spine)
   LeftArm,       // shoulder joint (upper arm)
   LeftForeArm,   // elbow
   LeftHand,
@@ -51,19 +53,27 @@ Joint hand_joint(Hand h);
 
 struct Rig {
   GibbonParams params;
-  double clavicle_length = 0.0;  // body centre to shoulder joint
-  double max_arm_extension = 0.9;  // shoulder-to-hand distance at most this x (upper + fore)
+  double clavicle_length = 0.0;      // sternoclavicular joint to shoulder joint
+  double shoulder_height = 0.0;      // shoulder joints above the body centre at rest
+  double max_arm_extension = 0.99;   // shoulder-to-hand distance at most this x (upper + fore)
+  double girdle_follow = 0.25;       // share of the arm's swing the clavicle turns with it
+  double girdle_max_angle = 0.96;    // radians (55 deg) the clavicle turns from rest at most
+  double shoulder_zone_radius = 0.0; // the torso's shoulder zone: a capsule between the rest
+                                     // shoulders, this thick, that each shoulder joint stays in
   // Rest pose (a T-pose, body frame = world): each joint's offset from its parent.
   std::array<Vec3, kJointCount> rest_offset{};
   // Rest position of each joint relative to the body centre, body frame.
   std::array<Vec3, kJointCount> rest_position{};
   Vec3 clavicle_rest_dir(Hand h) const;  // unit, body frame
   Vec3 pole_local(Hand h) const;         // elbow pole direction, body frame
+  // The farthest a hand can be from the body centre (the thorax turned towards it, the girdle
+  // raised and the arm at max_arm_extension).
+  double max_reach() const;
 };
 
-// Dimensions come from the parameters: reach arm_length from body centre to hand, arm segments
-// upper_arm_length and forearm_length, clavicles long enough that a hand one reach away is
-// always within max_arm_extension of its shoulder.
+// Dimensions come from the parameters (see docs/parameters.md for each rule and its source).
+// Throws InvalidArgument naming the field and its range for a NaN, out-of-range or
+// inconsistent value (an arm_length the shoulder and arm cannot reach).
 Rig make_rig(const GibbonParams& params);
 
 struct RigPose {
@@ -76,12 +86,20 @@ struct RigPose {
   Vec3 body() const { return position[index(Joint::Hips)]; }
 };
 
-// Poses the whole rig from the body's position and orientation (body frame -> world) and a
-// target for each hand. Clavicles turn towards a hand only as far as needed to bring it within
-// reach; elbows come from two-bone IK with a pole fixed in the body frame (so they never flip).
-// A hand target out of reach is pulled in towards its shoulder.
+// Poses the whole rig from the body's position and orientation (body frame -> world: the pelvis)
+// and a target for each hand. Each clavicle turns with its arm (girdle_follow of the way) and
+// further, up to girdle_max_angle, only if the hand needs it to be within reach. If the `pinned`
+// hand (the locked hand; by default the one nearer the body's up axis) is still out of reach, the
+// thorax turns on the pelvis towards it just as far as needed, so a pinned hand within max_reach()
+// of the body lands exactly on its target. Elbows come from two-bone IK with a pole fixed in the
+// thorax frame (so they never flip). A hand target out of reach is pulled in towards its shoulder.
+// Every bone keeps its rest length.
 RigPose pose_rig(const Rig& rig, const Vec3& body, const Quat& orientation,
-                 const std::array<Vec3, 2>& hand_targets);
+                 const std::array<Vec3, 2>& hand_targets, std::optional<Hand> pinned = std::nullopt);
+
+// How far (m) a shoulder joint lies outside the torso's shoulder zone, measured in the thorax
+// frame (0 when it is on the torso, as it always should be).
+double shoulder_detachment(const Rig& rig, const RigPose& pose, Hand h);
 
 // The body orientation whose up axis is `up` and whose right axis is `right` projected to be
 // perpendicular to it. `right` parallel to `up` falls back to any perpendicular.

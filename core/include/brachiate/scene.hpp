@@ -31,7 +31,7 @@ struct GibbonParams {
   double forearm_length = 0.28;    // m (Reda et al. 2022)
   double shoulder_width = 0.16;    // m, shoulder separation (Reda et al. 2022)
   double torso_length = 0.30;      // m, shoulders to hips; head-body 43-63 cm
-  double leg_length = 0.36;        // m; arms are about 1.5 x leg length
+  double leg_length = 0.415;       // m, hip to ankle; intermembral index (arm / leg) about 130
 
   bool operator==(const GibbonParams&) const = default;
 };
