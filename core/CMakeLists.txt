@@ -8,6 +8,7 @@ add_library(brachiate_core
   src/planner.cpp
   src/replanner.cpp
   src/rig.cpp
+  src/body_mesh.cpp
   src/solver.cpp
   src/keyframe_solver.cpp
   src/physics_solver.cpp

@@ -5,6 +5,7 @@
 #define TINYGLTF_NO_EXTERNAL_IMAGE
 #include <tiny_gltf.h>
 
+#include <brachiate/body_mesh.hpp>
 #include <brachiate/error.hpp>
 #include <brachiate/export.hpp>
 
@@ -138,6 +139,20 @@ class Builder {
 
 std::vector<double> vec(const Vec3& v) { return {v.x, v.y, v.z}; }
 
+// The rest pose faces glTF's +Z (the front of a glTF asset): the rig's rest frame (front +Y, Z up)
+// is turned half round the up axis before Z up becomes Y up. World positions are unchanged (the
+// animated rotations take the turn back), so the scene lands where the core has it.
+Vec3 rest_to_gltf(const Vec3& v) { return to_y_up(Vec3{-v.x, -v.y, v.z}); }
+const Quat kHalfTurnY = glm::angleAxis(3.14159265358979323846, Vec3{0, 1, 0});
+
+std::array<Quat, kJointCount> local_rotations_gltf(const RigPose& pose) {
+  std::array<Quat, kJointCount> q = local_rotations_y_up(pose);
+  for (std::size_t j = 0; j < kJointCount; ++j)
+    q[j] = glm::normalize(joint_parent(static_cast<Joint>(j)) < 0 ? q[j] * glm::inverse(kHalfTurnY)
+                                                                  : kHalfTurnY * q[j] * glm::inverse(kHalfTurnY));
+  return q;
+}
+
 // Radii of the part meshes, metres: a slim, long-armed primate.
 double part_radius(Joint j, const GibbonParams& p) {
   const double k = p.arm_length / 0.75;
@@ -166,7 +181,7 @@ void export_gltf(const Animation& anim, const std::filesystem::path& file, const
   for (std::size_t j = 0; j < kJointCount; ++j) {
     tinygltf::Node n;
     n.name = joint_name(static_cast<Joint>(j));
-    n.translation = vec(to_y_up(rig.rest_offset[j]));
+    n.translation = vec(rest_to_gltf(rig.rest_offset[j]));
     b.model.nodes.push_back(n);
   }
   for (std::size_t j = 0; j < kJointCount; ++j) {
@@ -182,7 +197,7 @@ void export_gltf(const Animation& anim, const std::filesystem::path& file, const
   };
   std::vector<Part> parts;
   const auto& R = rig.rest_position;
-  auto P = [&](Joint j) { return to_y_up(R[index(j)]); };
+  auto P = [&](Joint j) { return rest_to_gltf(R[index(j)]); };
   const GibbonParams& gp = rig.params;
   const double k = gp.arm_length / 0.75;
   const Vec3 hips_mid = 0.5 * (P(Joint::LeftUpLeg) + P(Joint::RightUpLeg));
@@ -204,8 +219,20 @@ void export_gltf(const Animation& anim, const std::filesystem::path& file, const
   const int fur = b.material("gibbon_fur", 0.32, 0.24, 0.16, 0.9);
   std::vector<int> top_nodes = {0};
   if (options.skinned) {
+    // The body mesh (body_mesh.hpp): one closed surface, up to four joints a vertex.
+    const BodyMesh bm = make_body_mesh(rig);
     Mesh body;
-    for (const Part& p : parts) add_ellipsoid(body, p.from, p.to, p.radius, static_cast<int>(p.joint));
+    body.positions.reserve(3 * bm.positions.size());
+    for (std::size_t v = 0; v < bm.positions.size(); ++v) {
+      const Vec3 p = rest_to_gltf(bm.positions[v]), nrm = rest_to_gltf(bm.normals[v]);
+      for (int c = 0; c < 3; ++c) {
+        body.positions.push_back(static_cast<float>(p[c]));
+        body.normals.push_back(static_cast<float>(nrm[c]));
+      }
+      body.joints.insert(body.joints.end(), bm.joints[v].begin(), bm.joints[v].end());
+      body.weights.insert(body.weights.end(), bm.weights[v].begin(), bm.weights[v].end());
+    }
+    for (const auto& t : bm.triangles) body.indices.insert(body.indices.end(), t.begin(), t.end());
     const int gibbon_mesh = b.mesh("gibbon", body, fur, true);
     // Skin: inverse bind matrices undo each joint's rest placement (rest rotations are identity).
     tinygltf::Skin skin;
@@ -213,7 +240,7 @@ void export_gltf(const Animation& anim, const std::filesystem::path& file, const
     std::vector<float> ibm;
     for (std::size_t j = 0; j < kJointCount; ++j) {
       skin.joints.push_back(static_cast<int>(j));
-      const Vec3 t = to_y_up(R[j]);
+      const Vec3 t = rest_to_gltf(R[j]);
       const float m[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0,
                            static_cast<float>(-t.x), static_cast<float>(-t.y), static_cast<float>(-t.z), 1};
       ibm.insert(ibm.end(), m, m + 16);
@@ -274,7 +301,7 @@ void export_gltf(const Animation& anim, const std::filesystem::path& file, const
   std::vector<float> root(n * 3);
   std::array<Quat, kJointCount> prev;
   for (std::size_t f = 0; f < n; ++f) {
-    auto local = local_rotations_y_up(anim.frames[f]);
+    auto local = local_rotations_gltf(anim.frames[f]);
     const Vec3 t = to_y_up(anim.frames[f].body());
     for (int c = 0; c < 3; ++c) root[f * 3 + static_cast<std::size_t>(c)] = static_cast<float>(t[c]);
     for (std::size_t j = 0; j < kJointCount; ++j) {

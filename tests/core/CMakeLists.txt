@@ -11,6 +11,7 @@ add_executable(brachiate_core_tests
   test_replanner.cpp
   test_physics_solver.cpp
   test_rig.cpp
+  test_body_mesh.cpp
 )
 target_link_libraries(brachiate_core_tests PRIVATE brachiate::core nlohmann_json::nlohmann_json Catch2::Catch2 brachiate_warnings)
 include(Catch)

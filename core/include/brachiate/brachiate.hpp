@@ -2,6 +2,7 @@
 // Everything a user of the core library may call.
 #include <brachiate/animation.hpp>
 #include <brachiate/blend_solver.hpp>
+#include <brachiate/body_mesh.hpp>
 #include <brachiate/error.hpp>
 #include <brachiate/export.hpp>
 #include <brachiate/keyframe_solver.hpp>
