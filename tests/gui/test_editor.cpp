@@ -1056,7 +1056,15 @@ class EditorTest : public QObject {
       QVERIFY2(!missing, "no baseline tests/baselines/editor_main.png: wrote the screenshot there; check and commit it");
       return;
     }
-    const view::Image expected = view::Image::load_png(baseline.toStdString());
+    view::Image expected = view::Image::load_png(baseline.toStdString());
+    // The status bar names the scene's absolute path, which differs from checkout to checkout:
+    // both images are compared without their bottom 30 rows.
+    for (view::Image* im : {&img, &expected}) {
+      if (im->height > 30) {
+        im->height -= 30;
+        im->rgb.resize(static_cast<std::size_t>(im->width * im->height * 3));
+      }
+    }
     QCOMPARE(img.width, expected.width);
     QCOMPARE(img.height, expected.height);
     const auto c = view::compare(img, expected);
