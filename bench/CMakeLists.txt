@@ -18,3 +18,8 @@ if(TARGET brachiate_editor_lib)
   target_compile_definitions(editor_drag_bench PRIVATE BRACHIATE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   set_target_properties(editor_drag_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
 endif()
+
+# The motion sweep: random courses through both solvers and blends, held to the quality report.
+add_executable(motion_sweep motion_sweep.cpp)
+target_link_libraries(motion_sweep PRIVATE brachiate::core brachiate_warnings)
+set_target_properties(motion_sweep PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)

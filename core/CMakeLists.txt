@@ -14,6 +14,7 @@ add_library(brachiate_core
   src/physics_solver.cpp
   src/blend_solver.cpp
   src/animation.cpp
+  src/quality.cpp
   src/export_common.cpp
   src/export_bvh.cpp
   src/export_table.cpp

@@ -72,7 +72,8 @@ Animation animate(const Scene& scene, const std::vector<HandholdId>& path, const
       const auto frame = static_cast<std::size_t>(std::ceil(end * options.fps - 1e-9));
       anim.events.push_back({ContactEvent::Kind::Grasp, sw.leading, sw.to, frame, end, sw.index});
     }
-    anim.swings.push_back({sw, solver.name(), start, r.duration, r.diagnostics});
+    anim.swings.push_back({sw, solver.name(), start, r.duration, r.diagnostics, scene.handhold(sw.from).position,
+                           scene.handhold(sw.to).position});
     state = r.outgoing;
     last = r.end_pose;
     start = end;

@@ -55,8 +55,10 @@ Vec3 up_at(const Plan& p, const Vec3& body, double u) {
   return tilt * to_hold;
 }
 
+// Yaw is measured from the swing plane's normal w, which the torso axis (in or near the swing
+// plane, at worst along the span for holds two reaches apart) is never parallel to.
 Vec3 reference(const Plan& p, const Vec3& up) {
-  Vec3 r = p.e - glm::dot(p.e, up) * up;
+  Vec3 r = p.w - glm::dot(p.w, up) * up;
   return glm::length(r) < 1e-9 ? any_perpendicular(up) : glm::normalize(r);
 }
 
@@ -139,6 +141,9 @@ Plan make_plan(const SwingInput& in, const KeyframeSettings& settings) {
   angles(p1, p.alpha1, p.beta1);
   p.amplitude = 0.5 * std::abs(p.alpha1 - p.alpha0);
   p.duration = pendulum_half_period(p.reach, p.g, p.amplitude);
+  if (!std::isfinite(p.duration) || !(p.duration > 0) || !std::isfinite(p.alpha1) || !std::isfinite(p.beta1))
+    throw InvalidArgument("keyframe solver: swing " + std::to_string(in.swing.index) +
+                          " has no finite timing (check the holds, gravity and reach for NaN or extreme values)");
 
   // Torso axis at both ends: between the two arms when both hands hold, along the locked arm
   // when the free hand hangs.
@@ -146,9 +151,9 @@ Plan make_plan(const SwingInput& in, const KeyframeSettings& settings) {
   p.hand_start = free_in.position;
   const Vec3 arm0 = glm::normalize(p.a - p0), arm1 = glm::normalize(p.a - p1);
   const Vec3 up0 = free_in.on_hold() && glm::length(free_in.position - p0) > 1e-9
-                       ? glm::normalize(arm0 + glm::normalize(free_in.position - p0))
+                       ? detail::torso_up(arm0, glm::normalize(free_in.position - p0), 1.0, -p.down)
                        : in.incoming.orientation * Vec3{0, 0, 1};
-  const Vec3 up1 = glm::normalize(arm1 + glm::normalize(p.b - p1));
+  const Vec3 up1 = detail::torso_up(arm1, glm::normalize(p.b - p1), 1.0, -p.down);
   p.tilt0 = rotation_between(arm0, up0);
   p.tilt1 = rotation_between(arm1, up1);
 
@@ -274,7 +279,29 @@ double pendulum_angle(double length, double gravity, double amplitude, double t)
   return 2.0 * std::asin(std::clamp(k * std::sin(phi), -1.0, 1.0));
 }
 
+KeyframeSolver::KeyframeSolver(KeyframeSettings settings) : settings_(settings) {
+  auto in_range = [](const char* name, double v, double lo, double hi) {
+    if (!(v >= lo && v <= hi)) {
+      char buf[160];
+      std::snprintf(buf, sizeof buf, "KeyframeSettings.%s is %g; use a value in [%g, %g]", name, v, lo, hi);
+      throw InvalidArgument(buf);
+    }
+  };
+  in_range("lateral_corrective", settings.lateral_corrective, 0.0, 2.0);
+  in_range("arm_mass_fraction", settings.arm_mass_fraction, 0.0, 0.25);
+}
+
 double KeyframeSolver::duration(const SwingInput& input) const { return make_plan(input, settings_).duration; }
+
+std::vector<Vec3> KeyframeSolver::body_path(const SwingInput& input, double step) const {
+  const Plan p = make_plan(input, settings_);
+  std::vector<Vec3> out;
+  const auto n = static_cast<std::size_t>(std::ceil(p.duration / step));
+  out.reserve(n + 1);
+  for (std::size_t i = 0; i < n; ++i) out.push_back(evaluate(p, static_cast<double>(i) * step).body);
+  out.push_back(evaluate(p, p.duration).body);
+  return out;
+}
 
 RigPose KeyframeSolver::pose_at(const SwingInput& input, double t) const {
   const Plan p = make_plan(input, settings_);
@@ -285,7 +312,7 @@ SwingResult KeyframeSolver::solve(const SwingInput& in) const {
   Plan p;
   try {
     p = make_plan(in, settings_);
-  } catch (const InvalidArgument&) {
+  } catch (const InvalidArgument& error) {
     // A span no contact pose can bridge: the swing fails where it starts.
     SwingResult r;
     std::array<Vec3, 2> targets;
@@ -297,6 +324,10 @@ SwingResult KeyframeSolver::solve(const SwingInput& in) const {
     r.end_pose.hold[L] = in.swing.from;
     r.outgoing = in.incoming;
     const double gap = glm::length(in.scene->handhold(in.swing.to).position - targets[L]);
+    if (!(gap > 2 * in.rig->params.arm_length * (1.0 + 1e-12))) {
+      r.diagnostics.message = error.what();
+      return r;
+    }
     char buf[200];
     std::snprintf(buf, sizeof buf,
                   "swing %zu: handholds %lld and %lld are %.2f m apart, more than two reaches (%.2f m); "

@@ -104,6 +104,7 @@ struct Sample {
   double t;
   Vec3 xb, xh;
   double len;
+  double lean;  // how far the torso leans towards the free arm, 0-1
 };
 
 }  // namespace
@@ -193,22 +194,44 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
   if (glm::length(e) < 1e-6) e = any_perpendicular(down);
   e = glm::normalize(e);
 
-  // A new grasp: the arm to the locked hold straightens from its current length to one reach.
-  const double len0 = std::clamp(glm::length(p0 - A), 0.5 * L, L);
+  // A new grasp: the arm to the locked hold takes the body where it is, at the speed it has along
+  // the arm, and straightens to one reach critically damped, so the body's velocity is
+  // continuous across the grasp.
+  const double len0 = std::clamp(glm::length(p0 - A), 0.3 * L, L + 0.01);
+  const Vec3 r0 = safe_normalize(p0 - A, down);
+  const double vr0 = std::clamp(glm::dot(in.incoming.body_velocity, r0), -3.0, 3.0);
+  const double wr = 2.0 / ps.arm_extension_time;
   auto rod = [&](double t, double& len, double& rate) {
-    const double k = std::exp(-t / ps.arm_extension_time);
-    len = L - (L - len0) * k;
-    rate = (L - len0) * k / ps.arm_extension_time;
+    const double c1 = len0 - L, c2 = vr0 + wr * c1, k = std::exp(-wr * t);
+    len = L + (c1 + c2 * t) * k;
+    rate = (c2 - wr * (c1 + c2 * t)) * k;
   };
 
   State s;
-  s.xb = A + len0 * safe_normalize(p0 - A, down);
-  const Vec3 r0 = glm::normalize(s.xb - A);
-  s.vb = in.incoming.body_velocity - glm::dot(in.incoming.body_velocity, r0) * r0;  // the grasp stops radial motion
+  s.xb = A + len0 * r0;
+  s.vb = in.incoming.body_velocity - (glm::dot(in.incoming.body_velocity, r0) - vr0) * r0;
   const HandState& free_in = in.incoming.hands[F];
   s.xh = free_in.position;
   s.vh = free_in.on_hold() ? Vec3{0.0} : s.vb;
   if (glm::length(s.xh - s.xb) > L) s.xh = s.xb + L * glm::normalize(s.xh - s.xb);
+
+  // The guidance: the key-based body path, sampled at the step, held at its contact pose after.
+  std::vector<Vec3> guide;
+  if (ps.controls && ps.guidance > 0 && d_span <= 2 * L) {
+    try {
+      guide = KeyframeSolver{}.body_path(in, dt);
+    } catch (const InvalidArgument&) {
+      guide.clear();
+    }
+  }
+  auto guide_at = [&](double time, Vec3& x, Vec3& v) {
+    const double f = time / dt;
+    const std::size_t n = guide.size();
+    const auto i = static_cast<std::size_t>(std::min(f, static_cast<double>(n - 1)));
+    x = guide[i];
+    v = i + 1 < n ? (guide[i + 1] - guide[i]) / dt : Vec3{0.0};
+  };
+  double since_miss = 1e9;
 
   bool active = false, captured = false, failed = false;
   double near_time = 0.0;
@@ -237,6 +260,13 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
   int loop_arounds = 0;
   bool over_top = false;
 
+  double st_time = 0.0;
+  const double energy_in = 0.5 * glm::dot(s.vb, s.vb) + gmag * glm::dot(s.xb, up);
+  // A brake of at most `magnitude` against velocity v, falling to zero with the speed (20 1/s).
+  auto brake_of = [](double magnitude, const Vec3& v) {
+    const double speed = glm::length(v);
+    return speed > 1e-12 ? std::min(magnitude, 20.0 * speed) * (v / speed) : Vec3{0.0};
+  };
   auto accel = [&](const State& st, Vec3& ab, Vec3& ah) {
     ab = scene.world.gravity;
     ah = scene.world.gravity;
@@ -244,9 +274,22 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
     {
       // No loop-arounds: never more energy than reaches a quarter reach above the hold (going
       // over it takes a full reach); the excess is braked along the velocity.
+      // The brake is viscous at low speed: it takes out kinetic energy and never holds a body
+      // still against gravity (which would let it hover above its hold). A body that starts
+      // higher (after a steep climb) keeps the energy it came with.
       const double energy = 0.5 * glm::dot(st.vb, st.vb) + gmag * glm::dot(st.xb, up);
-      const double ceiling = gmag * (glm::dot(A, up) + std::max(0.25 * L, glm::dot(p1 - A, up) + 0.25 * L));
-      if (energy > ceiling) ab -= 2.0 * gmag * std::clamp((energy - ceiling) / (gmag * 0.05), 0.0, 1.0) * safe_normalize(st.vb, Vec3{0.0});
+      const double ceiling =
+          std::max(energy_in, gmag * (glm::dot(A, up) + std::max(0.25 * L, glm::dot(p1 - A, up) + 0.25 * L)));
+      if (energy > ceiling) ab -= brake_of(2.0 * gmag * std::clamp((energy - ceiling) / (gmag * 0.05), 0.0, 1.0), st.vb);
+    }
+    if (!guide.empty()) {
+      // Towards the key-based path, across the rod only (the rod holds the distance).
+      Vec3 xg, vg;
+      guide_at(st_time, xg, vg);
+      const double k = ps.guidance * std::pow(2.0, retries);
+      const Vec3 r = safe_normalize(st.xb - A, down);
+      Vec3 f = k * (xg - st.xb) + 2.0 * std::sqrt(k) * (vg - st.vb);
+      ab += f - glm::dot(f, r) * r;
     }
     if (active) {
       // Energy shaping: pump along the way to the contact pose while the body lacks the energy
@@ -254,15 +297,18 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
       const double z_goal = glm::dot(p1, up);
       const double energy = 0.5 * glm::dot(st.vb, st.vb) + gmag * glm::dot(st.xb, up);
       const double target = gmag * z_goal + 0.5 * ps.arrival_speed * ps.arrival_speed + gmag * ps.retry_energy * retries;
-      const double pump = std::clamp((target - energy) / (gmag * 0.05), 0.0, 1.0);
-      const double brake = std::clamp((energy - target) / (gmag * 0.05), 0.0, 1.0);
+      // Both fade out at the contact pose, where the body spring takes over (a push along the
+      // way there would otherwise hold the body past it).
+      const double fade = std::clamp(glm::length(p1 - st.xb) / ps.near_radius, 0.0, 1.0);
+      const double pump = fade * std::clamp((target - energy) / (gmag * 0.05), 0.0, 1.0);
+      const double brake = fade * std::clamp((energy - target) / (gmag * 0.05), 0.0, 1.0);
       const Vec3 r = safe_normalize(st.xb - A, down);
       Vec3 to_goal = p1 - st.xb;
       to_goal -= glm::dot(to_goal, r) * r;
       const Vec3 dir = safe_normalize(to_goal, e);
       const Vec3 vt = st.vb - glm::dot(st.vb, r) * r;
       const Vec3 across = vt - glm::dot(vt, dir) * dir;
-      ab += ps.bias * gmag * (pump * dir - brake * safe_normalize(vt, Vec3{0.0})) - ps.lateral_damping * across;
+      ab += ps.bias * gmag * pump * dir - brake_of(ps.bias * gmag * brake, vt) - ps.lateral_damping * across;
       // Near the contact pose the body spring, critically damped, holds it there for the grasp.
       const double dist = glm::length(p1 - st.xb);
       if (dist < ps.near_radius) {
@@ -273,23 +319,45 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
         const double hold = std::min(1.0, 2.0 * w) * std::clamp(1.0 - glm::length(vt) / 0.5, 0.0, 1.0);
         ab += w * (ps.body_spring * (p1 - st.xb) - 2.0 * std::sqrt(ps.body_spring) * vt) - hold * g_t;
       }
-      // The reaching arm carries its own weight (muscle, not a free mass on a string).
-      ah += ps.hand_spring * (B - st.xh) - ps.hand_damping * (st.vh - st.vb) - scene.world.gravity;
+      // The reaching arm carries its own weight (muscle, not a free mass on a string) and moves
+      // the hand towards the hold at a speed that falls to zero on it: a velocity servo whose
+      // gain comes from hand_spring, its speed capped at a gibbon hand's and its effort at 3 g.
+      const double k = std::sqrt(ps.hand_spring) * 0.5;
+      Vec3 v_goal = k * (B - st.xh);
+      const double vmax = 3.0;
+      if (glm::length(v_goal) > vmax) v_goal *= vmax / glm::length(v_goal);
+      Vec3 servo = ps.hand_damping * (v_goal - st.vh);
+      const double amax = 3.0 * gmag + 10.0;
+      if (glm::length(servo) > amax) servo *= amax / glm::length(servo);
+      ah += servo - scene.world.gravity;
     } else {
       ah += -ps.hand_damping * (st.vh - st.vb);
     }
   };
 
+  // The torso leans towards the free arm as its hand nears a hold (the one it leaves, the one it
+  // takes): a critically damped follower of that, so the torso tilts over a few tenths of a
+  // second however fast the hand arrives; a grasp waits until the lean is complete.
+  auto lean_goal = [&](const Vec3& xh) {
+    auto near = [&](const Vec3& hold) {
+      double x = std::clamp(1.0 - glm::length(xh - hold) / (0.25 * L), 0.0, 1.0);
+      return x * x * (3 - 2 * x);
+    };
+    return std::max(near(B), free_in.on_hold() ? near(free_in.position) : 0.0);
+  };
+  double lean = lean_goal(s.xh), lean_rate = 0.0;
   double len, rate;
   rod(0.0, len, rate);
-  samples.push_back({0.0, s.xb, s.xh, len});
+  samples.push_back({0.0, s.xb, s.xh, len, lean});
   while (true) {
     double len_next, rate_next;
     rod(t + dt, len_next, rate_next);
     const Constraints c{A, len, rate, L, 1.0 / mb, mh > 0 ? 1.0 / mh : 0.0};
     const Constraints cn{A, len_next, rate_next, L, c.inv_mb, c.inv_mh};
+    st_time = t;
     rattle_step(s, dt, c, cn, accel);
     t += dt;
+    since_miss += dt;
     len = len_next;
     rate = rate_next;
     if (!std::isfinite(s.xb.x + s.xb.y + s.xb.z + s.xh.x + s.xh.y + s.xh.z)) {
@@ -297,7 +365,12 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
       why = "the simulation became unstable";
       break;
     }
-    samples.push_back({t, s.xb, s.xh, len});
+    {
+      const double wl = 14.0;
+      lean_rate += dt * (wl * wl * (lean_goal(s.xh) - lean) - 2.0 * wl * lean_rate);
+      lean = std::clamp(lean + dt * lean_rate, 0.0, 1.0);
+    }
+    samples.push_back({t, s.xb, s.xh, len, lean});
     if (glm::length(s.xh - A) > 0.2 * L) {  // near the hold its angle means nothing
       const double az = hand_azimuth(s.xh);
       az_acc += wrap(az - az_prev);
@@ -316,8 +389,11 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
 
     const double sp = toward(s), vz = glm::dot(s.vb, up);
     if (ps.controls) {
-      if (!active && sp > 0 && prev_vz < 0 && vz >= 0) active = true;  // past the bottom, rising
-      if (glm::length(s.xh - B) <= ps.capture_radius && glm::length(s.xb - B) <= L + 0.03) {
+      // Past the bottom and rising, or hanging nearly still (a reach-over needs no swing).
+      if (!active && ((sp > 0 && prev_vz < 0 && vz >= 0) || (glm::length(s.vb) < 0.15 && since_miss > 0.3)))
+        active = true;
+      if (glm::length(s.xh - B) <= ps.capture_radius && glm::length(s.vh) <= 0.8 && glm::length(s.xb - B) <= L + 0.01 &&
+          lean > 0.98) {
         captured = true;
         break;
       }
@@ -325,8 +401,9 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
       if (active && gap < ps.near_radius) near_time += dt;
       // A miss: the frontswing turned short of the contact pose, or the body spent too long
       // near it without the hand getting there.
-      if (active && ((prev_s > 0 && sp <= 0 && gap > ps.near_radius) || near_time > ps.grasp_time)) {
+      if (active && since_miss > 0.3 && ((prev_s > 0.05 && sp <= 0 && gap > ps.near_radius) || near_time > ps.grasp_time)) {
         near_time = 0.0;
+        since_miss = 0.0;
         // The frontswing ended, or the body waited at the contact pose, without a grasp.
         active = false;
         if (++retries > ps.max_retries) {
@@ -349,13 +426,16 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
   const double a0 = swing_angle(samples.front().xb), a1 = swing_angle(p1);
   const Vec3 right0 = in.incoming.orientation * Vec3{1, 0, 0};
   Vec3 across1 = lead == Hand::Left ? A - B : B - A;
-  auto ref = [&](const Vec3& u) { return safe_normalize(e - glm::dot(e, u) * u, any_perpendicular(u)); };
+  // Yaw is measured from the swing plane's normal, which the torso axis (in or near that plane:
+  // towards the hold, at worst along the span for holds two reaches apart) is never parallel to.
+  const Vec3 side_ref = glm::normalize(glm::cross(e, up));
+  auto ref = [&](const Vec3& u) { return safe_normalize(side_ref - glm::dot(side_ref, u) * u, any_perpendicular(u)); };
   auto yaw = [&](const Vec3& right, const Vec3& u) {
     const Vec3 r = ref(u);
     return std::atan2(glm::dot(right, glm::cross(u, r)), glm::dot(right, r));
   };
   const Vec3 up_start = in.incoming.orientation * Vec3{0, 0, 1};
-  const Vec3 up_end = safe_normalize(safe_normalize(A - p1, up) + safe_normalize(B - p1, up), up);
+  const Vec3 up_end = detail::torso_up(safe_normalize(A - p1, up), safe_normalize(B - p1, up), 1.0, up);
   across1 -= glm::dot(across1, up_end) * up_end;
   const double psi0 = yaw(right0, up_start);
   const double psi1 = glm::length(across1) > 1e-6 ? yaw(glm::normalize(across1), up_end) : psi0 + kPi;
@@ -371,26 +451,47 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
     };
     if (chest(alt) > chest(dpsi)) dpsi = alt;
   }
-  auto orientation = [&](const Vec3& xb, const Vec3& xh, bool hand_on_hold) {
-    const double span = std::abs(a1 - a0) > 1e-6 ? a1 - a0 : 1.0;
-    double u = std::clamp((swing_angle(xb) - a0) / span, 0.0, 1.0);
-    u = u * u * (3 - 2 * u);
+  auto smooth = [](double x) {
+    x = std::clamp(x, 0.0, 1.0);
+    return x * x * (3 - 2 * x);
+  };
+  // The torso: its axis towards the locked hold, leaning towards the free hand as that nears a
+  // hold (the one it leaves, the one it takes), both continuous in the simulated positions. Its
+  // shoulder line turns a half circle with the swing's progress; that turn follows its target
+  // through a critically damped spring with a capped rate, from the incoming turn rate, so that
+  // short swings and retries never spin the torso faster than a gibbon turns (12 rad/s).
+  auto torso_axis = [&](const Vec3& xb, const Vec3& xh, double lean) {
     const Vec3 to_hold = safe_normalize(A - xb, up);
-    const double lean = hand_on_hold ? 1.0 : 0.0;  // between the arms only while both hold
-    Vec3 u_axis = safe_normalize(to_hold + lean * safe_normalize(xh - xb, to_hold), to_hold);
-    // Ease the torso axis from the incoming one at the start.
-    const double blend_in = std::clamp(1.0 - glm::length(xb - samples.front().xb) / (0.2 * L), 0.0, 1.0);
-    u_axis = safe_normalize(glm::mix(u_axis, up_start, blend_in * blend_in), u_axis);
+    return detail::torso_up(to_hold, safe_normalize(xh - xb, to_hold), lean, up);
+  };
+  std::vector<double> yaws(samples.size());
+  double yaw_rate_out = 0.0;
+  {
+    const double span = std::abs(a1 - a0) > 1e-6 ? a1 - a0 : 1.0;
+    double psi = psi0, rate = glm::dot(in.incoming.angular_velocity, up_start);
+    const double wn = 14.0, rate_max = 12.0;
+    for (std::size_t i = 0; i < samples.size(); ++i) {
+      if (i > 0) {
+        const double h = samples[i].t - samples[i - 1].t;
+        const double goal = psi0 + dpsi * smooth((swing_angle(samples[i].xb) - a0) / span);
+        rate = std::clamp(rate + h * (wn * wn * (goal - psi) - 2.0 * wn * rate), -rate_max, rate_max);
+        psi += h * rate;
+      }
+      yaws[i] = psi;
+    }
+    yaw_rate_out = rate;
+  }
+  auto orientation = [&](const Vec3& xb, const Vec3& xh, double lean, double psi) {
+    const Vec3 u_axis = torso_axis(xb, xh, lean);
     const Vec3 r = ref(u_axis);
-    const double p = psi0 + dpsi * u;
-    return body_orientation(u_axis, std::cos(p) * r + std::sin(p) * glm::cross(u_axis, r));
+    return body_orientation(u_axis, std::cos(psi) * r + std::sin(psi) * glm::cross(u_axis, r));
   };
 
   SwingResult out;
   out.duration = t;
-  auto pose_at_sample = [&](const Sample& sm, bool free_on_hold, HandholdId free_hold, bool end) {
+  auto pose_at_sample = [&](const Sample& sm, double psi, bool free_on_hold, HandholdId free_hold, bool end) {
     const Vec3 xh = end && captured ? B : sm.xh;
-    const Quat o = orientation(sm.xb, xh, free_on_hold);
+    const Quat o = orientation(sm.xb, xh, sm.lean, psi);
     std::array<Vec3, 2> targets;
     targets[Lk] = A;
     targets[F] = xh;
@@ -411,21 +512,23 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
     const auto k = std::min(static_cast<std::size_t>(fk), samples.size() - 2);
     const double u = fk - static_cast<double>(k);
     Sample sm{ts, glm::mix(samples[k].xb, samples[k + 1].xb, u), glm::mix(samples[k].xh, samples[k + 1].xh, u),
-              samples[k].len + (samples[k + 1].len - samples[k].len) * u};
+              samples[k].len + (samples[k + 1].len - samples[k].len) * u,
+              samples[k].lean + (samples[k + 1].lean - samples[k].lean) * u};
     sm.xb = A + sm.len * safe_normalize(sm.xb - A, down);  // back onto the rod
     const bool start = ts <= 0.0 && free_in.on_hold();
     out.times.push_back(ts);
-    out.poses.push_back(pose_at_sample(sm, start, free_in.hold, false));
+    out.poses.push_back(pose_at_sample(sm, yaws[k] + (yaws[k + 1] - yaws[k]) * u, start, free_in.hold, false));
     max_err = std::max(max_err, glm::length(out.poses.back().at(hand_joint(locked)) - A));
     max_err = std::max(max_err, std::abs(glm::length(sm.xb - A) - sm.len));
   }
-  out.end_pose = pose_at_sample(samples.back(), captured, in.swing.to, true);
+  out.end_pose = pose_at_sample(samples.back(), yaws.back(), captured, in.swing.to, true);
   max_err = std::max(max_err, glm::length(out.end_pose.at(hand_joint(locked)) - A));
 
   SwingState& o = out.outgoing;
   o.body = s.xb;
   o.body_velocity = s.vb;
   o.orientation = out.end_pose.rotation[index(Joint::Hips)];
+  o.angular_velocity = yaw_rate_out * (out.end_pose.rotation[index(Joint::Hips)] * Vec3{0, 0, 1});
   o.hands[Lk] = HandState{A, in.swing.from};
   o.hands[F] = captured ? HandState{B, in.swing.to} : HandState{s.xh, -1};
 

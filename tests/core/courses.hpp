@@ -39,3 +39,48 @@ inline Scene random_course(std::mt19937_64& rng, int holds, double min_fraction,
 }
 
 }  // namespace brachiate::testing
+
+namespace brachiate::testing {
+
+// The motion sweep's courses (the same generator serves `make test` and `make bench`): 3-30
+// holds; gaps 0.2 m to exactly two reaches; climbs and descents to 40 degrees; the heading
+// wandering or zig-zagging. Odd seeds are edge courses: each gap is exactly two reaches (one in
+// three), under 0.5 m (one in three) or anywhere in range.
+struct SweepCourse {
+  Scene scene;
+  double max_climb_deg = 0;  // steepest hop, degrees
+  double min_gap = 1e9, max_gap = 0;
+  bool zigzag = false;
+};
+
+inline SweepCourse sweep_course(std::uint64_t seed) {
+  std::mt19937_64 rng(seed * 0x9E3779B97F4A7C15ull + 12345);
+  std::uniform_real_distribution<double> u(0, 1);
+  const double reach2 = 2 * GibbonParams{}.arm_length;
+  const int holds = 3 + static_cast<int>(u(rng) * 28);
+  const bool edge = seed % 2 == 1;
+  SweepCourse c;
+  c.zigzag = u(rng) < 0.3;
+  std::vector<Vec3> h{{0, 0, 10}};
+  double heading = (u(rng) - 0.5) * 6.0;
+  for (int i = 1; i < holds; ++i) {
+    if (c.zigzag) heading += (i % 2 ? 1 : -1) * (0.3 + 1.0 * u(rng));
+    else heading += (u(rng) - 0.5) * 1.2;
+    double gap;
+    const double r = u(rng);
+    if (edge && r < 1.0 / 3) gap = reach2;
+    else if (edge && r < 2.0 / 3) gap = 0.2 + 0.3 * u(rng);
+    else gap = 0.2 + (reach2 - 0.2) * u(rng);
+    const double climb = (u(rng) * 2 - 1) * 40.0 * M_PI / 180;
+    const Vec3 step{gap * std::cos(climb) * std::cos(heading), gap * std::cos(climb) * std::sin(heading),
+                    gap * std::sin(climb)};
+    h.push_back(h.back() + step);
+    c.max_climb_deg = std::max(c.max_climb_deg, std::abs(climb) * 180 / M_PI);
+    c.min_gap = std::min(c.min_gap, gap);
+    c.max_gap = std::max(c.max_gap, gap);
+  }
+  c.scene = course(h);
+  return c;
+}
+
+}  // namespace brachiate::testing

@@ -24,6 +24,8 @@ struct SwingRecord {
   double start_time = 0.0;
   double duration = 0.0;
   SwingDiagnostics diagnostics;
+  Vec3 from_position{0.0};  // the holds, so that an animation can be measured on its own
+  Vec3 to_position{0.0};
 };
 
 struct Animation {

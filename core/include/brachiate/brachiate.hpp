@@ -8,6 +8,7 @@
 #include <brachiate/keyframe_solver.hpp>
 #include <brachiate/physics_solver.hpp>
 #include <brachiate/planner.hpp>
+#include <brachiate/quality.hpp>
 #include <brachiate/reach_graph.hpp>
 #include <brachiate/replanner.hpp>
 #include <brachiate/rig.hpp>

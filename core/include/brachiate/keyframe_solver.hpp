@@ -28,20 +28,24 @@ double pendulum_half_period(double length, double gravity, double amplitude);
 double pendulum_angle(double length, double gravity, double amplitude, double t);
 
 struct KeyframeSettings {
-  double lateral_corrective = 1.0;  // 1: the body shifts to keep the centre of gravity in the swing plane
-  double arm_mass_fraction = 0.08;  // of total mass, one arm (lar forelimbs are heavy)
+  double lateral_corrective = 1.0;  // [0, 2]; 1: the body shifts to keep the centre of gravity in the swing plane
+  double arm_mass_fraction = 0.08;  // [0, 0.25] of total mass, one arm (lar forelimbs are heavy)
 
   bool operator==(const KeyframeSettings&) const = default;
 };
 
 class KeyframeSolver final : public SwingSolver {
  public:
-  explicit KeyframeSolver(KeyframeSettings settings = {}) : settings_(settings) {}
+  // Throws InvalidArgument naming a setting that is NaN or out of its range.
+  explicit KeyframeSolver(KeyframeSettings settings = {});
   std::string name() const override { return "keyframe"; }
   SwingResult solve(const SwingInput& input) const override;
   // The pose at local time t of the swing (0 <= t <= duration), without sampling a whole swing.
   RigPose pose_at(const SwingInput& input, double t) const;
   double duration(const SwingInput& input) const;
+  // The body's path over the swing at times 0, step, 2 step, ... up to its duration (the last
+  // sample is the contact pose): the reference the physics solver's guidance follows.
+  std::vector<Vec3> body_path(const SwingInput& input, double step) const;
   const KeyframeSettings& settings() const { return settings_; }
 
  private:

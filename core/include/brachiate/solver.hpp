@@ -35,6 +35,7 @@ struct SwingState {
   Vec3 body{0.0};
   Vec3 body_velocity{0.0};
   Quat orientation{1.0, 0.0, 0.0, 0.0};  // body frame -> world
+  Vec3 angular_velocity{0.0};            // rad/s, world; the torso's turn carried into the next swing
   std::array<HandState, 2> hands{};      // left, right
 };
 

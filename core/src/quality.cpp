@@ -1,0 +1,311 @@
+#include <brachiate/quality.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <numbers>
+
+#include "vector_math.hpp"
+
+namespace brachiate {
+
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+constexpr double kDeg = 180.0 / kPi;
+
+bool finite(const RigPose& p) {
+  for (const Vec3& v : p.position)
+    if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z)) return false;
+  for (const Quat& q : p.rotation)
+    if (!std::isfinite(q.w) || !std::isfinite(q.x) || !std::isfinite(q.y) || !std::isfinite(q.z)) return false;
+  return true;
+}
+
+enum class Kind { HandFoot, HeadHips, Other };
+Kind kind_of(std::size_t j) {
+  switch (static_cast<Joint>(j)) {
+    case Joint::LeftHand:
+    case Joint::RightHand:
+    case Joint::LeftFoot:
+    case Joint::RightFoot: return Kind::HandFoot;
+    case Joint::Head:
+    case Joint::Hips: return Kind::HeadHips;
+    default: return Kind::Other;
+  }
+}
+
+double segment_distance(const Vec3& p, const Vec3& a, const Vec3& b) {
+  const Vec3 ab = b - a;
+  const double l2 = glm::dot(ab, ab);
+  const double u = l2 > 0 ? std::clamp(glm::dot(p - a, ab) / l2, 0.0, 1.0) : 0.0;
+  return glm::length(p - (a + u * ab));
+}
+
+double turn_angle(const Quat& a, const Quat& b) {
+  const double c = std::min(1.0, std::abs(glm::dot(glm::normalize(a), glm::normalize(b))));
+  return 2.0 * std::acos(c);
+}
+
+void check(SwingQuality& q, const char* name, double value, double limit, const char* unit) {
+  if (!(value <= limit)) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "%s %.4g %s (limit %.4g)", name, value, unit, limit);
+    q.broken.emplace_back(buf);
+  }
+}
+
+void judge(SwingQuality& q, const QualityLimits& lim) {
+  q.broken.clear();
+  if (q.non_finite_frames > 0) q.broken.push_back(std::to_string(q.non_finite_frames) + " frames are not finite");
+  check(q, "hand/foot speed", q.max_hand_foot_speed, lim.hand_foot_speed, "m/s");
+  check(q, "head/hips speed", q.max_head_hips_speed, lim.head_hips_speed, "m/s");
+  check(q, "joint speed", q.max_other_speed, lim.other_joint_speed, "m/s");
+  check(q, "torso turn", q.max_torso_turn, lim.torso_turn, "deg/frame");
+  check(q, ("joint step (" + q.max_step_joint + ", frame " + std::to_string(q.max_step_frame) + ")").c_str(),
+        q.max_joint_step, lim.joint_step, "m/frame");
+  check(q, "bone length error", q.bone_length_error, lim.bone_length, "m");
+  check(q, "locked hand error", q.locked_hand_error, lim.locked_hand, "m");
+  check(q, "limb detachment", q.limb_detachment, lim.limb_detachment, "m");
+  check(q, "velocity jump at grasp", q.boundary_velocity_jump, lim.boundary_velocity_jump, "m/s");
+  check(q, "grasp speed", q.grasp_speed, lim.grasp_speed, "m/s");
+  if (q.loop_arounds > 0) q.broken.push_back(std::to_string(q.loop_arounds) + " loop-arounds");
+  check(q, "hover time", q.hover_time, 0.25, "s");
+  if (q.min_duration > 0 && q.duration < q.min_duration) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "duration %.3f s shorter than the arm's pendulum allows (%.3f s)", q.duration,
+                  q.min_duration);
+    q.broken.emplace_back(buf);
+  }
+}
+
+void fold(SwingQuality& t, const SwingQuality& s) {
+  t.max_hand_foot_speed = std::max(t.max_hand_foot_speed, s.max_hand_foot_speed);
+  t.max_head_hips_speed = std::max(t.max_head_hips_speed, s.max_head_hips_speed);
+  t.max_other_speed = std::max(t.max_other_speed, s.max_other_speed);
+  if (s.max_torso_turn > t.max_torso_turn) {
+    t.max_torso_turn = s.max_torso_turn;
+    t.max_turn_frame = s.max_turn_frame;
+  }
+  if (s.max_joint_step > t.max_joint_step) {
+    t.max_joint_step = s.max_joint_step;
+    t.max_step_joint = s.max_step_joint;
+    t.max_step_frame = s.max_step_frame;
+  }
+  t.bone_length_error = std::max(t.bone_length_error, s.bone_length_error);
+  t.locked_hand_error = std::max(t.locked_hand_error, s.locked_hand_error);
+  t.limb_detachment = std::max(t.limb_detachment, s.limb_detachment);
+  t.boundary_velocity_jump = std::max(t.boundary_velocity_jump, s.boundary_velocity_jump);
+  t.grasp_speed = std::max(t.grasp_speed, s.grasp_speed);
+  t.loop_arounds += s.loop_arounds;
+  t.hover_time += s.hover_time;
+  t.non_finite_frames += s.non_finite_frames;
+}
+
+}  // namespace
+
+MotionQuality quality(const Animation& anim, const QualityLimits& lim) {
+  MotionQuality mq;
+  mq.fps = anim.fps;
+  mq.limits = lim;
+  const Rig& rig = anim.rig;
+  const double fps = anim.fps;
+  const double to120 = fps / 120.0;  // a per-frame measure at this rate, expressed per 1/120 s
+  const double L = rig.params.arm_length;
+  const std::size_t n = anim.frames.size();
+
+  std::map<HandholdId, Vec3> holds;
+  for (const SwingRecord& s : anim.swings) {
+    holds[s.swing.from] = s.from_position;
+    holds[s.swing.to] = s.to_position;
+  }
+  // Frame f belongs to the swing that runs at its time; frames after the last swing (the hang at
+  // the goal) to a last entry of their own.
+  const std::size_t ns = anim.swings.size();
+  std::vector<SwingQuality> parts(ns + 1);
+  for (std::size_t i = 0; i < ns; ++i) {
+    const SwingRecord& s = anim.swings[i];
+    SwingQuality& q = parts[i];
+    q.swing = i;
+    q.start_time = s.start_time;
+    q.duration = s.duration;
+    q.gap = glm::length(s.to_position - s.from_position);
+    const double g = 9.81;
+    if (q.gap >= lim.reach_over_gap * L / 0.75) q.min_duration = lim.min_swing_fraction * kPi * std::sqrt(L / g);
+  }
+  parts[ns].swing = ns;
+  parts[ns].start_time = anim.end_time;
+  parts[ns].duration = std::max(0.0, anim.time(n > 0 ? n - 1 : 0) - anim.end_time);
+  auto part_of = [&](std::size_t f) -> std::size_t {
+    const double t = anim.time(f);
+    for (std::size_t i = 0; i < ns; ++i)
+      if (t < anim.swings[i].start_time + anim.swings[i].duration - 1e-9) return i;
+    return ns;
+  };
+
+  std::array<double, kJointCount> rest_len{};
+  for (std::size_t j = 0; j < kJointCount; ++j) rest_len[j] = glm::length(rig.rest_offset[j]);
+  const double zone = 0.75 * rig.params.shoulder_width;
+
+  // Loop-around and hover watch per swing: the free hand's angle round the locked hold in the
+  // swing plane, unwrapped; the body's height over its hold.
+  struct Watch {
+    bool started = false;
+    double prev = 0, acc = 0, lo = 0, hi = 0;
+    double body_prev = 0, body_acc = 0;
+    bool over = false;
+  };
+  std::vector<Watch> watch(ns);
+
+  const Vec3 up{0, 0, 1};
+  for (std::size_t f = 0; f < n; ++f) {
+    const RigPose& p = anim.frames[f];
+    const std::size_t pi = part_of(f);
+    SwingQuality& q = parts[pi];
+    if (!finite(p)) {
+      ++q.non_finite_frames;
+      continue;
+    }
+    for (std::size_t j = 0; j < kJointCount; ++j) {
+      const int parent = joint_parent(static_cast<Joint>(j));
+      if (parent < 0) continue;
+      const double len = glm::length(p.position[j] - p.position[static_cast<std::size_t>(parent)]);
+      q.bone_length_error = std::max(q.bone_length_error, std::abs(len - rest_len[j]));
+    }
+    for (int h = 0; h < 2; ++h) {
+      if (!p.contact[static_cast<std::size_t>(h)]) continue;
+      const auto it = holds.find(p.hold[static_cast<std::size_t>(h)]);
+      if (it == holds.end()) continue;
+      const double err = glm::length(p.at(hand_joint(static_cast<Hand>(h))) - it->second);
+      q.locked_hand_error = std::max(q.locked_hand_error, err);
+    }
+    for (Hand h : {Hand::Left, Hand::Right}) {
+      const double d = segment_distance(p.at(shoulder_joint(h)), p.at(Joint::Hips), p.at(Joint::Neck));
+      q.limb_detachment = std::max(q.limb_detachment, std::max(0.0, d - zone));
+    }
+    if (f > 0 && finite(anim.frames[f - 1])) {
+      const RigPose& a = anim.frames[f - 1];
+      for (std::size_t j = 0; j < kJointCount; ++j) {
+        const double step = glm::length(p.position[j] - a.position[j]);
+        const double speed = step * fps;
+        if (step / to120 > q.max_joint_step) {
+          q.max_joint_step = step / to120;
+          q.max_step_joint = joint_name(static_cast<Joint>(j));
+          q.max_step_frame = f;
+        }
+        switch (kind_of(j)) {
+          case Kind::HandFoot: q.max_hand_foot_speed = std::max(q.max_hand_foot_speed, speed); break;
+          case Kind::HeadHips: q.max_head_hips_speed = std::max(q.max_head_hips_speed, speed); break;
+          case Kind::Other: q.max_other_speed = std::max(q.max_other_speed, speed); break;
+        }
+      }
+      const double turn = turn_angle(a.rotation[index(Joint::Hips)], p.rotation[index(Joint::Hips)]) * kDeg;
+      if (turn / to120 > q.max_torso_turn) {
+        q.max_torso_turn = turn / to120;
+        q.max_turn_frame = f;
+      }
+    }
+    if (pi < ns) {
+      const SwingRecord& s = anim.swings[pi];
+      const Vec3 A = s.from_position, B = s.to_position;
+      Vec3 e = B - A;
+      e.z = 0;
+      e = detail::safe_normalize(e, Vec3{1, 0, 0});
+      const Vec3 down{0, 0, -1};
+      Watch& w = watch[pi];
+      const Vec3 dh = p.at(hand_joint(s.swing.leading)) - A;
+      const double planar = std::hypot(glm::dot(dh, e), glm::dot(dh, down));
+      if (planar > 0.2 * L) {
+        const double ang = std::atan2(glm::dot(dh, e), glm::dot(dh, down));
+        if (!w.started) {
+          w.started = true;
+          w.prev = ang;
+          const Vec3 db = p.body() - A;
+          w.body_prev = std::atan2(glm::dot(db, e), glm::dot(db, down));
+        }
+        w.acc += detail::wrap_angle(ang - w.prev);
+        w.prev = ang;
+        w.lo = std::min(w.lo, w.acc);
+        w.hi = std::max(w.hi, w.acc);
+        if (w.hi - w.lo > 2 * kPi) {
+          ++q.loop_arounds;
+          w.lo = w.hi = w.acc;
+        }
+      }
+      // The body over the top of its hold: more than 0.9 pi from hanging, round either way.
+      const Vec3 db = p.body() - A;
+      const double bang = std::atan2(glm::dot(db, e), glm::dot(db, down));
+      if (w.started) {
+        w.body_acc += detail::wrap_angle(bang - w.body_prev);
+        w.body_prev = bang;
+      }
+      const bool over = std::abs(std::atan2(std::sin(bang), std::cos(bang))) > 0.9 * kPi;
+      if (over && !w.over) ++q.loop_arounds;
+      w.over = over;
+      // Hovering: the body above both its hold and the midpoint of the two holds by a tenth of
+      // a reach (a contact pose never is).
+      const double top = std::max(A.z, 0.5 * (A.z + B.z)) + 0.1 * L;
+      if (glm::dot(p.body(), up) > top) q.hover_time += 1.0 / fps;
+    }
+  }
+
+  // At each grasp: the body's velocity change between the frames around it, and the free hand's
+  // speed as it arrives (the holds do not move).
+  for (const ContactEvent& ev : anim.events) {
+    if (ev.kind != ContactEvent::Kind::Grasp || ev.frame == 0 || ev.swing >= ns) continue;
+    SwingQuality& q = parts[ev.swing];
+    const std::size_t f = std::min(ev.frame, n - 1);
+    for (std::size_t c = f; c + 1 < n && c <= f + 1; ++c) {
+      if (c < 1) continue;
+      const Vec3 v0 = (anim.frames[c].body() - anim.frames[c - 1].body()) * fps;
+      const Vec3 v1 = (anim.frames[c + 1].body() - anim.frames[c].body()) * fps;
+      q.boundary_velocity_jump = std::max(q.boundary_velocity_jump, glm::length(v1 - v0));
+    }
+    for (std::size_t c = f >= 2 ? f - 1 : 1; c <= f; ++c) {
+      const double v = glm::length(anim.frames[c].at(hand_joint(ev.hand)) - anim.frames[c - 1].at(hand_joint(ev.hand))) * fps;
+      q.grasp_speed = std::max(q.grasp_speed, v);
+    }
+  }
+
+  mq.total.swing = ns;
+  mq.total.duration = n > 0 ? anim.time(n - 1) : 0.0;
+  for (std::size_t i = 0; i <= ns; ++i) {
+    judge(parts[i], lim);
+    fold(mq.total, parts[i]);
+  }
+  for (std::size_t i = 0; i < ns; ++i) {
+    if (!parts[i].ok()) {
+      for (const std::string& b : parts[i].broken) mq.total.broken.push_back("swing " + std::to_string(i) + ": " + b);
+    }
+  }
+  if (!parts[ns].ok())
+    for (const std::string& b : parts[ns].broken) mq.total.broken.push_back("hang at the goal: " + b);
+  parts.pop_back();
+  mq.swings = std::move(parts);
+  return mq;
+}
+
+std::string MotionQuality::summary() const {
+  char buf[1024];
+  const SwingQuality& t = total;
+  std::snprintf(buf, sizeof buf,
+                "motion quality at %.0f fps: %s\n"
+                "  max speed: hands/feet %.2f m/s (limit %.1f), head/hips %.2f m/s (limit %.1f), other %.2f m/s\n"
+                "  max per 1/120 s frame: torso turn %.2f deg (limit %.1f), joint step %.4f m (limit %.3f)\n"
+                "  bone length error %.2g m, locked hand error %.2g m, limb detachment %.3f m\n"
+                "  at grasps: velocity jump %.3f m/s (limit %.2f), hand speed %.3f m/s (limit %.2f)\n"
+                "  loop-arounds %d, hover %.2f s, swings %zu\n",
+                fps, ok() ? "ok" : "limits broken", t.max_hand_foot_speed, limits.hand_foot_speed,
+                t.max_head_hips_speed, limits.head_hips_speed, t.max_other_speed, t.max_torso_turn, limits.torso_turn,
+                t.max_joint_step, limits.joint_step, t.bone_length_error, t.locked_hand_error, t.limb_detachment,
+                t.boundary_velocity_jump, limits.boundary_velocity_jump, t.grasp_speed, limits.grasp_speed,
+                t.loop_arounds, t.hover_time, swings.size());
+  std::string out = buf;
+  const std::size_t shown = std::min<std::size_t>(t.broken.size(), 12);
+  for (std::size_t i = 0; i < shown; ++i) out += "  broken: " + t.broken[i] + "\n";
+  if (t.broken.size() > shown) out += "  ... and " + std::to_string(t.broken.size() - shown) + " more\n";
+  return out;
+}
+
+}  // namespace brachiate
