@@ -109,6 +109,8 @@ SwingResult BlendSolver::solve(const SwingInput& in) const {
   o.body_velocity = (1 - w) * key.outgoing.body_velocity + w * phys.outgoing.body_velocity;
   o.orientation = out.end_pose.rotation[index(Joint::Hips)];
   o.hands = key.outgoing.hands;
+  o.torso_lean = (1 - w) * key.outgoing.torso_lean + w * phys.outgoing.torso_lean;
+  o.angular_velocity = w * phys.outgoing.angular_velocity;
 
   SwingDiagnostics& d = out.diagnostics;
   d = phys.diagnostics;

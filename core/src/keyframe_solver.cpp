@@ -33,9 +33,20 @@ struct Plan {
   Quat tilt0, tilt1;  // from "arm straight to the locked hold" to the torso's up at each end
   double psi0, dpsi;  // yaw of the shoulder line about the torso axis
   Vec3 l0, lm, l1;    // free hand in the body frame: start, mid-swing, end
+  Vec3 mean_axis{0, 0, 1}, mean_ref{1, 0, 0};  // the yaw reference's origin (see reference())
   Vec3 hand_start;    // free hand's world position at the start
   double lateral_gain;
 };
+
+// The torso's up axis between two arms (unit vectors from the body to each hand). Holds exactly
+// two reaches apart stretch the arms into one line; the axis is then the limit of the general
+// case: across the line, away from below.
+Vec3 between_arms(const Vec3& arm_a, const Vec3& arm_b, const Vec3& down) {
+  const Vec3 sum = arm_a + arm_b;
+  if (glm::length(sum) > 1e-9) return glm::normalize(sum);
+  Vec3 n = -down + glm::dot(down, arm_a) * arm_a;
+  return glm::length(n) > 1e-9 ? glm::normalize(n) : any_perpendicular(arm_a);
+}
 
 Vec3 direction(const Plan& p, double alpha, double beta) {
   return std::cos(beta) * (std::sin(alpha) * p.e + std::cos(alpha) * p.down) + std::sin(beta) * p.w;
@@ -55,11 +66,11 @@ Vec3 up_at(const Plan& p, const Vec3& body, double u) {
   return tilt * to_hold;
 }
 
-// Yaw is measured from the swing plane's normal w, which the torso axis (in or near the swing
-// plane, at worst along the span for holds two reaches apart) is never parallel to.
+// Yaw is measured from a reference carried to each torso axis by the shortest rotation from the
+// swing's mean axis: smooth for every axis a swing passes through (they stay well within a half
+// turn of the mean), where a fixed world direction is parallel to some axis on some course.
 Vec3 reference(const Plan& p, const Vec3& up) {
-  Vec3 r = p.w - glm::dot(p.w, up) * up;
-  return glm::length(r) < 1e-9 ? any_perpendicular(up) : glm::normalize(r);
+  return detail::carried_reference(p.mean_axis, p.mean_ref, up);
 }
 
 double yaw_of(const Vec3& right, const Vec3& up, const Vec3& ref) {
@@ -151,11 +162,13 @@ Plan make_plan(const SwingInput& in, const KeyframeSettings& settings) {
   p.hand_start = free_in.position;
   const Vec3 arm0 = glm::normalize(p.a - p0), arm1 = glm::normalize(p.a - p1);
   const Vec3 up0 = free_in.on_hold() && glm::length(free_in.position - p0) > 1e-9
-                       ? detail::torso_up(arm0, glm::normalize(free_in.position - p0), 1.0, -p.down)
-                       : in.incoming.orientation * Vec3{0, 0, 1};
-  const Vec3 up1 = detail::torso_up(arm1, glm::normalize(p.b - p1), 1.0, -p.down);
+                       ? between_arms(arm0, glm::normalize(free_in.position - p0), p.down)
+                       : glm::normalize(in.incoming.orientation * Vec3{0, 0, 1});
+  const Vec3 up1 = between_arms(arm1, glm::normalize(p.b - p1), p.down);
   p.tilt0 = rotation_between(arm0, up0);
   p.tilt1 = rotation_between(arm1, up1);
+  p.mean_axis = detail::safe_normalize(up0 + up1, up0);
+  p.mean_ref = detail::safe_normalize(p.w - glm::dot(p.w, p.mean_axis) * p.mean_axis, any_perpendicular(p.mean_axis));
 
   // Shoulder line: from the incoming orientation at the start; across the two holds at the end.
   const Vec3 right0 = in.incoming.orientation * Vec3{1, 0, 0};
@@ -293,13 +306,17 @@ KeyframeSolver::KeyframeSolver(KeyframeSettings settings) : settings_(settings) 
 
 double KeyframeSolver::duration(const SwingInput& input) const { return make_plan(input, settings_).duration; }
 
-std::vector<Vec3> KeyframeSolver::body_path(const SwingInput& input, double step) const {
+KeyframeSolver::Path KeyframeSolver::reference_path(const SwingInput& input, double step) const {
   const Plan p = make_plan(input, settings_);
-  std::vector<Vec3> out;
+  Path out;
   const auto n = static_cast<std::size_t>(std::ceil(p.duration / step));
-  out.reserve(n + 1);
-  for (std::size_t i = 0; i < n; ++i) out.push_back(evaluate(p, static_cast<double>(i) * step).body);
-  out.push_back(evaluate(p, p.duration).body);
+  out.body.reserve(n + 1);
+  out.hand.reserve(n + 1);
+  for (std::size_t i = 0; i <= n; ++i) {
+    const Frame f = evaluate(p, std::min(static_cast<double>(i) * step, p.duration));
+    out.body.push_back(f.body);
+    out.hand.push_back(f.free_hand);
+  }
   return out;
 }
 

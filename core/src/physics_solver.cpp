@@ -14,6 +14,10 @@ namespace brachiate {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
+// How far beyond one reach the free hand may stretch to take a hold (shoulder protraction): a
+// grasp can then be made a little short of the contact pose, and the new locked arm draws the
+// body in to one reach over the next tenth of a second.
+constexpr double kReachSlack = 0.03;
 
 using detail::any_perpendicular;
 using detail::safe_normalize;
@@ -113,7 +117,8 @@ PhysicsSettings physics_preset(const std::string& name) {
   PhysicsSettings s;
   if (name == "normal") return s;
   if (name == "lethargic") {
-    // Weak pumping and a slow reach: the body often needs a second swing to the hold.
+    // Weak pumping, a slow reach and a slower tempo: the body often needs a second swing.
+    s.tempo = 0.9;
     s.bias = 0.35;
     s.arrival_speed = 0.1;
     s.body_spring = 20.0;
@@ -124,7 +129,8 @@ PhysicsSettings physics_preset(const std::string& name) {
     return s;
   }
   if (name == "vigorous") {
-    // Strong pumping, a fast, stiff reach, caught closer to the contact pose.
+    // Strong pumping, a fast, stiff reach, caught closer to the contact pose, a quicker tempo.
+    s.tempo = 1.3;
     s.hand_spring = 600.0;
     s.bias = 1.0;
     s.arrival_speed = 0.9;
@@ -197,7 +203,7 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
   // A new grasp: the arm to the locked hold takes the body where it is, at the speed it has along
   // the arm, and straightens to one reach critically damped, so the body's velocity is
   // continuous across the grasp.
-  const double len0 = std::clamp(glm::length(p0 - A), 0.3 * L, L + 0.01);
+  const double len0 = std::clamp(glm::length(p0 - A), 0.3 * L, L + kReachSlack);
   const Vec3 r0 = safe_normalize(p0 - A, down);
   const double vr0 = std::clamp(glm::dot(in.incoming.body_velocity, r0), -3.0, 3.0);
   const double wr = 2.0 / ps.arm_extension_time;
@@ -216,21 +222,24 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
   if (glm::length(s.xh - s.xb) > L) s.xh = s.xb + L * glm::normalize(s.xh - s.xb);
 
   // The guidance: the key-based body path, sampled at the step, held at its contact pose after.
-  std::vector<Vec3> guide;
+  // The reference runs at the preset's tempo: its step is dt x tempo of key-based time.
+  KeyframeSolver::Path guide_path;
   if (ps.controls && ps.guidance > 0 && d_span <= 2 * L) {
     try {
-      guide = KeyframeSolver{}.body_path(in, dt);
+      guide_path = KeyframeSolver{}.reference_path(in, dt * ps.tempo);
     } catch (const InvalidArgument&) {
-      guide.clear();
+      guide_path = {};
     }
   }
-  auto guide_at = [&](double time, Vec3& x, Vec3& v) {
+  const std::vector<Vec3>& guide = guide_path.body;
+  auto sample_of = [&](const std::vector<Vec3>& path, double time, Vec3& x, Vec3& v) {
     const double f = time / dt;
-    const std::size_t n = guide.size();
+    const std::size_t n = path.size();
     const auto i = static_cast<std::size_t>(std::min(f, static_cast<double>(n - 1)));
-    x = guide[i];
-    v = i + 1 < n ? (guide[i + 1] - guide[i]) / dt : Vec3{0.0};
+    x = path[i];
+    v = i + 1 < n ? (path[i + 1] - path[i]) / dt : Vec3{0.0};
   };
+  auto guide_at = [&](double time, Vec3& x, Vec3& v) { sample_of(guide, time, x, v); };
   double since_miss = 1e9;
 
   bool active = false, captured = false, failed = false;
@@ -291,6 +300,15 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
       Vec3 f = k * (xg - st.xb) + 2.0 * std::sqrt(k) * (vg - st.vb);
       ab += f - glm::dot(f, r) * r;
     }
+    if (!active && !guide_path.hand.empty()) {
+      // The free arm reaches along the reference from the start, as the key-based arm does.
+      Vec3 xr, vr;
+      sample_of(guide_path.hand, st_time, xr, vr);
+      Vec3 servo = ps.hand_damping * (vr + std::sqrt(ps.hand_spring) * (xr - st.xh) - st.vh);
+      const double amax = 3.0 * gmag + 10.0;
+      if (glm::length(servo) > amax) servo *= amax / glm::length(servo);
+      ah += servo - scene.world.gravity;
+    }
     if (active) {
       // Energy shaping: pump along the way to the contact pose while the body lacks the energy
       // to get there (arriving at arrival_speed), brake along its velocity when it has more.
@@ -322,9 +340,15 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
       // The reaching arm carries its own weight (muscle, not a free mass on a string) and moves
       // the hand towards the hold at a speed that falls to zero on it: a velocity servo whose
       // gain comes from hand_spring, its speed capped at a gibbon hand's and its effort at 3 g.
-      const double k = std::sqrt(ps.hand_spring) * 0.5;
+      const double k = std::sqrt(ps.hand_spring);
       Vec3 v_goal = k * (B - st.xh);
-      const double vmax = 3.0;
+      if (!guide_path.hand.empty()) {
+        // Along the key-based hand path, which reaches the hold when that swing ends.
+        Vec3 xr, vr;
+        sample_of(guide_path.hand, st_time, xr, vr);
+        v_goal = vr + k * (xr - st.xh);
+      }
+      const double vmax = 4.0;
       if (glm::length(v_goal) > vmax) v_goal *= vmax / glm::length(v_goal);
       Vec3 servo = ps.hand_damping * (v_goal - st.vh);
       const double amax = 3.0 * gmag + 10.0;
@@ -340,19 +364,19 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
   // second however fast the hand arrives; a grasp waits until the lean is complete.
   auto lean_goal = [&](const Vec3& xh) {
     auto near = [&](const Vec3& hold) {
-      double x = std::clamp(1.0 - glm::length(xh - hold) / (0.25 * L), 0.0, 1.0);
+      double x = std::clamp(1.0 - glm::length(xh - hold) / (0.4 * L), 0.0, 1.0);
       return x * x * (3 - 2 * x);
     };
     return std::max(near(B), free_in.on_hold() ? near(free_in.position) : 0.0);
   };
-  double lean = lean_goal(s.xh), lean_rate = 0.0;
+  double lean = free_in.on_hold() ? std::clamp(in.incoming.torso_lean, 0.0, 1.0) : lean_goal(s.xh), lean_rate = 0.0;
   double len, rate;
   rod(0.0, len, rate);
   samples.push_back({0.0, s.xb, s.xh, len, lean});
   while (true) {
     double len_next, rate_next;
     rod(t + dt, len_next, rate_next);
-    const Constraints c{A, len, rate, L, 1.0 / mb, mh > 0 ? 1.0 / mh : 0.0};
+    const Constraints c{A, len, rate, L + kReachSlack, 1.0 / mb, mh > 0 ? 1.0 / mh : 0.0};
     const Constraints cn{A, len_next, rate_next, L, c.inv_mb, c.inv_mh};
     st_time = t;
     rattle_step(s, dt, c, cn, accel);
@@ -366,7 +390,7 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
       break;
     }
     {
-      const double wl = 14.0;
+      const double wl = 20.0;
       lean_rate += dt * (wl * wl * (lean_goal(s.xh) - lean) - 2.0 * wl * lean_rate);
       lean = std::clamp(lean + dt * lean_rate, 0.0, 1.0);
     }
@@ -392,8 +416,8 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
       // Past the bottom and rising, or hanging nearly still (a reach-over needs no swing).
       if (!active && ((sp > 0 && prev_vz < 0 && vz >= 0) || (glm::length(s.vb) < 0.15 && since_miss > 0.3)))
         active = true;
-      if (glm::length(s.xh - B) <= ps.capture_radius && glm::length(s.vh) <= 0.8 && glm::length(s.xb - B) <= L + 0.01 &&
-          lean > 0.98) {
+      if (glm::length(s.xh - B) <= ps.capture_radius && glm::length(s.vh) <= 0.8 && glm::length(s.xb - B) <= L + kReachSlack &&
+          lean > 0.97) {
         captured = true;
         break;
       }
@@ -429,7 +453,8 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
   // Yaw is measured from the swing plane's normal, which the torso axis (in or near that plane:
   // towards the hold, at worst along the span for holds two reaches apart) is never parallel to.
   const Vec3 side_ref = glm::normalize(glm::cross(e, up));
-  auto ref = [&](const Vec3& u) { return safe_normalize(side_ref - glm::dot(side_ref, u) * u, any_perpendicular(u)); };
+  Vec3 mean_axis{0.0}, mean_ref{0.0};
+  auto ref = [&](const Vec3& u) { return detail::carried_reference(mean_axis, mean_ref, u); };
   auto yaw = [&](const Vec3& right, const Vec3& u) {
     const Vec3 r = ref(u);
     return std::atan2(glm::dot(right, glm::cross(u, r)), glm::dot(right, r));
@@ -437,6 +462,8 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
   const Vec3 up_start = in.incoming.orientation * Vec3{0, 0, 1};
   const Vec3 up_end = detail::torso_up(safe_normalize(A - p1, up), safe_normalize(B - p1, up), 1.0, up);
   across1 -= glm::dot(across1, up_end) * up_end;
+  mean_axis = safe_normalize(up_start + up_end, up_start);
+  mean_ref = safe_normalize(side_ref - glm::dot(side_ref, mean_axis) * mean_axis, any_perpendicular(mean_axis));
   const double psi0 = yaw(right0, up_start);
   const double psi1 = glm::length(across1) > 1e-6 ? yaw(glm::normalize(across1), up_end) : psi0 + kPi;
   double dpsi = wrap(psi1 - psi0);
@@ -528,6 +555,7 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
   o.body = s.xb;
   o.body_velocity = s.vb;
   o.orientation = out.end_pose.rotation[index(Joint::Hips)];
+  o.torso_lean = samples.back().lean;
   o.angular_velocity = yaw_rate_out * (out.end_pose.rotation[index(Joint::Hips)] * Vec3{0, 0, 1});
   o.hands[Lk] = HandState{A, in.swing.from};
   o.hands[F] = captured ? HandState{B, in.swing.to} : HandState{s.xh, -1};

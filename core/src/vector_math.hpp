@@ -38,6 +38,13 @@ inline Quat rotation_between(const Vec3& a, const Vec3& b, const Vec3& fallback_
 }
 inline Quat rotation_between(const Vec3& a, const Vec3& b) { return rotation_between(a, b, any_perpendicular(a)); }
 
+// A yaw reference for torso axis `up`: `ref` (perpendicular to `mean`) carried from `mean` to
+// `up` by the shortest rotation. Smooth for every axis short of the opposite of `mean`.
+inline Vec3 carried_reference(const Vec3& mean, const Vec3& ref, const Vec3& up) {
+  const Vec3 r = rotation_between(mean, up) * ref;
+  return safe_normalize(r - glm::dot(r, up) * up, any_perpendicular(up));
+}
+
 // The torso's up axis from unit vectors body->locked hand `a` and body->free hand `b`: along the
 // locked arm, leaning by `lean` in [0, 1] towards the free arm, and by a quarter of that towards
 // the world's `up`. The last term keeps the axis defined, and continuous, when the two arms

@@ -43,9 +43,13 @@ class KeyframeSolver final : public SwingSolver {
   // The pose at local time t of the swing (0 <= t <= duration), without sampling a whole swing.
   RigPose pose_at(const SwingInput& input, double t) const;
   double duration(const SwingInput& input) const;
-  // The body's path over the swing at times 0, step, 2 step, ... up to its duration (the last
-  // sample is the contact pose): the reference the physics solver's guidance follows.
-  std::vector<Vec3> body_path(const SwingInput& input, double step) const;
+  // The body's and the free hand's paths over the swing at times 0, step, 2 step, ... up to its
+  // duration (the last sample is the contact pose): the reference the physics solver's guidance
+  // follows.
+  struct Path {
+    std::vector<Vec3> body, hand;
+  };
+  Path reference_path(const SwingInput& input, double step) const;
   const KeyframeSettings& settings() const { return settings_; }
 
  private:

@@ -30,6 +30,7 @@ struct PhysicsSettings {
   double guidance = 10.0;            // 1/s^2, critically damped: pulls the body towards the key-based
                                      // solver's path for the swing (0: the paper's controller alone);
                                      // doubled on each retry, so that a missed grasp is made good
+  double tempo = 1.1;                // the guidance's path runs this much faster than the key-based swing
   bool controls = true;              // false: a passive double pendulum
 
   bool operator==(const PhysicsSettings&) const = default;

@@ -36,6 +36,8 @@ struct SwingState {
   Vec3 body_velocity{0.0};
   Quat orientation{1.0, 0.0, 0.0, 0.0};  // body frame -> world
   Vec3 angular_velocity{0.0};            // rad/s, world; the torso's turn carried into the next swing
+  double torso_lean = 1.0;               // 0-1: how far the torso leans from the locked arm towards
+                                         // the other (1: between the two arms, both holding)
   std::array<HandState, 2> hands{};      // left, right
 };
 
