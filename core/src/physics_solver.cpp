@@ -14,9 +14,9 @@ namespace brachiate {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
-// How far beyond one reach the free hand may stretch to take a hold (shoulder protraction): a
-// grasp can then be made a little short of the contact pose, and the new locked arm draws the
-// body in to one reach over the next tenth of a second.
+// How far beyond one reach the free hand may stretch to take a hold: a grasp can be made 2 mm
+// short of the contact pose (the rig's arm reaches one reach exactly, so the new locked arm
+// starts at one reach: the body moves those 2 mm in one step).
 constexpr double kReachSlack = 0.03;
 
 using detail::any_perpendicular;
@@ -118,7 +118,8 @@ PhysicsSettings physics_preset(const std::string& name) {
   if (name == "normal") return s;
   if (name == "lethargic") {
     // Weak pumping, a slow reach and a slower tempo: the body often needs a second swing.
-    s.tempo = 0.9;
+    s.tempo = 0.75;
+    s.guidance = 5.0;
     s.bias = 0.35;
     s.arrival_speed = 0.1;
     s.body_spring = 20.0;
@@ -130,7 +131,8 @@ PhysicsSettings physics_preset(const std::string& name) {
   }
   if (name == "vigorous") {
     // Strong pumping, a fast, stiff reach, caught closer to the contact pose, a quicker tempo.
-    s.tempo = 1.3;
+    s.tempo = 1.5;
+    s.guidance = 25.0;
     s.hand_spring = 600.0;
     s.bias = 1.0;
     s.arrival_speed = 0.9;

@@ -1,4 +1,5 @@
 #include <brachiate/animation.hpp>
+#include <brachiate/quality.hpp>
 #include <brachiate/blend_solver.hpp>
 #include <brachiate/physics_solver.hpp>
 #include <brachiate/error.hpp>
@@ -209,7 +210,42 @@ void bind_animation(py::module_& m) {
   m.def("run_pendulum", &run_pendulum, "length"_a, "gravity"_a, "amplitude"_a, "seconds"_a, "time_step"_a = 1e-3,
         "A passive rigid pendulum integrated with the physics solver's RATTLE step.");
 
+  py::class_<SwingQuality>(m, "SwingQuality",
+                           "Motion-quality measures of one swing (or of the whole animation): speeds in m/s, per-frame "
+                           "measures scaled to 1/120 s, errors in metres; `broken` names each limit broken.")
+      .def_readonly("swing", &SwingQuality::swing)
+      .def_readonly("start_time", &SwingQuality::start_time)
+      .def_readonly("duration", &SwingQuality::duration)
+      .def_readonly("gap", &SwingQuality::gap)
+      .def_readonly("max_hand_foot_speed", &SwingQuality::max_hand_foot_speed)
+      .def_readonly("max_head_hips_speed", &SwingQuality::max_head_hips_speed)
+      .def_readonly("max_other_speed", &SwingQuality::max_other_speed)
+      .def_readonly("max_torso_turn", &SwingQuality::max_torso_turn, "degrees per 1/120 s")
+      .def_readonly("max_joint_step", &SwingQuality::max_joint_step, "metres per 1/120 s")
+      .def_readonly("max_step_joint", &SwingQuality::max_step_joint)
+      .def_readonly("bone_length_error", &SwingQuality::bone_length_error)
+      .def_readonly("locked_hand_error", &SwingQuality::locked_hand_error)
+      .def_readonly("limb_detachment", &SwingQuality::limb_detachment)
+      .def_readonly("boundary_velocity_jump", &SwingQuality::boundary_velocity_jump)
+      .def_readonly("grasp_speed", &SwingQuality::grasp_speed)
+      .def_readonly("loop_arounds", &SwingQuality::loop_arounds)
+      .def_readonly("hover_time", &SwingQuality::hover_time)
+      .def_readonly("min_duration", &SwingQuality::min_duration)
+      .def_readonly("non_finite_frames", &SwingQuality::non_finite_frames)
+      .def_readonly("broken", &SwingQuality::broken)
+      .def_property_readonly("ok", &SwingQuality::ok);
+  py::class_<MotionQuality>(m, "MotionQuality", "The motion-quality report: per swing and for the whole animation.")
+      .def_readonly("fps", &MotionQuality::fps)
+      .def_readonly("swings", &MotionQuality::swings)
+      .def_readonly("total", &MotionQuality::total)
+      .def_property_readonly("ok", &MotionQuality::ok)
+      .def("summary", &MotionQuality::summary)
+      .def("__repr__", [](const MotionQuality& q) { return q.summary(); });
+
   py::class_<Animation>(m, "Animation", "Frames at a fixed rate, contact events and per-swing records.")
+      .def("quality", [](const Animation& a) { return quality(a); },
+           "The motion-quality report: speeds, torso turn and joint steps per frame, bone lengths, hands on holds, "
+           "velocity jumps and hand speed at grasps, loop-arounds, swing durations, each against its limit.")
       .def_readonly("fps", &Animation::fps)
       .def_readonly("rig", &Animation::rig)
       .def_readonly("end_time", &Animation::end_time)

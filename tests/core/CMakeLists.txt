@@ -12,6 +12,7 @@ add_executable(brachiate_core_tests
   test_physics_solver.cpp
   test_rig.cpp
   test_body_mesh.cpp
+  test_motion_quality.cpp
 )
 target_link_libraries(brachiate_core_tests PRIVATE brachiate::core nlohmann_json::nlohmann_json Catch2::Catch2 brachiate_warnings)
 include(Catch)
