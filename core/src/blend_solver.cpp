@@ -29,6 +29,16 @@ Key physics_at(const SwingResult& r, double t, Hand lead) {
   return {glm::mix(a.body, b.body, u), glm::slerp(a.orientation, b.orientation, u), glm::mix(a.free_hand, b.free_hand, u)};
 }
 
+// Spherical interpolation from a to b along the great arc through both as given (a and b with
+// a negative dot product go the long way round, by design).
+Quat arc_blend(const Quat& a, const Quat& b, double w) {
+  const double c = std::clamp(glm::dot(a, b), -1.0, 1.0);
+  const double theta = std::acos(c);
+  if (std::sin(theta) < 1e-6) return glm::normalize(c > 0 ? glm::mix(a, b, w) : a);
+  const double s = std::sin(theta);
+  return glm::normalize(a * (std::sin((1 - w) * theta) / s) + b * (std::sin(w * theta) / s));
+}
+
 }  // namespace
 
 SwingResult BlendSolver::solve(const SwingInput& in) const {
@@ -37,15 +47,17 @@ SwingResult BlendSolver::solve(const SwingInput& in) const {
   if (w >= 1.0) return physics_.solve(in);
 
   SwingInput dense = in;
-  dense.sample_rate = 1.0 / physics_.settings().time_step;
+  dense.sample_rate = std::max(480.0, 4.0 * in.sample_rate);
   dense.first_sample = 0.0;
   const SwingResult phys = physics_.solve(dense);
   if (!phys.diagnostics.reached) {
     SwingResult failed = physics_.solve(in);
     return failed;
   }
-  const SwingResult key = keyframe_.solve(in);
-  if (!key.diagnostics.reached) return key;
+  // Both motions sampled densely once (the key-based one as cheaply as the physics), then read
+  // at each frame's phase.
+  const SwingResult key = keyframe_.solve(dense);
+  if (!key.diagnostics.reached) return keyframe_.solve(in);
 
   const Scene& scene = *in.scene;
   const Hand lead = in.swing.leading, locked = other(lead);
@@ -55,10 +67,21 @@ SwingResult BlendSolver::solve(const SwingInput& in) const {
   SwingResult out;
   out.duration = (1 - w) * Tk + w * Tp;
 
+  Quat prev_k = key.poses.empty() ? key.end_pose.rotation[index(Joint::Hips)] : key.poses.front().rotation[index(Joint::Hips)];
+  Quat prev_p = phys.poses.empty() ? phys.end_pose.rotation[index(Joint::Hips)] : phys.poses.front().rotation[index(Joint::Hips)];
+  if (glm::dot(prev_k, prev_p) < 0) prev_p = -prev_p;
   auto blended = [&](double t, bool end) {
     const double u = out.duration > 0 ? std::clamp(t / out.duration, 0.0, 1.0) : 1.0;
-    const Key k = end ? key_of(key.end_pose, lead) : key_of(keyframe_.pose_at(in, u * Tk), lead);
-    const Key p = end ? key_of(phys.end_pose, lead) : physics_at(phys, u * Tp, lead);
+    Key k = end ? key_of(key.end_pose, lead) : physics_at(key, u * Tk, lead);
+    Key p = end ? key_of(phys.end_pose, lead) : physics_at(phys, u * Tp, lead);
+    // Each torso's rotation kept on one side of the quaternion sphere from frame to frame, and
+    // the two interpolated along the great arc between them as they are (not the shorter way
+    // round, which flips by a half turn when the two torsos face apart): the blend turns
+    // continuously whenever both motions do.
+    if (glm::dot(k.orientation, prev_k) < 0) k.orientation = -k.orientation;
+    if (glm::dot(p.orientation, prev_p) < 0) p.orientation = -p.orientation;
+    prev_k = k.orientation;
+    prev_p = p.orientation;
     // Blend, then put the body back at the blended distance from the locked hold.
     const double reach = (1 - w) * glm::length(k.body - A) + w * glm::length(p.body - A);
     Vec3 body = glm::mix(k.body, p.body, w);
@@ -73,7 +96,7 @@ SwingResult BlendSolver::solve(const SwingInput& in) const {
       }
       body = A + reach * glm::normalize(glm::mix(body, fixed, ramp * ramp * (3 - 2 * ramp)) - A);
     }
-    const Quat o = glm::normalize(glm::slerp(k.orientation, p.orientation, w));
+    const Quat o = arc_blend(k.orientation, p.orientation, w);
     std::array<Vec3, 2> targets;
     targets[static_cast<std::size_t>(locked)] = A;
     targets[static_cast<std::size_t>(lead)] = end ? B : glm::mix(k.free_hand, p.free_hand, w);

@@ -161,9 +161,8 @@ Plan make_plan(const SwingInput& in, const KeyframeSettings& settings) {
   const HandState& free_in = in.incoming.hands[static_cast<std::size_t>(p.lead)];
   p.hand_start = free_in.position;
   const Vec3 arm0 = glm::normalize(p.a - p0), arm1 = glm::normalize(p.a - p1);
-  const Vec3 up0 = free_in.on_hold() && glm::length(free_in.position - p0) > 1e-9
-                       ? between_arms(arm0, glm::normalize(free_in.position - p0), p.down)
-                       : glm::normalize(in.incoming.orientation * Vec3{0, 0, 1});
+  // The torso starts as the last swing left it, whichever solver (or blend) made that.
+  const Vec3 up0 = glm::normalize(in.incoming.orientation * Vec3{0, 0, 1});
   const Vec3 up1 = between_arms(arm1, glm::normalize(p.b - p1), p.down);
   p.tilt0 = rotation_between(arm0, up0);
   p.tilt1 = rotation_between(arm1, up1);

@@ -362,16 +362,16 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
   };
 
   // The torso leans towards the free arm as its hand nears a hold (the one it leaves, the one it
-  // takes): a critically damped follower of that, so the torso tilts over a few tenths of a
-  // second however fast the hand arrives; a grasp waits until the lean is complete.
+  // takes), at a capped rate, so the torso tilts over a few tenths of a second however fast the
+  // hand arrives; a grasp waits until the lean is complete.
   auto lean_goal = [&](const Vec3& xh) {
     auto near = [&](const Vec3& hold) {
-      double x = std::clamp(1.0 - glm::length(xh - hold) / (0.4 * L), 0.0, 1.0);
+      double x = std::clamp(1.0 - (glm::length(xh - hold) - ps.capture_radius) / (0.5 * L), 0.0, 1.0);
       return x * x * (3 - 2 * x);
     };
     return std::max(near(B), free_in.on_hold() ? near(free_in.position) : 0.0);
   };
-  double lean = free_in.on_hold() ? std::clamp(in.incoming.torso_lean, 0.0, 1.0) : lean_goal(s.xh), lean_rate = 0.0;
+  double lean = free_in.on_hold() ? std::clamp(in.incoming.torso_lean, 0.0, 1.0) : lean_goal(s.xh);
   double len, rate;
   rod(0.0, len, rate);
   samples.push_back({0.0, s.xb, s.xh, len, lean});
@@ -392,9 +392,10 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
       break;
     }
     {
-      const double wl = 20.0;
-      lean_rate += dt * (wl * wl * (lean_goal(s.xh) - lean) - 2.0 * wl * lean_rate);
-      lean = std::clamp(lean + dt * lean_rate, 0.0, 1.0);
+      // At most 4 per second, so the lean reaches its goal exactly (a grasp needs it complete:
+      // the two arms' roles swap there, which only leaves the torso still at a lean of 1).
+      const double max_step = 4.0 * dt;
+      lean = std::clamp(lean + std::clamp(lean_goal(s.xh) - lean, -max_step, max_step), 0.0, 1.0);
     }
     samples.push_back({t, s.xb, s.xh, len, lean});
     if (glm::length(s.xh - A) > 0.2 * L) {  // near the hold its angle means nothing
@@ -418,8 +419,8 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
       // Past the bottom and rising, or hanging nearly still (a reach-over needs no swing).
       if (!active && ((sp > 0 && prev_vz < 0 && vz >= 0) || (glm::length(s.vb) < 0.15 && since_miss > 0.3)))
         active = true;
-      if (glm::length(s.xh - B) <= ps.capture_radius && glm::length(s.vh) <= 0.8 && glm::length(s.xb - B) <= L + kReachSlack &&
-          lean > 0.97) {
+      if (glm::length(s.xh - B) <= ps.capture_radius && glm::length(s.vh) <= 0.5 && glm::length(s.xb - B) <= L + kReachSlack &&
+          lean >= 1.0) {
         captured = true;
         break;
       }
@@ -510,8 +511,11 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
     }
     yaw_rate_out = rate;
   }
-  auto orientation = [&](const Vec3& xb, const Vec3& xh, double lean, double psi) {
-    const Vec3 u_axis = torso_axis(xb, xh, lean);
+  // The first 0.15 s ease the axis from the incoming torso's (whichever solver or blend made it).
+  auto orientation = [&](double time, const Vec3& xb, const Vec3& xh, double lean, double psi) {
+    Vec3 u_axis = torso_axis(xb, xh, lean);
+    const double ease = smooth(time / 0.15);
+    if (ease < 1.0) u_axis = glm::normalize(glm::slerp(Quat(1, 0, 0, 0), detail::rotation_between(up_start, u_axis), ease) * up_start);
     const Vec3 r = ref(u_axis);
     return body_orientation(u_axis, std::cos(psi) * r + std::sin(psi) * glm::cross(u_axis, r));
   };
@@ -520,7 +524,7 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
   out.duration = t;
   auto pose_at_sample = [&](const Sample& sm, double psi, bool free_on_hold, HandholdId free_hold, bool end) {
     const Vec3 xh = end && captured ? B : sm.xh;
-    const Quat o = orientation(sm.xb, xh, sm.lean, psi);
+    const Quat o = orientation(sm.t, sm.xb, xh, sm.lean, psi);
     std::array<Vec3, 2> targets;
     targets[Lk] = A;
     targets[F] = xh;

@@ -23,7 +23,7 @@ struct PhysicsSettings {
   double bias = 0.6;                 // velocity bias towards the target, in g
   double lateral_damping = 3.0;      // 1/s: the velocity's part across the target direction
   double arrival_speed = 0.4;        // m/s the controller aims to have left at the contact pose
-  double capture_radius = 0.01;      // m: a grasp when the free hand is this close to the hold, slow
+  double capture_radius = 0.004;     // m: a grasp when the free hand is this close to the hold, slow
   int max_retries = 3;               // backswings and new tries after a missed grasp
   double retry_energy = 0.2;         // extra energy per retry, as metres of height
   double arm_extension_time = 0.12;  // s: the new locked arm straightens to one reach after a grasp
