@@ -113,6 +113,34 @@ struct Sample {
 
 }  // namespace
 
+void validate(const PhysicsSettings& s) {
+  auto in_range = [](const char* name, double v, double lo, double hi) {
+    if (!(v >= lo && v <= hi)) {
+      char buf[200];
+      std::snprintf(buf, sizeof buf, "PhysicsSettings.%s is %g; use a value in [%g, %g]", name, v, lo, hi);
+      throw InvalidArgument(buf);
+    }
+  };
+  in_range("time_step", s.time_step, 1e-5, 0.01);
+  in_range("hand_mass_fraction", s.hand_mass_fraction, 0.0, 0.2);
+  in_range("body_spring", s.body_spring, 0.0, 1000.0);
+  in_range("near_radius", s.near_radius, 0.01, 1.0);
+  in_range("grasp_time", s.grasp_time, 0.05, 10.0);
+  in_range("hand_spring", s.hand_spring, 1.0, 10000.0);
+  in_range("hand_damping", s.hand_damping, 0.0, 1000.0);
+  in_range("bias", s.bias, 0.0, 5.0);
+  in_range("lateral_damping", s.lateral_damping, 0.0, 100.0);
+  in_range("arrival_speed", s.arrival_speed, 0.0, 5.0);
+  in_range("capture_radius", s.capture_radius, 0.001, 0.1);
+  in_range("max_retries", s.max_retries, 0, 20);
+  in_range("retry_energy", s.retry_energy, 0.0, 2.0);
+  in_range("arm_extension_time", s.arm_extension_time, 0.01, 2.0);
+  in_range("guidance", s.guidance, 0.0, 200.0);
+  in_range("tempo", s.tempo, 0.25, 4.0);
+}
+
+PhysicsSolver::PhysicsSolver(PhysicsSettings settings) : settings_(settings) { validate(settings_); }
+
 PhysicsSettings physics_preset(const std::string& name) {
   PhysicsSettings s;
   if (name == "normal") return s;
@@ -131,7 +159,7 @@ PhysicsSettings physics_preset(const std::string& name) {
   }
   if (name == "vigorous") {
     // Strong pumping, a fast, stiff reach, caught closer to the contact pose, a quicker tempo.
-    s.tempo = 1.5;
+    s.tempo = 1.7;
     s.guidance = 25.0;
     s.hand_spring = 600.0;
     s.bias = 1.0;
@@ -143,6 +171,12 @@ PhysicsSettings physics_preset(const std::string& name) {
 }
 
 PendulumRun run_pendulum(double length, double gravity, double amplitude, double seconds, double dt) {
+  if (!(length > 0 && length <= 100)) throw InvalidArgument("run_pendulum: length must be in (0, 100] m");
+  if (!(gravity > 0 && gravity <= 1000)) throw InvalidArgument("run_pendulum: gravity must be in (0, 1000] m/s^2");
+  if (!std::isfinite(amplitude)) throw InvalidArgument("run_pendulum: amplitude must be finite");
+  if (!(dt >= 1e-6 && dt <= 0.1)) throw InvalidArgument("run_pendulum: time_step must be in [1e-6, 0.1] s");
+  if (!(seconds >= 0 && seconds / dt <= 1e8))
+    throw InvalidArgument("run_pendulum: seconds must be >= 0 and at most 1e8 time steps");
   PendulumRun r;
   const Vec3 pivot{0, 0, 0};
   State s{length * Vec3{std::sin(amplitude), 0, -std::cos(amplitude)}, Vec3{0.0}, Vec3{0.0}, Vec3{0.0}};
@@ -366,7 +400,7 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
   // hand arrives; a grasp waits until the lean is complete.
   auto lean_goal = [&](const Vec3& xh) {
     auto near = [&](const Vec3& hold) {
-      double x = std::clamp(1.0 - (glm::length(xh - hold) - ps.capture_radius) / (0.5 * L), 0.0, 1.0);
+      double x = std::clamp(1.0 - (glm::length(xh - hold) - ps.capture_radius) / (0.7 * L), 0.0, 1.0);
       return x * x * (3 - 2 * x);
     };
     return std::max(near(B), free_in.on_hold() ? near(free_in.position) : 0.0);
@@ -392,10 +426,11 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
       break;
     }
     {
-      // At most 4 per second, so the lean reaches its goal exactly (a grasp needs it complete:
-      // the two arms' roles swap there, which only leaves the torso still at a lean of 1).
-      const double max_step = 4.0 * dt;
-      lean = std::clamp(lean + std::clamp(lean_goal(s.xh) - lean, -max_step, max_step), 0.0, 1.0);
+      // Rate-limited, so the lean reaches its goal exactly (a grasp needs it complete: the two
+      // arms' roles swap there, which only leaves the torso still at a lean of 1).
+      // It rises at up to 6 per second (a grasp waits for it) and falls at up to 3 (after a
+      // release nothing does, and the torso turns more gently).
+      lean = std::clamp(lean + std::clamp(lean_goal(s.xh) - lean, -3.0 * dt, 6.0 * dt), 0.0, 1.0);
     }
     samples.push_back({t, s.xb, s.xh, len, lean});
     if (glm::length(s.xh - A) > 0.2 * L) {  // near the hold its angle means nothing

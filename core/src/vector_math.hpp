@@ -46,12 +46,12 @@ inline Vec3 carried_reference(const Vec3& mean, const Vec3& ref, const Vec3& up)
 }
 
 // The torso's up axis from unit vectors body->locked hand `a` and body->free hand `b`: along the
-// locked arm, leaning by `lean` in [0, 1] towards the free arm, and by half of that towards
+// locked arm, leaning by `lean` in [0, 1] towards the free arm, and by three quarters of that towards
 // the world's `up`. The last term keeps the axis defined, and continuous, when the two arms
 // stretch into one line (holds exactly two reaches apart): the torso then hangs upright between
 // them. Both solvers use it, so a swing made by one starts where the other's ended.
 inline Vec3 torso_up(const Vec3& a, const Vec3& b, double lean, const Vec3& up) {
-  const Vec3 v = a + lean * (b + 0.5 * up);
+  const Vec3 v = a + lean * (b + 0.75 * up);
   return safe_normalize(v, a);
 }
 

@@ -79,3 +79,60 @@ TEST_CASE("the motion sweep: physics reaches 99.5% of swings, key-based turns sm
   CHECK(key_turn <= 6.0);
   CHECK(key_lock <= 1e-3);
 }
+
+TEST_CASE("physics settings out of range are refused by name, and the pendulum's too", "[quality]") {
+  PhysicsSettings s;
+  s.time_step = std::nan("");
+  CHECK_THROWS_WITH(PhysicsSolver{s}, Catch::Contains("PhysicsSettings.time_step is nan; use a value in [1e-05, 0.01]"));
+  s = {};
+  s.time_step = -0.001;
+  CHECK_THROWS_AS(PhysicsSolver{s}, InvalidArgument);
+  s = {};
+  s.bias = 1e9;
+  CHECK_THROWS_WITH(PhysicsSolver{s}, Catch::Contains("PhysicsSettings.bias"));
+  s = {};
+  s.max_retries = -1;
+  CHECK_THROWS_WITH(PhysicsSolver{s}, Catch::Contains("max_retries"));
+  for (const char* name : {"lethargic", "normal", "vigorous"}) CHECK_NOTHROW(PhysicsSolver{physics_preset(name)});
+  CHECK_THROWS_WITH(run_pendulum(0.75, 9.81, 0.5, 1.0, 0.0), Catch::Contains("time_step"));
+  CHECK_THROWS_AS(run_pendulum(-1, 9.81, 0.5, 1.0), InvalidArgument);
+}
+
+TEST_CASE("a path with the same hold twice in a row is refused clearly", "[quality]") {
+  const Scene s = testing::course({{0, 0, 5}, {1.0, 0, 5}});
+  CHECK_THROWS_WITH(animate(s, std::vector<HandholdId>{0, 1, 1}, KeyframeSolver{}),
+                    Catch::Contains("path[2] is handhold 1 again"));
+}
+
+TEST_CASE("sampling an animation at a NaN time is refused", "[quality]") {
+  const Scene s = testing::course({{0, 0, 5}, {1.0, 0, 5}});
+  const Animation a = animate(s, testing::all_ids(s), KeyframeSolver{});
+  CHECK_THROWS_AS(a.sample(std::nan("")), InvalidArgument);
+  CHECK(std::isfinite(a.sample(0.3).body().x));
+}
+
+TEST_CASE("at 1.2 m spacing every preset's half cycle is a gibbon's or slower by design", "[quality]") {
+  std::vector<Vec3> h;
+  for (int i = 0; i < 6; ++i) h.push_back({1.2 * i, 0, 5});
+  const Scene s = testing::course(h);
+  auto half_cycle = [&](const SwingSolver& solver) {
+    const Animation a = animate(s, testing::all_ids(s), solver, {120});
+    REQUIRE(complete(a));
+    double mean = 0;  // the swings after the first, which starts from a still hang
+    for (std::size_t i = 1; i < a.swings.size(); ++i) mean += a.swings[i].duration / double(a.swings.size() - 1);
+    return mean;
+  };
+  // Measured gibbon half cycles: 0.83-0.95 s (gibbon-facts.md).
+  const double key = half_cycle(KeyframeSolver{});
+  CHECK(key >= 0.83);
+  CHECK(key <= 0.95);
+  const double normal = half_cycle(PhysicsSolver{physics_preset("normal")});
+  const double vigorous = half_cycle(PhysicsSolver{physics_preset("vigorous")});
+  const double lethargic = half_cycle(PhysicsSolver{physics_preset("lethargic")});
+  INFO("key " << key << " normal " << normal << " vigorous " << vigorous << " lethargic " << lethargic);
+  CHECK(normal >= 0.83);
+  CHECK(normal <= 0.95);
+  CHECK(vigorous >= 0.75);  // a faster, higher swing
+  CHECK(vigorous < normal);
+  CHECK(lethargic > normal);  // slower by design
+}

@@ -36,13 +36,23 @@ struct PhysicsSettings {
   bool operator==(const PhysicsSettings&) const = default;
 };
 
+// Checks every setting against its range, throwing InvalidArgument that names the field and the
+// range: time_step [1e-5, 0.01] s, hand_mass_fraction [0, 0.2], body_spring [0, 1000],
+// near_radius [0.01, 1] m, grasp_time [0.05, 10] s, hand_spring [1, 10000], hand_damping [0, 1000],
+// bias [0, 5] g, lateral_damping [0, 100], arrival_speed [0, 5] m/s, capture_radius [0.001, 0.1] m,
+// max_retries [0, 20], retry_energy [0, 2] m, arm_extension_time [0.01, 2] s, guidance [0, 200],
+// tempo [0.25, 4].
+void validate(const PhysicsSettings& settings);
+
 // "lethargic", "normal" (the defaults) or "vigorous" (the paper's section 5.3). Throws
 // InvalidArgument for another name.
 PhysicsSettings physics_preset(const std::string& name);
 
 class PhysicsSolver final : public SwingSolver {
  public:
-  explicit PhysicsSolver(PhysicsSettings settings = {}) : settings_(settings) {}
+  // Throws InvalidArgument naming a setting that is NaN or outside its range (see
+  // validate(const PhysicsSettings&)).
+  explicit PhysicsSolver(PhysicsSettings settings = {});
   std::string name() const override { return "physics"; }
   SwingResult solve(const SwingInput& input) const override;
   const PhysicsSettings& settings() const { return settings_; }
