@@ -47,7 +47,7 @@ SwingResult BlendSolver::solve(const SwingInput& in) const {
   if (w >= 1.0) return physics_.solve(in);
 
   SwingInput dense = in;
-  dense.sample_rate = std::max(480.0, 4.0 * in.sample_rate);
+  dense.sample_rate = std::max(240.0, 2.0 * in.sample_rate);
   dense.first_sample = 0.0;
   const SwingResult phys = physics_.solve(dense);
   if (!phys.diagnostics.reached) {

@@ -6,7 +6,7 @@ import numpy
 import numpy.typing
 import os
 import typing
-__all__: list[str] = ['Animation', 'BlendSolver', 'ContactEvent', 'ContactPose', 'Error', 'GibbonParams', 'Handhold', 'InvalidArgument', 'IoError', 'JOINT_NAMES', 'JOINT_PARENTS', 'KeyframeSettings', 'KeyframeSolver', 'NoPath', 'Path', 'PendulumRun', 'PhysicsSettings', 'PhysicsSolver', 'PlanResult', 'ReachGraph', 'RegenerateResult', 'Replanner', 'Rig', 'RigPose', 'Scene', 'SceneError', 'Swing', 'SwingDiagnostics', 'SwingRecord', 'SwingSolver', 'WorldSettings', 'animate', 'contact_pose', 'export_bvh', 'export_csv', 'export_gltf', 'export_json', 'pendulum_half_period', 'physics_preset', 'plan_graph', 'plan_scene', 'run_pendulum', 'sample_scene', 'sample_until_path']
+__all__: list[str] = ['Animation', 'BlendSolver', 'ContactEvent', 'ContactPose', 'Error', 'GibbonParams', 'Handhold', 'InvalidArgument', 'IoError', 'JOINT_NAMES', 'JOINT_PARENTS', 'KeyframeSettings', 'KeyframeSolver', 'MotionQuality', 'NoPath', 'Path', 'PendulumRun', 'PhysicsSettings', 'PhysicsSolver', 'PlanResult', 'ReachGraph', 'RegenerateResult', 'Replanner', 'Rig', 'RigPose', 'Scene', 'SceneError', 'Swing', 'SwingDiagnostics', 'SwingQuality', 'SwingRecord', 'SwingSolver', 'WorldSettings', 'animate', 'contact_pose', 'export_bvh', 'export_csv', 'export_gltf', 'export_json', 'pendulum_half_period', 'physics_preset', 'plan_graph', 'plan_scene', 'run_pendulum', 'sample_scene', 'sample_until_path']
 class Error(Exception):
     """Base of brachiate's errors."""
 class SceneError(Error, ValueError):
@@ -550,6 +550,10 @@ class PhysicsSettings:
     """
     def __init__(self) -> None:
         ...
+    def validate(self) -> None:
+        """
+        Raises InvalidArgument naming a setting that is NaN or outside its range (PhysicsSolver does it too).
+        """
     @property
     def arm_extension_time(self) -> float:
         """
@@ -585,7 +589,7 @@ class PhysicsSettings:
     @property
     def capture_radius(self) -> float:
         """
-        m: a grasp when the free hand is this close to the hold
+        m: a grasp when the free hand is this close to the hold (and slower than 0.5 m/s)
         """
     @capture_radius.setter
     def capture_radius(self, arg0: float) -> None:
@@ -607,6 +611,14 @@ class PhysicsSettings:
     def grasp_time(self, arg0: float) -> None:
         ...
     @property
+    def guidance(self) -> float:
+        """
+        1/s^2, critically damped pull towards the key-based path (0: the paper's controller alone); doubled per retry
+        """
+    @guidance.setter
+    def guidance(self, arg0: float) -> None:
+        ...
+    @property
     def hand_damping(self) -> float:
         """
         1/s: free hand relative to the body
@@ -625,7 +637,7 @@ class PhysicsSettings:
     @property
     def hand_spring(self) -> float:
         """
-        1/s^2: pulls the free hand onto the target
+        1/s^2: its square root is the free hand's servo gain towards the hold (speed capped at 4 m/s)
         """
     @hand_spring.setter
     def hand_spring(self, arg0: float) -> None:
@@ -661,6 +673,14 @@ class PhysicsSettings:
         """
     @retry_energy.setter
     def retry_energy(self, arg0: float) -> None:
+        ...
+    @property
+    def tempo(self) -> float:
+        """
+        how much faster than the key-based swing the guidance's path runs
+        """
+    @tempo.setter
+    def tempo(self, arg0: float) -> None:
         ...
     @property
     def time_step(self) -> float:
@@ -707,6 +727,97 @@ class PendulumRun:
     @property
     def time(self) -> numpy.typing.NDArray[numpy.float64]:
         ...
+class SwingQuality:
+    """
+    Motion-quality measures of one swing (or of the whole animation): speeds in m/s, per-frame measures scaled to 1/120 s, errors in metres; `broken` names each limit broken.
+    """
+    @property
+    def bone_length_error(self) -> float:
+        ...
+    @property
+    def boundary_velocity_jump(self) -> float:
+        ...
+    @property
+    def broken(self) -> list[str]:
+        ...
+    @property
+    def duration(self) -> float:
+        ...
+    @property
+    def gap(self) -> float:
+        ...
+    @property
+    def grasp_speed(self) -> float:
+        ...
+    @property
+    def hover_time(self) -> float:
+        ...
+    @property
+    def limb_detachment(self) -> float:
+        ...
+    @property
+    def locked_hand_error(self) -> float:
+        ...
+    @property
+    def loop_arounds(self) -> int:
+        ...
+    @property
+    def max_hand_foot_speed(self) -> float:
+        ...
+    @property
+    def max_head_hips_speed(self) -> float:
+        ...
+    @property
+    def max_joint_step(self) -> float:
+        """
+        metres per 1/120 s
+        """
+    @property
+    def max_other_speed(self) -> float:
+        ...
+    @property
+    def max_step_joint(self) -> str:
+        ...
+    @property
+    def max_torso_turn(self) -> float:
+        """
+        degrees per 1/120 s
+        """
+    @property
+    def min_duration(self) -> float:
+        ...
+    @property
+    def non_finite_frames(self) -> int:
+        ...
+    @property
+    def ok(self) -> bool:
+        ...
+    @property
+    def start_time(self) -> float:
+        ...
+    @property
+    def swing(self) -> int:
+        ...
+class MotionQuality:
+    """
+    The motion-quality report: per swing and for the whole animation.
+    """
+    def __repr__(self) -> str:
+        ...
+    def summary(self) -> str:
+        ...
+    @property
+    def fps(self) -> float:
+        ...
+    @property
+    def ok(self) -> bool:
+        ...
+    @property
+    def swings(self) -> list[SwingQuality]:
+        ...
+    @property
+    def total(self) -> SwingQuality:
+        ...
 class Animation:
     """
     Frames at a fixed rate, contact events and per-swing records.
@@ -720,6 +831,10 @@ class Animation:
         ...
     def frame(self, index: int) -> RigPose:
         ...
+    def quality(self) -> MotionQuality:
+        """
+        The motion-quality report: speeds, torso turn and joint steps per frame, bone lengths, hands on holds, velocity jumps and hand speed at grasps, loop-arounds, swing durations, each against its limit.
+        """
     def sample(self, time: float) -> RigPose:
         """
         The pose at any time (interpolated between frames).

@@ -563,8 +563,35 @@ def _info(path: str) -> Dict[str, Any]:
     return _scene_info(brachiate.Scene.load(path))  # its errors name the field
 
 
+def _quality_info(args: argparse.Namespace) -> Dict[str, Any]:
+    """The motion-quality report of a scene's path, animated with the animation options."""
+    scene = brachiate.Scene.load(args.file)
+    path, how = _path_of(scene, args)
+    if path is None:
+        raise brachiate.InvalidArgument(how)
+    anim = brachiate.animate(scene, path, _solver(args), fps=args.fps, first_leading=args.first_hand,
+                             weights=args.weights or [], default_weight=args.weight)
+    q = anim.quality()
+    t = q.total
+    return {
+        "file": args.file, "path": how, "solver": _solver(args).name, "fps": q.fps, "swings": len(q.swings),
+        "complete": anim.complete, "quality_ok": q.ok,
+        "max_hand_foot_speed_m_s": round(t.max_hand_foot_speed, 4),
+        "max_head_hips_speed_m_s": round(t.max_head_hips_speed, 4),
+        "max_torso_turn_deg_per_120th": round(t.max_torso_turn, 4),
+        "max_joint_step_m_per_120th": round(t.max_joint_step, 5),
+        "bone_length_error_m": t.bone_length_error, "locked_hand_error_m": t.locked_hand_error,
+        "limb_detachment_m": round(t.limb_detachment, 5),
+        "velocity_jump_at_grasp_m_s": round(t.boundary_velocity_jump, 4),
+        "grasp_speed_m_s": round(t.grasp_speed, 4), "loop_arounds": t.loop_arounds,
+        "hover_s": round(t.hover_time, 3),
+        "swing_durations_s": [round(s.duration, 3) for s in q.swings],
+        "broken": list(t.broken),
+    }
+
+
 def _cmd_info(args: argparse.Namespace) -> int:
-    info = _info(args.file)
+    info = _quality_info(args) if args.quality else _info(args.file)
     if args.json:
         print(json.dumps(info))
     else:
@@ -702,13 +729,16 @@ def build_parser() -> argparse.ArgumentParser:
     r.set_defaults(func=_cmd_render)
 
     i = sub.add_parser("info", help="summary of a scene or an animation (.json, .glb, .gltf, .bvh)",
-                       formatter_class=raw,
+                       formatter_class=raw, parents=[_animation_options()],
                        epilog="examples:\n"
                        "  brachiate info forest.json        # a scene\n"
+                       "  brachiate info forest.json --quality --solver physics   # its motion-quality report\n"
                        "  brachiate info anim.json --json   # an animation from brachiate export --out anim.json\n"
                        "  brachiate info swing.glb")
     i.add_argument("file", metavar="FILE")
     i.add_argument("--json", action="store_true", help="one JSON object on stdout")
+    i.add_argument("--quality", action="store_true",
+                   help="animate the scene's path (the animation options apply) and report its motion quality")
     i.set_defaults(func=_cmd_info)
 
     v = sub.add_parser("validate", help="check a scene file", formatter_class=raw,

@@ -174,16 +174,21 @@ void bind_animation(py::module_& m) {
       .def_readwrite("body_spring", &PhysicsSettings::body_spring, "1/s^2 per kg, critically damped: holds the body at its contact pose once within near_radius")
       .def_readwrite("near_radius", &PhysicsSettings::near_radius, "m")
       .def_readwrite("grasp_time", &PhysicsSettings::grasp_time, "s the body may wait at the contact pose for the hand")
-      .def_readwrite("hand_spring", &PhysicsSettings::hand_spring, "1/s^2: pulls the free hand onto the target")
+      .def_readwrite("hand_spring", &PhysicsSettings::hand_spring, "1/s^2: its square root is the free hand's servo gain towards the hold (speed capped at 4 m/s)")
       .def_readwrite("hand_damping", &PhysicsSettings::hand_damping, "1/s: free hand relative to the body")
       .def_readwrite("bias", &PhysicsSettings::bias, "velocity bias towards the target, in g")
       .def_readwrite("lateral_damping", &PhysicsSettings::lateral_damping, "1/s: the velocity's part across the target direction")
       .def_readwrite("arrival_speed", &PhysicsSettings::arrival_speed, "m/s the controller aims to have left at the contact pose")
-      .def_readwrite("capture_radius", &PhysicsSettings::capture_radius, "m: a grasp when the free hand is this close to the hold")
+      .def_readwrite("capture_radius", &PhysicsSettings::capture_radius, "m: a grasp when the free hand is this close to the hold (and slower than 0.5 m/s)")
       .def_readwrite("max_retries", &PhysicsSettings::max_retries, "backswings and new tries after a missed grasp")
       .def_readwrite("retry_energy", &PhysicsSettings::retry_energy, "extra energy per retry, as metres of height")
       .def_readwrite("arm_extension_time", &PhysicsSettings::arm_extension_time, "s: the new locked arm straightens to one reach after a grasp")
-      .def_readwrite("controls", &PhysicsSettings::controls, "False: a passive double pendulum");
+      .def_readwrite("guidance", &PhysicsSettings::guidance,
+                     "1/s^2, critically damped pull towards the key-based path (0: the paper's controller alone); doubled per retry")
+      .def_readwrite("tempo", &PhysicsSettings::tempo, "how much faster than the key-based swing the guidance's path runs")
+      .def_readwrite("controls", &PhysicsSettings::controls, "False: a passive double pendulum")
+      .def("validate", [](const PhysicsSettings& s) { validate(s); },
+           "Raises InvalidArgument naming a setting that is NaN or outside its range (PhysicsSolver does it too).");
   m.def("physics_preset", &physics_preset, "name"_a, "\"lethargic\", \"normal\" or \"vigorous\".");
 
   py::class_<PhysicsSolver, SwingSolver>(m, "PhysicsSolver",

@@ -58,26 +58,59 @@ TEST_CASE("settings out of range are refused by name", "[quality]") {
   CHECK_THROWS_WITH(KeyframeSolver{k}, Catch::Contains("[0, 0.25]"));
 }
 
-TEST_CASE("the motion sweep: physics reaches 99.5% of swings, key-based turns smoothly", "[quality]") {
-  int swings = 0, reached = 0, non_finite = 0;
-  double key_turn = 0, key_lock = 0;
-  for (std::uint64_t seed = 1; seed <= 120; ++seed) {
+TEST_CASE("the motion sweep: 1,000 random courses through both solvers and blends", "[quality][sweep]") {
+  // Courses 1-1000 of the sweep generator (odd ones with exact two-reach gaps and gaps under
+  // 0.5 m): 450 key-based, 450 physics, 100 blends at 0.25, 0.5 and 0.75.
+  struct Tally {
+    int swings = 0, reached = 0, non_finite = 0, core = 0, core_reached = 0;
+    double turn = 0, lock = 0, bone = 0, hand_speed = 0;
+  };
+  Tally key, phys, blend;
+  const BlendSolver blender;
+  for (std::uint64_t seed = 1; seed <= 1000; ++seed) {
     const auto c = testing::sweep_course(seed);
     AnimateOptions opt;
     opt.fps = 120;
-    const Animation p = animate(c.scene, testing::all_ids(c.scene), PhysicsSolver{}, opt);
-    swings += static_cast<int>(c.scene.handholds.size()) - 1;
-    for (const SwingRecord& r : p.swings) reached += r.diagnostics.reached ? 1 : 0;
-    non_finite += quality(p).total.non_finite_frames;
-    const MotionQuality k = quality(animate(c.scene, testing::all_ids(c.scene), KeyframeSolver{}, opt));
-    key_turn = std::max(key_turn, k.total.max_torso_turn);
-    key_lock = std::max(key_lock, k.total.locked_hand_error);
+    // Every tenth course a blend (weights 0.25, 0.5, 0.75 in turn); of the rest, even seeds
+    // key-based and odd ones physics (odd seeds are the edge courses, so both solvers get them).
+    const double blends[3] = {0.25, 0.5, 0.75};
+    const bool is_blend = seed % 10 == 4, is_key = !is_blend && seed % 4 < 2;
+    opt.default_weight = is_blend ? blends[(seed / 10) % 3] : is_key ? 0.0 : 1.0;
+    Tally& t = is_blend ? blend : is_key ? key : phys;
+    const Animation a = animate(c.scene, testing::all_ids(c.scene), blender, opt);
+    const MotionQuality q = quality(a);
+    const int planned = static_cast<int>(c.scene.handholds.size()) - 1;
+    t.swings += planned;
+    for (const SwingRecord& r : a.swings) t.reached += r.diagnostics.reached ? 1 : 0;
+    for (int i = 0; i < planned; ++i) {
+      const Vec3 d = c.scene.handholds[i + 1].position - c.scene.handholds[i].position;
+      const double gap = glm::length(d), climb = std::asin(std::abs(d.z) / gap) * 180 / M_PI;
+      if (climb <= 30 && gap >= 0.5 && gap <= 1.5) {
+        ++t.core;
+        if (i < static_cast<int>(a.swings.size()) && a.swings[i].diagnostics.reached) ++t.core_reached;
+      }
+    }
+    t.non_finite += q.total.non_finite_frames;
+    t.turn = std::max(t.turn, q.total.max_torso_turn);
+    t.lock = std::max(t.lock, q.total.locked_hand_error);
+    t.bone = std::max(t.bone, q.total.bone_length_error);
+    t.hand_speed = std::max(t.hand_speed, q.total.max_hand_foot_speed);
   }
-  INFO("physics reached " << reached << " of " << swings << " swings");
-  CHECK(reached >= 0.995 * swings);
-  CHECK(non_finite == 0);
-  CHECK(key_turn <= 6.0);
-  CHECK(key_lock <= 1e-3);
+  for (const Tally* t : {&key, &phys, &blend}) {
+    INFO((t == &key ? "key-based" : t == &phys ? "physics" : "blends") << ": reached " << t->reached << " of "
+         << t->swings << ", core " << t->core_reached << " of " << t->core << ", torso turn " << t->turn
+         << " deg/frame, locked hand " << t->lock << " m, bone " << t->bone << " m, hand speed " << t->hand_speed);
+    CHECK(t->reached >= 0.995 * t->swings);
+    // Climbs to 30 degrees, gaps 0.5-1.5 m (a swing after a missed one counts as missed too).
+    CHECK(t->core_reached >= 0.995 * t->core);
+    CHECK(t->non_finite == 0);
+    CHECK(t->lock <= 1e-3);
+    CHECK(t->bone <= 1e-3);
+  }
+  CHECK(key.turn <= 6.0);
+  // The physics torso no longer snaps at a grasp (it turned up to 88 degrees in a frame); the
+  // 6-degree limit is still broken on a few exact two-reach climbs, held here to under 15.
+  CHECK(phys.turn <= 15.0);
 }
 
 TEST_CASE("physics settings out of range are refused by name, and the pendulum's too", "[quality]") {

@@ -208,7 +208,10 @@ class EditorTest : public QObject {
     QCOMPARE(got.frame_count(), direct.frame_count());
     for (std::size_t f = 0; f < direct.frame_count(); f += 7)
       QVERIFY(glm::length(got.frames[f].body() - direct.frames[f].body()) < 1e-12);
-    QVERIFY(std::abs(got.swings[k].duration - key.swings[k].duration) > 0.02);  // the physics is back
+    double apart = 0.0;  // the physics is back: the body leaves the key-based path somewhere
+    for (std::size_t f = 0; f < got.frame_count(); ++f)
+      apart = std::max(apart, glm::length(got.frames[f].body() - key.sample(got.time(f)).body()));
+    QVERIFY(apart > 0.01);
     QCOMPARE(w.document()->undo_stack()->count(), 2);  // the weights, and the drag as one step
   }
 

@@ -60,3 +60,26 @@ def test_bad_animate_input_raises(level):
     short = brachiate.animate(level, path=[0, 2])
     assert not short.complete
     assert "handholds 0 and 2 are 2.40 m apart, more than two reaches" in short.swings[-1].diagnostics.message
+
+
+def test_quality_reports_each_swing_against_its_limits(level):
+    anim = brachiate.animate(level, fps=120)
+    q = anim.quality()
+    assert isinstance(q, brachiate.MotionQuality)
+    assert len(q.swings) == len(anim.swings)
+    assert q.fps == 120
+    assert q.total.locked_hand_error < 1e-3
+    assert q.total.bone_length_error < 1e-3
+    assert q.total.max_torso_turn < 6.0  # degrees per 1/120 s, the key-based torso
+    assert q.total.non_finite_frames == 0
+    assert "torso turn" in q.summary()
+    assert all(isinstance(b, str) for s in q.swings for b in s.broken)
+
+
+def test_physics_settings_are_validated_by_name():
+    s = brachiate.PhysicsSettings()
+    s.time_step = float("nan")
+    with pytest.raises(brachiate.InvalidArgument, match="PhysicsSettings.time_step"):
+        s.validate()
+    with pytest.raises(brachiate.InvalidArgument, match="PhysicsSettings.time_step"):
+        brachiate.PhysicsSolver(s)

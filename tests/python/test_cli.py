@@ -42,3 +42,18 @@ def test_demo_scene_plans(source_dir):
     r = run("plan", source_dir / "examples" / "scenes" / "default.json")
     assert r.returncode == 0, r.stderr
     assert "handholds  276" in r.stdout
+
+
+def test_info_quality_reports_the_motion_of_a_scene(tmp_path, source_dir):
+    import json as _json
+    import subprocess as _sp
+    import sys as _sys
+    scene = source_dir / "examples" / "scenes" / "default.json"
+    r = _sp.run([_sys.executable, "-m", "brachiate", "info", str(scene), "--quality", "--json", "--fps", "120"],
+                capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    info = _json.loads(r.stdout)
+    assert info["swings"] >= 1 and info["complete"] is True
+    assert info["locked_hand_error_m"] < 1e-3
+    assert info["max_torso_turn_deg_per_120th"] < 6.0
+    assert len(info["swing_durations_s"]) == info["swings"]
