@@ -13,6 +13,8 @@
 3. Reach graph edge set (reach_graph_peers.cpp): the hash grid beside CGAL's Kd_tree.
 4. The physics solver beside MuJoCo (physics_vs_mujoco.py): per step, and a 100-swing course.
 Then key-based animation, rendering and the editor's drag (--parts picks among them).
+Also: animation and export, rendering, the editor drag, and the motion sweep (motion_sweep.cpp:
+random courses through both solvers and blends, held to the motion-quality report).
 Then the issue's targets, each met or not. Exits non-zero when two sides disagree on a result
 (points, edges, path length); a missed target is reported, not an error.
 """
@@ -426,6 +428,7 @@ def main() -> None:
     ap.add_argument("--steps", type=int, default=10, help="moves per drag")
     ap.add_argument("--rebuilds", type=int, default=20)
     ap.add_argument("--parts", default=",".join(PARTS), help="comma-separated parts among " + ",".join(PARTS))
+    ap.add_argument("--sweep-courses", type=int, default=10000, help="courses of the motion sweep (blends a tenth)")
     args = ap.parse_args()
     parts = set(p for p in args.parts.split(",") if p)
     if parts - set(PARTS):
@@ -496,6 +499,19 @@ def main() -> None:
             report(line)
         if drag.returncode != 0:
             report.failures.append("editor_drag_bench failed")
+        report()
+    # The motion sweep: 10,000 random courses through both solvers, 1,000 through each blend weight
+    # (a blend runs both solvers and costs several times either), every count and figure as JSON.
+    sweep_bin = args.build / "bench" / "motion_sweep"
+    if sweep_bin.exists():
+        for courses, solvers, name in ((args.sweep_courses, "keyframe,physics", "motion_sweep.json"),
+                                       (args.sweep_courses // 10, "0.25,0.5,0.75", "motion_sweep_blends.json")):
+            sweep = subprocess.run([str(sweep_bin), "--courses", str(courses), "--solvers", solvers,
+                                    "--out", str(args.out / name)], capture_output=True, text=True, cwd=ROOT)
+            for line in sweep.stdout.splitlines():
+                report(line)
+            if sweep.returncode != 0:
+                report.failures.append("motion_sweep failed: " + (sweep.stderr.strip().splitlines() or ["?"])[-1])
         report()
     end_load = list(os.getloadavg())
     report("load average at the end: " + ", ".join(f"{v:.2f}" for v in end_load))

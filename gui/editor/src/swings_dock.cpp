@@ -1,5 +1,7 @@
 #include "swings_dock.hpp"
 
+#include <QBrush>
+#include <QColor>
 #include <QDoubleSpinBox>
 #include <QHBoxLayout>
 #include <QHeaderView>
@@ -8,6 +10,8 @@
 #include <QTableWidget>
 #include <QVBoxLayout>
 #include <cmath>
+
+#include <brachiate/quality.hpp>
 
 #include "document.hpp"
 #include "main_window.hpp"
@@ -94,6 +98,7 @@ std::vector<std::size_t> SwingsDock::selected_rows() const {
 void SwingsDock::refresh() {
   refreshing_ = true;
   const Animation& a = doc_->animation();
+  const MotionQuality quality = a.frames.empty() ? MotionQuality{} : brachiate::quality(a);
   const bool blend = doc_->solver() == "blend";
   table_->setRowCount(static_cast<int>(a.swings.size()));
   for (std::size_t i = 0; i < a.swings.size(); ++i) {
@@ -136,8 +141,20 @@ void SwingsDock::refresh() {
     }
     w->setEnabled(blend);  // the key-based and physics solvers are weight 0 and 1 for every swing
     if (w->value() != doc_->weight(i)) w->setValue(doc_->weight(i));
-    // The quality column waits for the core's motion-quality report (Animation.quality()).
-    set_cell(Quality, "");
+    // The core's motion-quality report: "ok", or the number of limits the swing breaks, each
+    // named in the tooltip.
+    if (i < quality.swings.size()) {
+      const SwingQuality& sq = quality.swings[i];
+      set_cell(Quality, sq.ok() ? "ok" : QString("%1 broken").arg(sq.broken.size()));
+      QString tip = sq.ok() ? "Every motion-quality limit held" : "";
+      for (const std::string& b : sq.broken) tip += (tip.isEmpty() ? "" : "\n") + QString::fromStdString(b);
+      if (QTableWidgetItem* it = table_->item(r, Quality)) {
+        it->setToolTip(tip);
+        it->setForeground(sq.ok() ? QBrush() : QBrush(QColor(200, 90, 0)));
+      }
+    } else {
+      set_cell(Quality, "");
+    }
     QString status = s.diagnostics.reached ? "reached" : "FAILED: " + QString::fromStdString(s.diagnostics.message);
     if (s.diagnostics.retries) status += QString(", %1 retries").arg(s.diagnostics.retries);
     if (doc_->previewed(i)) status = "preview: key-based until the drag ends";
