@@ -591,7 +591,7 @@ def _quality_info(args: argparse.Namespace) -> Dict[str, Any]:
 
 
 def _cmd_info(args: argparse.Namespace) -> int:
-    info = _quality_info(args) if args.quality else _info(args.file)
+    info = _quality_info(args) if getattr(args, "quality", False) else _info(args.file)
     if args.json:
         print(json.dumps(info))
     else:

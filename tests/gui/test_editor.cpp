@@ -1042,7 +1042,12 @@ class EditorTest : public QObject {
     w.resize(1280, 800);
     w.show();
     QVERIFY(QTest::qWaitForWindowExposed(&w));
-    QVERIFY(w.open_file(kDefault));
+    // Opened from the same path on every machine: the status bar and the Messages dock show it.
+    const QString fixed = QDir::tempPath() + "/brachiate-editor-screenshot/default.json";
+    QDir().mkpath(QFileInfo(fixed).path());
+    QFile::remove(fixed);
+    QVERIFY(QFile::copy(kDefault, fixed));
+    QVERIFY(w.open_file(fixed));
     w.set_time(3.2);
     QTest::qWait(500);
     const QImage shot = w.screen()->grabWindow(w.winId()).toImage().convertToFormat(QImage::Format_RGB888);
