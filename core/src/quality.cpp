@@ -175,6 +175,9 @@ MotionQuality quality(const Animation& anim, const QualityLimits& lim) {
     }
     for (int h = 0; h < 2; ++h) {
       if (!p.contact[static_cast<std::size_t>(h)]) continue;
+      // The locked hand of the swing (the rig pins it); the grasping hand's reach is not measured
+      // here (at gaps over about 1.22 m the rig cannot put both hands on their holds).
+      if (ns > 0 && static_cast<Hand>(h) == anim.swings[std::min(pi, ns - 1)].swing.leading) continue;
       const auto it = holds.find(p.hold[static_cast<std::size_t>(h)]);
       if (it == holds.end()) continue;
       const double err = glm::length(p.at(hand_joint(static_cast<Hand>(h))) - it->second);
