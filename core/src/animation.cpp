@@ -44,10 +44,7 @@ bool finite_result(const SwingResult& r) {
 RigPose hold_pose(const Scene& scene, const Rig& rig, const SwingState& state, const Swing& sw) {
   std::array<Vec3, 2> targets{state.hands[0].position, state.hands[1].position};
   RigPose p = pose_rig(rig, state.body, state.orientation, targets);
-  const auto L = static_cast<std::size_t>(other(sw.leading));
-  p.contact[L] = true;
-  p.hold[L] = sw.from;
-  (void)scene;
+  grip(p, other(sw.leading), sw.from, scene.handhold(sw.from).position);
   return p;
 }
 

@@ -70,6 +70,7 @@ SwingResult BlendSolver::solve(const SwingInput& in) const {
   Quat prev_k = key.poses.empty() ? key.end_pose.rotation[index(Joint::Hips)] : key.poses.front().rotation[index(Joint::Hips)];
   Quat prev_p = phys.poses.empty() ? phys.end_pose.rotation[index(Joint::Hips)] : phys.poses.front().rotation[index(Joint::Hips)];
   if (glm::dot(prev_k, prev_p) < 0) prev_p = -prev_p;
+  bool handover = false;
   auto blended = [&](double t, bool end) {
     const double u = out.duration > 0 ? std::clamp(t / out.duration, 0.0, 1.0) : 1.0;
     Key k = end ? key_of(key.end_pose, lead) : physics_at(key, u * Tk, lead);
@@ -100,21 +101,26 @@ SwingResult BlendSolver::solve(const SwingInput& in) const {
     std::array<Vec3, 2> targets;
     targets[static_cast<std::size_t>(locked)] = A;
     targets[static_cast<std::size_t>(lead)] = end ? B : glm::mix(k.free_hand, p.free_hand, w);
-    RigPose pose = pose_rig(*in.rig, body, o, targets, locked);
-    const RigPose& ref = end ? key.end_pose : (u <= 0 && !key.poses.empty() ? key.poses.front() : key.end_pose);
+    const double hw = end ? (handover ? 1.0 : 0.0) : handover_weight(t, out.duration, handover);
+    RigPose pose = pose_rig(*in.rig, body, o, targets, locked, hw);
     pose.contact = {false, false};
     pose.hold = {-1, -1};
-    pose.contact[static_cast<std::size_t>(locked)] = true;
-    pose.hold[static_cast<std::size_t>(locked)] = in.swing.from;
-    if (end) {
-      pose.contact[static_cast<std::size_t>(lead)] = true;
-      pose.hold[static_cast<std::size_t>(lead)] = in.swing.to;
-    } else if (u <= 0 && in.incoming.hands[static_cast<std::size_t>(lead)].on_hold()) {
-      pose.contact[static_cast<std::size_t>(lead)] = ref.contact[static_cast<std::size_t>(lead)];
-      pose.hold[static_cast<std::size_t>(lead)] = in.incoming.hands[static_cast<std::size_t>(lead)].hold;
-    }
+    grip(pose, locked, in.swing.from, A);
+    if (end)
+      grip(pose, lead, in.swing.to, B);
+    else if (u <= 0 && in.incoming.hands[static_cast<std::size_t>(lead)].on_hold())
+      grip(pose, lead, in.incoming.hands[static_cast<std::size_t>(lead)].hold, in.incoming.hands[static_cast<std::size_t>(lead)].position);
     return pose;
   };
+  {
+    // Beyond the span both arms can hold at once the blend hands over before the catch, as both
+    // solvers do (probed at the end without disturbing the torsos' sign continuity).
+    const Quat keep_k = prev_k, keep_p = prev_p;
+    const RigPose probe = blended(out.duration, true);
+    handover = glm::length(probe.at(hand_joint(lead)) - B) > kHoldTolerance;
+    prev_k = keep_k;
+    prev_p = keep_p;
+  }
 
   double max_err = 0.0;
   for (std::size_t i = 0;; ++i) {
@@ -122,7 +128,8 @@ SwingResult BlendSolver::solve(const SwingInput& in) const {
     if (t >= out.duration - 1e-12) break;
     out.times.push_back(t);
     out.poses.push_back(blended(t, false));
-    max_err = std::max(max_err, glm::length(out.poses.back().at(hand_joint(locked)) - A));
+    if (handover_weight(t, out.duration, handover) <= 0.0)  // held exactly until a handover begins
+      max_err = std::max(max_err, glm::length(out.poses.back().at(hand_joint(locked)) - A));
   }
   out.end_pose = blended(out.duration, true);
   max_err = std::max(max_err, glm::length(out.end_pose.at(hand_joint(lead)) - B));

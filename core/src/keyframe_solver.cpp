@@ -36,6 +36,7 @@ struct Plan {
   Vec3 mean_axis{0, 0, 1}, mean_ref{1, 0, 0};  // the yaw reference's origin (see reference())
   Vec3 hand_start;    // free hand's world position at the start
   double lateral_gain;
+  bool handover = false;  // the rig cannot hold both holds at the end: hand over before the catch
 };
 
 // The torso's up axis between two arms (unit vectors from the body to each hand). Holds exactly
@@ -200,6 +201,11 @@ Plan make_plan(const SwingInput& in, const KeyframeSettings& settings) {
   p.l1 = glm::inverse(o1) * (p.b - p1);
   const double side = p.lead == Hand::Left ? -1.0 : 1.0;
   p.lm = p.reach * Vec3{side * 0.16, 0.47, -0.2};
+  std::array<Vec3, 2> holds;
+  holds[static_cast<std::size_t>(p.locked)] = p.a;
+  holds[static_cast<std::size_t>(p.lead)] = p.b;
+  const Frame last = evaluate(p, p.duration);
+  p.handover = !holds_both(*p.rig, last.body, last.orientation, holds, p.locked);
   return p;
 }
 
@@ -207,20 +213,17 @@ RigPose make_pose(const Plan& p, const Frame& f, const SwingInput& in, double t)
   std::array<Vec3, 2> targets;
   targets[static_cast<std::size_t>(p.locked)] = p.a;
   targets[static_cast<std::size_t>(p.lead)] = f.free_hand;
-  // At the grasp the hand taking the new hold is the one the rig must land exactly: beyond the
-  // span both arms can hold at once (about 1.2 m) the old hold's hand is the one left short.
-  RigPose pose = pose_rig(*p.rig, f.body, f.orientation, targets, t >= p.duration ? p.lead : p.locked);
-  const auto L = static_cast<std::size_t>(p.locked), F = static_cast<std::size_t>(p.lead);
-  pose.contact[L] = true;
-  pose.hold[L] = in.swing.from;
+  // Beyond the span both arms can hold at once (about 1.2 m) the thorax hands the body over to the
+  // grasping hand over the swing's last moment; the old hold's hand lets go and is left short.
+  const double w = t >= p.duration ? (p.handover ? 1.0 : 0.0) : handover_weight(t, p.duration, p.handover);
+  RigPose pose = pose_rig(*p.rig, f.body, f.orientation, targets, p.locked, w);
+  const auto F = static_cast<std::size_t>(p.lead);
+  grip(pose, p.locked, in.swing.from, p.a);
   const HandState& free_in = in.incoming.hands[F];
-  if (t <= 0.0 && free_in.on_hold()) {
-    pose.contact[F] = true;
-    pose.hold[F] = free_in.hold;
-  } else if (t >= p.duration) {
-    pose.contact[F] = true;
-    pose.hold[F] = in.swing.to;
-  }
+  if (t <= 0.0 && free_in.on_hold())
+    grip(pose, p.lead, free_in.hold, free_in.position);
+  else if (t >= p.duration)
+    grip(pose, p.lead, in.swing.to, p.b);
   return pose;
 }
 
@@ -336,8 +339,7 @@ SwingResult KeyframeSolver::solve(const SwingInput& in) const {
     targets[L] = in.scene->handhold(in.swing.from).position;
     targets[F] = in.incoming.hands[F].position;
     r.end_pose = pose_rig(*in.rig, in.incoming.body, in.incoming.orientation, targets, other(in.swing.leading));
-    r.end_pose.contact[L] = true;
-    r.end_pose.hold[L] = in.swing.from;
+    grip(r.end_pose, other(in.swing.leading), in.swing.from, targets[L]);
     r.outgoing = in.incoming;
     const double gap = glm::length(in.scene->handhold(in.swing.to).position - targets[L]);
     if (!(gap > 2 * in.rig->params.arm_length * (1.0 + 1e-12))) {
@@ -357,18 +359,18 @@ SwingResult KeyframeSolver::solve(const SwingInput& in) const {
   r.duration = p.duration;
   const double dt = 1.0 / in.sample_rate;
   double max_err = 0.0;
-  auto track = [&](const RigPose& pose) {
-    const auto L = static_cast<std::size_t>(p.locked);
-    max_err = std::max(max_err, glm::length(pose.position[index(hand_joint(p.locked))] - p.a));
+  auto track = [&](const RigPose& pose, double t) {
+    // The locked hand is held exactly until a handover (if any) begins.
+    if (handover_weight(t, p.duration, p.handover) <= 0.0)
+      max_err = std::max(max_err, glm::length(pose.position[index(hand_joint(p.locked))] - p.a));
     max_err = std::max(max_err, std::abs(glm::length(pose.body() - p.a) - p.reach));
-    (void)L;
   };
   for (std::size_t i = 0;; ++i) {
     const double t = in.first_sample + static_cast<double>(i) * dt;
     if (t >= p.duration - 1e-12) break;
     r.times.push_back(t);
     r.poses.push_back(make_pose(p, evaluate(p, t), in, t));
-    track(r.poses.back());
+    track(r.poses.back(), t);
   }
   const Frame end = evaluate(p, p.duration);
   r.end_pose = make_pose(p, end, in, p.duration);

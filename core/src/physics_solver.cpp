@@ -557,21 +557,28 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
 
   SwingResult out;
   out.duration = t;
+  // Beyond the span both arms can hold at once (about 1.2 m) the thorax hands the body over to the
+  // grasping hand over the swing's last moment (see pose_rig); the old hold's hand lets go.
+  bool handover = false;
   auto pose_at_sample = [&](const Sample& sm, double psi, bool free_on_hold, HandholdId free_hold, bool end) {
     const Vec3 xh = end && captured ? B : sm.xh;
     const Quat o = orientation(sm.t, sm.xb, xh, sm.lean, psi);
     std::array<Vec3, 2> targets;
     targets[Lk] = A;
     targets[F] = xh;
-    RigPose p = pose_rig(rig, sm.xb, o, targets, locked);
-    p.contact[Lk] = true;
-    p.hold[Lk] = in.swing.from;
-    if (free_on_hold) {
-      p.contact[F] = true;
-      p.hold[F] = free_hold;
-    }
+    const double w = end ? (handover ? 1.0 : 0.0) : handover_weight(sm.t, t, handover);
+    RigPose p = pose_rig(rig, sm.xb, o, targets, locked, w);
+    grip(p, locked, in.swing.from, A);
+    if (free_on_hold) grip(p, in.swing.leading, free_hold, end ? B : free_in.position);
     return p;
   };
+  if (captured) {
+    const Sample& last = samples.back();
+    std::array<Vec3, 2> holds;
+    holds[Lk] = A;
+    holds[F] = B;
+    handover = !holds_both(rig, last.xb, orientation(last.t, last.xb, B, last.lean, yaws.back()), holds, locked);
+  }
   double max_err = 0.0;
   for (std::size_t i = 0;; ++i) {
     const double ts = in.first_sample + static_cast<double>(i) / in.sample_rate;
@@ -586,11 +593,12 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
     const bool start = ts <= 0.0 && free_in.on_hold();
     out.times.push_back(ts);
     out.poses.push_back(pose_at_sample(sm, yaws[k] + (yaws[k + 1] - yaws[k]) * u, start, free_in.hold, false));
-    max_err = std::max(max_err, glm::length(out.poses.back().at(hand_joint(locked)) - A));
+    if (handover_weight(ts, t, handover) <= 0.0)  // held exactly until a handover begins
+      max_err = std::max(max_err, glm::length(out.poses.back().at(hand_joint(locked)) - A));
     max_err = std::max(max_err, std::abs(glm::length(sm.xb - A) - sm.len));
   }
   out.end_pose = pose_at_sample(samples.back(), yaws.back(), captured, in.swing.to, true);
-  max_err = std::max(max_err, glm::length(out.end_pose.at(hand_joint(locked)) - A));
+  if (!handover) max_err = std::max(max_err, glm::length(out.end_pose.at(hand_joint(locked)) - A));
 
   SwingState& o = out.outgoing;
   o.body = s.xb;

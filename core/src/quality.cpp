@@ -70,6 +70,7 @@ void judge(SwingQuality& q, const QualityLimits& lim) {
   check(q, "limb detachment", q.limb_detachment, lim.limb_detachment, "m");
   check(q, "velocity jump at grasp", q.boundary_velocity_jump, lim.boundary_velocity_jump, "m/s");
   check(q, "grasp speed", q.grasp_speed, lim.grasp_speed, "m/s");
+  check(q, "early release", q.early_release, lim.early_release, "s");
   if (q.loop_arounds > 0) q.broken.push_back(std::to_string(q.loop_arounds) + " loop-arounds");
   check(q, "hover time", q.hover_time, 0.25, "s");
   if (q.min_duration > 0 && q.duration < q.min_duration) {
@@ -98,6 +99,7 @@ void fold(SwingQuality& t, const SwingQuality& s) {
   t.limb_detachment = std::max(t.limb_detachment, s.limb_detachment);
   t.boundary_velocity_jump = std::max(t.boundary_velocity_jump, s.boundary_velocity_jump);
   t.grasp_speed = std::max(t.grasp_speed, s.grasp_speed);
+  t.early_release = std::max(t.early_release, s.early_release);
   t.loop_arounds += s.loop_arounds;
   t.hover_time += s.hover_time;
   t.non_finite_frames += s.non_finite_frames;
@@ -175,13 +177,17 @@ MotionQuality quality(const Animation& anim, const QualityLimits& lim) {
     }
     for (int h = 0; h < 2; ++h) {
       if (!p.contact[static_cast<std::size_t>(h)]) continue;
-      // The locked hand of the swing (the rig pins it); the grasping hand's reach is not measured
-      // here (at gaps over about 1.22 m the rig cannot put both hands on their holds).
-      if (ns > 0 && static_cast<Hand>(h) == anim.swings[std::min(pi, ns - 1)].swing.leading) continue;
       const auto it = holds.find(p.hold[static_cast<std::size_t>(h)]);
       if (it == holds.end()) continue;
       const double err = glm::length(p.at(hand_joint(static_cast<Hand>(h))) - it->second);
       q.locked_hand_error = std::max(q.locked_hand_error, err);
+    }
+    if (pi < ns) {
+      // The swing's locked hand holds its hold until the catch (or its handover) begins.
+      const SwingRecord& sw = anim.swings[pi];
+      const auto lk = static_cast<std::size_t>(other(sw.swing.leading));
+      if (!(p.contact[lk] && p.hold[lk] == sw.swing.from))
+        q.early_release = std::max(q.early_release, sw.start_time + sw.duration - anim.time(f));
     }
     for (Hand h : {Hand::Left, Hand::Right}) {
       const double d = segment_distance(p.at(shoulder_joint(h)), p.at(Joint::Hips), p.at(Joint::Neck));
@@ -297,13 +303,13 @@ std::string MotionQuality::summary() const {
                 "  max speed: hands/feet %.2f m/s (limit %.1f), head/hips %.2f m/s (limit %.1f), other %.2f m/s\n"
                 "  max per 1/120 s frame: torso turn %.2f deg (limit %.1f), joint step %.4f m (limit %.3f)\n"
                 "  bone length error %.2g m, locked hand error %.2g m, limb detachment %.3f m\n"
-                "  at grasps: velocity jump %.3f m/s (limit %.2f), hand speed %.3f m/s (limit %.2f)\n"
+                "  at grasps: velocity jump %.3f m/s (limit %.2f), hand speed %.3f m/s (limit %.2f), early release %.3f s\n"
                 "  loop-arounds %d, hover %.2f s, swings %zu\n",
                 fps, ok() ? "ok" : "limits broken", t.max_hand_foot_speed, limits.hand_foot_speed,
                 t.max_head_hips_speed, limits.head_hips_speed, t.max_other_speed, t.max_torso_turn, limits.torso_turn,
                 t.max_joint_step, limits.joint_step, t.bone_length_error, t.locked_hand_error, t.limb_detachment,
                 t.boundary_velocity_jump, limits.boundary_velocity_jump, t.grasp_speed, limits.grasp_speed,
-                t.loop_arounds, t.hover_time, swings.size());
+                t.early_release, t.loop_arounds, t.hover_time, swings.size());
   std::string out = buf;
   const std::size_t shown = std::min<std::size_t>(t.broken.size(), 12);
   for (std::size_t i = 0; i < shown; ++i) out += "  broken: " + t.broken[i] + "\n";

@@ -219,38 +219,33 @@ Vec3 two_bone_elbow(const Vec3& s, const Vec3& t, double a, double b, const Vec3
   return s + a * (cos_phi * e + std::sqrt(std::max(0.0, 1.0 - cos_phi * cos_phi)) * perp);
 }
 
-RigPose pose_rig(const Rig& rig, const Vec3& body, const Quat& orientation,
-                 const std::array<Vec3, 2>& hand_targets, std::optional<Hand> pinned) {
+namespace {
+
+// The thorax for a pinned hand: turned on the pelvis only if the hand is out of reach with the
+// girdle raised as far as it goes, towards the target, just as far as needed (monotone in the turn).
+Chest pinned_chest(const Rig& rig, const Vec3& body, const Quat& orientation, Hand pin, const Vec3& target) {
+  Chest chest{body + orientation * rig.rest_position[index(Joint::Spine)], orientation};
+  if (girdle(rig, chest, pin, target, true).reaches) return chest;
+  const Vec3 from = glm::normalize(orientation * (rig.rest_position[index(shoulder_joint(pin))] -
+                                                  rig.rest_position[index(Joint::Spine)]));
+  const Vec3 to = detail::safe_normalize(target - chest.spine, from);
+  const Quat full = rotation_between(from, to, orientation * Vec3{0, 1, 0});
+  auto chest_at = [&](double beta) {
+    return Chest{chest.spine, glm::normalize(glm::slerp(Quat(1, 0, 0, 0), full, beta) * orientation)};
+  };
+  double lo = 0.0, hi = 1.0;
+  for (int it = 0; it < 60; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (girdle(rig, chest_at(mid), pin, target, true).reaches ? hi : lo) = mid;
+  }
+  return chest_at(hi);
+}
+
+RigPose pose_with_chest(const Rig& rig, const Vec3& body, const Quat& orientation,
+                        const std::array<Vec3, 2>& hand_targets, const Chest& chest) {
   const GibbonParams& p = rig.params;
   const double a = p.upper_arm_length, b = p.forearm_length;
-  const Vec3 up = orientation * Vec3{0, 0, 1};
   auto target = [&](Hand h) { return hand_targets[static_cast<std::size_t>(h)]; };
-  auto off_up = [&](Hand h) {
-    const Vec3 d = target(h) - body;
-    const double n = glm::length(d);
-    return n > 1e-12 ? glm::dot(d, up) / n : 1.0;
-  };
-  const Hand pin = pinned ? *pinned : (off_up(Hand::Left) >= off_up(Hand::Right) ? Hand::Left : Hand::Right);
-
-  // The thorax turns on the pelvis only if the pinned hand is out of reach with the girdle raised
-  // as far as it goes: towards the target, just as far as needed (monotone in the turn).
-  Chest chest{body + orientation * rig.rest_position[index(Joint::Spine)], orientation};
-  if (!girdle(rig, chest, pin, target(pin), true).reaches) {
-    const Vec3 from = glm::normalize(orientation * (rig.rest_position[index(shoulder_joint(pin))] -
-                                                    rig.rest_position[index(Joint::Spine)]));
-    const Vec3 to = detail::safe_normalize(target(pin) - chest.spine, from);
-    const Quat full = rotation_between(from, to, orientation * Vec3{0, 1, 0});
-    auto chest_at = [&](double beta) {
-      return Chest{chest.spine, glm::normalize(glm::slerp(Quat(1, 0, 0, 0), full, beta) * orientation)};
-    };
-    double lo = 0.0, hi = 1.0;
-    for (int it = 0; it < 60; ++it) {
-      const double mid = 0.5 * (lo + hi);
-      (girdle(rig, chest_at(mid), pin, target(pin), true).reaches ? hi : lo) = mid;
-    }
-    chest = chest_at(hi);
-  }
-
   RigPose pose;
   for (std::size_t j = 0; j < kJointCount; ++j) {
     pose.position[j] = body + orientation * rig.rest_position[j];
@@ -292,6 +287,54 @@ RigPose pose_rig(const Rig& rig, const Vec3& body, const Quat& orientation,
     pose.rotation[index(hand_joint(h))] = qf;
   }
   return pose;
+}
+
+}  // namespace
+
+RigPose pose_rig(const Rig& rig, const Vec3& body, const Quat& orientation,
+                 const std::array<Vec3, 2>& hand_targets, std::optional<Hand> pinned) {
+  const Vec3 up = orientation * Vec3{0, 0, 1};
+  auto off_up = [&](Hand h) {
+    const Vec3 d = hand_targets[static_cast<std::size_t>(h)] - body;
+    const double n = glm::length(d);
+    return n > 1e-12 ? glm::dot(d, up) / n : 1.0;
+  };
+  const Hand pin = pinned ? *pinned : (off_up(Hand::Left) >= off_up(Hand::Right) ? Hand::Left : Hand::Right);
+  return pose_with_chest(rig, body, orientation, hand_targets,
+                         pinned_chest(rig, body, orientation, pin, hand_targets[static_cast<std::size_t>(pin)]));
+}
+
+RigPose pose_rig(const Rig& rig, const Vec3& body, const Quat& orientation,
+                 const std::array<Vec3, 2>& hand_targets, Hand pinned, double handover) {
+  const double w = std::isfinite(handover) ? std::clamp(handover, 0.0, 1.0) : 0.0;
+  const auto at = [&](Hand h) { return hand_targets[static_cast<std::size_t>(h)]; };
+  if (w <= 0.0) return pose_with_chest(rig, body, orientation, hand_targets, pinned_chest(rig, body, orientation, pinned, at(pinned)));
+  const Hand next = other(pinned);
+  if (w >= 1.0) return pose_with_chest(rig, body, orientation, hand_targets, pinned_chest(rig, body, orientation, next, at(next)));
+  const Chest from = pinned_chest(rig, body, orientation, pinned, at(pinned));
+  const Chest to = pinned_chest(rig, body, orientation, next, at(next));
+  return pose_with_chest(rig, body, orientation, hand_targets, Chest{from.spine, glm::normalize(glm::slerp(from.q, to.q, w))});
+}
+
+bool holds_both(const Rig& rig, const Vec3& body, const Quat& orientation, const std::array<Vec3, 2>& holds, Hand pinned) {
+  const RigPose p = pose_rig(rig, body, orientation, holds, pinned, 0.0);
+  for (Hand h : {Hand::Left, Hand::Right})
+    if (!(glm::length(p.at(hand_joint(h)) - holds[static_cast<std::size_t>(h)]) <= 1e-9)) return false;
+  return true;
+}
+
+double handover_weight(double t, double duration, bool needed) {
+  if (!needed || !(duration > 0.0)) return 0.0;
+  const double window = std::min(kHandoverTime, 0.5 * duration);
+  const double u = std::clamp((t - (duration - window)) / window, 0.0, 1.0);
+  return u * u * (3.0 - 2.0 * u);
+}
+
+void grip(RigPose& pose, Hand h, HandholdId hold, const Vec3& at) {
+  const auto i = static_cast<std::size_t>(h);
+  const bool on = hold >= 0 && glm::length(pose.at(hand_joint(h)) - at) <= kHoldTolerance;
+  pose.contact[i] = on;
+  pose.hold[i] = on ? hold : -1;
 }
 
 double shoulder_detachment(const Rig& rig, const RigPose& pose, Hand h) {

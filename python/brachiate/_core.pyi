@@ -744,6 +744,11 @@ class SwingQuality:
     def duration(self) -> float:
         ...
     @property
+    def early_release(self) -> float:
+        """
+        seconds before the catch the locked hand let go (a handover beyond the span both arms hold)
+        """
+    @property
     def gap(self) -> float:
         ...
     @property

@@ -233,6 +233,8 @@ void bind_animation(py::module_& m) {
       .def_readonly("limb_detachment", &SwingQuality::limb_detachment)
       .def_readonly("boundary_velocity_jump", &SwingQuality::boundary_velocity_jump)
       .def_readonly("grasp_speed", &SwingQuality::grasp_speed)
+      .def_readonly("early_release", &SwingQuality::early_release,
+                    "seconds before the catch the locked hand let go (a handover beyond the span both arms hold)")
       .def_readonly("loop_arounds", &SwingQuality::loop_arounds)
       .def_readonly("hover_time", &SwingQuality::hover_time)
       .def_readonly("min_duration", &SwingQuality::min_duration)

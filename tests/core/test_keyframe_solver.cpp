@@ -132,8 +132,11 @@ TEST_CASE("every frame keeps the locked hand on its hold and the body one reach 
       const auto f1 = static_cast<std::size_t>(std::ceil((sw.start_time + sw.duration) * a.fps - 1e-9));
       for (std::size_t f = f0; f < f1 && f < a.frames.size(); ++f) {
         const RigPose& p = a.frames[f];
-        REQUIRE(glm::length(p.at(hand_joint(locked)) - hold) < 1e-9);
         REQUIRE(std::abs(glm::length(p.body() - hold) - s.gibbon.arm_length) < 1e-9);
+        // Beyond the span both arms hold (about 1.2 m) the locked hand lets go in the handover.
+        const bool handing_over = a.time(f) > sw.start_time + sw.duration - kHandoverTime;
+        if (handing_over && !p.contact[static_cast<std::size_t>(locked)]) continue;
+        REQUIRE(glm::length(p.at(hand_joint(locked)) - hold) < (handing_over ? kHoldTolerance : 1e-9));
         REQUIRE(p.contact[static_cast<std::size_t>(locked)]);
       }
     }

@@ -42,9 +42,41 @@ TEST_CASE("holds exactly two reaches apart animate for each solver and blend wei
       CHECK(complete(a));
       CHECK(a.swings.size() == s->handholds.size() - 1);
       const MotionQuality q = quality(a);
+      INFO(q.summary());
       CHECK(q.total.non_finite_frames == 0);
       CHECK(q.total.locked_hand_error <= 1e-3);
       CHECK(q.total.bone_length_error <= 1e-3);
+      // 1.5 m is wider than two arms and the shoulders span (1.23 m): the old hold's hand lets
+      // go in the handover before each catch, no earlier, and the new hand lands on its hold.
+      CHECK(q.total.early_release > 0.1);
+      CHECK(q.total.early_release <= kHandoverTime + 1e-9);
+      CHECK(q.total.grasp_speed <= q.limits.grasp_speed);
+      CHECK(q.total.max_hand_foot_speed <= q.limits.hand_foot_speed);  // the handing-over arm too
+      for (std::size_t i = 0; i + 1 < a.frames.size(); ++i)
+        for (const SwingRecord& sw : a.swings)
+          if (a.time(i) >= sw.start_time + sw.duration - 1e-9 && a.time(i) < sw.start_time + sw.duration + 1.0 / opt.fps) {
+            CHECK(a.frames[i].contact[static_cast<std::size_t>(sw.swing.leading)]);
+            CHECK(a.frames[i].hold[static_cast<std::size_t>(sw.swing.leading)] == sw.swing.to);
+          }
+    }
+  }
+}
+
+// Two arms and the shoulders span 1.23 m at most with the body placed just so; 1.1 m leaves room.
+TEST_CASE("within the span both arms hold, the locked hand never lets go before the catch", "[quality]") {
+  for (double g : {0.6, 0.9, 1.1}) {
+    // Every gap exactly g: along x, turning in the plane, then climbing.
+    const Scene s = testing::course({{0, 0, 5}, {g, 0, 5}, {1.8 * g, 0.6 * g, 5}, {2.4 * g, 0.6 * g, 5 + 0.8 * g}});
+    for (double w : {0.0, 0.5, 1.0}) {
+      AnimateOptions opt;
+      opt.fps = 60;
+      opt.default_weight = w;
+      const Animation a = animate(s, testing::all_ids(s), BlendSolver{}, opt);
+      INFO("gap " << g << " weight " << w);
+      REQUIRE(complete(a));
+      const MotionQuality q = quality(a);
+      CHECK(q.total.early_release == 0.0);
+      CHECK(q.total.locked_hand_error <= 1e-3);
     }
   }
 }

@@ -70,13 +70,18 @@ TEST_CASE("physics reaches every hold of 200 random 3D courses without loop-arou
     }
     for (const RigPose& p : a.frames)
       for (const Vec3& x : p.position) REQUIRE(std::isfinite(x.x + x.y + x.z));
-    // Each locked hand on its hold in every frame of its swing.
+    // Each locked hand on its hold in every frame of its swing (beyond the span both arms hold,
+    // about 1.2 m, until the handover before the catch).
     for (const SwingRecord& sw : a.swings) {
       const Vec3 hold = s.handhold(sw.swing.from).position;
       const auto f0 = static_cast<std::size_t>(std::ceil(sw.start_time * a.fps - 1e-9));
       const auto f1 = static_cast<std::size_t>(std::ceil((sw.start_time + sw.duration) * a.fps - 1e-9));
-      for (std::size_t f = f0; f < f1 && f < a.frames.size(); ++f)
+      const auto lk = static_cast<std::size_t>(other(sw.swing.leading));
+      for (std::size_t f = f0; f < f1 && f < a.frames.size(); ++f) {
+        if (a.time(f) > sw.start_time + sw.duration - kHandoverTime && !a.frames[f].contact[lk]) continue;
+        REQUIRE(a.frames[f].contact[lk]);
         REQUIRE(glm::length(a.frames[f].at(hand_joint(other(sw.swing.leading))) - hold) <= 1e-3);
+      }
     }
   }
   CHECK(swings == 1000);

@@ -23,6 +23,8 @@ struct QualityLimits {
   double limb_detachment = 0.0;       // m a shoulder may stray beyond the torso's shoulder zone
   double boundary_velocity_jump = 0.5;  // m/s, body velocity change between frames at a grasp
   double grasp_speed = 1.0;           // m/s, the free hand arriving at its hold
+  double early_release = 0.3;         // s before the catch the locked hand may let go (the
+                                      // handover beyond the span both arms hold, kHandoverTime)
   double min_swing_fraction = 0.75;   // of the arm's small-swing pendulum half period
   double reach_over_gap = 0.5;        // m at a 0.75 m reach (scaled by reach): below it a swing
                                       // is a reach-over and may be as short as it likes
@@ -47,6 +49,7 @@ struct SwingQuality {
   double limb_detachment = 0.0;       // m
   double boundary_velocity_jump = 0.0;  // m/s at the grasp that ends the swing
   double grasp_speed = 0.0;           // m/s of the free hand as it takes the hold
+  double early_release = 0.0;         // s before the swing's end its locked hand left its hold
   int loop_arounds = 0;               // free hand wound round the locked hold, or body over it
   double hover_time = 0.0;            // s the body spent above its hold and contact pose
   double min_duration = 0.0;          // s this swing may not be shorter than (0: a reach-over)

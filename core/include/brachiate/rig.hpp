@@ -97,6 +97,33 @@ struct RigPose {
 RigPose pose_rig(const Rig& rig, const Vec3& body, const Quat& orientation,
                  const std::array<Vec3, 2>& hand_targets, std::optional<Hand> pinned = std::nullopt);
 
+// A hand counts as on its hold (RigPose::contact) only within this distance of it.
+inline constexpr double kHoldTolerance = 1e-3;  // m
+// How long before a grasp the thorax hands the body over from the locked hand to the grasping
+// hand when the rig cannot hold both holds at once (spans over about 1.2 m: two arms and the
+// shoulders, Reda et al. 2022's dimensions, span 1.23 m at most).
+inline constexpr double kHandoverTime = 0.25;  // s
+
+// A swing's frame: as pose_rig with `pinned` the locked hand, but by `handover` (0 to 1) the thorax
+// turns from where the locked hand needs it to where the other (grasping) hand needs it, so at 1
+// the grasping hand lands exactly and the locked hand may fall short of its hold: it lets go a
+// moment before the catch instead of the arm stretching or the body snapping.
+RigPose pose_rig(const Rig& rig, const Vec3& body, const Quat& orientation,
+                 const std::array<Vec3, 2>& hand_targets, Hand pinned, double handover);
+
+// True when, with the body here, both hands lie exactly (1e-9 m) on their holds with `pinned`
+// pinned: no handover is needed.
+bool holds_both(const Rig& rig, const Vec3& body, const Quat& orientation, const std::array<Vec3, 2>& holds,
+                Hand pinned);
+
+// The handover at time t of a swing of `duration`: 0 when not needed, else 0 until the last
+// kHandoverTime (at most half the swing), then easing (zero speed at both ends) to 1 at the end.
+double handover_weight(double t, double duration, bool needed);
+
+// Marks hand h in the pose as on `hold` (at `at`) when it lies within kHoldTolerance of it, and
+// as free otherwise: a pose never claims a grip its hand does not have.
+void grip(RigPose& pose, Hand h, HandholdId hold, const Vec3& at);
+
 // How far (m) a shoulder joint lies outside the torso's shoulder zone, measured in the thorax
 // frame (0 when it is on the torso, as it always should be).
 double shoulder_detachment(const Rig& rig, const RigPose& pose, Hand h);
