@@ -6,6 +6,7 @@
 #include <iterator>
 #include <mutex>
 #include <queue>
+#include <string>
 #include <unordered_map>
 
 namespace brachiate {
@@ -529,11 +530,25 @@ BodyMesh make_body_mesh(const Rig& rig, const BodyMeshOptions& options) {
 
 SkinnedMesh skin(const BodyMesh& mesh, const Rig& rig, const RigPose& pose) {
   SkinnedMesh out;
+  skin(mesh, rig, pose, out);
+  return out;
+}
+
+void skin(const BodyMesh& mesh, const Rig& rig, const RigPose& pose, SkinnedMesh& out) {
   const std::size_t n = mesh.positions.size();
+  if (mesh.weights.size() != n || mesh.joints.size() != n || mesh.normals.size() != n)
+    throw InvalidArgument("skin: the mesh has " + std::to_string(n) + " positions but " +
+                          std::to_string(mesh.normals.size()) + " normals, " + std::to_string(mesh.joints.size()) +
+                          " joint sets and " + std::to_string(mesh.weights.size()) + " weight sets");
   out.positions.resize(n);
   out.normals.resize(n);
+  // Each joint's rest-to-pose map as a rotation and a translation: x -> R x + t.
   std::array<glm::dmat3, kJointCount> rot;
-  for (std::size_t j = 0; j < kJointCount; ++j) rot[j] = glm::mat3_cast(pose.rotation[j]);
+  std::array<Vec3, kJointCount> shift;
+  for (std::size_t j = 0; j < kJointCount; ++j) {
+    rot[j] = glm::mat3_cast(pose.rotation[j]);
+    shift[j] = pose.position[j] - rot[j] * rig.rest_position[j];
+  }
   for (std::size_t v = 0; v < n; ++v) {
     Vec3 p{0.0}, q{0.0};
     for (int i = 0; i < 4; ++i) {
@@ -541,13 +556,15 @@ SkinnedMesh skin(const BodyMesh& mesh, const Rig& rig, const RigPose& pose) {
       const double w = mesh.weights[v][k];
       if (w == 0.0) continue;
       const std::size_t j = mesh.joints[v][k];
-      p += w * (pose.position[j] + rot[j] * (mesh.positions[v] - rig.rest_position[j]));
+      if (j >= kJointCount) throw InvalidArgument("skin: vertex " + std::to_string(v) + " names joint " + std::to_string(j) +
+                                                  "; joints are 0 to " + std::to_string(kJointCount - 1));
+      p += w * (rot[j] * mesh.positions[v] + shift[j]);
       q += w * (rot[j] * mesh.normals[v]);
     }
     out.positions[v] = p;
-    out.normals[v] = glm::length(q) > 1e-12 ? glm::normalize(q) : mesh.normals[v];
+    const double len = glm::length(q);
+    out.normals[v] = len > 1e-12 ? q / len : mesh.normals[v];
   }
-  return out;
 }
 
 }  // namespace brachiate

@@ -42,6 +42,8 @@ struct SkinnedMesh {
 // Linear blend skinning on the CPU: each vertex follows its joints from the rest pose to `pose`,
 // exactly as a glTF viewer skins the exported mesh.
 SkinnedMesh skin(const BodyMesh& mesh, const Rig& rig, const RigPose& pose);
+// The same into `out`, reusing its storage (a view redrawing every frame allocates nothing).
+void skin(const BodyMesh& mesh, const Rig& rig, const RigPose& pose, SkinnedMesh& out);
 
 // The rig's rest pose (T-pose at the origin, every rotation identity): the mesh's bind pose.
 RigPose rest_pose(const Rig& rig);

@@ -1,3 +1,4 @@
+#include <brachiate/body_mesh.hpp>
 #include <brachiate/error.hpp>
 #include <brachiate/view.hpp>
 #include <brachiate/view_vtk.hpp>
@@ -6,7 +7,7 @@
 #include <vtkCamera.h>
 #include <vtkCellArray.h>
 #include <vtkCullerCollection.h>
-#include <vtkCylinderSource.h>
+#include <vtkDoubleArray.h>
 #include <vtkGlyph3D.h>
 #include <vtkImageData.h>
 #include <vtkLightKit.h>
@@ -14,6 +15,7 @@
 #include <vtkNew.h>
 #include <vtkOpenGLSphereMapper.h>
 #include <vtkPlaneSource.h>
+#include <vtkPointData.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
 #include <vtkPolyDataMapper.h>
@@ -24,6 +26,7 @@
 #include <vtkSmartPointer.h>
 #include <vtkSphereSource.h>
 #include <vtkTubeFilter.h>
+#include <vtkTypeInt32Array.h>
 #include <vtkUnsignedCharArray.h>
 #include <vtkWindowToImageFilter.h>
 
@@ -37,8 +40,6 @@ namespace brachiate::view {
 namespace {
 
 constexpr double kFur[3] = {0.36, 0.26, 0.18};
-constexpr double kSkin[3] = {0.55, 0.43, 0.33};
-
 vtkSmartPointer<vtkActor> actor_for(vtkAlgorithmOutput* port, const double rgb[3]) {
   vtkNew<vtkPolyDataMapper> m;
   m->SetInputConnection(port);
@@ -48,18 +49,6 @@ vtkSmartPointer<vtkActor> actor_for(vtkAlgorithmOutput* port, const double rgb[3
   a->GetProperty()->SetSpecular(0.15);
   a->GetProperty()->SetSpecularPower(20);
   return a;
-}
-
-// Part radii, metres: a slim, long-armed primate.
-double bone_radius(Joint child, double k) {
-  switch (child) {
-    case Joint::LeftForeArm: case Joint::RightForeArm: return 0.032 * k;  // upper arm
-    case Joint::LeftHand: case Joint::RightHand: return 0.026 * k;        // forearm
-    case Joint::LeftLeg: case Joint::RightLeg: return 0.038 * k;          // thigh
-    case Joint::LeftFoot: case Joint::RightFoot: return 0.028 * k;        // shin
-    case Joint::Head: return 0.03 * k;                                     // neck
-    default: return 0.0;  // torso and clavicles are drawn as the body
-  }
 }
 
 }  // namespace
@@ -79,16 +68,17 @@ struct SceneView::Impl {
   double bounds[6] = {0, 1, 0, 1, 0, 1};
   vtkNew<vtkRenderer> renderer;
   vtkNew<vtkRenderWindow> window;
-  struct Bone {
-    int parent, child;
-    vtkSmartPointer<vtkActor> actor;
-  };
-  // A gibbon figure: capsule limbs, round joints, a body ellipsoid and a head.
+  // The gibbon: the rig's one skinned body mesh (core/body_mesh.hpp), the bind mesh built once
+  // per rig and skinned on the CPU each frame; only its points and normals change.
+  Rig rig;
+  BodyMesh mesh;
   struct Figure {
-    std::vector<Bone> bones;
-    std::vector<std::pair<int, vtkSmartPointer<vtkActor>>> joints;
-    vtkSmartPointer<vtkActor> torso, head;
-    void build(Impl& m, const double fur[3], const double skin[3], double opacity);
+    SkinnedMesh skinned;  // the vtk arrays below wrap its storage (no copy)
+    vtkNew<vtkPolyData> poly;
+    vtkNew<vtkDoubleArray> points, normals;
+    vtkSmartPointer<vtkActor> actor;
+    void build(Impl& m, const double rgb[3], double opacity);
+    void set_mesh(Impl& m);  // new topology: after the rig (and so its mesh) changed
     void pose(Impl& m, const RigPose& p);
     void show(bool on);
   };
@@ -119,26 +109,6 @@ struct SceneView::Impl {
   vtkNew<vtkLineSource> gap_line;
   const Scene* scene = nullptr;
   Vec3 body{0.0};
-  double k = 1.0;
-  double torso_radius = 0.075;
-
-  void set_transform(vtkActor* a, const Vec3& from, const Vec3& to, double radius_scale_x, double radius_scale_z) {
-    const Vec3 d = to - from;
-    const double len = std::max(glm::length(d), 1e-6);
-    const Vec3 y = d / len;
-    const Vec3 helper = std::abs(y.z) < 0.9 ? Vec3{0, 0, 1} : Vec3{1, 0, 0};
-    const Vec3 x = glm::normalize(glm::cross(y, helper));
-    const Vec3 z = glm::cross(x, y);
-    const Vec3 c = 0.5 * (from + to);
-    vtkNew<vtkMatrix4x4> m;
-    for (int r = 0; r < 3; ++r) {
-      m->SetElement(r, 0, x[r] * radius_scale_x);
-      m->SetElement(r, 1, y[r] * len);
-      m->SetElement(r, 2, z[r] * radius_scale_z);
-      m->SetElement(r, 3, c[r]);
-    }
-    a->SetUserMatrix(m);
-  }
 };
 
 SceneView::SceneView(const Scene& scene, std::optional<Path> path, const Animation* animation, ViewOptions options)
@@ -146,7 +116,8 @@ SceneView::SceneView(const Scene& scene, std::optional<Path> path, const Animati
   Impl& m = *impl_;
   m.options = options;
   m.animation = animation;
-  m.k = scene.gibbon.arm_length / 0.75;
+  m.rig = make_rig(scene.gibbon);
+  m.mesh = make_body_mesh(m.rig);
 
   // Sky above, a soft key/fill/back light kit.
   // A few dozen props, all usually in view: the frustum culler's per-prop bounds cost more than
@@ -256,10 +227,10 @@ SceneView::SceneView(const Scene& scene, std::optional<Path> path, const Animati
     m.renderer->AddActor(a);
   }
 
-  m.gibbon.build(m, kFur, kSkin, 1.0);
+  m.gibbon.build(m, kFur, 1.0);
   const double key_rgb[3] = {0.55, 0.75, 0.95}, physics_rgb[3] = {0.95, 0.45, 0.80};
-  m.ghost[0].build(m, key_rgb, key_rgb, 0.35);
-  m.ghost[1].build(m, physics_rgb, physics_rgb, 0.35);
+  m.ghost[0].build(m, key_rgb, 0.35);
+  m.ghost[1].build(m, physics_rgb, 0.35);
   m.ghost[0].show(false);
   m.ghost[1].show(false);
 
@@ -286,7 +257,7 @@ SceneView::SceneView(const Scene& scene, std::optional<Path> path, const Animati
     m.renderer->AddActor(m.gap);
   }
   if (animation && !animation->frames.empty()) set_pose(animation->frames.front());
-  else set_pose(pose_rig(make_rig(scene.gibbon), scene.handhold(scene.start).position - Vec3{0, 0, scene.gibbon.arm_length},
+  else set_pose(pose_rig(m.rig, scene.handhold(scene.start).position - Vec3{0, 0, scene.gibbon.arm_length},
                          Quat(1, 0, 0, 0), {scene.handhold(scene.start).position, scene.handhold(scene.start).position - Vec3{0.1, 0, 0.6}}));
   set_camera(options.camera);
 }
@@ -308,6 +279,11 @@ bool SceneView::update(const Scene& scene, const std::optional<Path>& path, cons
   m.cloud->Modified();
   m.scene = &scene;
   m.animation = animation;
+  if (!(scene.gibbon == m.rig.params)) {  // a new build: a new body mesh (cached by the core)
+    m.rig = make_rig(scene.gibbon);
+    m.mesh = make_body_mesh(m.rig);
+    for (Impl::Figure* f : {&m.gibbon, &m.ghost[0], &m.ghost[1]}) f->set_mesh(m);
+  }
   m.set_markers(scene, path);
   m.gap->VisibilityOff();
   return true;
@@ -341,64 +317,59 @@ void SceneView::set_time(double t) {
   if (impl_->animation && !impl_->animation->frames.empty()) set_pose(impl_->animation->sample(t));
 }
 
-void SceneView::Impl::Figure::build(Impl& m, const double fur[3], const double skin[3], double opacity) {
-  vtkNew<vtkCylinderSource> cyl;
-  cyl->SetRadius(1.0);
-  cyl->SetHeight(1.0);
-  cyl->SetResolution(16);
-  vtkNew<vtkSphereSource> unit;
-  unit->SetRadius(1.0);
-  unit->SetThetaResolution(18);
-  unit->SetPhiResolution(12);
-  auto add = [&](vtkSmartPointer<vtkActor> a) {
-    a->GetProperty()->SetOpacity(opacity);
-    m.renderer->AddActor(a);
-    return a;
-  };
-  for (std::size_t j = 1; j < kJointCount; ++j) {
-    const double r = bone_radius(static_cast<Joint>(j), m.k);
-    if (r <= 0) continue;
-    bones.push_back({joint_parent(static_cast<Joint>(j)), static_cast<int>(j), add(actor_for(cyl->GetOutputPort(), fur))});
-    for (int end : {joint_parent(static_cast<Joint>(j)), static_cast<int>(j)}) {
-      const bool hand = end == static_cast<int>(Joint::LeftHand) || end == static_cast<int>(Joint::RightHand) ||
-                        end == static_cast<int>(Joint::LeftFoot) || end == static_cast<int>(Joint::RightFoot);
-      auto sph = add(actor_for(unit->GetOutputPort(), hand ? skin : fur));
-      sph->SetScale(hand ? 1.15 * r : r);
-      joints.emplace_back(end, sph);
-    }
-  }
-  torso = add(actor_for(unit->GetOutputPort(), fur));
-  head = add(actor_for(unit->GetOutputPort(), fur));
-  head->SetScale(0.058 * m.k);
+void SceneView::Impl::Figure::build(Impl& m, const double rgb[3], double opacity) {
+  points->SetNumberOfComponents(3);
+  normals->SetNumberOfComponents(3);
+  normals->SetName("Normals");
+  set_mesh(m);
+  vtkNew<vtkPolyDataMapper> mapper;
+  mapper->SetInputData(poly);
+  mapper->ScalarVisibilityOff();
+  actor = vtkSmartPointer<vtkActor>::New();
+  actor->SetMapper(mapper);
+  // Soft fur: one colour, smooth (Gouraud) shading from the mesh's own normals, a faint sheen.
+  vtkProperty* prop = actor->GetProperty();
+  prop->SetColor(rgb[0], rgb[1], rgb[2]);
+  prop->SetInterpolationToGouraud();
+  prop->SetAmbient(0.12);
+  prop->SetDiffuse(0.85);
+  prop->SetSpecular(0.08);
+  prop->SetSpecularPower(12);
+  prop->SetOpacity(opacity);
+  m.renderer->AddActor(actor);
 }
 
-void SceneView::Impl::Figure::show(bool on) {
-  for (auto& b : bones) b.actor->SetVisibility(on);
-  for (auto& [j, a] : joints) a->SetVisibility(on);
-  torso->SetVisibility(on);
-  head->SetVisibility(on);
+void SceneView::Impl::Figure::set_mesh(Impl& m) {
+  const BodyMesh& b = m.mesh;
+  skinned.positions = b.positions;
+  skinned.normals = b.normals;
+  const auto n = static_cast<vtkIdType>(b.positions.size());
+  // Vec3 is three contiguous doubles: the arrays point into `skinned` (save = 1: VTK never frees).
+  points->SetArray(&skinned.positions[0].x, 3 * n, 1);
+  normals->SetArray(&skinned.normals[0].x, 3 * n, 1);
+  vtkNew<vtkPoints> pts;
+  pts->SetData(points);
+  poly->SetPoints(pts);
+  poly->GetPointData()->SetNormals(normals);
+  vtkNew<vtkTypeInt32Array> connectivity;
+  connectivity->SetNumberOfValues(static_cast<vtkIdType>(3 * b.triangles.size()));
+  vtkIdType k = 0;
+  for (const auto& t : b.triangles)
+    for (std::uint32_t v : t) connectivity->SetValue(k++, static_cast<vtkTypeInt32>(v));
+  vtkNew<vtkCellArray> tris;
+  tris->SetData(3, connectivity);
+  poly->SetPolys(tris);
+  poly->Modified();
 }
+
+void SceneView::Impl::Figure::show(bool on) { actor->SetVisibility(on); }
 
 void SceneView::Impl::Figure::pose(Impl& m, const RigPose& p) {
-  for (auto& b : bones) {
-    const double r = bone_radius(static_cast<Joint>(b.child), m.k);
-    m.set_transform(b.actor, p.position[static_cast<std::size_t>(b.parent)], p.position[static_cast<std::size_t>(b.child)], r, r);
-  }
-  for (auto& [j, a] : joints) {
-    const Vec3& x = p.position[static_cast<std::size_t>(j)];
-    a->SetPosition(x.x, x.y, x.z);
-  }
-  const Vec3 hips = 0.5 * (p.at(Joint::LeftUpLeg) + p.at(Joint::RightUpLeg));
-  const Vec3 neck = p.at(Joint::Neck);
-  // The torso ellipsoid spans hips to neck.
-  const double len = glm::length(neck - hips) + 0.06 * m.k;
-  const Vec3 dir = glm::normalize(neck - hips);
-  m.set_transform(torso, 0.5 * (hips + neck) - 0.5 * len * dir, 0.5 * (hips + neck) + 0.5 * len * dir, 0.085 * m.k, 0.07 * m.k);
-  // vtkSphereSource has radius 1 along y too: halve the user matrix's y scale.
-  vtkMatrix4x4* um = torso->GetUserMatrix();
-  for (int r = 0; r < 3; ++r) um->SetElement(r, 1, um->GetElement(r, 1) * 0.5);
-  const Vec3 h = p.at(Joint::Head);
-  head->SetPosition(h.x, h.y, h.z);
+  skin(m.mesh, m.rig, p, skinned);  // same size: the storage the arrays wrap stays put
+  points->Modified();
+  normals->Modified();
+  poly->GetPoints()->Modified();
+  poly->Modified();
 }
 
 void SceneView::set_pose(const RigPose& p) {
