@@ -1,5 +1,9 @@
+# The view's tests read the camera (project a joint onto the image) through view_vtk.hpp.
+find_package(MPI QUIET)
+find_package(VTK 9.1 REQUIRED COMPONENTS RenderingCore)
 add_executable(brachiate_view_tests ../core/main.cpp test_view.cpp)
-target_link_libraries(brachiate_view_tests PRIVATE brachiate::view brachiate::core Catch2::Catch2 brachiate_warnings)
+target_link_libraries(brachiate_view_tests PRIVATE brachiate::view brachiate::core VTK::RenderingCore Catch2::Catch2
+                      brachiate_warnings)
 target_compile_definitions(brachiate_view_tests PRIVATE BRACHIATE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                            BRACHIATE_BINARY_DIR="${CMAKE_CURRENT_BINARY_DIR}")
 find_program(XVFB_RUN xvfb-run REQUIRED)

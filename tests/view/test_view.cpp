@@ -2,8 +2,14 @@
 // BRACHIATE_RESET_BASELINES=1 rewrites the baselines; a missing baseline is written and fails.
 #include <brachiate/brachiate.hpp>
 #include <brachiate/view.hpp>
+#include <brachiate/view_vtk.hpp>
+#include <vtkCamera.h>
+#include <vtkRenderer.h>
 
 #include <catch2/catch.hpp>
+#include <algorithm>
+#include <array>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 
@@ -131,4 +137,160 @@ TEST_CASE("PNG round trip and MP4 through ffmpeg", "[view]") {
   view::ViewOptions odd = f.small(view::Camera::Follow);
   odd.width = 321;
   CHECK_THROWS_WITH(view::render_mp4(f.scene, shortanim, mp4, 30, odd), Catch::Contains("even width and height"));
+}
+
+namespace {
+
+// The gibbon's silhouette in a render: the pixels that change when the figure is moved out of the
+// picture (everything else in the scene stays where it is).
+struct Silhouette {
+  int width = 0, height = 0;
+  std::vector<int> label;           // component of each figure pixel (8-connected), -1 background
+  std::vector<std::size_t> sizes;   // pixels per component
+  std::size_t pixels = 0, dark = 0;  // figure pixels; those darker than 20/255 in every channel
+  int largest() const {
+    return static_cast<int>(std::max_element(sizes.begin(), sizes.end()) - sizes.begin());
+  }
+  // Distance in pixels from (x, y) to the nearest pixel of component c.
+  double distance_to(int c, double x, double y) const {
+    double best = 1e300;
+    for (int j = 0; j < height; ++j)
+      for (int i = 0; i < width; ++i)
+        if (label[static_cast<std::size_t>(j * width + i)] == c) best = std::min(best, std::hypot(i - x, j - y));
+    return best;
+  }
+};
+
+Silhouette silhouette(const view::Image& with, const view::Image& without) {
+  Silhouette s;
+  s.width = with.width, s.height = with.height;
+  const std::size_t n = static_cast<std::size_t>(with.width) * static_cast<std::size_t>(with.height);
+  std::vector<char> mask(n, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    int d = 0;
+    for (std::size_t c = 0; c < 3; ++c) d += std::abs(int(with.rgb[3 * i + c]) - int(without.rgb[3 * i + c]));
+    mask[i] = d > 24;
+    if (mask[i]) {
+      ++s.pixels;
+      if (with.rgb[3 * i] < 20 && with.rgb[3 * i + 1] < 20 && with.rgb[3 * i + 2] < 20) ++s.dark;
+    }
+  }
+  s.label.assign(n, -1);
+  std::vector<std::size_t> stack;
+  for (std::size_t seed = 0; seed < n; ++seed) {
+    if (!mask[seed] || s.label[seed] >= 0) continue;
+    const int c = static_cast<int>(s.sizes.size());
+    s.sizes.push_back(0);
+    stack.assign(1, seed);
+    s.label[seed] = c;
+    while (!stack.empty()) {
+      const std::size_t p = stack.back();
+      stack.pop_back();
+      ++s.sizes.back();
+      const int x = static_cast<int>(p % static_cast<std::size_t>(s.width)), y = static_cast<int>(p / static_cast<std::size_t>(s.width));
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int u = x + dx, v = y + dy;
+          if (u < 0 || v < 0 || u >= s.width || v >= s.height) continue;
+          const auto q = static_cast<std::size_t>(v * s.width + u);
+          if (mask[q] && s.label[q] < 0) {
+            s.label[q] = c;
+            stack.push_back(q);
+          }
+        }
+    }
+  }
+  return s;
+}
+
+// Where a world point lands in the image (column, row from the top).
+std::pair<double, double> project(view::SceneView& v, const Vec3& p, int height) {
+  vtkRenderer* r = view::renderer_of(v);
+  r->SetWorldPoint(p.x, p.y, p.z, 1.0);
+  r->WorldToDisplay();
+  const double* d = r->GetDisplayPoint();
+  return {d[0], height - 1 - d[1]};
+}
+
+}  // namespace
+
+TEST_CASE("the gibbon is one body: its silhouette is one blob from hand to hand", "[view]") {
+  // The parts drawing failed this: its upper arms turned about the body centre on shoulders that
+  // floated off the torso, so an arm showed as a separate blob beside the body.
+  Fixture f;
+  view::ViewOptions o = f.small(view::Camera::Follow);
+  o.width = 480;
+  o.height = 360;
+  o.ground = false;
+  // No path drawn: its tube and balls would cross the figure in front and cut its silhouette.
+  view::SceneView v(f.scene, std::nullopt, &f.animation, o);
+  std::vector<double> times;
+  for (std::size_t s = 2; s < 7; ++s) {  // past the start marker, which hides the first swing
+    const SwingRecord& r = f.animation.swings[s];
+    times.push_back(r.start_time);  // a grasp: both hands on holds
+    times.push_back(r.start_time + 0.3 * r.duration);
+    times.push_back(r.start_time + 0.6 * r.duration);  // the free arm swinging past the body
+  }
+  for (double t : times) {
+    const RigPose pose = f.animation.sample(t);
+    v.set_camera(view::Camera::Follow);
+    v.set_pose(pose);
+    const view::Image with = v.render();
+    // The same frame from the same camera with the figure far below, out of the picture.
+    vtkCamera* cam = view::renderer_of(v)->GetActiveCamera();
+    double pos[3], focal[3], range[2];
+    const double angle = cam->GetViewAngle();
+    cam->GetPosition(pos);
+    cam->GetFocalPoint(focal);
+    cam->GetClippingRange(range);
+    v.set_camera(view::Camera::Side);  // a camera that does not follow the body
+    RigPose away = pose;
+    for (Vec3& p : away.position) p += Vec3{0, 0, -100};
+    v.set_pose(away);
+    cam->SetPosition(pos);
+    cam->SetFocalPoint(focal);
+    cam->SetViewUp(0, 0, 1);
+    cam->SetClippingRange(range);
+    cam->SetViewAngle(angle);
+    const view::Image without = v.render();
+    v.set_camera(view::Camera::Follow);
+    v.set_pose(pose);
+    const Silhouette s = silhouette(with, without);
+    if (s.sizes.size() != 1) {
+      fs::create_directories(kOutput);
+      with.save_png(kOutput / ("silhouette_" + std::to_string(t) + ".png"));
+      without.save_png(kOutput / ("silhouette_" + std::to_string(t) + ".empty.png"));
+    }
+    INFO("t = " << t << " s: " << s.pixels << " figure pixels in " << s.sizes.size() << " blobs");
+    REQUIRE(s.pixels > 2000);  // the gibbon is in the picture, a good size
+    const int main = s.largest();
+    // The only other blobs are fingertips seen past the hold in front of a hand (a hook hand wraps
+    // its hold): small and beside a hand. A detached arm would be a large blob anywhere.
+    std::array<std::pair<double, double>, 2> hand_px;
+    double hold_px = 3.0;  // a hold's radius (and a little), on screen
+    for (Hand h : {Hand::Left, Hand::Right}) {
+      const Vec3 at = pose.at(hand_joint(h));
+      hand_px[static_cast<std::size_t>(h)] = project(v, at, o.height);
+      const auto [x2, y2] = project(v, at + Vec3{0.05, 0, 0}, o.height);
+      hold_px = std::max(hold_px, std::hypot(x2 - hand_px[static_cast<std::size_t>(h)].first,
+                                             y2 - hand_px[static_cast<std::size_t>(h)].second));
+    }
+    CHECK(static_cast<double>(s.sizes[static_cast<std::size_t>(main)]) >= 0.97 * static_cast<double>(s.pixels));
+    for (int c = 0; c < static_cast<int>(s.sizes.size()); ++c) {
+      if (c == main) continue;
+      const double near = std::min(s.distance_to(c, hand_px[0].first, hand_px[0].second),
+                                   s.distance_to(c, hand_px[1].first, hand_px[1].second));
+      INFO("blob " << c << " of " << s.sizes[static_cast<std::size_t>(c)] << " pixels, " << near << " px from a hand");
+      CHECK(static_cast<double>(s.sizes[static_cast<std::size_t>(c)]) <= 0.02 * static_cast<double>(s.pixels));
+      CHECK(near <= 1.5 * hold_px);
+    }
+    for (Hand h : {Hand::Left, Hand::Right}) {
+      // The hand is in the main blob, or hidden by its hold: within the hold's radius of it.
+      const auto [x, y] = hand_px[static_cast<std::size_t>(h)];
+      INFO(hand_name(h) << " hand at (" << x << ", " << y << ")");
+      CHECK(s.distance_to(main, x, y) <= hold_px);
+    }
+    // Lit, not inside out: no black faces.
+    CHECK(static_cast<double>(s.dark) <= 0.01 * static_cast<double>(s.pixels));
+  }
 }
