@@ -551,6 +551,7 @@ void skin(const BodyMesh& mesh, const Rig& rig, const RigPose& pose, SkinnedMesh
   }
   for (std::size_t v = 0; v < n; ++v) {
     Vec3 p{0.0}, q{0.0};
+    double sum = 0.0;  // float weights sum to 1 only to 6e-8: divide by it, so the rest pose is exact
     for (int i = 0; i < 4; ++i) {
       const auto k = static_cast<std::size_t>(i);
       const double w = mesh.weights[v][k];
@@ -560,8 +561,9 @@ void skin(const BodyMesh& mesh, const Rig& rig, const RigPose& pose, SkinnedMesh
                                                   "; joints are 0 to " + std::to_string(kJointCount - 1));
       p += w * (rot[j] * mesh.positions[v] + shift[j]);
       q += w * (rot[j] * mesh.normals[v]);
+      sum += w;
     }
-    out.positions[v] = p;
+    out.positions[v] = sum > 0 ? p / sum : mesh.positions[v];
     const double len = glm::length(q);
     out.normals[v] = len > 1e-12 ? q / len : mesh.normals[v];
   }

@@ -6,7 +6,7 @@ import numpy
 import numpy.typing
 import os
 import typing
-__all__: list[str] = ['Animation', 'BlendSolver', 'ContactEvent', 'ContactPose', 'Error', 'GibbonParams', 'Handhold', 'InvalidArgument', 'IoError', 'JOINT_NAMES', 'JOINT_PARENTS', 'KeyframeSettings', 'KeyframeSolver', 'MotionQuality', 'NoPath', 'Path', 'PendulumRun', 'PhysicsSettings', 'PhysicsSolver', 'PlanResult', 'ReachGraph', 'RegenerateResult', 'Replanner', 'Rig', 'RigPose', 'Scene', 'SceneError', 'Swing', 'SwingDiagnostics', 'SwingQuality', 'SwingRecord', 'SwingSolver', 'WorldSettings', 'animate', 'contact_pose', 'export_bvh', 'export_csv', 'export_gltf', 'export_json', 'pendulum_half_period', 'physics_preset', 'plan_graph', 'plan_scene', 'run_pendulum', 'sample_scene', 'sample_until_path']
+__all__: list[str] = ['Animation', 'BlendSolver', 'BodyMesh', 'ContactEvent', 'ContactPose', 'Error', 'GibbonParams', 'Handhold', 'InvalidArgument', 'IoError', 'JOINT_NAMES', 'JOINT_PARENTS', 'KeyframeSettings', 'KeyframeSolver', 'MotionQuality', 'NoPath', 'Path', 'PendulumRun', 'PhysicsSettings', 'PhysicsSolver', 'PlanResult', 'ReachGraph', 'RegenerateResult', 'Replanner', 'Rig', 'RigPose', 'Scene', 'SceneError', 'Swing', 'SwingDiagnostics', 'SwingQuality', 'SwingRecord', 'SwingSolver', 'WorldSettings', 'animate', 'body_mesh', 'contact_pose', 'export_bvh', 'export_csv', 'export_gltf', 'export_json', 'pendulum_half_period', 'physics_preset', 'plan_graph', 'plan_scene', 'run_pendulum', 'sample_scene', 'sample_until_path']
 class Error(Exception):
     """Base of brachiate's errors."""
 class SceneError(Error, ValueError):
@@ -875,9 +875,72 @@ class Animation:
     @property
     def times(self) -> numpy.typing.NDArray[numpy.float64]:
         ...
+class BodyMesh:
+    """
+    The gibbon's one closed, skinned body mesh in the rig's rest (bind) pose: body frame, metres, Z up, facing +Y. Arrays are read-only views of the mesh (no copy).
+    """
+    def __repr__(self) -> str:
+        ...
+    def rest_pose(self) -> RigPose:
+        """
+        The bind pose (T-pose at the origin, every rotation identity): skin(rest_pose()) gives the vertices back.
+        """
+    def skin(self, pose: RigPose) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        World positions (N x 3) of the vertices skinned to `pose` (linear blend skinning, as a glTF viewer does): any pose of the rig, e.g. animation.frame(i) or animation.sample(t).
+        """
+    def skin_with_normals(self, pose: RigPose) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64]]:
+        """
+        (positions, normals), each N x 3, of the mesh skinned to `pose` (normals unit).
+        """
+    @property
+    def body_radius(self) -> float:
+        """
+        the farthest any vertex lies from the rest skeleton's bones, metres
+        """
+    @property
+    def joints(self) -> numpy.typing.NDArray[numpy.uint16]:
+        """
+        N x 4 uint16 joint indices (into JOINT_NAMES), heaviest first; unused slots 0 with weight 0
+        """
+    @property
+    def normals(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        N x 3 float64, unit, outwards
+        """
+    @property
+    def rig(self) -> Rig:
+        """
+        the rig the mesh was built for
+        """
+    @property
+    def triangle_count(self) -> int:
+        ...
+    @property
+    def triangles(self) -> numpy.typing.NDArray[numpy.uint32]:
+        """
+        M x 3 uint32 vertex indices, counter-clockwise seen from outside
+        """
+    @property
+    def vertex_count(self) -> int:
+        ...
+    @property
+    def vertices(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        N x 3 float64, rest pose, metres
+        """
+    @property
+    def weights(self) -> numpy.typing.NDArray[numpy.float32]:
+        """
+        N x 4 float32 skin weights, each row summing to 1
+        """
 def animate(scene: Scene, path: list[int], solver: SwingSolver | None = None, fps: float = 60.0, first_leading: str = 'left', weights: list[float] = [], default_weight: float = 0.0) -> Animation:
     """
     Animates a path (handhold ids) with a solver (default KeyframeSolver).
+    """
+def body_mesh(rig: typing.Any = None, resolution: float = 0.006) -> BodyMesh:
+    """
+    The gibbon's skinned body mesh for a Rig (e.g. animation.rig), GibbonParams or the default gibbon: the same mesh the view draws and glTF export writes. resolution is the meshing grid spacing in metres for a 0.75 m reach.
     """
 def contact_pose(a: tuple[float, float, float], b: tuple[float, float, float], reach: float, down: tuple[float, float, float] = (0.0, 0.0, -1.0), hint: tuple[float, float, float] = (1.0, 0.0, 0.0)) -> ContactPose:
     """

@@ -42,4 +42,5 @@ void bind_scene(pybind11::module_& m);
 void bind_graph(pybind11::module_& m);
 void bind_planner(pybind11::module_& m);
 void bind_animation(pybind11::module_& m);
+void bind_body_mesh(pybind11::module_& m);
 }  // namespace brachiate::python

@@ -8,4 +8,5 @@ PYBIND11_MODULE(_core, m) {
   brachiate::python::bind_graph(m);
   brachiate::python::bind_planner(m);
   brachiate::python::bind_animation(m);
+  brachiate::python::bind_body_mesh(m);
 }

@@ -141,10 +141,16 @@ TEST_CASE("skinned, every vertex stays within the body's radius of its bones and
   const BodyMesh m = make_body_mesh(rig);
   REQUIRE(m.body_radius > 0.05);
   REQUIRE(m.body_radius < 0.15);
-  // Rest pose skinning is the identity.
+  // Rest pose skinning is the identity (skin divides by the float weights' sum, 1 only to 6e-8).
   const SkinnedMesh rest = skin(m, rig, rest_pose(rig));
-  // (to float weights' rounding)
-  for (std::size_t v = 0; v < m.positions.size(); ++v) REQUIRE(glm::length(rest.positions[v] - m.positions[v]) < 1e-6);
+  for (std::size_t v = 0; v < m.positions.size(); ++v) {
+    REQUIRE(glm::length(rest.positions[v] - m.positions[v]) < 1e-12);
+    REQUIRE(glm::length(rest.normals[v] - m.normals[v]) < 1e-12);
+  }
+  // A mesh whose arrays disagree is refused by name.
+  BodyMesh broken = m;
+  broken.weights.pop_back();
+  CHECK_THROWS_WITH(skin(broken, rig, rest_pose(rig)), Catch::Contains("weight sets"));
   int attached = 0, points = 0, outside = 0;
   for (const RigPose& pose : sample_poses(rig, 40)) {
     const SkinnedMesh s = skin(m, rig, pose);
