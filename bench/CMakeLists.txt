@@ -23,3 +23,14 @@ endif()
 add_executable(motion_sweep motion_sweep.cpp)
 target_link_libraries(motion_sweep PRIVATE brachiate::core brachiate_warnings)
 set_target_properties(motion_sweep PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
+
+# Drawing the gibbon per frame: the skinned body mesh beside the old parts drawing (run under xvfb-run).
+if(TARGET brachiate_view)
+  find_package(MPI QUIET)
+  find_package(VTK 9.1 REQUIRED COMPONENTS CommonCore CommonDataModel FiltersSources RenderingCore)
+  add_executable(body_draw_bench body_draw_bench.cpp)
+  target_link_libraries(body_draw_bench PRIVATE brachiate::view brachiate::core VTK::CommonCore VTK::CommonDataModel
+                        VTK::FiltersSources VTK::RenderingCore brachiate_warnings)
+  target_compile_definitions(body_draw_bench PRIVATE BRACHIATE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  set_target_properties(body_draw_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
+endif()

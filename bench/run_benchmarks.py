@@ -13,7 +13,8 @@
 3. Reach graph edge set (reach_graph_peers.cpp): the hash grid beside CGAL's Kd_tree.
 4. The physics solver beside MuJoCo (physics_vs_mujoco.py): per step, and a 100-swing course.
 Then key-based animation, rendering and the editor's drag (--parts picks among them).
-Also: animation and export, rendering, the editor drag, and the motion sweep (motion_sweep.cpp:
+Also: animation and export, rendering, the editor drag, drawing the skinned body (body_draw_bench.cpp:
+the skinned mesh beside the old parts drawing, per frame), and the motion sweep (motion_sweep.cpp:
 random courses through both solvers and blends, held to the motion-quality report).
 Then the issue's targets, each met or not. Exits non-zero when two sides disagree on a result
 (points, edges, path length); a missed target is reported, not an error.
@@ -45,7 +46,7 @@ TARGET_PHYSICS_RATIO = 10.0  # PhysicsSolver steps per second / MuJoCo rollout's
 TARGET_REPLAN_1E5_S = 0.005  # moving one handhold and re-planning on 1e5 under 5 ms
 
 # What a run measures (--parts): the planner's three tables, then the rest.
-PARTS = ("end_to_end", "replan", "cgal", "animation", "physics", "render", "editor")
+PARTS = ("end_to_end", "replan", "cgal", "animation", "physics", "render", "editor", "body")
 
 SIDES = {
     "ours": "brachiate",
@@ -499,6 +500,16 @@ def main() -> None:
             report(line)
         if drag.returncode != 0:
             report.failures.append("editor_drag_bench failed")
+        report()
+    # Drawing the gibbon per frame: the skinned body mesh beside the old parts drawing (body_draw.json).
+    body_bin = args.build / "bench" / "body_draw_bench"
+    if "body" in parts and body_bin.exists():
+        body = subprocess.run(xrun + [str(body_bin), "--out", str(args.out / "body_draw.json")], env=env,
+                              capture_output=True, text=True, cwd=ROOT)
+        for line in body.stdout.splitlines():
+            report(line)
+        if body.returncode != 0:
+            report.failures.append("body_draw_bench failed: " + (body.stderr.strip().splitlines() or ["?"])[-1])
         report()
     # The motion sweep: 10,000 random courses through both solvers, 1,000 through each blend weight
     # (a blend runs both solvers and costs several times either), every count and figure as JSON.

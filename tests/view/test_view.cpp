@@ -215,8 +215,9 @@ std::pair<double, double> project(view::SceneView& v, const Vec3& p, int height)
 }  // namespace
 
 TEST_CASE("the gibbon is one body: its silhouette is one blob from hand to hand", "[view]") {
-  // The parts drawing failed this: its upper arms turned about the body centre on shoulders that
-  // floated off the torso, so an arm showed as a separate blob beside the body.
+  // The parts drawing the view had before failed this at 3 of these 15 poses (its main blob held
+  // 60%, 81% and 86% of the figure: arms floating off the torso); the skinned mesh's holds 98.5%
+  // or more, the rest fingertips past a hold (bench/body_draw_bench.cpp keeps the parts drawing).
   Fixture f;
   view::ViewOptions o = f.small(view::Camera::Follow);
   o.width = 480;

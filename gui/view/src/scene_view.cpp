@@ -336,6 +336,7 @@ void SceneView::Impl::Figure::build(Impl& m, const double rgb[3], double opacity
   prop->SetSpecular(0.08);
   prop->SetSpecularPower(12);
   prop->SetOpacity(opacity);
+  prop->BackfaceCullingOn();  // the mesh is closed: its back faces are never seen
   m.renderer->AddActor(actor);
 }
 
