@@ -295,3 +295,60 @@ TEST_CASE("the gibbon is one body: its silhouette is one blob from hand to hand"
     CHECK(static_cast<double>(s.dark) <= 0.01 * static_cast<double>(s.pixels));
   }
 }
+
+TEST_CASE("ghosts are the same body, translucent in their solver's colour", "[view]") {
+  Fixture f;
+  view::ViewOptions o = f.small(view::Camera::Follow);
+  o.ground = false;
+  view::SceneView v(f.scene, std::nullopt, &f.animation, o);
+  const SwingRecord& r = f.animation.swings[3];
+  const double t = r.start_time + 0.5 * r.duration;
+  v.set_time(t);
+  const view::Image plain = v.render();
+  // The physics ghost a little ahead of the animated gibbon, as the editor shows a blend's sides.
+  RigPose ahead = f.animation.sample(t + 0.12);
+  v.set_ghost(view::SceneView::Ghost::Physics, ahead);
+  const view::Image ghosted = v.render();
+  fs::create_directories(kOutput);
+  ghosted.save_png(kOutput / "ghost_physics.png");
+  // The ghost tints what is behind it towards its pink (0.95, 0.45, 0.80): red gains on green.
+  int pink = 0, changed = 0;
+  for (std::size_t i = 0; i < plain.rgb.size(); i += 3) {
+    const auto* p = &ghosted.rgb[i];
+    if (std::abs(int(p[0]) - int(plain.rgb[i])) + std::abs(int(p[1]) - int(plain.rgb[i + 1])) +
+            std::abs(int(p[2]) - int(plain.rgb[i + 2])) > 24) {
+      ++changed;
+      if ((int(p[0]) - int(p[1])) - (int(plain.rgb[i]) - int(plain.rgb[i + 1])) > 20) ++pink;
+    }
+  }
+  INFO(changed << " pixels changed, " << pink << " of them pink");
+  CHECK(changed > 300);
+  CHECK(pink > 0.8 * changed);
+  v.set_ghost(view::SceneView::Ghost::Physics, std::nullopt);
+  CHECK(view::compare(v.render(), plain).error == 0.0);  // hidden again: the picture it was
+}
+
+TEST_CASE("a view updated to a new gibbon draws the new gibbon's body", "[view]") {
+  Fixture f;
+  view::ViewOptions o = f.small(view::Camera::Follow);
+  o.ground = false;
+  view::SceneView v(f.scene, std::nullopt, nullptr, o);
+  const Vec3 at{0, 0, -30};  // far below the forest: nothing else in the picture
+  const RigPose pose = pose_rig(make_rig(f.scene.gibbon), at, Quat(1, 0, 0, 0), {at + Vec3{-0.5, 0, 0.4}, at + Vec3{0.5, 0, 0.4}});
+  v.set_pose(pose);
+  const view::Image before = v.render();
+  Scene bigger = f.scene;
+  bigger.gibbon.torso_length *= 1.4;  // a much stockier trunk (the arms as they were)
+  REQUIRE(v.update(bigger, std::nullopt, nullptr));
+  v.set_pose(pose_rig(make_rig(bigger.gibbon), at, Quat(1, 0, 0, 0), {at + Vec3{-0.5, 0, 0.4}, at + Vec3{0.5, 0, 0.4}}));
+  const view::Image after = v.render();
+  after.save_png(kOutput / "updated_gibbon.png");
+  auto fur_pixels = [](const view::Image& img) {
+    int n = 0;
+    for (std::size_t i = 0; i < img.rgb.size(); i += 3)
+      if (img.rgb[i] > img.rgb[i + 2] + 15 && img.rgb[i] < 150) ++n;
+    return n;
+  };
+  INFO("fur pixels: " << fur_pixels(before) << " before, " << fur_pixels(after) << " after");
+  CHECK(fur_pixels(after) > 1.2 * fur_pixels(before));
+}
