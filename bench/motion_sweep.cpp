@@ -2,6 +2,8 @@
 // solver, the physics solver and blends, each held to the motion-quality report. Prints courses
 // per second and every failure count, and writes them as JSON.
 //   motion_sweep [--courses N] [--seed S] [--out FILE] [--solvers keyframe,physics,0.25,0.5,0.75]
+//   motion_sweep --save-course SEED FILE   (one course's scene, to open in the editor or Python)
+#include <brachiate/scene_io.hpp>
 #include <brachiate/brachiate.hpp>
 
 #include <chrono>
@@ -27,6 +29,7 @@ struct Counts {
   std::map<std::string, int> broken;  // limit name -> swings breaking it
   double seconds = 0, anim_seconds = 0;
   double worst_torso = 0, worst_step = 0, worst_jump = 0, worst_grasp = 0, worst_hand = 0, worst_bone = 0;
+  std::uint64_t worst_step_seed = 0, worst_jump_seed = 0, worst_torso_seed = 0;  // the courses to look at first
   std::string first_failure;
 };
 
@@ -52,6 +55,11 @@ int main(int argc, char** argv) {
     if (a == "--courses") courses = std::stoi(next());
     else if (a == "--seed") seed = std::stoull(next());
     else if (a == "--out") out = next();
+    else if (a == "--save-course") {  // --save-course SEED FILE: write one course's scene to look at
+      const auto course = testing::sweep_course(std::stoull(next()));
+      save_scene(course.scene, next());
+      return 0;
+    }
     else if (a == "--solvers") {
       solvers.clear();
       std::stringstream ss(next());
@@ -116,9 +124,18 @@ int main(int argc, char** argv) {
       if (!q.ok()) ++c.courses_broken;
       for (const SwingQuality& s : q.swings)
         for (const std::string& b : s.broken) ++c.broken[limit_name(b)];
-      c.worst_torso = std::max(c.worst_torso, q.total.max_torso_turn);
-      c.worst_step = std::max(c.worst_step, q.total.max_joint_step);
-      c.worst_jump = std::max(c.worst_jump, q.total.boundary_velocity_jump);
+      if (q.total.max_torso_turn > c.worst_torso) {
+        c.worst_torso = q.total.max_torso_turn;
+        c.worst_torso_seed = seed + static_cast<std::uint64_t>(k);
+      }
+      if (q.total.max_joint_step > c.worst_step) {
+        c.worst_step = q.total.max_joint_step;
+        c.worst_step_seed = seed + static_cast<std::uint64_t>(k);
+      }
+      if (q.total.boundary_velocity_jump > c.worst_jump) {
+        c.worst_jump = q.total.boundary_velocity_jump;
+        c.worst_jump_seed = seed + static_cast<std::uint64_t>(k);
+      }
       c.worst_grasp = std::max(c.worst_grasp, q.total.grasp_speed);
       c.worst_hand = std::max(c.worst_hand, q.total.max_hand_foot_speed);
       c.worst_bone = std::max(c.worst_bone, q.total.bone_length_error);
@@ -138,6 +155,9 @@ int main(int argc, char** argv) {
                 c.courses_broken, c.worst_torso, c.worst_step, c.worst_jump, c.worst_grasp, c.worst_hand);
     for (const auto& [k, v] : c.broken) std::printf("    %-28s %d swings\n", k.c_str(), v);
     if (!c.first_failure.empty()) std::printf("    first failure: %s\n", c.first_failure.c_str());
+    std::printf("    worst joint step: course seed %llu; velocity jump: seed %llu; torso turn: seed %llu\n",
+                static_cast<unsigned long long>(c.worst_step_seed), static_cast<unsigned long long>(c.worst_jump_seed),
+                static_cast<unsigned long long>(c.worst_torso_seed));
   }
   std::printf("ratio: courses per second against the first solver listed (%s), in the same run\n",
               all.empty() ? "-" : all.front().solver.c_str());

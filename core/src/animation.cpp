@@ -1,6 +1,8 @@
 #include <brachiate/animation.hpp>
 #include <brachiate/error.hpp>
 
+#include "vector_math.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -48,6 +50,77 @@ RigPose hold_pose(const Scene& scene, const Rig& rig, const SwingState& state, c
   return p;
 }
 
+// After the last grasp the gibbon hangs from the goal hold: the body swings on as a damped
+// pendulum from where and how fast the grasp left it (so there is no velocity jump), the torso
+// turns from its two-armed lean to hang below the hold over 0.6 s, and the other hand lets go
+// and drops to hang by the body over 0.7 s. Damping ratio 0.5 of the arm's pendulum: the swing
+// falls to under a tenth within 1.5 s, settling "over about a second".
+void settle_at_goal(Animation& anim, const Scene& scene, const SwingState& state, const RigPose& last,
+                    const Swing& sw, double duration) {
+  const Rig& rig = anim.rig;
+  const Hand lead = sw.leading, trailing = other(lead);
+  const Vec3 A = scene.handhold(sw.to).position;
+  const Vec3 g = scene.world.gravity;
+  Vec3 x = state.body, v = state.body_velocity;
+  const double L = glm::length(x - A);
+  const double omega = std::sqrt(glm::length(g) / std::max(L, 1e-6));
+  const double c = 2.0 * 0.5 * omega;
+  const Vec3 r0 = detail::safe_normalize(x - A, detail::safe_normalize(g, Vec3{0, 0, -1}));
+  v -= glm::dot(v, r0) * r0;
+  const Quat o0 = last.rotation[index(Joint::Hips)];
+  const Vec3 up0 = o0 * Vec3{0, 0, 1};
+  const Vec3 h0 = last.at(hand_joint(trailing));
+  const auto ti = static_cast<std::size_t>(trailing);
+  if (last.contact[ti])
+    anim.events.push_back({ContactEvent::Kind::Release, trailing, last.hold[ti],
+                           static_cast<std::size_t>(std::ceil(anim.end_time * anim.fps - 1e-9)), anim.end_time, sw.index});
+  // The dropped hand: hanging a little forward of the shoulder, the elbow slightly bent.
+  const double arm = rig.params.upper_arm_length + rig.params.forearm_length;
+  const Vec3 rest_hand = rig.rest_position[index(shoulder_joint(trailing))] + arm * Vec3{0.1 * (trailing == Hand::Left ? -1 : 1), 0.25, -0.85};
+  auto ease = [](double u) {
+    u = std::clamp(u, 0.0, 1.0);
+    return u * u * (3.0 - 2.0 * u);
+  };
+  const double end = anim.end_time + duration;
+  // Semi-implicit Euler on the sphere about the hold (a rod of the body's reach) on a fixed 1 ms
+  // grid, frames read between grid points: the same motion at every frame rate.
+  const double dt = 1e-3;
+  auto step = [&](Vec3& xs, Vec3& vs) {
+    const Vec3 r = detail::safe_normalize(xs - A, r0);
+    vs += dt * (g - glm::dot(g, r) * r - c * vs);
+    vs -= glm::dot(vs, r) * r;
+    xs = A + L * detail::safe_normalize(xs + dt * vs - A, r);
+  };
+  Vec3 x_next = x, v_next = v;
+  step(x_next, v_next);
+  double grid = 0.0;  // time of x (x_next is one step later)
+  for (std::size_t f = anim.frames.size();; ++f) {
+    const double t = anim.time(f);
+    if (t > end + 1e-9) break;
+    const double tau = std::max(0.0, t - anim.end_time);
+    while (grid + dt < tau) {
+      x = x_next;
+      v = v_next;
+      step(x_next, v_next);
+      grid += dt;
+    }
+    const double frac = std::clamp((tau - grid) / dt, 0.0, 1.0);
+    const Vec3 xb = A + L * detail::safe_normalize(glm::mix(x, x_next, frac) - A, r0);
+    const Vec3 to_hold = detail::safe_normalize(A - xb, up0);
+    const double e = ease(tau / 0.6);
+    const Quat o = glm::normalize(glm::slerp(o0, glm::normalize(detail::rotation_between(up0, to_hold) * o0), e));
+    std::array<Vec3, 2> targets;
+    targets[static_cast<std::size_t>(lead)] = A;
+    targets[ti] = glm::mix(h0, xb + o * rest_hand, ease(tau / 0.7));
+    RigPose p = pose_rig(rig, xb, o, targets, lead, 0.0);
+    grip(p, lead, sw.to, A);
+    if (tau <= 0.0) grip(p, trailing, last.hold[ti], h0);
+    else p.contact[ti] = false, p.hold[ti] = -1;
+    anim.frames.push_back(p);
+  }
+  anim.end_time = end;
+}
+
 }  // namespace
 
 Animation animate(const Scene& scene, const std::vector<HandholdId>& path, const SwingSolver& solver,
@@ -70,6 +143,9 @@ Animation animate(const Scene& scene, const std::vector<HandholdId>& path, const
                             "; a blend weight is in [0, 1] (0 key-based, 1 physics)");
   if (!(options.default_weight >= 0.0 && options.default_weight <= 1.0))
     throw InvalidArgument("animate: default_weight must be in [0, 1]");
+  if (!(options.settle >= 0.0 && options.settle <= 60.0))
+    throw InvalidArgument("animate: settle is " + std::to_string(options.settle) +
+                          " s; the hang at the goal lasts [0, 60] s (0 ends on the contact pose)");
   Animation anim;
   anim.fps = options.fps;
   anim.rig = make_rig(scene.gibbon);
@@ -125,6 +201,10 @@ Animation animate(const Scene& scene, const std::vector<HandholdId>& path, const
     if (!r.diagnostics.reached) break;  // the rest of the path cannot follow a missed grasp
   }
   anim.end_time = start;
+  if (options.settle > 0.0 && !anim.swings.empty() && anim.swings.back().diagnostics.reached) {
+    settle_at_goal(anim, scene, state, last, anim.swings.back().swing, options.settle);
+    return anim;
+  }
   // The final contact pose closes the animation on the next frame.
   anim.frames.push_back(last);
   return anim;

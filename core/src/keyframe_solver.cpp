@@ -84,6 +84,38 @@ Quat orientation_at(const Plan& p, const Vec3& up, double psi) {
   return body_orientation(up, right);
 }
 
+// Unit vectors a to b by the fraction u along the great circle (a and b not opposite).
+Vec3 arc(const Vec3& a, const Vec3& b, double u) {
+  const double c = std::clamp(glm::dot(a, b), -1.0, 1.0);
+  const double theta = std::acos(c);
+  if (theta < 1e-9) return a;
+  const double s = std::sin(theta);
+  if (s < 1e-9) return glm::normalize(glm::mix(a, b, u));
+  return (std::sin((1 - u) * theta) / s) * a + (std::sin(u * theta) / s) * b;
+}
+
+// The free hand in the body frame: a quadratic Bezier through the mid-swing point, drawn on
+// spheres about the shoulder (direction by spherical de Casteljau, distance by a quadratic) so
+// the hand sweeps round the shoulder with the arm out, as a gibbon's does. A straight Bezier
+// passes the hand within a few centimetres of the shoulder on its way from the old hold (up and
+// back) to the front, where the folded arm's elbow plane spins: elbows at 8-17 m/s.
+Vec3 free_hand_local(const Plan& p, double u) {
+  const Vec3 sh = p.rig->rest_position[index(shoulder_joint(p.lead))];
+  const Vec3 v0 = p.l0 - sh, vm = p.lm - sh, v1 = p.l1 - sh;
+  const double r0 = glm::length(v0), rm = glm::length(vm), r1 = glm::length(v1);
+  if (r0 < 1e-6 || rm < 1e-6 || r1 < 1e-6) {
+    const Vec3 q = 2.0 * p.lm - 0.5 * (p.l0 + p.l1);
+    return (1 - u) * (1 - u) * p.l0 + 2 * u * (1 - u) * q + u * u * p.l1;
+  }
+  const Vec3 d0 = v0 / r0, dm = vm / rm, d1 = v1 / r1;
+  // The control direction that puts the curve through dm at u = 1/2 (to first order).
+  const Vec3 c = detail::safe_normalize(2.0 * dm - 0.5 * (d0 + d1), dm);
+  const Vec3 d = arc(detail::safe_normalize(arc(d0, c, u), c), detail::safe_normalize(arc(c, d1, u), c), u);
+  const double rq = 2.0 * rm - 0.5 * (r0 + r1);
+  const double r = (1 - u) * (1 - u) * r0 + 2 * u * (1 - u) * rq + u * u * r1;
+  return sh + r * detail::safe_normalize(d, dm);
+}
+
 struct Frame {
   Vec3 body;
   Quat orientation;
@@ -98,9 +130,7 @@ Frame evaluate(const Plan& p, double t) {
   f.body = p.a + p.reach * direction(p, alpha, beta);
   Vec3 up = up_at(p, f.body, u);
   f.orientation = orientation_at(p, up, p.psi0 + p.dpsi * u);
-  // Free hand: a quadratic Bezier in the body frame through the mid-swing point.
-  const Vec3 q = 2.0 * p.lm - 0.5 * (p.l0 + p.l1);
-  Vec3 local = (1 - u) * (1 - u) * p.l0 + 2 * u * (1 - u) * q + u * u * p.l1;
+  Vec3 local = free_hand_local(p, u);
   if (p.lateral_gain != 0.0) {
     // Lateral corrective: the body moves against the free arm's sideways offset so that the
     // centre of gravity stays in the swing plane. It fades out at the contact poses.

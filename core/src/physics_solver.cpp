@@ -276,6 +276,7 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
     v = i + 1 < n ? (path[i + 1] - path[i]) / dt : Vec3{0.0};
   };
   auto guide_at = [&](double time, Vec3& x, Vec3& v) { sample_of(guide, time, x, v); };
+
   double since_miss = 1e9;
 
   bool active = false, captured = false, failed = false;
@@ -384,7 +385,7 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
         sample_of(guide_path.hand, st_time, xr, vr);
         v_goal = vr + k * (xr - st.xh);
       }
-      const double vmax = 4.0;
+      const double vmax = 5.0;
       if (glm::length(v_goal) > vmax) v_goal *= vmax / glm::length(v_goal);
       Vec3 servo = ps.hand_damping * (v_goal - st.vh);
       const double amax = 3.0 * gmag + 10.0;

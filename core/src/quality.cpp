@@ -137,8 +137,9 @@ MotionQuality quality(const Animation& anim, const QualityLimits& lim) {
     if (q.gap >= lim.reach_over_gap * L / 0.75) q.min_duration = lim.min_swing_fraction * kPi * std::sqrt(L / g);
   }
   parts[ns].swing = ns;
-  parts[ns].start_time = anim.end_time;
-  parts[ns].duration = std::max(0.0, anim.time(n > 0 ? n - 1 : 0) - anim.end_time);
+  const double goal_time = ns > 0 ? anim.swings[ns - 1].start_time + anim.swings[ns - 1].duration : 0.0;
+  parts[ns].start_time = goal_time;
+  parts[ns].duration = std::max(0.0, anim.time(n > 0 ? n - 1 : 0) - goal_time);
   auto part_of = [&](std::size_t f) -> std::size_t {
     const double t = anim.time(f);
     for (std::size_t i = 0; i < ns; ++i)

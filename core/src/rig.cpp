@@ -124,8 +124,30 @@ Vec3 Rig::clavicle_rest_dir(Hand h) const {
   return glm::normalize(rest_position[index(shoulder_joint(h))] - rest_position[index(clavicle_joint(h))]);
 }
 
-// Elbows point back and a little outwards, as a hanging gibbon's do.
-Vec3 Rig::pole_local(Hand h) const { return glm::normalize(Vec3{0.3 * side(h), -1.0, 0.0}); }
+// Elbows point back and a little down with the arm straight out sideways (the rest pose).
+Vec3 Rig::pole_local(Hand h) const {
+  (void)h;
+  return glm::normalize(Vec3{0.0, -1.0, -0.2});
+}
+
+// The rest pole carried to the arm's direction by the shortest turn from straight out sideways:
+// back for an arm overhead or hanging, out for an arm reaching forward. It turns smoothly with
+// the arm everywhere except pointing straight into the chest, where no hand goes. (A fixed pole
+// flips the elbow round whenever the arm passes through it: a gibbon's arm reaching back and up
+// to the hold it leaves passed through "back", and its elbow spun at up to 16 m/s.)
+Vec3 Rig::pole_for(Hand h, const Vec3& arm) const {
+  const Vec3 out{side(h), 0.0, 0.0};
+  const double n = glm::length(arm);
+  if (!(n > 1e-12)) return pole_local(h);
+  const Vec3 d = arm / n;
+  const double c = glm::dot(out, d);
+  if (c < -0.999999) return pole_local(h);
+  // Rodrigues' rotation of the rest pole by the turn taking `out` to d (axis out x d).
+  const Vec3 k = glm::cross(out, d);
+  const Vec3 p = pole_local(h);
+  const Vec3 r = p * c + glm::cross(k, p) + k * (glm::dot(k, p) / (1.0 + c));
+  return glm::normalize(r);
+}
 
 double Rig::max_reach() const {
   // Straight down from the body centre, where the thorax must turn right round to face the
@@ -266,7 +288,7 @@ RigPose pose_with_chest(const Rig& rig, const Vec3& body, const Quat& orientatio
     const double fold = std::abs(a - b) + 1e-9;
     if (dist > reach_limit || dist < fold)
       t = shoulder + std::clamp(dist, fold, reach_limit) * detail::safe_normalize(t - shoulder, chest.q * Vec3{side(h), 0, 0});
-    const Vec3 pole = chest.q * rig.pole_local(h);
+    const Vec3 pole = chest.q * rig.pole_for(h, glm::inverse(chest.q) * (t - shoulder));
     const Vec3 elbow = two_bone_elbow(shoulder, t, a, b, pole);
     // The hand lies exactly on the target when reachable.
     const Vec3 hand = t;

@@ -117,6 +117,7 @@ def animate(
     first_leading: str = "left",
     weights: Optional[Sequence[float]] = None,
     default_weight: float = 0.0,
+    settle: float = 1.5,
 ) -> Animation:
     """Animates a path through the scene (planned here when ``path`` is None).
 
@@ -126,11 +127,13 @@ def animate(
     A swing that misses its hold ends the animation: ``animation.complete`` is then False and the
     last ``animation.swings[-1].diagnostics.message`` says why. Joint positions come back as
     ``animation.positions``, a frames x joints x 3 numpy view (names in ``JOINT_NAMES``).
+    After the last grasp the gibbon hangs from the goal for ``settle`` seconds (the other hand
+    lets go and drops, the swing dies down); 0 ends the clip on the final contact pose.
     """
     if path is None:
         path = plan(scene)
     ids = [int(i) for i in (path.handholds if isinstance(path, Path) else path)]
-    return _core.animate(scene, ids, solver, fps, first_leading, list(weights or []), default_weight)
+    return _core.animate(scene, ids, solver, fps, first_leading, list(weights or []), default_weight, settle)
 
 
 from . import view  # noqa: E402  (adds Scene._repr_png_ for Jupyter)

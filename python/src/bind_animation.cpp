@@ -284,15 +284,15 @@ void bind_animation(py::module_& m) {
   m.def(
       "animate",
       [](const Scene& scene, std::vector<HandholdId> path, const SwingSolver* solver, double fps,
-         const std::string& first_leading, std::vector<double> weights, double default_weight) {
+         const std::string& first_leading, std::vector<double> weights, double default_weight, double settle) {
         const KeyframeSolver fallback;
         const SwingSolver& s = solver ? *solver : fallback;
-        AnimateOptions o{fps, hand_from(first_leading), std::move(weights), default_weight};
+        AnimateOptions o{fps, hand_from(first_leading), std::move(weights), default_weight, settle};
         py::gil_scoped_release release;
         return animate(scene, path, s, o);
       },
       "scene"_a, "path"_a, "solver"_a = nullptr, "fps"_a = 60.0, "first_leading"_a = "left",
-      "weights"_a = std::vector<double>{}, "default_weight"_a = 0.0,
+      "weights"_a = std::vector<double>{}, "default_weight"_a = 0.0, "settle"_a = 1.5,
       "Animates a path (handhold ids) with a solver (default KeyframeSolver).");
 
   m.def("export_gltf",

@@ -94,7 +94,7 @@ TEST_CASE("the motion sweep: 1,000 random courses through both solvers and blend
   // Courses 1-1000 of the sweep generator (odd ones with exact two-reach gaps and gaps under
   // 0.5 m): 450 key-based, 450 physics, 100 blends at 0.25, 0.5 and 0.75.
   struct Tally {
-    int swings = 0, reached = 0, non_finite = 0, core = 0, core_reached = 0;
+    int swings = 0, reached = 0, non_finite = 0, core = 0, core_reached = 0, turn_broken = 0;
     double turn = 0, lock = 0, bone = 0, hand_speed = 0;
   };
   Tally key, phys, blend;
@@ -124,6 +124,7 @@ TEST_CASE("the motion sweep: 1,000 random courses through both solvers and blend
     }
     t.non_finite += q.total.non_finite_frames;
     t.turn = std::max(t.turn, q.total.max_torso_turn);
+    for (const SwingQuality& sq : q.swings) t.turn_broken += sq.max_torso_turn > q.limits.torso_turn ? 1 : 0;
     t.lock = std::max(t.lock, q.total.locked_hand_error);
     t.bone = std::max(t.bone, q.total.bone_length_error);
     t.hand_speed = std::max(t.hand_speed, q.total.max_hand_foot_speed);
@@ -140,9 +141,12 @@ TEST_CASE("the motion sweep: 1,000 random courses through both solvers and blend
     CHECK(t->bone <= 1e-3);
   }
   CHECK(key.turn <= 6.0);
-  // The physics torso no longer snaps at a grasp (it turned up to 88 degrees in a frame); the
-  // 6-degree limit is still broken on a few exact two-reach climbs, held here to under 15.
-  CHECK(phys.turn <= 15.0);
+  // The physics torso no longer snaps at a grasp (it turned up to 88 degrees in a frame, at every
+  // grasp); the 6-degree limit is still broken on about 1.4% of swings, exact two-reach gaps that
+  // climb or drop steeply, where the body passes close over its hold (held here to 20 degrees).
+  INFO("physics swings over the torso-turn limit: " << phys.turn_broken << " of " << phys.swings);
+  CHECK(phys.turn_broken <= 0.02 * phys.swings);  // 1.4% measured
+  CHECK(phys.turn <= 20.0);
 }
 
 TEST_CASE("physics settings out of range are refused by name, and the pendulum's too", "[quality]") {

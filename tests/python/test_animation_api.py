@@ -83,3 +83,35 @@ def test_physics_settings_are_validated_by_name():
         s.validate()
     with pytest.raises(brachiate.InvalidArgument, match="PhysicsSettings.time_step"):
         brachiate.PhysicsSolver(s)
+
+
+def test_the_gibbon_hangs_and_settles_at_the_goal():
+    scene = brachiate.Scene()
+    scene.handholds = [brachiate.Handhold(i, (1.1 * i, 0.0, 5.0)) for i in range(4)]
+    scene.start, scene.goal = 0, 3
+    for solver in (brachiate.KeyframeSolver(), brachiate.PhysicsSolver()):
+        short = brachiate.animate(scene, path=[0, 1, 2, 3], solver=solver, fps=120, settle=0.0)
+        anim = brachiate.animate(scene, path=[0, 1, 2, 3], solver=solver, fps=120)
+        swings_end = anim.swings[-1].start_time + anim.swings[-1].duration
+        assert anim.end_time == pytest.approx(swings_end + 1.5)
+        assert short.end_time == pytest.approx(swings_end)
+        assert anim.frame_count - short.frame_count == pytest.approx(1.5 * 120, abs=2)
+        pos = anim.positions
+        goal = np.array(scene.handholds[3].position)
+        last = anim.frame(anim.frame_count - 1)
+        lead = 0 if anim.swings[-1].swing.leading == "left" else 1
+        hand = brachiate.JOINT_NAMES.index("LeftHand" if lead == 0 else "RightHand")
+        other = brachiate.JOINT_NAMES.index("RightHand" if lead == 0 else "LeftHand")
+        # Hanging from the goal by one hand to 1 mm, the other let go and below the shoulders.
+        assert np.linalg.norm(pos[-1, hand] - goal) < 1e-3
+        assert last.contact[lead] and not last.contact[1 - lead]
+        assert pos[-1, other, 2] < pos[-1, hand, 2] - 0.3
+        # The swing dies down: the body's speed over the last 0.2 s is small next to its first.
+        v = np.linalg.norm(np.diff(pos[:, 0], axis=0), axis=1) * 120
+        start = short.frame_count - 1
+        assert v[-24:].max() < 0.25 * max(v[start:start + 60].max(), 0.2) + 0.05
+        q = anim.quality()
+        assert q.total.max_hand_foot_speed <= 10.0
+        assert q.total.boundary_velocity_jump <= 0.5
+    with pytest.raises(brachiate.InvalidArgument, match="settle"):
+        brachiate.animate(scene, path=[0, 1, 2, 3], settle=-1.0)

@@ -34,7 +34,7 @@ struct Animation {
   std::vector<RigPose> frames;  // frame f at time f / fps; the last holds the final pose
   std::vector<ContactEvent> events;
   std::vector<SwingRecord> swings;
-  double end_time = 0.0;  // when the last swing ends (<= the last frame's time)
+  double end_time = 0.0;  // when the clip ends: the last swing and the settle at the goal (<= the last frame's time)
 
   std::size_t frame_count() const { return frames.size(); }
   double time(std::size_t frame) const { return static_cast<double>(frame) / fps; }
@@ -50,6 +50,9 @@ struct AnimateOptions {
   // entries take `default_weight`.
   std::vector<double> weights;
   double default_weight = 0.0;
+  // Seconds the gibbon hangs from the goal hold after the last grasp: the other hand lets go and
+  // drops, the body's swing settles (a damped pendulum). 0 ends the clip on the contact pose.
+  double settle = 1.5;
 };
 
 // Animates the path with one solver. A swing that fails (a missed grasp, a gap beyond two

@@ -17,7 +17,8 @@ struct QualityLimits {
   double head_hips_speed = 8.0;       // m/s, head and body centre
   double other_joint_speed = 10.0;    // m/s, elbows, shoulders, knees, spine
   double torso_turn = 6.0;            // degrees per 1/120 s frame
-  double joint_step = 0.05;           // m per 1/120 s frame, any joint
+  double joint_step = 0.05;           // m per 1/120 s frame, any joint (stricter than the speed
+                                      // limits at 120 fps: 6 m/s)
   double bone_length = 1e-3;          // m, any bone against its rest length
   double locked_hand = 1e-3;          // m, a hand in contact against its hold
   double limb_detachment = 0.0;       // m a shoulder may stray beyond the torso's shoulder zone

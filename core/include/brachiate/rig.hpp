@@ -65,7 +65,9 @@ struct Rig {
   // Rest position of each joint relative to the body centre, body frame.
   std::array<Vec3, kJointCount> rest_position{};
   Vec3 clavicle_rest_dir(Hand h) const;  // unit, body frame
-  Vec3 pole_local(Hand h) const;         // elbow pole direction, body frame
+  Vec3 pole_local(Hand h) const;         // elbow pole direction at rest (arm out sideways), body frame
+  Vec3 pole_for(Hand h, const Vec3& arm) const;  // elbow pole for an arm pointing along `arm`
+                                                 // (thorax frame): smooth in the arm's direction
   // The farthest a hand can be from the body centre (the thorax turned towards it, the girdle
   // raised and the arm at max_arm_extension).
   double max_reach() const;
