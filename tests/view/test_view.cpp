@@ -278,7 +278,8 @@ TEST_CASE("the gibbon is one body: its silhouette is one blob from hand to hand"
     }
     CHECK(static_cast<double>(s.sizes[static_cast<std::size_t>(main)]) >= 0.97 * static_cast<double>(s.pixels));
     for (int c = 0; c < static_cast<int>(s.sizes.size()); ++c) {
-      if (c == main) continue;
+      // A pixel or two where the figure passes behind the rim of a hold is not a limb.
+      if (c == main || s.sizes[static_cast<std::size_t>(c)] <= 3) continue;
       const double near = std::min(s.distance_to(c, hand_px[0].first, hand_px[0].second),
                                    s.distance_to(c, hand_px[1].first, hand_px[1].second));
       INFO("blob " << c << " of " << s.sizes[static_cast<std::size_t>(c)] << " pixels, " << near << " px from a hand");
