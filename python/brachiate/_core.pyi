@@ -934,7 +934,7 @@ class BodyMesh:
         """
         N x 4 float32 skin weights, each row summing to 1
         """
-def animate(scene: Scene, path: list[int], solver: SwingSolver | None = None, fps: float = 60.0, first_leading: str = 'left', weights: list[float] = [], default_weight: float = 0.0) -> Animation:
+def animate(scene: Scene, path: list[int], solver: SwingSolver | None = None, fps: float = 60.0, first_leading: str = 'left', weights: list[float] = [], default_weight: float = 0.0, settle: float = 1.5) -> Animation:
     """
     Animates a path (handhold ids) with a solver (default KeyframeSolver).
     """
