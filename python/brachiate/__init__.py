@@ -137,12 +137,16 @@ def animate(
 
 
 from . import view  # noqa: E402  (adds Scene._repr_png_ for Jupyter)
+from .usd import MissingDependency, export_usd  # noqa: E402  (pxr is imported only when exporting)
 
 
 def export(animation: Animation, file: str, scene: Optional[Scene] = None) -> None:
-    """Writes ``file`` in the format its extension names: .glb, .gltf, .bvh, .csv or .json."""
+    """Writes ``file`` in the format its extension names: .glb, .gltf, .bvh, .csv, .json, or USD
+    (.usda, .usdc, .usdz, .usd; see ``export_usd``, which needs ``pip install brachiate[usd]``)."""
     ext = str(file).lower().rsplit(".", 1)[-1]
-    if ext in ("glb", "gltf"):
+    if ext in ("usd", "usda", "usdc", "usdz"):
+        export_usd(animation, file, scene)
+    elif ext in ("glb", "gltf"):
         export_gltf(animation, file, scene)
     elif ext == "bvh":
         export_bvh(animation, file)
@@ -151,7 +155,8 @@ def export(animation: Animation, file: str, scene: Optional[Scene] = None) -> No
     elif ext == "json":
         export_json(animation, file)
     else:
-        raise InvalidArgument(f"export: {file} has no known extension; use .glb, .gltf, .bvh, .csv or .json")
+        raise InvalidArgument(f"export: {file} has no known extension; use .glb, .gltf, .bvh, .csv, .json, "
+                              f".usda, .usdc or .usdz")
 
 
 __all__ = [
@@ -185,12 +190,14 @@ __all__ = [
     "export_csv",
     "export_gltf",
     "export_json",
+    "export_usd",
     "pendulum_half_period",
     "Error",
     "GibbonParams",
     "Handhold",
     "InvalidArgument",
     "IoError",
+    "MissingDependency",
     "NoPath",
     "NoPathError",
     "Path",

@@ -26,7 +26,8 @@ EXIT_USAGE = 2
 EXIT_NO_PATH = 2
 EXIT_MISSED = 3
 
-EXPORT_FORMATS = ("glb", "gltf", "bvh", "csv", "json")
+EXPORT_FORMATS = ("glb", "gltf", "bvh", "csv", "json", "usda", "usdc", "usdz", "usd")
+USD_FORMATS = ("usda", "usdc", "usdz", "usd")
 
 
 class _Parser(argparse.ArgumentParser):
@@ -94,7 +95,7 @@ def _format_of(path: str, forced: Optional[str]) -> str:
     ext = path.lower().rsplit(".", 1)[-1] if "." in os.path.basename(path) else ""
     if ext not in EXPORT_FORMATS:
         raise brachiate.InvalidArgument(f"{path}: cannot tell the format from the extension; "
-                                        f"use .glb, .gltf, .bvh, .csv or .json, or --format")
+                                        f"use .glb, .gltf, .bvh, .csv, .json, .usda, .usdc or .usdz, or --format")
     return ext
 
 
@@ -212,6 +213,16 @@ def _write(anim: brachiate.Animation, scene: brachiate.Scene, outs: Sequence[str
             brachiate.export_gltf(anim, out, scene, handholds=not getattr(args, "no_handholds", False),
                                   path_only=getattr(args, "path_only", False),
                                   skinned=not getattr(args, "rigid", False))
+        elif fmt in USD_FORMATS:
+            if forced and not out.lower().endswith("." + fmt):
+                raise brachiate.InvalidArgument(f"{out}: a {fmt} file must end in .{fmt} (usd-core picks "
+                                                f"text, binary or package by the extension)")
+            written = brachiate.export_usd(anim, out, scene, separate_animation=getattr(args, "anim_layer", False),
+                                           handholds=not getattr(args, "no_handholds", False),
+                                           path_only=getattr(args, "path_only", False))
+            for layer in written[1:]:
+                print(f"wrote      {layer} (the animation layer {out} references, "
+                      f"{os.path.getsize(layer) / 1024:.0f} KiB)")
         elif fmt == "bvh":
             brachiate.export_bvh(anim, out)
         elif fmt == "csv":
@@ -234,6 +245,8 @@ def _cmd_animate(args: argparse.Namespace) -> int:
     outs = args.out or []
     for out in outs:
         _format_of(out, getattr(args, "format", None))  # a bad name is refused before the solve
+    if any(_format_of(out, getattr(args, "format", None)) in USD_FORMATS for out in outs):
+        brachiate.usd.require_usd()  # no usd-core: say how to get it before the solve
     for out in outs:
         _check_writable(out)  # so no --out is written when a later one cannot be
     scene, anim, code = _animation(args)
@@ -693,26 +706,29 @@ def build_parser() -> argparse.ArgumentParser:
                        "  brachiate animate planned.json --solver blend --weights 0,0.5,1 --weight 1 --out blend.glb")
     a.add_argument("scene")
     a.add_argument("--out", action="append", default=[], metavar="FILE",
-                   help="export here (.glb, .gltf, .bvh, .csv, .json); repeat for more")
+                   help="export here (.glb, .gltf, .bvh, .csv, .json, .usda, .usdc, .usdz); repeat for more")
     a.set_defaults(func=_cmd_animate)
 
-    e = sub.add_parser("export", help="animate and write glb, gltf, bvh, csv or json", parents=[anim_opts],
+    e = sub.add_parser("export", help="animate and write glb, gltf, bvh, csv, json or USD", parents=[anim_opts],
                        formatter_class=raw,
                        description=_wrap("Animates the scene's path like animate and writes each --out; the format "
                        "comes from the extension or --format. glTF and BVH are Y up (BVH in centimetres); "
-                       "CSV and JSON are the core's frame (Z up, metres)."),
+                       "CSV, JSON and USD are the core's frame (Z up, metres; USD needs usd-core)."),
                        epilog="examples:\n"
                        "  brachiate export planned.json --out swing.glb\n"
                        "  brachiate export planned.json --fps 24 --solver physics --out swing.bvh --out swing.csv\n"
                        "  brachiate export planned.json --rigid --path-only --out viewer.glb\n"
-                       "  brachiate export planned.json --out take1.anim --format json")
+                       "  brachiate export planned.json --out take1.anim --format json\n"
+                       "  brachiate export planned.json --anim-layer --out shot.usda   # + shot.anim.usda")
     e.add_argument("scene")
     e.add_argument("--out", action="append", required=True, metavar="FILE", help="file to write; repeat for more")
     e.add_argument("--format", choices=EXPORT_FORMATS, help="format of every --out (default: by extension)")
     e.add_argument("--rigid", action="store_true",
                    help="glTF: rigid part meshes under the joints instead of a skin (viewers without skinning)")
-    e.add_argument("--path-only", action="store_true", help="glTF: only the handholds the animation visits")
-    e.add_argument("--no-handholds", action="store_true", help="glTF: no handhold spheres")
+    e.add_argument("--path-only", action="store_true", help="glTF, USD: only the handholds the animation visits")
+    e.add_argument("--no-handholds", action="store_true", help="glTF, USD: no handholds")
+    e.add_argument("--anim-layer", action="store_true",
+                   help="USD: the SkelAnimation in its own layer (shot.anim.usdc beside shot.usdc), referenced by the shot")
     e.set_defaults(func=_cmd_animate)
 
     r = sub.add_parser("render", help="render a still (.png), a PNG sequence (a folder) or a video (.mp4)",
