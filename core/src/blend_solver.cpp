@@ -1,5 +1,7 @@
 #include <brachiate/blend_solver.hpp>
 
+#include "vector_math.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -20,6 +22,14 @@ Key key_of(const RigPose& p, Hand lead) {
 // The physics motion at any time from its poses sampled every millisecond.
 Key physics_at(const SwingResult& r, double t, Hand lead) {
   if (r.poses.empty() || t >= r.duration) return key_of(r.end_pose, lead);
+  if (t >= r.times.back()) {
+    // Between the last sampled pose and the swing's end: towards the end pose (held at the last
+    // pose instead, the blend jumped onto the end pose at the grasp, up to 4 m/s in a frame).
+    const double span = r.duration - r.times.back();
+    const double u = span > 1e-12 ? std::clamp((t - r.times.back()) / span, 0.0, 1.0) : 1.0;
+    const Key a = key_of(r.poses.back(), lead), b = key_of(r.end_pose, lead);
+    return {glm::mix(a.body, b.body, u), glm::slerp(a.orientation, b.orientation, u), glm::mix(a.free_hand, b.free_hand, u)};
+  }
   const double step = r.times.size() > 1 ? r.times[1] - r.times[0] : r.duration;
   const double f = std::clamp(t / step, 0.0, static_cast<double>(r.poses.size() - 1));
   const auto i = static_cast<std::size_t>(f);
@@ -63,6 +73,7 @@ SwingResult BlendSolver::solve(const SwingInput& in) const {
   const Hand lead = in.swing.leading, locked = other(lead);
   const Vec3 A = scene.handhold(in.swing.from).position;
   const Vec3 B = scene.handhold(in.swing.to).position;
+  const Vec3 down = detail::safe_normalize(scene.world.gravity, Vec3{0, 0, -1});
   const double Tk = key.duration, Tp = phys.duration;
   SwingResult out;
   out.duration = (1 - w) * Tk + w * Tp;
@@ -87,13 +98,17 @@ SwingResult BlendSolver::solve(const SwingInput& in) const {
     const double reach = (1 - w) * glm::length(k.body - A) + w * glm::length(p.body - A);
     Vec3 body = glm::mix(k.body, p.body, w);
     body = A + reach * glm::normalize(body - A);
-    // Over the last fifth the body eases onto a point from which the hand reaches the target.
+    // Over the last fifth the body eases onto a point one reach from the target, where the next
+    // swing (of either solver) starts: nearer, it started by jumping out to a reach from its hold
+    // (velocity jumps of up to 4 m/s at the grasp). Alternating projections onto the two spheres.
     const double ramp = std::clamp((u - 0.8) / 0.2, 0.0, 1.0);
     if (ramp > 0) {
+      const double L = in.rig->params.arm_length;
+      const bool meet = reach + L >= glm::length(B - A) && std::abs(reach - L) <= glm::length(B - A);
       Vec3 fixed = body;
       for (int it = 0; it < 50; ++it) {
-        if (glm::length(fixed - B) > in.rig->params.arm_length) fixed = B + in.rig->params.arm_length * glm::normalize(fixed - B);
-        fixed = A + reach * glm::normalize(fixed - A);
+        if (meet || glm::length(fixed - B) > L) fixed = B + L * detail::safe_normalize(fixed - B, down);
+        fixed = A + reach * detail::safe_normalize(fixed - A, down);
       }
       body = A + reach * glm::normalize(glm::mix(body, fixed, ramp * ramp * (3 - 2 * ramp)) - A);
     }
