@@ -292,6 +292,41 @@ class EditorTest : public QObject {
     QVERIFY(!QFileInfo::exists(tmp.path() + "/editor.fbx"));
   }
 
+  void export_writes_a_usd_stage_through_the_embedded_python() {
+    QTemporaryDir tmp;
+    MainWindow w;
+    QVERIFY(w.open_file(kDefault));
+    QVERIFY(w.action("export_usd"));
+    const QString usda = tmp.path() + "/editor.usda";
+    QVERIFY(w.export_file(usda));  // what File > Export USD does with the chosen file
+    QFile f(usda);
+    QVERIFY(f.open(QIODevice::ReadOnly));
+    const QByteArray text = f.readAll();
+    QVERIFY(text.contains("upAxis = \"Z\""));
+    QVERIFY(text.contains("def SkelRoot \"Gibbon\""));
+    const int last = static_cast<int>(w.document()->animation().frames.size()) - 1;
+    QVERIFY(text.contains(QByteArray("endTimeCode = ") + QByteArray::number(last)));
+    QVERIFY(text.contains("int[] primvars:handholdId"));
+    // The check of the stage itself (validators, joints, skinning) is tests/python/test_usd_export.py.
+    bool ok = false;
+    w.console()->run("import sys\n_pxr = sys.modules.get('pxr')\nsys.modules['pxr'] = None", &ok);  // no usd-core
+    QVERIFY(ok);
+    std::string error;
+    try {
+      w.export_to(tmp.path() + "/without.usdc");
+    } catch (const std::exception& e) {
+      error = e.what();
+    }
+    w.console()->run("sys.modules['pxr'] = _pxr", &ok);
+    QCOMPARE(QString::fromStdString(error), QString("USD export needs the usd-core package: pip install brachiate[usd] "
+                                                    "(or pip install usd-core)"));
+    QVERIFY(!QFileInfo::exists(tmp.path() + "/without.usdc"));
+    // From the console too: the export takes the GIL on the GUI thread while the console's code waits.
+    w.console()->run(QString("doc.export(r'%1')").arg(tmp.path() + "/scripted.usdz"), &ok);
+    QVERIFY(ok);
+    QVERIFY(QFileInfo(tmp.path() + "/scripted.usdz").size() > 100000);
+  }
+
   void mp4_export_renders_in_the_background_and_can_be_cancelled() {
     QTemporaryDir tmp;
     MainWindow w;

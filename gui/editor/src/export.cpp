@@ -1,4 +1,5 @@
-// File > Export: glTF, BVH, CSV, JSON and PNG at once; an MP4 on a worker thread.
+// File > Export: glTF, BVH, CSV, JSON, USD (through the embedded Python) and PNG at once; an MP4 on a
+// worker thread.
 #include <QCoreApplication>
 #include <QFileInfo>
 #include <QTimer>
@@ -6,6 +7,7 @@
 #include <brachiate/view.hpp>
 
 #include "main_window.hpp"
+#include "python_console.hpp"
 
 namespace brachiate::editor {
 
@@ -27,9 +29,12 @@ void MainWindow::export_to(const QString& file) {
   else if (ext == "bvh") export_bvh(doc_.animation(), f);
   else if (ext == "csv") export_csv(doc_.animation(), f);
   else if (ext == "json") export_json(doc_.animation(), f);
+  else if (ext == "usdc" || ext == "usda" || ext == "usdz" || ext == "usd")
+    export_usd_in_python(doc_.animation(), doc_.scene(), f);
   else if (ext == "png") view::render_still(doc_.scene(), &doc_.animation(), time_, {1280, 720}).save_png(f);
   else if (ext == "mp4") return start_video(file);  // reports when it is written
-  else throw Error("export: " + f + " has no known extension; use .glb, .gltf, .bvh, .csv, .json, .png or .mp4");
+  else throw Error("export: " + f + " has no known extension; use .glb, .gltf, .bvh, .csv, .json, .usdc, .usda, "
+                   ".usdz, .png or .mp4");
   message("Exported " + file);
 }
 

@@ -101,7 +101,8 @@ void MainWindow::build_menus() {
   });
   file->addSeparator();
   const std::pair<const char*, const char*> exports[] = {
-      {"export_gltf", "glTF (*.glb *.gltf)"}, {"export_bvh", "BVH (*.bvh)"}, {"export_mp4", "MP4 video (*.mp4)"},
+      {"export_gltf", "glTF (*.glb *.gltf)"}, {"export_bvh", "BVH (*.bvh)"},
+      {"export_usd", "USD (*.usdc *.usda *.usdz)"}, {"export_mp4", "MP4 video (*.mp4)"},
       {"export_png", "PNG image (*.png)"}};
   for (const auto& [name, filter] : exports) {
     const QString n = name, flt = filter;

@@ -202,7 +202,7 @@ PYBIND11_EMBEDDED_MODULE(brachiate_editor, m) {
           if (!error.isEmpty()) throw Error(error.toStdString());
         }
       }, "path"_a, "wait"_a = true, "size"_a = std::pair<int, int>{1280, 720},
-      "by extension (.glb .gltf .bvh .csv .json .png .mp4); an .mp4 renders in the background: "
+      "by extension (.glb .gltf .bvh .csv .json .usdc .usda .usdz .png .mp4); an .mp4 renders in the background: "
       "wait=False returns at once, size is the video's width and height")
       .def_property_readonly("exporting_video", [](Doc&) {
         return on_gui([] { return brachiate::editor::g_window->exporting_video(); }, false);
@@ -211,6 +211,17 @@ PYBIND11_EMBEDDED_MODULE(brachiate_editor, m) {
 }
 
 namespace brachiate::editor {
+
+void export_usd_in_python(const Animation& animation, const Scene& scene, const std::string& file) {
+  if (!Py_IsInitialized()) throw Error("export: USD export runs in the editor's Python, which has not started");
+  // Code running in the console lets the GIL go between bytecodes and while it waits for the GUI.
+  py::gil_scoped_acquire gil;
+  try {
+    py::module_::import("brachiate").attr("export_usd")(animation, file, scene);
+  } catch (py::error_already_set& e) {
+    throw Error(py::str(e.value()).cast<std::string>());
+  }
+}
 
 PythonConsole::PythonConsole(MainWindow* window, QWidget* parent) : QWidget(parent), window_(window) {
   g_window = window;

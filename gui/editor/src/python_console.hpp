@@ -17,9 +17,18 @@ class QLineEdit;
 class QLabel;
 class QPushButton;
 
+namespace brachiate {
+struct Animation;
+struct Scene;
+}  // namespace brachiate
+
 namespace brachiate::editor {
 
 class MainWindow;
+
+// USD export: brachiate.export_usd (Python, usd-core) in the embedded interpreter, from the GUI
+// thread. Throws brachiate::Error with Python's one-line message (no usd-core: the pip command).
+void export_usd_in_python(const Animation& animation, const Scene& scene, const std::string& file);
 
 class PythonConsole : public QWidget {
   Q_OBJECT
