@@ -162,7 +162,11 @@ def mutate_json(rng: random.Random, doc: Any) -> Any:
         parent[rng.choice(["colour", "x" * 300, "", "format", "\u00e9", "plan", "editor"])] = interesting_value(rng)
     elif op < 0.76 and isinstance(parent, list) and parent:
         n = rng.choice([2, 10, 200, 2000])
-        parent.extend(json.loads(json.dumps(parent[rng.randrange(len(parent))], default=str)) for _ in range(n))
+        item = json.dumps(parent[rng.randrange(len(parent))], default=str)
+        # Grown no further than a case is cut to: three nested extends of 2000 once built
+        # gigabytes in the worker before the cut (its time counted as a hang, its memory 7.5 GiB).
+        n = max(1, min(n, MAX_CASE_BYTES // (len(item) + 1)))
+        parent.extend(json.loads(item) for _ in range(n))
     elif op < 0.84 and isinstance(parent[key], (int, float)) and not isinstance(parent[key], bool):
         parent[key] = parent[key] * rng.choice([-1, 0, 1e-300, 1e-9, 1e3, 1e16, 1e300]) + rng.choice([0, 1e-12, 1])
     elif op < 0.92:
