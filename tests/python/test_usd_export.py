@@ -43,6 +43,14 @@ def joint_world_positions(skel, time):
     return np.array([m.ExtractTranslation() for m in skel.ComputeJointWorldTransforms(UsdGeom.XformCache(time))])
 
 
+def rotation_matrices(q):
+    """Column-vector rotation matrices of quaternions (n x 4, x y z w)."""
+    x, y, z, w = q.T
+    return np.stack([np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)], -1),
+                     np.stack([2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)], -1),
+                     np.stack([2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)], -1)], 1)
+
+
 @pytest.mark.parametrize("ext", ["usda", "usdc", "usdz"])
 def test_usd_validators_report_no_errors(shot, tmp_path, ext):
     scene, anim = shot
@@ -88,6 +96,15 @@ def test_skeleton_joint_world_positions_equal_the_animation_at_every_time_code(s
     skel, _ = skel_queries(stage)
     errors = [np.abs(joint_world_positions(skel, f) - anim.positions[f]).max() for f in range(anim.frame_count)]
     assert len(errors) == anim.frame_count and max(errors) < TOL, max(errors)
+    # Joint rotations too: each skinning transform (bind inverse, then the joint's world transform)
+    # first undoes the half turn H of the bind pose, then turns as the core's joint rotation R does.
+    half_turn = np.diag([-1.0, -1.0, 1.0])
+    worst = 0.0
+    for f in range(0, anim.frame_count, 7):
+        m = np.array(skel.ComputeSkinningTransforms(f))  # row vectors: v' = v @ m[:3, :3]
+        expected = rotation_matrices(anim.frame(f).rotations) @ half_turn.T
+        worst = max(worst, np.abs(np.transpose(m[:, :3, :3], (0, 2, 1)) - expected).max())
+    assert worst < 1e-5, worst
     # The bind pose is the rig's T-pose turned half round Z (facing -Y), as in the glTF export.
     rest = np.array([m.ExtractTranslation() for m in skel.GetSkeleton().GetBindTransformsAttr().Get()])
     assert np.abs(rest - anim.rig.rest_positions * [-1, -1, 1]).max() < 1e-12
