@@ -77,10 +77,6 @@ void settle_at_goal(Animation& anim, const Scene& scene, const SwingState& state
   // The dropped hand: hanging a little forward of the shoulder, the elbow slightly bent.
   const double arm = rig.params.upper_arm_length + rig.params.forearm_length;
   const Vec3 rest_hand = rig.rest_position[index(shoulder_joint(trailing))] + arm * Vec3{0.1 * (trailing == Hand::Left ? -1 : 1), 0.25, -0.85};
-  auto ease = [](double u) {
-    u = std::clamp(u, 0.0, 1.0);
-    return u * u * (3.0 - 2.0 * u);
-  };
   const double end = anim.end_time + duration;
   // Semi-implicit Euler on the sphere about the hold (a rod of the body's reach) on a fixed 1 ms
   // grid, frames read between grid points: the same motion at every frame rate.
@@ -107,15 +103,14 @@ void settle_at_goal(Animation& anim, const Scene& scene, const SwingState& state
     const double frac = std::clamp((tau - grid) / dt, 0.0, 1.0);
     const Vec3 xb = A + L * detail::safe_normalize(glm::mix(x, x_next, frac) - A, r0);
     const Vec3 to_hold = detail::safe_normalize(A - xb, up0);
-    const double e = ease(tau / 0.6);
+    const double e = detail::smoothstep(tau / 0.6);
     const Quat o = glm::normalize(glm::slerp(o0, glm::normalize(detail::rotation_between(up0, to_hold) * o0), e));
     std::array<Vec3, 2> targets;
     targets[static_cast<std::size_t>(lead)] = A;
-    targets[ti] = glm::mix(h0, xb + o * rest_hand, ease(tau / 0.7));
+    targets[ti] = glm::mix(h0, xb + o * rest_hand, detail::smoothstep(tau / 0.7));
     RigPose p = pose_rig(rig, xb, o, targets, lead, 0.0);
     grip(p, lead, sw.to, A);
-    if (tau <= 0.0) grip(p, trailing, last.hold[ti], h0);
-    else p.contact[ti] = false, p.hold[ti] = -1;
+    grip(p, trailing, tau <= 0.0 ? last.hold[ti] : -1, h0);  // let go once the settle begins
     anim.frames.push_back(p);
   }
   anim.end_time = end;

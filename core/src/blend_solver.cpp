@@ -110,13 +110,13 @@ SwingResult BlendSolver::solve(const SwingInput& in) const {
         if (meet || glm::length(fixed - B) > L) fixed = B + L * detail::safe_normalize(fixed - B, down);
         fixed = A + reach * detail::safe_normalize(fixed - A, down);
       }
-      body = A + reach * glm::normalize(glm::mix(body, fixed, ramp * ramp * (3 - 2 * ramp)) - A);
+      body = A + reach * glm::normalize(glm::mix(body, fixed, detail::smoothstep(ramp)) - A);
     }
     const Quat o = arc_blend(k.orientation, p.orientation, w);
     std::array<Vec3, 2> targets;
     targets[static_cast<std::size_t>(locked)] = A;
     targets[static_cast<std::size_t>(lead)] = end ? B : glm::mix(k.free_hand, p.free_hand, w);
-    const double hw = end ? (handover ? 1.0 : 0.0) : handover_weight(t, out.duration, handover);
+    const double hw = handover_weight(end ? out.duration : t, out.duration, handover);
     RigPose pose = pose_rig(*in.rig, body, o, targets, locked, hw);
     pose.contact = {false, false};
     pose.hold = {-1, -1};

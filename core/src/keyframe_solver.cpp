@@ -245,7 +245,7 @@ RigPose make_pose(const Plan& p, const Frame& f, const SwingInput& in, double t)
   targets[static_cast<std::size_t>(p.lead)] = f.free_hand;
   // Beyond the span both arms can hold at once (about 1.2 m) the thorax hands the body over to the
   // grasping hand over the swing's last moment; the old hold's hand lets go and is left short.
-  const double w = t >= p.duration ? (p.handover ? 1.0 : 0.0) : handover_weight(t, p.duration, p.handover);
+  const double w = handover_weight(t, p.duration, p.handover);
   RigPose pose = pose_rig(*p.rig, f.body, f.orientation, targets, p.locked, w);
   const auto F = static_cast<std::size_t>(p.lead);
   grip(pose, p.locked, in.swing.from, p.a);

@@ -21,6 +21,7 @@ constexpr double kReachSlack = 0.03;
 
 using detail::any_perpendicular;
 using detail::safe_normalize;
+using detail::smoothstep;
 constexpr auto wrap = detail::wrap_angle;
 
 // Smallest-magnitude lambda with |d + lambda g| = len, or 0 if none (g nearly tangent).
@@ -401,8 +402,7 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
   // hand arrives; a grasp waits until the lean is complete.
   auto lean_goal = [&](const Vec3& xh) {
     auto near = [&](const Vec3& hold) {
-      double x = std::clamp(1.0 - (glm::length(xh - hold) - ps.capture_radius) / (0.7 * L), 0.0, 1.0);
-      return x * x * (3 - 2 * x);
+      return smoothstep(1.0 - (glm::length(xh - hold) - ps.capture_radius) / (0.7 * L));
     };
     return std::max(near(B), free_in.on_hold() ? near(free_in.position) : 0.0);
   };
@@ -517,10 +517,6 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
     };
     if (chest(alt) > chest(dpsi)) dpsi = alt;
   }
-  auto smooth = [](double x) {
-    x = std::clamp(x, 0.0, 1.0);
-    return x * x * (3 - 2 * x);
-  };
   // The torso: its axis towards the locked hold, leaning towards the free hand as that nears a
   // hold (the one it leaves, the one it takes), both continuous in the simulated positions. Its
   // shoulder line turns a half circle with the swing's progress; that turn follows its target
@@ -539,7 +535,7 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
     for (std::size_t i = 0; i < samples.size(); ++i) {
       if (i > 0) {
         const double h = samples[i].t - samples[i - 1].t;
-        const double goal = psi0 + dpsi * smooth((swing_angle(samples[i].xb) - a0) / span);
+        const double goal = psi0 + dpsi * smoothstep((swing_angle(samples[i].xb) - a0) / span);
         rate = std::clamp(rate + h * (wn * wn * (goal - psi) - 2.0 * wn * rate), -rate_max, rate_max);
         psi += h * rate;
       }
@@ -550,7 +546,7 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
   // The first 0.15 s ease the axis from the incoming torso's (whichever solver or blend made it).
   auto orientation = [&](double time, const Vec3& xb, const Vec3& xh, double lean, double psi) {
     Vec3 u_axis = torso_axis(xb, xh, lean);
-    const double ease = smooth(time / 0.15);
+    const double ease = smoothstep(time / 0.15);
     if (ease < 1.0) u_axis = glm::normalize(glm::slerp(Quat(1, 0, 0, 0), detail::rotation_between(up_start, u_axis), ease) * up_start);
     const Vec3 r = ref(u_axis);
     return body_orientation(u_axis, std::cos(psi) * r + std::sin(psi) * glm::cross(u_axis, r));
@@ -567,7 +563,7 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
     std::array<Vec3, 2> targets;
     targets[Lk] = A;
     targets[F] = xh;
-    const double w = end ? (handover ? 1.0 : 0.0) : handover_weight(sm.t, t, handover);
+    const double w = handover_weight(end ? t : sm.t, t, handover);
     RigPose p = pose_rig(rig, sm.xb, o, targets, locked, w);
     grip(p, locked, in.swing.from, A);
     if (free_on_hold) grip(p, in.swing.leading, free_hold, end ? B : free_in.position);

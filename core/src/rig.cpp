@@ -346,10 +346,11 @@ bool holds_both(const Rig& rig, const Vec3& body, const Quat& orientation, const
 }
 
 double handover_weight(double t, double duration, bool needed) {
-  if (!needed || !(duration > 0.0)) return 0.0;
+  if (!needed) return 0.0;
+  if (t >= duration) return 1.0;
+  if (!(duration > 0.0)) return 0.0;
   const double window = std::min(kHandoverTime, 0.5 * duration);
-  const double u = std::clamp((t - (duration - window)) / window, 0.0, 1.0);
-  return u * u * (3.0 - 2.0 * u);
+  return detail::smoothstep((t - (duration - window)) / window);
 }
 
 void grip(RigPose& pose, Hand h, HandholdId hold, const Vec3& at) {

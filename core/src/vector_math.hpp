@@ -14,6 +14,12 @@ inline Vec3 any_perpendicular(const Vec3& v) {
   return glm::normalize(glm::cross(v, a));
 }
 
+// Smoothstep of u clamped to [0, 1]: 0 to 1 with zero slope at both ends.
+inline double smoothstep(double u) {
+  u = std::clamp(u, 0.0, 1.0);
+  return u * u * (3.0 - 2.0 * u);
+}
+
 inline Vec3 safe_normalize(const Vec3& v, const Vec3& fallback) {
   const double n = glm::length(v);
   return n > 1e-12 ? v / n : fallback;

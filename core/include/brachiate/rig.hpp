@@ -119,7 +119,8 @@ bool holds_both(const Rig& rig, const Vec3& body, const Quat& orientation, const
                 Hand pinned);
 
 // The handover at time t of a swing of `duration`: 0 when not needed, else 0 until the last
-// kHandoverTime (at most half the swing), then easing (zero speed at both ends) to 1 at the end.
+// kHandoverTime (at most half the swing), then easing (zero speed at both ends) to 1 at the end
+// and after it.
 double handover_weight(double t, double duration, bool needed);
 
 // Marks hand h in the pose as on `hold` (at `at`) when it lies within kHoldTolerance of it, and
