@@ -172,6 +172,14 @@ def render() -> str:
     out += ["## `brachiate.view`", "", view_doc or "", ""]
     for n in ("render", "save_png", "load_png", "compare", "render_mp4", "render_pngs"):
         out += function_section(f"view.{n}", getattr(brachiate.view, n))
+    from brachiate import batch, batch_spec
+
+    out += ["## `brachiate.batch`", "", inspect.getdoc(batch) or "", ""]
+    for n in ("run", "read_manifest", "load", "run_one", "require_batch"):
+        out += function_section(f"batch.{n}", getattr(batch, n))
+    for n in ("BatchResult", "Failure"):
+        out += [f"### `batch.{n}`", "", inspect.getdoc(getattr(batch, n)) or "", ""]
+    out += ["### `batch.SpecError`", "", inspect.getdoc(batch_spec.SpecError) or "", ""]
     text = "\n".join(out).rstrip() + "\n"
     return re.sub(r"\n{3,}", "\n\n", text)
 

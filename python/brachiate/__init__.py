@@ -138,6 +138,7 @@ def animate(
 
 from . import view  # noqa: E402  (adds Scene._repr_png_ for Jupyter)
 from .usd import MissingDependency, export_usd  # noqa: E402  (pxr is imported only when exporting)
+from . import batch  # noqa: E402  (dask and pyarrow are imported only when a batch runs)
 
 
 def export(animation: Animation, file: str, scene: Optional[Scene] = None) -> None:

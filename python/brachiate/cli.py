@@ -1,4 +1,4 @@
-"""The ``brachiate`` command line: sample, plan, animate, export, render, info, validate.
+"""The ``brachiate`` command line: sample, plan, animate, export, render, info, validate, batch.
 
 Exit codes: 0 done; 1 a bad input file, value or output (one line on stderr); 2 a command-line
 usage error, or a goal out of reach; 3 a swing missed its hold (the files are still written).
@@ -657,6 +657,54 @@ exit codes: 0 done, 1 bad input or output, 2 usage error or goal out of reach,
 def _wrap(text: str) -> str:
     return textwrap.fill(text, 88)
 
+# --- batch (issue 17): brachiate batch SPEC ---------------------------------------------------
+BATCH_EPILOG = """examples:
+  brachiate batch shots.toml                          # a local Dask cluster on this machine's cores
+  brachiate batch shots.toml --workers 2
+  brachiate batch shots.toml --scheduler tcp://farm-head:8786   # an existing cluster
+  brachiate batch shots.toml --dry-run                # check the spec, count the runs left
+  brachiate batch shots.toml --serial                 # one process, no Dask
+
+A rerun of the same spec does only the runs its manifest (OUTPUT/manifest/) does not hold.
+exit codes: 0 every run done, 1 a bad spec or runs not finished (rerun to retry them),
+3 some runs failed for a reason of their scene (listed, and in the manifest)"""
+
+
+def _cmd_batch(args: argparse.Namespace) -> int:
+    import logging
+
+    from . import batch, batch_manifest
+
+    spec = batch.load(args.spec)
+    if args.dry_run:
+        finished = batch_manifest.finished_ids(spec.folder) if os.path.isdir(spec.folder) else {}
+        left = sum(1 for r in spec.runs if r.id not in finished)
+        print(f"spec       {args.spec}: {len(spec.runs)} runs, {len(spec.runs) - left} finished, {left} to do"
+              + (f" ({spec.duplicates} listed twice, run once)" if spec.duplicates else ""))
+        print(f"output     {spec.folder}")
+        return 0
+    logging.getLogger("distributed").setLevel(logging.ERROR)  # a lost worker is in the summary, not the log
+    result = batch.run(spec, args.scheduler, workers=args.workers, serial=args.serial)
+    print(result.summary())
+    if result.errors:
+        return EXIT_ERROR
+    return 0 if result.ok else EXIT_MISSED
+
+
+def _add_batch_parser(sub: Any, raw: Any) -> None:
+    b = sub.add_parser("batch", help="run a spec of many courses on Dask (resumable, with a Parquet manifest)",
+                       formatter_class=raw, epilog=BATCH_EPILOG,
+                       description=_wrap("Runs every scene x solver x frame rate of a TOML or JSON spec on a Dask "
+                       "cluster (a local one by default), writes each run's files atomically into the spec's "
+                       "output folder and records it in a Parquet manifest; needs pip install brachiate[batch]."))
+    b.add_argument("spec", metavar="SPEC", help="a .toml or .json batch spec")
+    b.add_argument("--scheduler", metavar="tcp://HOST:PORT", help="an existing Dask scheduler (default: a local cluster)")
+    b.add_argument("--workers", type=int, metavar="N", help="local cluster size (default: the spec's, else the cores)")
+    b.add_argument("--serial", action="store_true", help="run in this process, one run after another, without Dask")
+    b.add_argument("--dry-run", action="store_true", help="check the spec and count the runs to do; run nothing")
+    b.set_defaults(func=_cmd_batch)
+# --- end of batch -----------------------------------------------------------------------------
+
 
 def build_parser() -> argparse.ArgumentParser:
     raw = argparse.RawDescriptionHelpFormatter
@@ -761,6 +809,7 @@ def build_parser() -> argparse.ArgumentParser:
                        epilog="example:\n  brachiate validate forest.json && echo ok")
     v.add_argument("scene")
     v.set_defaults(func=_cmd_validate)
+    _add_batch_parser(sub, raw)
     return p
 
 

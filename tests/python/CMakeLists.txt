@@ -24,3 +24,8 @@ endif()
 if(TEST python.test_install)
   set_tests_properties(python.test_install PROPERTIES TIMEOUT 900 LABELS "python;install")
 endif()
+# The batch tests start Dask workers, two at a time (a local cluster; a scheduler and two workers):
+# like the fuzzer, they take both cores, so ctest -j2 runs nothing beside them.
+if(TEST python.test_batch)
+  set_tests_properties(python.test_batch PROPERTIES TIMEOUT 300 LABELS "python;batch" PROCESSORS 2)
+endif()

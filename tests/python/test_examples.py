@@ -12,7 +12,7 @@ import pytest
 
 import brachiate
 
-EXAMPLES = ("plan_forest", "blend_path", "physics_sweep", "batch_export")
+EXAMPLES = ("plan_forest", "blend_path", "physics_sweep", "batch_export", "batch_courses")  # batch_courses: test_batch.py
 
 
 def run_example(source_dir, name, out, *args):

@@ -1,0 +1,139 @@
+"""Courses per second: a plain serial loop beside brachiate.batch, serial and on a local Dask cluster
+of 1 and 2 workers, in the same run.
+
+Every contender does the same work for each of COURSES sampled courses (seeds 1..N): sample the
+scene, plan, animate it with KeyframeSolver at 60 fps and export a .glb. The loop is what a user
+writes without the batch module (no manifest, no hashes, no resuming); the batch runs add the
+manifest, the content hashes and the quality report. A cluster's start-up is timed on its own and
+the rates are given with and without it. Ratios are against the serial loop. The batch runs'
+outputs are compared byte for byte.
+
+    PYTHONPATH=build/release/python .venv/bin/python bench/batch_bench.py [--courses 300]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import logging
+import os
+import shutil
+import sys
+import tempfile
+import time
+from pathlib import Path
+from statistics import median
+
+import brachiate
+import brachiate.batch
+
+HERE = Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE))
+from machine import machine_info  # noqa: E402
+
+BOX = {"box_min": [0, 0, 3], "box_max": [10.8, 2.7, 4.8], "cell_size": 0.9, "empty_probability": 0.05}
+
+
+def spec(folder: Path, courses: int) -> dict:
+    return {"output": str(folder), "solvers": ["keyframe"], "fps": 60, "formats": ["glb"],
+            "scenes": [{"name": "course", "sample": BOX, "seeds": {"first": 1, "count": courses}}]}
+
+
+def plain_loop(folder: Path, courses: int) -> int:
+    """What a script does without brachiate.batch: one course after another."""
+    folder.mkdir(parents=True)
+    done = 0
+    for seed in range(1, courses + 1):
+        scene = brachiate.sample_scene(box_min=tuple(BOX["box_min"]), box_max=tuple(BOX["box_max"]),
+                                       cell_size=BOX["cell_size"], empty_probability=BOX["empty_probability"],
+                                       seed=seed)
+        result = brachiate.plan_result(scene)
+        if result.path is None:
+            continue
+        anim = brachiate.animate(scene, result.path, brachiate.KeyframeSolver(), fps=60)
+        brachiate.export_gltf(anim, folder / f"course-{seed}.glb", scene)
+        done += 1
+    return done
+
+
+def outputs(folder: Path) -> dict:
+    return {p.name: p.read_bytes() for p in folder.iterdir() if p.is_file() and not p.name.startswith(".")}
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--courses", type=int, default=300)
+    ap.add_argument("--repeats", type=int, default=3)
+    args = ap.parse_args()
+    from distributed import Client, LocalCluster
+
+    logging.getLogger("distributed").setLevel(logging.ERROR)
+    n = args.courses
+    load = os.getloadavg()
+    times: dict = {}  # what -> {"run_s": [...], "startup_s": [...]}
+    tmp = Path(tempfile.mkdtemp(prefix="brachiate-batch-bench-"))
+
+    def record(what: str, run_s: float, startup_s: float = 0.0) -> None:
+        t = times.setdefault(what, {"run_s": [], "startup_s": []})
+        t["run_s"].append(run_s)
+        t["startup_s"].append(startup_s)
+
+    identical = True
+    try:
+        plain_loop(tmp / "warm-up", 10)  # first calls (imports, allocations) out of the timing
+        for rep in range(args.repeats):  # interleaved, so a busy spell on the shared machine hits all four
+            t0 = time.perf_counter()
+            animated = plain_loop(tmp / f"loop{rep}", n)
+            record("serial loop (no batch module)", time.perf_counter() - t0)
+            t0 = time.perf_counter()
+            brachiate.batch.run(spec(tmp / f"serial{rep}", n), serial=True, progress=False)
+            record("brachiate.batch, serial", time.perf_counter() - t0)
+            for workers in (1, 2):
+                t0 = time.perf_counter()
+                cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                                       dashboard_address=None, silence_logs=logging.ERROR)
+                client = Client(cluster)
+                client.wait_for_workers(workers)
+                client.run(lambda: __import__("brachiate.batch"))  # what the first task would import
+                startup = time.perf_counter() - t0
+                t0 = time.perf_counter()
+                brachiate.batch.run(spec(tmp / f"cluster{workers}-{rep}", n), client, progress=False)
+                record(f"brachiate.batch, local cluster of {workers}", time.perf_counter() - t0, startup)
+                client.close()
+                cluster.close()
+                identical = identical and outputs(tmp / f"cluster{workers}-{rep}") == outputs(tmp / f"serial{rep}")
+            for d in tmp.iterdir():
+                if d.name.endswith(str(rep)):
+                    shutil.rmtree(d)
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+
+    rows = [{"what": what, "run_s": median(t["run_s"]), "startup_s": median(t["startup_s"]),
+             "run_s_all": t["run_s"], "startup_s_all": t["startup_s"]} for what, t in times.items()]
+    loop_s = rows[0]["run_s"]
+    base = n / loop_s
+    print(f"batch: {n} sampled courses (box {BOX['box_max'][0]:g} x {BOX['box_max'][1]:g} m, cell "
+          f"{BOX['cell_size']:g} m; {animated} with a path), keyframe at 60 fps, one .glb each; "
+          f"{os.cpu_count()} cores")
+    print(f"  medians of {args.repeats}, interleaved; load average before: {load[0]:.2f}")
+    print(f"  {'what':38s} {'courses/s':>10s} {'ratio':>7s} {'with start-up':>14s} {'ratio':>7s} {'start-up s':>11s}")
+    for row in rows:
+        row["courses_per_s"] = n / row["run_s"]
+        row["courses_per_s_with_startup"] = n / (row["run_s"] + row["startup_s"])
+        row["ratio_to_loop"] = row["courses_per_s"] / base
+        row["ratio_to_loop_with_startup"] = row["courses_per_s_with_startup"] / base
+        print(f"  {row['what']:38s} {row['courses_per_s']:10.1f} {row['ratio_to_loop']:6.2f}x "
+              f"{row['courses_per_s_with_startup']:14.1f} {row['ratio_to_loop_with_startup']:6.2f}x "
+              f"{row['startup_s']:11.2f}")
+    print(f"  batch outputs serial / 1 worker / 2 workers identical byte for byte: {identical}")
+    out = {"benchmark": "batch", "machine": machine_info(), "courses": n, "courses_with_path": animated,
+           "box": BOX, "solver": "keyframe", "fps": 60, "formats": ["glb"], "repeats": args.repeats, "load_average_before": list(load), "rows": rows,
+           "outputs_identical": identical}
+    folder = HERE / "results"
+    folder.mkdir(exist_ok=True)
+    (folder / "batch.json").write_text(json.dumps(out, indent=1))
+    return 0 if identical else 1
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
