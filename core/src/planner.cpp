@@ -5,7 +5,9 @@
 #include <cstdio>
 #include <limits>
 #include <algorithm>
+#include <type_traits>
 
+#include "huge_pages.hpp"
 #include "search_heap.hpp"
 
 namespace brachiate {
@@ -36,17 +38,21 @@ std::string NoPath::message() const {
 
 namespace {
 
+using Distances = std::vector<double, detail::HugePageAllocator<double>>;
+using Parents = std::vector<std::uint32_t, detail::HugePageAllocator<std::uint32_t>>;
+
 // Dijkstra or A* from slot s to slot t. h_scale x distance to the goal is the heuristic (0 for
 // Dijkstra); it never overestimates (see ReachGraph::min_cost_per_metre()), so the first time
 // the goal is settled its distance is exact.
+// Dijkstra's keys never decrease, so it takes the radix heap; A*'s may, by a rounding error.
 template <bool Custom, bool Heuristic>
-void search(const ReachGraph& graph, std::uint32_t s, std::uint32_t t, double h_scale, std::vector<double>& dist,
-            std::vector<std::uint32_t>& parent, std::vector<std::uint32_t>& settled) {
+void search(const ReachGraph& graph, std::uint32_t s, std::uint32_t t, double h_scale, Distances& dist,
+            Parents& parent, std::size_t& settled) {
   constexpr double inf = std::numeric_limits<double>::infinity();
   const Vec3* pos = graph.positions().data();
   const Vec3 goal_pos = pos[t];
   auto h = [&](std::uint32_t v) { return Heuristic ? h_scale * glm::length(pos[v] - goal_pos) : 0.0; };
-  detail::SearchHeap open;
+  std::conditional_t<Heuristic, detail::SearchHeap, detail::RadixHeap> open;
   dist[s] = 0.0;
   open.push(h(s), s);
   while (!open.empty()) {
@@ -56,7 +62,7 @@ void search(const ReachGraph& graph, std::uint32_t s, std::uint32_t t, double h_
     // pops no earlier than its latest, lowest one, so it carries the slot's current distance.
     if (std::signbit(du)) continue;
     dist[u] = -du;
-    settled.push_back(u);
+    ++settled;
     if (u == t) break;
     const Vec3 pu = pos[u];
     const auto nbs = graph.neighbours(u);
@@ -93,9 +99,9 @@ PlanResult plan(const ReachGraph& graph, HandholdId start, HandholdId goal, cons
   constexpr double inf = std::numeric_limits<double>::infinity();
   constexpr std::uint32_t none = std::numeric_limits<std::uint32_t>::max();
   const std::size_t n = graph.slot_count();
-  std::vector<double> dist(n, inf);  // negated once settled (-0.0 for the start)
-  std::vector<std::uint32_t> parent(n, none);
-  std::vector<std::uint32_t> settled;
+  Distances dist(n, inf);  // negated once settled (-0.0 for the start)
+  Parents parent(n, none);
+  std::size_t settled = 0;  // the settled slots are those with a negative distance
   const bool custom = !graph.cost_model().is_distance();
   const double h_scale = options.algorithm == Algorithm::AStar ? graph.min_cost_per_metre() : 0.0;
   if (h_scale > 0.0) {
@@ -107,7 +113,7 @@ PlanResult plan(const ReachGraph& graph, HandholdId start, HandholdId goal, cons
   }
 
   PlanResult result;
-  result.expanded = settled.size();
+  result.expanded = settled;
   if (std::signbit(dist[gs])) {
     Path p;
     for (std::uint32_t v = gs; v != none; v = parent[v]) {
@@ -120,15 +126,16 @@ PlanResult plan(const ReachGraph& graph, HandholdId start, HandholdId goal, cons
     result.path = std::move(p);
     return result;
   }
-  // The search ran dry, so `settled` is the whole set reachable from the start.
+  // The search ran dry, so the settled slots are the whole set reachable from the start.
   NoPath np;
   np.start = start;
   np.goal = goal;
   np.max_gap = graph.max_gap();
-  np.reachable_count = settled.size();
+  np.reachable_count = settled;
   const Vec3 goal_pos = graph.positions()[gs];
   double best = inf;
-  for (std::uint32_t v : settled) {
+  for (std::uint32_t v = 0; v < n; ++v) {
+    if (!std::signbit(dist[v])) continue;
     const double d = glm::length(graph.positions()[v] - goal_pos);
     if (d < best) {
       best = d;

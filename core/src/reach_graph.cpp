@@ -11,6 +11,8 @@
 #include <thread>
 #include <unordered_map>
 
+#include "huge_pages.hpp"
+
 namespace brachiate {
 
 namespace {
@@ -139,7 +141,7 @@ struct ReachGraph::Impl {
   IdIndex index;
 
   // Slots.
-  std::vector<Vec3> pos;
+  std::vector<Vec3, detail::HugePageAllocator<Vec3>> pos;  // read in random order by the searches
   std::vector<std::uint32_t> pub_of_slot;  // kNone for a removed handhold's slot
   std::vector<const std::uint32_t*> nb;
   std::vector<std::uint32_t> deg;
@@ -158,7 +160,7 @@ struct ReachGraph::Impl {
   std::int64_t ex = 0, ey = 0, ez = 0;
   std::vector<std::uint32_t> cell_start;  // dense: ex*ey*ez + 1 entries
   std::unordered_map<Cell, Range, CellHash> runs;  // sparse
-  std::vector<char> displaced;                     // slot no longer where its run says
+  std::vector<bool> displaced;                     // slot no longer where its run says
   std::unordered_map<Cell, std::vector<std::uint32_t>, CellHash> edited_cells;
   std::size_t built_slots = 0, removed_slots = 0;
 

@@ -91,7 +91,7 @@ void dijkstra_all(const ReachGraph& graph, std::uint32_t source, std::vector<dou
   d.assign(n, kInf);
   if (parent) parent->assign(n, kNone);
   std::vector<char> closed(n, 0);
-  detail::SearchHeap open;
+  detail::RadixHeap open;  // Dijkstra's keys never decrease
   d[source] = 0;
   open.push(0.0, source);
   const Vec3* pos = graph.positions().data();

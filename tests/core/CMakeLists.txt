@@ -9,11 +9,14 @@ add_executable(brachiate_core_tests
   test_planner.cpp
   test_keyframe_solver.cpp
   test_replanner.cpp
+  test_search_heap.cpp
   test_physics_solver.cpp
   test_rig.cpp
   test_body_mesh.cpp
   test_motion_quality.cpp
 )
+# test_search_heap.cpp tests the planners' internal queues through their headers.
+target_include_directories(brachiate_core_tests PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
 target_link_libraries(brachiate_core_tests PRIVATE brachiate::core nlohmann_json::nlohmann_json Catch2::Catch2 brachiate_warnings)
 include(Catch)
 catch_discover_tests(brachiate_core_tests PROPERTIES LABELS "core;unit" TIMEOUT 300
