@@ -65,8 +65,6 @@ def main() -> int:
     ap.add_argument("--courses", type=int, default=300)
     ap.add_argument("--repeats", type=int, default=3)
     args = ap.parse_args()
-    from distributed import Client, LocalCluster
-
     logging.getLogger("distributed").setLevel(logging.ERROR)
     n = args.courses
     load = os.getloadavg()
@@ -90,9 +88,7 @@ def main() -> int:
             record("brachiate.batch, serial", time.perf_counter() - t0)
             for workers in (1, 2):
                 t0 = time.perf_counter()
-                cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                                       dashboard_address=None, silence_logs=logging.ERROR)
-                client = Client(cluster)
+                client = brachiate.batch.local_client(workers)  # what `brachiate batch --workers N` starts
                 client.wait_for_workers(workers)
                 client.run(lambda: __import__("brachiate.batch"))  # what the first task would import
                 startup = time.perf_counter() - t0
@@ -100,7 +96,6 @@ def main() -> int:
                 brachiate.batch.run(spec(tmp / f"cluster{workers}-{rep}", n), client, progress=False)
                 record(f"brachiate.batch, local cluster of {workers}", time.perf_counter() - t0, startup)
                 client.close()
-                cluster.close()
                 identical = identical and outputs(tmp / f"cluster{workers}-{rep}") == outputs(tmp / f"serial{rep}")
             for d in tmp.iterdir():
                 if d.name.endswith(str(rep)):

@@ -175,7 +175,7 @@ def render() -> str:
     from brachiate import batch, batch_spec
 
     out += ["## `brachiate.batch`", "", inspect.getdoc(batch) or "", ""]
-    for n in ("run", "read_manifest", "load", "run_one", "require_batch"):
+    for n in ("run", "read_manifest", "load", "local_client", "run_one", "require_batch"):
         out += function_section(f"batch.{n}", getattr(batch, n))
     for n in ("BatchResult", "Failure"):
         out += [f"### `batch.{n}`", "", inspect.getdoc(getattr(batch, n)) or "", ""]

@@ -345,20 +345,29 @@ def _cores() -> int:
         return os.cpu_count() or 1
 
 
-def _distributed(todo: Sequence[Run], rec: _Recorder, client: Any, workers: Optional[int]) -> int:
-    from distributed import Client, LocalCluster, as_completed
+def local_client(workers: Optional[int] = None) -> Any:
+    """A ``dask.distributed.Client`` of a new local cluster: ``workers`` processes (default: the
+    cores) of one thread each, no dashboard, quiet logs; what ``run`` starts when given no client.
+    Closing the client stops the cluster. For several runs on one cluster: ``run(spec, client)``."""
+    import dask
+    from distributed import Client
 
-    cluster = None
+    require_batch()
+    if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int) or workers < 1):
+        raise brachiate.InvalidArgument(f"batch: workers must be a whole number of processes, 1 or more, not {workers!r}")
+    # Dask's workers set MALLOC_TRIM_THRESHOLD_ to hand freed memory back at once, which turns
+    # every exporter buffer into an mmap and page faults: 10-20% slower here, and no data is held.
+    with dask.config.set({"distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_": None}):
+        return Client(n_workers=workers or _cores(), threads_per_worker=1, processes=True, dashboard_address=None,
+                      silence_logs=logging.ERROR)
+
+
+def _distributed(todo: Sequence[Run], rec: _Recorder, client: Any, workers: Optional[int]) -> int:
+    from distributed import Client, as_completed
+
     own = None
     if client is None:
-        import dask
-
-        # Dask's workers set MALLOC_TRIM_THRESHOLD_ to hand freed memory back at once, which turns
-        # every exporter buffer into an mmap and page faults: 10-20% slower here, and no data is held.
-        with dask.config.set({"distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_": None}):
-            cluster = LocalCluster(n_workers=workers or _cores(), threads_per_worker=1, processes=True,
-                                   dashboard_address=None, silence_logs=logging.ERROR)
-        own = client = Client(cluster)
+        own = client = local_client(workers)
     elif isinstance(client, str):
         own = client = Client(client, timeout="30s")
     try:
@@ -382,24 +391,22 @@ def _distributed(todo: Sequence[Run], rec: _Recorder, client: Any, workers: Opti
     finally:
         if own is not None:
             own.close()
-        if cluster is not None:
-            cluster.close()
 
 
 def run(spec: Union[str, os.PathLike, Dict[str, Any], Spec], client: Any = None, *, workers: Optional[int] = None,
         serial: bool = False, progress: Optional[bool] = None, stream: Optional[TextIO] = None) -> BatchResult:
     """Runs every run of ``spec`` that the manifest does not hold yet; returns a BatchResult.
 
-    ``spec`` is a .toml or .json file, a dict of the same fields, or a loaded spec
-    (``brachiate.batch_spec.load``); it is checked in full before any work (SpecError names the
-    field). ``client`` is a ``dask.distributed.Client``, a scheduler address (``"tcp://host:8786"``)
+    ``spec`` is a .toml or .json file, a dict of the same fields (its relative paths start from
+    the current folder, a file's from the file's folder), or a spec from ``load``; it is checked
+    in full before any work (SpecError names the field). ``client`` is a ``dask.distributed.Client``, a scheduler address (``"tcp://host:8786"``)
     or None for a local cluster of ``workers`` processes (default: the spec's ``workers``, else this
     machine's cores); ``serial=True`` runs in this process without Dask. On a cluster the workers
     write into the spec's output folder, which they must see at the same path. ``progress`` draws a
     bar on ``stream`` (default stderr) when None and it is a terminal, always when True."""
     loaded = spec if isinstance(spec, Spec) else load(spec)
     if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int) or workers < 1):
-        raise brachiate.InvalidArgument(f"batch.run: workers must be a whole number of processes, 1 or more, not {workers!r}")
+        raise brachiate.InvalidArgument(f"batch: workers must be a whole number of processes, 1 or more, not {workers!r}")
     require_batch(serial)
     folder = loaded.folder
     t0 = time.perf_counter()
@@ -436,5 +443,5 @@ def read_manifest(folder: Union[str, os.PathLike], columns: Optional[List[str]] 
     return manifest.read(os.fspath(folder), columns)
 
 
-__all__ = ["BatchResult", "Failure", "Run", "Spec", "SpecError", "load", "read_manifest", "require_batch", "run",
+__all__ = ["BatchResult", "Failure", "Run", "Spec", "SpecError", "load", "local_client", "read_manifest", "require_batch", "run",
            "run_chunk", "run_one"]

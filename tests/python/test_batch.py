@@ -303,11 +303,15 @@ def test_a_worker_killed_mid_run_loses_nothing_and_leaves_no_half_written_file(t
                             "--scheduler", address], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:
         deadline = time.monotonic() + DEADLINE_S
-        while len(outputs(tmp_path / "out") if (tmp_path / "out").exists() else {}) < 6:
+        def written():
+            folder = tmp_path / "out"
+            return [n for n in os.listdir(folder) if n[0] != "." and n != "manifest"] if folder.exists() else []
+
+        while len(written()) < 6:
             assert run.poll() is None and time.monotonic() < deadline, run.communicate()
             time.sleep(0.01)
         os.kill(workers[0].pid, signal.SIGKILL)
-        killed_at = len(outputs(tmp_path / "out"))
+        killed_at = len(written())
         assert run.poll() is None and killed_at < len(expected)  # killed mid-run
         out, err = run.communicate(timeout=DEADLINE_S)
     finally:
@@ -354,3 +358,50 @@ def test_the_example_runs_sampled_courses_per_preset_and_plots_them(source_dir, 
     assert len(batch.read_manifest(tmp_path / "batch_courses")) == 24
     again = subprocess.run(args, capture_output=True, text=True, timeout=DEADLINE_S)  # only plots
     assert "0 done, 0 failed, 0 not finished, 24 finished before" in again.stdout
+
+
+# --- the schema in docs/ and the README's spec ----------------------------------------------------
+
+@pytest.fixture
+def schema(source_dir):
+    import jsonschema
+
+    doc = json.loads((source_dir / "docs" / "batch.schema.json").read_text())
+    jsonschema.Draft202012Validator.check_schema(doc)
+    return jsonschema.Draft202012Validator(doc)
+
+
+def readme_spec(source_dir):
+    import re
+    import tomllib
+
+    readme = (source_dir / "README.md").read_text()
+    section = readme.split("## Batch runs", 1)[1].split("\n## ", 1)[0]
+    return tomllib.loads(re.search(r"```toml\n(.*?)```", section, flags=re.S).group(1))
+
+
+def test_the_schema_describes_what_the_loader_takes_and_refuses(schema, source_dir):
+    for good in (tiny_spec("out"), readme_spec(source_dir), {"output": "o", "scenes": {"files": "a.json"}}):
+        errors = list(schema.iter_errors(good))
+        assert not errors, errors[0].message
+    # what only the loader can check: the files on disk, one axis against another
+    beyond = ("matches no file", "must be above box_min")
+    for change, message in BAD_SPECS:
+        spec = tiny_spec("out")
+        spec.update(change)
+        refused = bool(list(schema.iter_errors(spec)))
+        assert refused != any(b in message for b in beyond), message
+
+
+def test_the_readme_spec_runs_as_it_says(source_dir, tmp_path):
+    (tmp_path / "scenes").mkdir()
+    (tmp_path / "scenes" / "shot1.json").write_bytes((source_dir / "examples" / "scenes" / "default.json").read_bytes())
+    (tmp_path / "shots.toml").write_text(
+        (source_dir / "README.md").read_text().split("```toml\n", 1)[1].split("```", 1)[0])
+    spec = batch.load(tmp_path / "shots.toml")
+    # (1 file + 2 sampler grid points x 500 seeds) x (keyframe + blend x 2 presets) x 2 frame rates
+    assert len(spec.runs) == 1001 * 3 * 2 and spec.folder == str(tmp_path / "out" / "shots")
+    assert spec.runs[0].stem.startswith("shot1-keyframe-24fps-") and spec.runs[0].outputs()[1].endswith(".bvh")
+    r = cli(tmp_path / "shots.toml", "--dry-run")
+    assert r.returncode == 0 and "6006 runs, 0 finished, 6006 to do" in r.stdout
+    assert not (tmp_path / "out").exists()
