@@ -1,6 +1,7 @@
 // Editor responsiveness: dragging one handhold of a sampled forest with a 30-odd-swing path, at
 // about 840 and at about 10,000 handholds in the same run (the larger forest is the same strip,
-// twelve times as wide, so the path is as long and the difference is the scene's size).
+// twelve times as wide, with the same start and goal, so the path is as long and the difference
+// is the scene's size).
 // The drag is driven with real mouse events on the viewport (press on the handhold, moves,
 // release), so it measures what an artist gets: each move re-plans, re-animates and redraws,
 // with the viewport in its interactive mode. The target is one 60 Hz frame (16.7 ms). The peer
@@ -19,6 +20,8 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
+#include <limits>
 #include <vector>
 
 #include "document.hpp"
@@ -189,13 +192,31 @@ Result run(const RegenerateResult& r) {
   return out;
 }
 
+constexpr double kStripWidth = 6.0;
+
+// A strip of forest 40 m long and `width` wide. A wider one keeps the narrow strip's start and
+// goal (its goal is the handhold nearest the narrow strip's far corner), so that both paths cross
+// the same 40 x 6 m and are about as long: the two drags then differ in the scene's size alone,
+// not in how many swings follow the dragged handhold (each of which a drag step animates again).
 RegenerateResult forest(double width) {
   SamplingParams p;
   p.box = {{0, 0, 3}, {40, width, 6}};
   p.cell_size = 0.9;
   p.empty_probability = 0.1;
   p.seed = 5;
-  return sample_until_path(p, {}, 20);
+  RegenerateResult r = sample_until_path(p, {}, 20);
+  if (width > kStripWidth) {
+    const Vec3 corner{40, kStripWidth, 6};
+    double best = std::numeric_limits<double>::infinity();
+    for (const Handhold& h : r.scene.handholds)
+      if (glm::length(h.position - corner) < best) best = glm::length(h.position - corner), r.scene.goal = h.id;
+    r.result = plan(r.scene);
+  }
+  if (!r.ok()) {
+    std::fprintf(stderr, "editor_drag_bench: no path in the %g m wide forest\n", width);
+    std::exit(1);
+  }
+  return r;
 }
 
 void print(const Result& a) {
@@ -234,7 +255,7 @@ int main(int argc, char** argv) {
   QSurfaceFormat::setDefaultFormat(QVTKOpenGLStereoWidget::defaultFormat());
   qputenv("BRACHIATE_NO_DIALOGS", "1");
   QApplication app(argc, argv);
-  const Result small = run(forest(6.0));
+  const Result small = run(forest(kStripWidth));
   const Result large = run(forest(76.0));
   print(small);
   print(large);

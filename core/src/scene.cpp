@@ -78,6 +78,11 @@ void validate(const Scene& scene, const std::string& where) {
   seen.reserve(scene.handholds.size());
   for (std::size_t i = 0; i < scene.handholds.size(); ++i) {
     const Handhold& h = scene.handholds[i];
+    // A handhold that passes every check below builds no message (animate() validates the scene
+    // on every edit of a drag: at 10,000 handholds, formatting field names was most of the work).
+    bool fine = h.id >= 0 && std::isfinite(h.radius) && h.radius > 0.0 && h.radius <= 1.0 && !(h.branch && *h.branch < 0);
+    for (int k = 0; k < 3; ++k) fine = fine && std::isfinite(h.position[k]) && std::abs(h.position[k]) <= kMaxCoordinate;
+    if (fine && seen.emplace(h.id, i).second) continue;
     const std::string f = "handholds[" + std::to_string(i) + "]";
     if (h.id < 0) fail(where, f + ".id is " + std::to_string(h.id) + "; ids must be 0 or more");
     auto [it, inserted] = seen.emplace(h.id, i);
