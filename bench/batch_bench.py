@@ -17,6 +17,7 @@ import argparse
 import json
 import logging
 import os
+import resource
 import shutil
 import sys
 import tempfile
@@ -56,6 +57,12 @@ def plain_loop(folder: Path, courses: int) -> int:
     return done
 
 
+def cpu() -> float:
+    """CPU seconds of this process so far (user + system)."""
+    r = resource.getrusage(resource.RUSAGE_SELF)
+    return r.ru_utime + r.ru_stime
+
+
 def outputs(folder: Path) -> dict:
     return {p.name: p.read_bytes() for p in folder.iterdir() if p.is_file() and not p.name.startswith(".")}
 
@@ -63,7 +70,7 @@ def outputs(folder: Path) -> dict:
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--courses", type=int, default=300)
-    ap.add_argument("--repeats", type=int, default=3)
+    ap.add_argument("--repeats", type=int, default=5)
     args = ap.parse_args()
     logging.getLogger("distributed").setLevel(logging.ERROR)
     n = args.courses
@@ -71,30 +78,33 @@ def main() -> int:
     times: dict = {}  # what -> {"run_s": [...], "startup_s": [...]}
     tmp = Path(tempfile.mkdtemp(prefix="brachiate-batch-bench-"))
 
-    def record(what: str, run_s: float, startup_s: float = 0.0) -> None:
-        t = times.setdefault(what, {"run_s": [], "startup_s": []})
+    def record(what: str, run_s: float, cpu_s: float, startup_s: float = 0.0) -> None:
+        t = times.setdefault(what, {"run_s": [], "cpu_s": [], "startup_s": []})
         t["run_s"].append(run_s)
+        t["cpu_s"].append(cpu_s)
         t["startup_s"].append(startup_s)
 
     identical = True
     try:
         plain_loop(tmp / "warm-up", 10)  # first calls (imports, allocations) out of the timing
         for rep in range(args.repeats):  # interleaved, so a busy spell on the shared machine hits all four
-            t0 = time.perf_counter()
+            t0, c0 = time.perf_counter(), cpu()
             animated = plain_loop(tmp / f"loop{rep}", n)
-            record("serial loop (no batch module)", time.perf_counter() - t0)
-            t0 = time.perf_counter()
+            record("serial loop (no batch module)", time.perf_counter() - t0, cpu() - c0)
+            t0, c0 = time.perf_counter(), cpu()
             brachiate.batch.run(spec(tmp / f"serial{rep}", n), serial=True, progress=False)
-            record("brachiate.batch, serial", time.perf_counter() - t0)
+            record("brachiate.batch, serial", time.perf_counter() - t0, cpu() - c0)
             for workers in (1, 2):
                 t0 = time.perf_counter()
                 client = brachiate.batch.local_client(workers)  # what `brachiate batch --workers N` starts
                 client.wait_for_workers(workers)
                 client.run(lambda: __import__("brachiate.batch"))  # what the first task would import
                 startup = time.perf_counter() - t0
-                t0 = time.perf_counter()
+                t0, c0, w0 = time.perf_counter(), cpu(), client.run(cpu)
                 brachiate.batch.run(spec(tmp / f"cluster{workers}-{rep}", n), client, progress=False)
-                record(f"brachiate.batch, local cluster of {workers}", time.perf_counter() - t0, startup)
+                # this process (the client and the scheduler) and every worker
+                used = cpu() - c0 + sum(v - w0[k] for k, v in client.run(cpu).items())
+                record(f"brachiate.batch, local cluster of {workers}", time.perf_counter() - t0, used, startup)
                 client.close()
                 identical = identical and outputs(tmp / f"cluster{workers}-{rep}") == outputs(tmp / f"serial{rep}")
             for d in tmp.iterdir():
@@ -103,26 +113,34 @@ def main() -> int:
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
 
-    rows = [{"what": what, "run_s": median(t["run_s"]), "startup_s": median(t["startup_s"]),
-             "run_s_all": t["run_s"], "startup_s_all": t["startup_s"]} for what, t in times.items()]
+    rows = [{"what": what, "run_s": median(t["run_s"]), "cpu_s": median(t["cpu_s"]), "startup_s": median(t["startup_s"]),
+             "run_s_all": t["run_s"], "cpu_s_all": t["cpu_s"], "startup_s_all": t["startup_s"]}
+            for what, t in times.items()]
     loop_s = rows[0]["run_s"]
     base = n / loop_s
     print(f"batch: {n} sampled courses (box {BOX['box_max'][0]:g} x {BOX['box_max'][1]:g} m, cell "
           f"{BOX['cell_size']:g} m; {animated} with a path), keyframe at 60 fps, one .glb each; "
           f"{os.cpu_count()} cores")
-    print(f"  medians of {args.repeats}, interleaved; load average before: {load[0]:.2f}")
-    print(f"  {'what':38s} {'courses/s':>10s} {'ratio':>7s} {'with start-up':>14s} {'ratio':>7s} {'start-up s':>11s}")
+    print(f"  medians (and the best) of {args.repeats}, interleaved; load average before {load[0]:.2f}, "
+          f"after {os.getloadavg()[0]:.2f}")
+    print(f"  {'what':38s} {'courses/s':>10s} {'ratio':>7s} {'best':>7s} {'ratio':>7s} {'with start-up':>14s} "
+          f"{'ratio':>7s} {'start-up s':>11s} {'CPU ms/course':>14s}")
+    best_base = n / min(rows[0]["run_s_all"])
     for row in rows:
         row["courses_per_s"] = n / row["run_s"]
+        row["courses_per_s_best"] = n / min(row["run_s_all"])
         row["courses_per_s_with_startup"] = n / (row["run_s"] + row["startup_s"])
         row["ratio_to_loop"] = row["courses_per_s"] / base
+        row["ratio_to_loop_best"] = row["courses_per_s_best"] / best_base
         row["ratio_to_loop_with_startup"] = row["courses_per_s_with_startup"] / base
         print(f"  {row['what']:38s} {row['courses_per_s']:10.1f} {row['ratio_to_loop']:6.2f}x "
+              f"{row['courses_per_s_best']:7.1f} {row['ratio_to_loop_best']:6.2f}x "
               f"{row['courses_per_s_with_startup']:14.1f} {row['ratio_to_loop_with_startup']:6.2f}x "
-              f"{row['startup_s']:11.2f}")
+              f"{row['startup_s']:11.2f} {1e3 * row['cpu_s'] / n:14.1f}")
     print(f"  batch outputs serial / 1 worker / 2 workers identical byte for byte: {identical}")
     out = {"benchmark": "batch", "machine": machine_info(), "courses": n, "courses_with_path": animated,
-           "box": BOX, "solver": "keyframe", "fps": 60, "formats": ["glb"], "repeats": args.repeats, "load_average_before": list(load), "rows": rows,
+           "box": BOX, "solver": "keyframe", "fps": 60, "formats": ["glb"], "repeats": args.repeats,
+           "load_average_before": list(load), "load_average_after": list(os.getloadavg()), "rows": rows,
            "outputs_identical": identical}
     folder = HERE / "results"
     folder.mkdir(exist_ok=True)

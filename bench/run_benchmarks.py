@@ -13,7 +13,7 @@
 3. Reach graph edge set (reach_graph_peers.cpp): the hash grid beside CGAL's Kd_tree.
 4. The physics solver beside MuJoCo (physics_vs_mujoco.py): per step, and a 100-swing course.
 Then key-based animation, rendering and the editor's drag (--parts picks among them).
-Also: animation and export, USD export beside glTF (usd_export_bench.py), rendering, the editor drag,
+Also: animation and export, USD export beside glTF (usd_export_bench.py), batch runs on Dask (batch_bench.py), rendering, the editor drag,
 drawing the skinned body (body_draw_bench.cpp: the skinned mesh beside the old parts drawing, per frame), and the motion sweep (motion_sweep.cpp:
 random courses through both solvers and blends, held to the motion-quality report).
 Then the issue's targets, each met or not. Exits non-zero when two sides disagree on a result
@@ -46,7 +46,7 @@ TARGET_PHYSICS_RATIO = 10.0  # PhysicsSolver steps per second / MuJoCo rollout's
 TARGET_REPLAN_1E5_S = 0.005  # moving one handhold and re-planning on 1e5 under 5 ms
 
 # What a run measures (--parts): the planner's three tables, then the rest.
-PARTS = ("end_to_end", "replan", "cgal", "animation", "usd", "physics", "render", "editor", "body")
+PARTS = ("end_to_end", "replan", "cgal", "animation", "usd", "physics", "render", "editor", "body", "batch")
 
 SIDES = {
     "ours": "brachiate",
@@ -490,6 +490,14 @@ def main() -> None:
             report(line)
         if usd.returncode != 0:
             report.failures.append("usd_export_bench.py failed: " + (usd.stderr.strip().splitlines() or ["?"])[-1])
+        report()
+    if "batch" in parts:
+        # Courses per second: a serial loop beside brachiate.batch serial and on 1 and 2 Dask workers (batch.json).
+        bat = subprocess.run([sys.executable, str(HERE / "batch_bench.py")], env=env, capture_output=True, text=True)
+        for line in bat.stdout.splitlines():
+            report(line)
+        if bat.returncode != 0:
+            report.failures.append("batch_bench.py failed: " + (bat.stderr.strip().splitlines() or ["?"])[-1])
         report()
     # Rendering (needs X: a virtual server unless there is a display).
     xrun = [] if os.environ.get("DISPLAY") else ["xvfb-run", "-a", "-s", "-screen 0 1280x1024x24"]
