@@ -333,6 +333,13 @@ def test_a_worker_killed_mid_run_loses_nothing_and_leaves_no_half_written_file(t
     assert again.returncode == 0 and "0 done, 0 failed, 0 not finished, 40 finished before" in again.stdout
     assert {n: (tmp_path / "out" / n).stat().st_mtime_ns for n in expected} == stamps
 
+    # A Client of one's own works as the address does: the cluster has one worker left.
+    from distributed import Client
+
+    with Client(address, timeout="30s") as client:
+        mine = batch.run(tiny_spec(tmp_path / "client", count=2, solvers=["keyframe"]), client)
+    assert (mine.done, mine.workers, mine.failed, mine.errors) == (2, 1, [], [])
+
     # The same spec run serially writes the same bytes as the cluster that lost a worker.
     serial = batch.run({**spec_dict, "output": str(tmp_path / "serial")}, serial=True)
     assert serial.done == 40
