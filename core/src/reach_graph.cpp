@@ -180,6 +180,27 @@ struct ReachGraph::Impl {
     return dx * dx + dy * dy + dz * dz <= gap2;
   }
 
+  static std::size_t thread_count(std::size_t n) {
+    return n < 50000 ? 1 : std::clamp<std::size_t>(std::thread::hardware_concurrency(), 1, 8);
+  }
+  // f(part, begin, end) over `threads` contiguous parts of [0, n), the first on this thread.
+  // f must not throw.
+  template <class F>
+  static void parallel_for(std::size_t threads, std::size_t n, const F& f) {
+    std::vector<std::thread> pool;
+    for (std::size_t t = 1; t < threads; ++t)
+      pool.emplace_back([&f, t, threads, n] { f(t, n * t / threads, n * (t + 1) / threads); });
+    f(0, 0, n / std::max<std::size_t>(threads, 1));
+    for (auto& th : pool) th.join();
+  }
+
+  // What check_position() checks, without a message.
+  bool position_ok(const Vec3& p) const {
+    bool ok = true;
+    for (int k = 0; k < 3; ++k) ok = ok && std::isfinite(p[k]) && std::abs(p[k]) * inv_cell <= kMaxCells;
+    return ok;
+  }
+
   void check_position(const Handhold& h) const {
     for (int k = 0; k < 3; ++k) {
       if (!std::isfinite(h.position[k]))
@@ -219,20 +240,44 @@ struct ReachGraph::Impl {
   void build() {
     const std::size_t n = holds.size();
     if (n >= kNone) throw InvalidArgument("reach graph: more than 2^32 - 1 handholds");
-    for (const Handhold& h : holds) check_position(h);
+    const std::size_t threads = thread_count(n);
+
+    // Positions checked and cells found on all threads; a bad position is then named by the
+    // serial check (the first bad handhold, as without threads).
+    std::vector<Cell> cells(n);
+    std::vector<Cell> part_lo(threads), part_hi(threads);
+    std::vector<char> part_ok(threads, 1);
+    parallel_for(threads, n, [&](std::size_t t, std::size_t b, std::size_t e) {
+      bool ok = true;
+      Cell l{0, 0, 0}, h{0, 0, 0};
+      for (std::size_t i = b; i < e; ++i) {
+        if (!position_ok(holds[i].position)) {  // no cell: the cast would overflow
+          ok = false;
+          continue;
+        }
+        const Cell c = cell_of(holds[i].position);
+        if (i == b) l = h = c;
+        cells[i] = c;
+        l = {std::min(l.x, c.x), std::min(l.y, c.y), std::min(l.z, c.z)};
+        h = {std::max(h.x, c.x), std::max(h.y, c.y), std::max(h.z, c.z)};
+      }
+      part_lo[t] = l, part_hi[t] = h, part_ok[t] = ok;
+    });
+    if (std::find(part_ok.begin(), part_ok.end(), 0) != part_ok.end())
+      for (const Handhold& h : holds) check_position(h);  // throws
     index.reset(holds);
     for (std::size_t i = 0; i < n; ++i)
       if (!index.insert(holds[i].id, static_cast<std::uint32_t>(i)))
         throw InvalidArgument("reach graph: handhold id " + std::to_string(holds[i].id) + " appears twice");
-
-    std::vector<Cell> cells(n);
     Cell hi{0, 0, 0};
     lo = {0, 0, 0};
-    for (std::size_t i = 0; i < n; ++i) {
-      cells[i] = cell_of(holds[i].position);
-      if (i == 0) lo = hi = cells[0];
-      lo = {std::min(lo.x, cells[i].x), std::min(lo.y, cells[i].y), std::min(lo.z, cells[i].z)};
-      hi = {std::max(hi.x, cells[i].x), std::max(hi.y, cells[i].y), std::max(hi.z, cells[i].z)};
+    bool first_part = true;
+    for (std::size_t t = 0; t < threads; ++t) {
+      if (n * t / threads == n * (t + 1) / threads) continue;  // an empty part
+      const Cell &l = part_lo[t], &h = part_hi[t];
+      if (first_part) lo = l, hi = h, first_part = false;
+      lo = {std::min(lo.x, l.x), std::min(lo.y, l.y), std::min(lo.z, l.z)};
+      hi = {std::max(hi.x, h.x), std::max(hi.y, h.y), std::max(hi.z, h.z)};
     }
     const double volume = (static_cast<double>(hi.x - lo.x) + 1) * (static_cast<double>(hi.y - lo.y) + 1) *
                           (static_cast<double>(hi.z - lo.z) + 1);
@@ -272,10 +317,12 @@ struct ReachGraph::Impl {
     pos.resize(n);
     pub_of_slot = order;
     slot_of_pub.assign(n, kNone);
-    for (std::size_t s = 0; s < n; ++s) {
-      pos[s] = holds[order[s]].position;
-      slot_of_pub[order[s]] = static_cast<std::uint32_t>(s);
-    }
+    parallel_for(threads, n, [&](std::size_t, std::size_t b, std::size_t e) {  // a gather: cache misses
+      for (std::size_t s = b; s < e; ++s) {
+        pos[s] = holds[order[s]].position;
+        slot_of_pub[order[s]] = static_cast<std::uint32_t>(s);
+      }
+    });
     std::vector<Cell>().swap(cells);
     displaced.assign(n, 0);
     edited_cells.clear();
@@ -285,7 +332,6 @@ struct ReachGraph::Impl {
     ++layout;
 
     // Neighbour rows, threads taking contiguous slot ranges (whole cells).
-    const std::size_t threads = n < 50000 ? 1 : std::clamp<std::size_t>(std::thread::hardware_concurrency(), 1, 8);
     rows.clear();
     rows.resize(threads);
     nb.assign(n, nullptr);

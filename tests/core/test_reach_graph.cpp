@@ -165,3 +165,54 @@ TEST_CASE("edits past the overlay's limit compact the graph, which still equals 
     if (a.ok()) CHECK(a.path->length == Approx(b.path->length).epsilon(1e-12));
   }
 }
+
+namespace {
+// The pairs within `gap` by a sweep along x (points sorted by x): a reference for scenes too
+// large for the all-pairs loop.
+std::vector<std::pair<HandholdId, HandholdId>> sweep_pairs(std::vector<Handhold> hs, double gap) {
+  std::sort(hs.begin(), hs.end(), [](const Handhold& a, const Handhold& b) { return a.position.x < b.position.x; });
+  std::vector<std::pair<HandholdId, HandholdId>> out;
+  for (std::size_t i = 0; i < hs.size(); ++i)
+    for (std::size_t j = i + 1; j < hs.size() && hs[j].position.x - hs[i].position.x <= gap; ++j)
+      if (glm::length(hs[i].position - hs[j].position) <= gap)
+        out.emplace_back(std::min(hs[i].id, hs[j].id), std::max(hs[i].id, hs[j].id));
+  std::sort(out.begin(), out.end());
+  return out;
+}
+}  // namespace
+
+TEST_CASE("a graph large enough to be built on several threads has exactly the pairs within max_gap",
+          "[reach_graph]") {
+  // 80,000 handholds: past the size where the build splits its work between threads.
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> u(0, 1);
+  std::normal_distribution<double> gauss(0, 1);
+  for (int kind = 0; kind < 3; ++kind) {
+    std::vector<Handhold> hs(80000);
+    for (std::size_t i = 0; i < hs.size(); ++i) {
+      hs[i].id = static_cast<HandholdId>(hs.size() - i);  // ids in reverse order
+      if (kind == 0) hs[i].position = {400 * u(rng), 4 * u(rng), 2 * u(rng)};  // a filled box
+      else if (kind == 1)  // clusters 100 m apart: the grid too sparse for a dense cell array
+        hs[i].position = {100.0 * static_cast<double>(i % 20) + 2 * gauss(rng), 3 * gauss(rng), 1.5 * gauss(rng)};
+      else  // far from the origin, where a cell is a few ulps wide
+        hs[i].position = {1e12 + 400 * u(rng), -1e12 + 4 * u(rng), 2 * u(rng)};
+    }
+    const ReachGraph g(hs, 1.0);
+    const auto expected = sweep_pairs(hs, 1.0);
+    CHECK(g.edge_count() == expected.size());
+    REQUIRE(g.edges() == expected);
+  }
+}
+
+TEST_CASE("a bad position in a large graph is refused naming the first bad handhold", "[reach_graph]") {
+  std::vector<Handhold> hs(60000);
+  for (std::size_t i = 0; i < hs.size(); ++i)
+    hs[i] = Handhold{static_cast<HandholdId>(i), {0.5 * static_cast<double>(i % 300), 0.5 * static_cast<double>(i / 300), 0}};
+  std::vector<Handhold> bad = hs;
+  bad[59000].position.z = std::numeric_limits<double>::quiet_NaN();
+  bad[59500].position.x = 1e300;
+  CHECK_THROWS_WITH(ReachGraph(bad, 1.5), Catch::Contains("handhold 59000: position[2] is not a finite number"));
+  bad[40000].position.y = -1e300;  // now the first one, in the other half
+  CHECK_THROWS_WITH(ReachGraph(bad, 1.5), Catch::Contains("handhold 40000: position[1] is"));
+  CHECK_NOTHROW(ReachGraph(hs, 1.5));
+}
