@@ -46,7 +46,7 @@ TARGET_PHYSICS_RATIO = 10.0  # PhysicsSolver steps per second / MuJoCo rollout's
 TARGET_REPLAN_1E5_S = 0.005  # moving one handhold and re-planning on 1e5 under 5 ms
 
 # What a run measures (--parts): the planner's three tables, then the rest.
-PARTS = ("end_to_end", "replan", "cgal", "animation", "usd", "physics", "render", "editor", "body", "batch")
+PARTS = ("end_to_end", "replan", "cgal", "animation", "usd", "physics", "render", "editor", "body", "batch", "sweep")
 
 SIDES = {
     "ours": "brachiate",
@@ -530,7 +530,7 @@ def main() -> None:
     # The motion sweep: 10,000 random courses through both solvers, 1,000 through each blend weight
     # (a blend runs both solvers and costs several times either), every count and figure as JSON.
     sweep_bin = args.build / "bench" / "motion_sweep"
-    if sweep_bin.exists():
+    if "sweep" in parts and sweep_bin.exists():
         for courses, solvers, name in ((args.sweep_courses, "keyframe,physics", "motion_sweep.json"),
                                        (args.sweep_courses // 10, "0.25,0.5,0.75", "motion_sweep_blends.json")):
             sweep = subprocess.run([str(sweep_bin), "--courses", str(courses), "--solvers", solvers,
