@@ -677,6 +677,7 @@ def _cmd_batch(args: argparse.Namespace) -> int:
 
     spec = batch.load(args.spec)
     if args.dry_run:
+        batch.require_batch(serial=True)  # the manifest is Parquet
         finished = batch_manifest.finished_ids(spec.folder) if os.path.isdir(spec.folder) else {}
         left = sum(1 for r in spec.runs if r.id not in finished)
         print(f"spec       {args.spec}: {len(spec.runs)} runs, {len(spec.runs) - left} finished, {left} to do"

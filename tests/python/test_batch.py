@@ -412,3 +412,41 @@ def test_the_readme_spec_runs_as_it_says(source_dir, tmp_path):
     r = cli(tmp_path / "shots.toml", "--dry-run")
     assert r.returncode == 0 and "6006 runs, 0 finished, 6006 to do" in r.stdout
     assert not (tmp_path / "out").exists()
+
+
+def test_an_interrupted_batch_keeps_what_finished_and_the_rerun_does_the_rest(tmp_path):
+    (tmp_path / "spec.json").write_text(json.dumps(tiny_spec(tmp_path / "out", count=20, fps=30, settle=1.0,
+                                                             formats=["csv"])))
+    run = subprocess.Popen([sys.executable, "-m", "brachiate", "batch", str(tmp_path / "spec.json"), "--serial"],
+                           stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        deadline = time.monotonic() + DEADLINE_S
+        while len([n for n in os.listdir(tmp_path / "out") if n.endswith(".csv")] if (tmp_path / "out").exists()
+                  else []) < 5:
+            assert run.poll() is None and time.monotonic() < deadline, run.communicate()
+            time.sleep(0.01)
+        run.send_signal(signal.SIGINT)  # Ctrl+C
+        out, err = run.communicate(timeout=DEADLINE_S)
+    finally:
+        if run.poll() is None:
+            run.kill()
+            run.wait()
+    assert run.returncode == 130 and err.strip().endswith("brachiate: interrupted"), out + err
+    kept = len(batch.read_manifest(tmp_path / "out"))
+    assert 5 <= kept < 40  # the runs finished before Ctrl+C are in the manifest
+    again = cli(tmp_path / "spec.json", "--serial")
+    assert again.returncode == 0, again.stdout + again.stderr
+    assert f"40 runs: {40 - kept} done, 0 failed, 0 not finished, {kept} finished before" in again.stdout
+    rows = batch.read_manifest(tmp_path / "out").to_pylist()
+    assert len(rows) == len({r["run_id"] for r in rows}) == 40
+    assert hidden(tmp_path / "out") == []
+
+
+def test_usd_outputs_are_written_and_hashed_like_the_others(tmp_path):
+    pytest.importorskip("pxr")
+    r = batch.run(tiny_spec(tmp_path / "out", count=1, solvers=["keyframe"], formats=["usdc", "usda"]), serial=True)
+    assert r.done == 1
+    row = batch.read_manifest(tmp_path / "out").to_pylist()[0]
+    assert [n.rsplit(".", 1)[1] for n in row["files"]] == ["usdc", "usda"]
+    assert (tmp_path / "out" / row["files"][1]).read_text().startswith("#usda 1.0")
+    assert hidden(tmp_path / "out") == []  # no USD work folder left behind
