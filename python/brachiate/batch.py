@@ -357,8 +357,11 @@ def local_client(workers: Optional[int] = None) -> Any:
         raise brachiate.InvalidArgument(f"batch: workers must be a whole number of processes, 1 or more, not {workers!r}")
     # Dask's workers set MALLOC_TRIM_THRESHOLD_ to hand freed memory back at once, which turns
     # every exporter buffer into an mmap and page faults: 10-20% slower here, and no data is held.
+    # The scheduler serves HTTP (health, metrics) even without a dashboard, on 8787 unless told: on
+    # a port of its own, so a dashboard or another batch there is no warning on stderr.
     with dask.config.set({"distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_": None}):
-        return Client(n_workers=workers or _cores(), threads_per_worker=1, processes=True, dashboard_address=None,
+        return Client(n_workers=workers or _cores(), threads_per_worker=1, processes=True, host="127.0.0.1",
+                      dashboard_address=None, scheduler_kwargs={"dashboard": False, "dashboard_address": "127.0.0.1:0"},
                       silence_logs=logging.ERROR)
 
 

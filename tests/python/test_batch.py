@@ -159,7 +159,18 @@ def test_a_local_cluster_of_two_workers_writes_what_a_serial_run_writes_and_a_re
 
     spec_file = tmp_path / "cluster.json"
     spec_file.write_text(json.dumps(tiny_spec(tmp_path / "cluster")))
-    r = cli(spec_file, "--workers", "2")  # the CLI's stderr is a pipe: quiet, no bar and no Dask log
+    import socket
+
+    dashboard = socket.socket()  # Dask's dashboard port taken (a notebook's cluster): still no word of it
+    try:
+        dashboard.bind(("127.0.0.1", 8787))
+        dashboard.listen()
+    except OSError:
+        pass  # taken already
+    try:
+        r = cli(spec_file, "--workers", "2")  # the CLI's stderr is a pipe: quiet, no bar and no Dask log
+    finally:
+        dashboard.close()
     assert r.returncode == 0, r.stdout + r.stderr
     assert r.stderr == ""
     assert "12 runs: 12 done, 0 failed" in r.stdout and "on 2 workers" in r.stdout
