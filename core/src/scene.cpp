@@ -2,8 +2,11 @@
 #include <brachiate/scene.hpp>
 
 #include <cmath>
+#include <cstdint>
 #include <sstream>
 #include <unordered_map>
+#include <utility>
+#include <vector>
 
 namespace brachiate {
 
@@ -74,29 +77,46 @@ void validate(const Scene& scene, const std::string& where) {
   if (scene.handholds.size() < 2)
     fail(where, "handholds has " + std::to_string(scene.handholds.size()) +
                     " entries; a scene needs at least two (a start and a goal)");
-  std::unordered_map<HandholdId, std::size_t> seen;
-  seen.reserve(scene.handholds.size());
-  for (std::size_t i = 0; i < scene.handholds.size(); ++i) {
+  // Ids seen so far -> their index. Ids 0 .. n + 1023 (what sampling and from_arrays give) in a
+  // table, a hash map for the rest (a million hash-map inserts were most of from_arrays's time).
+  const std::size_t n = scene.handholds.size();
+  std::vector<std::size_t> table(n + 1024, SIZE_MAX);
+  std::unordered_map<HandholdId, std::size_t> map;
+  auto insert = [&](HandholdId id, std::size_t i) -> std::pair<std::size_t, bool> {  // (first index, new?)
+    if (id >= 0 && static_cast<std::uint64_t>(id) < table.size()) {
+      std::size_t& slot = table[static_cast<std::size_t>(id)];
+      if (slot != SIZE_MAX) return {slot, false};
+      slot = i;
+      return {i, true};
+    }
+    auto [it, inserted] = map.emplace(id, i);
+    return {it->second, inserted};
+  };
+  auto seen = [&](HandholdId id) {
+    if (id >= 0 && static_cast<std::uint64_t>(id) < table.size()) return table[static_cast<std::size_t>(id)] != SIZE_MAX;
+    return map.count(id) > 0;
+  };
+  for (std::size_t i = 0; i < n; ++i) {
     const Handhold& h = scene.handholds[i];
     // A handhold that passes every check below builds no message (animate() validates the scene
     // on every edit of a drag: at 10,000 handholds, formatting field names was most of the work).
     bool fine = h.id >= 0 && std::isfinite(h.radius) && h.radius > 0.0 && h.radius <= 1.0 && !(h.branch && *h.branch < 0);
     for (int k = 0; k < 3; ++k) fine = fine && std::isfinite(h.position[k]) && std::abs(h.position[k]) <= kMaxCoordinate;
-    if (fine && seen.emplace(h.id, i).second) continue;
+    if (fine && insert(h.id, i).second) continue;
     const std::string f = "handholds[" + std::to_string(i) + "]";
     if (h.id < 0) fail(where, f + ".id is " + std::to_string(h.id) + "; ids must be 0 or more");
-    auto [it, inserted] = seen.emplace(h.id, i);
+    const auto [first, inserted] = insert(h.id, i);
     if (!inserted)
       fail(where, f + ".id " + std::to_string(h.id) + " is already used by handholds[" +
-                      std::to_string(it->second) + "]; ids must be unique");
+                      std::to_string(first) + "]; ids must be unique");
     check_coordinates(where, f + ".position", h.position);
     check_range(where, f + ".radius", h.radius, 0.0, 1.0, "m");
     if (h.branch && *h.branch < 0)
       fail(where, f + ".branch is " + std::to_string(*h.branch) + "; it must be 0 or more");
   }
-  if (!seen.count(scene.start))
+  if (!seen(scene.start))
     fail(where, "start " + std::to_string(scene.start) + " is not the id of any handhold");
-  if (!seen.count(scene.goal))
+  if (!seen(scene.goal))
     fail(where, "goal " + std::to_string(scene.goal) + " is not the id of any handhold");
   if (scene.start == scene.goal)
     fail(where, "start and goal are both handhold " + std::to_string(scene.start) +
@@ -134,7 +154,7 @@ void validate(const Scene& scene, const std::string& where) {
     const auto& p = *scene.path;
     if (p.size() < 2) fail(where, "path has fewer than two handholds; a path needs a start and a goal");
     for (std::size_t i = 0; i < p.size(); ++i)
-      if (!seen.count(p[i]))
+      if (!seen(p[i]))
         fail(where, "path[" + std::to_string(i) + "] " + std::to_string(p[i]) +
                         " is not the id of any handhold");
     if (p.front() != scene.start) fail(where, "path[0] is not the start handhold");

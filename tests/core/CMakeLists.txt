@@ -10,6 +10,7 @@ add_executable(brachiate_core_tests
   test_keyframe_solver.cpp
   test_replanner.cpp
   test_search_heap.cpp
+  test_scene_validate.cpp
   test_physics_solver.cpp
   test_rig.cpp
   test_body_mesh.cpp
