@@ -10,7 +10,6 @@ failed has none, so the next run of the spec does it again.
 
 from __future__ import annotations
 
-import fcntl
 import os
 import re
 import shutil
@@ -129,6 +128,8 @@ class Lock:
         self.fd: Optional[int] = None
 
     def __enter__(self) -> "Lock":
+        import fcntl
+
         os.makedirs(self.folder, exist_ok=True)
         self.fd = os.open(os.path.join(self.folder, LOCK), os.O_RDWR | os.O_CREAT, 0o644)
         try:
@@ -142,6 +143,8 @@ class Lock:
 
     def __exit__(self, *exc: Any) -> None:
         if self.fd is not None:
+            import fcntl
+
             fcntl.flock(self.fd, fcntl.LOCK_UN)
             os.close(self.fd)
             self.fd = None

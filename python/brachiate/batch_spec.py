@@ -18,7 +18,6 @@ import json
 import math
 import os
 import re
-import tomllib
 from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple, Union
 
 import brachiate
@@ -182,6 +181,10 @@ def read_spec(spec: Union[str, os.PathLike, Mapping[str, Any]]) -> Tuple[Dict[st
         except brachiate.SceneError as e:
             raise SpecError(str(e)) from None
     elif path.lower().endswith(".toml"):
+        try:
+            import tomllib  # Python 3.11 on; `import brachiate` works without it
+        except ImportError:
+            raise SpecError(f"{path}: reading TOML needs Python 3.11 or later; write the spec as JSON") from None
         try:
             doc = tomllib.loads(data.decode("utf-8"))
         except UnicodeDecodeError as e:
