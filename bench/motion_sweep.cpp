@@ -3,6 +3,8 @@
 // per second and every failure count, and writes them as JSON.
 //   motion_sweep [--courses N] [--seed S] [--out FILE] [--solvers keyframe,physics,0.25,0.5,0.75]
 //   motion_sweep --save-course SEED FILE   (one course's scene, to open in the editor or Python)
+//   motion_sweep --list TEXT ...            (also prints every swing whose broken limit contains
+//                                            TEXT, with its seed, gap and climb: what to look at)
 #include <brachiate/scene_io.hpp>
 #include <brachiate/brachiate.hpp>
 
@@ -48,6 +50,7 @@ int main(int argc, char** argv) {
   int courses = 200;
   std::uint64_t seed = 1;
   std::string out = "bench/results/motion_sweep.json";
+  std::string list;  // --list: the swings breaking a limit whose text contains this
   std::vector<std::string> solvers{"keyframe", "physics", "0.25", "0.5", "0.75"};
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -55,6 +58,7 @@ int main(int argc, char** argv) {
     if (a == "--courses") courses = std::stoi(next());
     else if (a == "--seed") seed = std::stoull(next());
     else if (a == "--out") out = next();
+    else if (a == "--list") list = next();
     else if (a == "--save-course") {  // --save-course SEED FILE: write one course's scene to look at
       const auto course = testing::sweep_course(std::stoull(next()));
       save_scene(course.scene, next());
@@ -123,7 +127,15 @@ int main(int argc, char** argv) {
       c.non_finite += q.total.non_finite_frames;
       if (!q.ok()) ++c.courses_broken;
       for (const SwingQuality& s : q.swings)
-        for (const std::string& b : s.broken) ++c.broken[limit_name(b)];
+        for (const std::string& b : s.broken) {
+          ++c.broken[limit_name(b)];
+          if (!list.empty() && b.find(list) != std::string::npos && s.swing < planned) {
+            const Vec3 d = course.scene.handholds[s.swing + 1].position - course.scene.handholds[s.swing].position;
+            std::printf("%s seed %llu swing %zu gap %.3f climb %+.1f: %s\n", name.c_str(),
+                        static_cast<unsigned long long>(seed + k), s.swing, glm::length(d),
+                        std::asin(d.z / glm::length(d)) * 180 / M_PI, b.c_str());
+          }
+        }
       if (q.total.max_torso_turn > c.worst_torso) {
         c.worst_torso = q.total.max_torso_turn;
         c.worst_torso_seed = seed + static_cast<std::uint64_t>(k);

@@ -117,7 +117,7 @@ SwingResult BlendSolver::solve(const SwingInput& in) const {
     targets[static_cast<std::size_t>(locked)] = A;
     targets[static_cast<std::size_t>(lead)] = end ? B : glm::mix(k.free_hand, p.free_hand, w);
     const double hw = handover_weight(end ? out.duration : t, out.duration, handover);
-    RigPose pose = pose_rig(*in.rig, body, o, targets, locked, hw);
+    RigPose pose = pose_rig(*in.rig, body, o, targets, locked, hw, end ? 1.0 : free_reach_exact(t, out.duration));
     pose.contact = {false, false};
     pose.hold = {-1, -1};
     grip(pose, locked, in.swing.from, A);

@@ -246,7 +246,7 @@ RigPose make_pose(const Plan& p, const Frame& f, const SwingInput& in, double t)
   // Beyond the span both arms can hold at once (about 1.2 m) the thorax hands the body over to the
   // grasping hand over the swing's last moment; the old hold's hand lets go and is left short.
   const double w = handover_weight(t, p.duration, p.handover);
-  RigPose pose = pose_rig(*p.rig, f.body, f.orientation, targets, p.locked, w);
+  RigPose pose = pose_rig(*p.rig, f.body, f.orientation, targets, p.locked, w, free_reach_exact(t, p.duration));
   const auto F = static_cast<std::size_t>(p.lead);
   grip(pose, p.locked, in.swing.from, p.a);
   const HandState& free_in = in.incoming.hands[F];

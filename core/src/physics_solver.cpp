@@ -564,7 +564,7 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
     targets[Lk] = A;
     targets[F] = xh;
     const double w = handover_weight(end ? t : sm.t, t, handover);
-    RigPose p = pose_rig(rig, sm.xb, o, targets, locked, w);
+    RigPose p = pose_rig(rig, sm.xb, o, targets, locked, w, end ? 1.0 : free_reach_exact(sm.t, t));
     grip(p, locked, in.swing.from, A);
     if (free_on_hold) grip(p, in.swing.leading, free_hold, end ? B : free_in.position);
     return p;

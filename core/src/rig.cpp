@@ -76,7 +76,9 @@ struct Girdle {
   bool reaches = false;  // the target is within max_arm_extension of the shoulder
 };
 
-Girdle girdle(const Rig& r, const Chest& c, Hand h, const Vec3& target, bool as_far_as_allowed) {
+// `extra` (0 to 1) scales the turn beyond girdle_follow that a target out of reach asks for: a
+// free hand in mid-swing (see pose_rig's free_exact) does not drag its shoulder after it.
+Girdle girdle(const Rig& r, const Chest& c, Hand h, const Vec3& target, bool as_far_as_allowed, double extra = 1.0) {
   const Vec3 root = chest_point(r, c, clavicle_joint(h));
   const Vec3 d0 = c.q * r.clavicle_rest_dir(h);
   const Vec3 to_t = target - root;
@@ -95,19 +97,38 @@ Girdle girdle(const Rig& r, const Chest& c, Hand h, const Vec3& target, bool as_
     return g;
   };
   if (as_far_as_allowed) return at(amax);
-  // The clavicle follows the arm part of the way; further only as far as the hand needs (the
-  // distance to the target falls monotonically as the clavicle turns towards it).
-  double a = std::min(r.girdle_follow, amax);
-  Girdle g = at(a);
-  if (g.reaches) return g;
-  Girdle far = at(amax);
-  if (!far.reaches) return far;
-  double lo = a, hi = amax;
-  for (int it = 0; it < 60; ++it) {
-    const double mid = 0.5 * (lo + hi);
-    (at(mid).reaches ? hi : lo) = mid;
+  // The clavicle follows the arm part of the way, and shrugs further as the arm nears full
+  // extension. The least turn that brings the target within reach is ill-conditioned (the
+  // clavicle gains the shoulder only a centimetre or two, flattening as it comes round to the
+  // target, so a millimetre of target can ask for 30 degrees more), so the shrug grows in
+  // proportion to the arm's extension from soft_reach_start x (upper + fore) instead, reaching
+  // the full turn where that turn is just enough. That is at least the least turn (the distance
+  // falls fastest first) and spreads the clavicle's range over centimetres of the arm's reach.
+  const double a = std::min(r.girdle_follow, amax);
+  const Girdle g = at(a);
+  const double onset = std::min(limit, r.soft_reach_start * (r.params.upper_arm_length + r.params.forearm_length));
+  const double d_follow = glm::length(target - g.shoulder);
+  if (d_follow <= onset || extra <= 0.0) return g;
+  const Girdle far = at(amax);
+  const double d_far = glm::length(target - far.shoulder);
+  // A soft hand (extra below 1, see pose_rig's free_exact) need not reach: its shrug spreads over
+  // at least kMinGirdleGain more, continuously in `extra`.
+  constexpr double kMinGirdleGain = 0.05;  // m
+  const double ex = std::clamp(extra, 0.0, 1.0);
+  const double gain = std::max(0.0, d_follow - d_far) + (1.0 - ex) * std::max(0.0, kMinGirdleGain - (d_follow - d_far));
+  const double span = limit - onset + gain;
+  const double share = span > 1e-12 ? std::clamp((d_follow - onset) / span, 0.0, 1.0) : 1.0;
+  const double turn = a + share * (amax - a);
+  if (ex >= 1.0 && far.reaches && !at(turn).reaches) {
+    // The exact least turn, should the distance not be concave in the turn.
+    double lo = turn, hi = amax;
+    for (int it = 0; it < 60; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      (at(mid).reaches ? hi : lo) = mid;
+    }
+    return at(hi);
   }
-  return at(hi);
+  return at(a + ex * (turn - a));
 }
 
 }  // namespace
@@ -263,8 +284,26 @@ Chest pinned_chest(const Rig& rig, const Vec3& body, const Quat& orientation, Ha
   return chest_at(hi);
 }
 
+// The arm's reach near full extension, softened: exact up to soft_start of the hard limit, then
+// easing (C1) towards the limit instead of stopping dead on it. A two-bone elbow moves 3.5 times
+// as fast as the hand's extension at 99% of the arm's length; the ease keeps it near 1 times.
+double soft_reach(double d, double soft_start, double limit) {
+  if (d <= soft_start || limit <= soft_start) return std::min(d, limit);
+  const double w = limit - soft_start;
+  return soft_start + w * (1.0 - std::exp(-(d - soft_start) / w));
+}
+
+// A clavicle held through a handover: its turn in the thorax frame where the locked hand had it
+// (`local`), easing by `w` to the turn that merely follows the arm.
+struct HeldClavicle {
+  int hand = -1;  // the hand, or -1 for none
+  Quat local{1, 0, 0, 0};
+  double w = 0.0;
+};
+
 RigPose pose_with_chest(const Rig& rig, const Vec3& body, const Quat& orientation,
-                        const std::array<Vec3, 2>& hand_targets, const Chest& chest) {
+                        const std::array<Vec3, 2>& hand_targets, const Chest& chest,
+                        const std::array<double, 2>& exact = {1.0, 1.0}, const HeldClavicle& held = {}) {
   const GibbonParams& p = rig.params;
   const double a = p.upper_arm_length, b = p.forearm_length;
   auto target = [&](Hand h) { return hand_targets[static_cast<std::size_t>(h)]; };
@@ -280,14 +319,27 @@ RigPose pose_with_chest(const Rig& rig, const Vec3& body, const Quat& orientatio
   const double reach_limit = rig.max_arm_extension * (a + b);
   for (Hand h : {Hand::Left, Hand::Right}) {
     Vec3 t = target(h);
-    const Girdle g = girdle(rig, chest, h, t, false);
+    const double ex = std::clamp(exact[static_cast<std::size_t>(h)], 0.0, 1.0);
+    Girdle g = girdle(rig, chest, h, t, false, ex);
+    if (held.hand == static_cast<int>(h)) {
+      const Girdle follow = girdle(rig, chest, h, t, false, 0.0);
+      const Quat follow_local = glm::inverse(chest.q) * follow.turn * chest.q;
+      g.turn = glm::normalize(chest.q * glm::slerp(held.local, follow_local, held.w) * glm::inverse(chest.q));
+      g.shoulder = chest_point(rig, chest, clavicle_joint(h)) + rig.clavicle_length * (g.turn * (chest.q * rig.clavicle_rest_dir(h)));
+    }
     const Vec3 shoulder = g.shoulder;
     const double dist = glm::length(t - shoulder);
     // Out of reach: the hand stops at full reach towards its target; closer to the shoulder than
     // the arm can fold (|upper - fore|), at the folded length.
+    // A hand that need not be exact (`exact` below 1: a free hand in mid-swing) eases into full
+    // reach (soft_reach) so the elbow does not whip straight.
     const double fold = std::abs(a - b) + 1e-9;
-    if (dist > reach_limit || dist < fold)
-      t = shoulder + std::clamp(dist, fold, reach_limit) * detail::safe_normalize(t - shoulder, chest.q * Vec3{side(h), 0, 0});
+    const double soft_start = rig.soft_reach_start * (a + b);
+    const double reach = ex >= 1.0 || dist <= soft_start
+                             ? std::min(dist, reach_limit)
+                             : ex * std::min(dist, reach_limit) + (1.0 - ex) * soft_reach(dist, soft_start, reach_limit);
+    if (reach < dist || dist < fold)
+      t = shoulder + std::max(reach, fold) * detail::safe_normalize(t - shoulder, chest.q * Vec3{side(h), 0, 0});
     const Vec3 pole = chest.q * rig.pole_for(h, glm::inverse(chest.q) * (t - shoulder));
     const Vec3 elbow = two_bone_elbow(shoulder, t, a, b, pole);
     // The hand lies exactly on the target when reachable.
@@ -327,15 +379,30 @@ RigPose pose_rig(const Rig& rig, const Vec3& body, const Quat& orientation,
 }
 
 RigPose pose_rig(const Rig& rig, const Vec3& body, const Quat& orientation,
-                 const std::array<Vec3, 2>& hand_targets, Hand pinned, double handover) {
+                 const std::array<Vec3, 2>& hand_targets, Hand pinned, double handover, double free_exact) {
   const double w = std::isfinite(handover) ? std::clamp(handover, 0.0, 1.0) : 0.0;
   const auto at = [&](Hand h) { return hand_targets[static_cast<std::size_t>(h)]; };
-  if (w <= 0.0) return pose_with_chest(rig, body, orientation, hand_targets, pinned_chest(rig, body, orientation, pinned, at(pinned)));
+  // The free hand as the caller asks; the locked hand through a handover lets go as gently: it
+  // follows its hold less exactly as the thorax turns to the grasping hand.
+  std::array<double, 2> exact{1.0, 1.0};
+  exact[static_cast<std::size_t>(other(pinned))] = std::isfinite(free_exact) ? std::clamp(free_exact, 0.0, 1.0) : 1.0;
+  exact[static_cast<std::size_t>(pinned)] = 1.0 - w;
+  if (w <= 0.0)
+    return pose_with_chest(rig, body, orientation, hand_targets, pinned_chest(rig, body, orientation, pinned, at(pinned)), exact);
   const Hand next = other(pinned);
-  if (w >= 1.0) return pose_with_chest(rig, body, orientation, hand_targets, pinned_chest(rig, body, orientation, next, at(next)));
+  if (w >= 1.0)
+    return pose_with_chest(rig, body, orientation, hand_targets, pinned_chest(rig, body, orientation, next, at(next)), exact);
   const Chest from = pinned_chest(rig, body, orientation, pinned, at(pinned));
   const Chest to = pinned_chest(rig, body, orientation, next, at(next));
-  return pose_with_chest(rig, body, orientation, hand_targets, Chest{from.spine, glm::normalize(glm::slerp(from.q, to.q, w))});
+  // The locked hand's clavicle stays where it held the hold, in the thorax frame, and eases back
+  // to following the arm as the thorax turns away: the hand slides off its hold smoothly instead
+  // of the clavicle chasing it (a centimetre of reach for 30 degrees of clavicle).
+  HeldClavicle held;
+  held.hand = static_cast<int>(pinned);
+  held.w = w;
+  held.local = glm::inverse(from.q) * girdle(rig, from, pinned, at(pinned), false).turn * from.q;
+  return pose_with_chest(rig, body, orientation, hand_targets, Chest{from.spine, glm::normalize(glm::slerp(from.q, to.q, w))},
+                         exact, held);
 }
 
 bool holds_both(const Rig& rig, const Vec3& body, const Quat& orientation, const std::array<Vec3, 2>& holds, Hand pinned) {
@@ -351,6 +418,13 @@ double handover_weight(double t, double duration, bool needed) {
   if (!(duration > 0.0)) return 0.0;
   const double window = std::min(kHandoverTime, 0.5 * duration);
   return detail::smoothstep((t - (duration - window)) / window);
+}
+
+double free_reach_exact(double t, double duration) {
+  if (!(duration > 0.0) || t <= 0.0 || t >= duration) return 1.0;
+  const double window = std::min(kHandoverTime, 0.5 * duration);
+  // Exact as it leaves its old hold and as it takes the new one, soft in between.
+  return std::max(1.0 - detail::smoothstep(t / window), detail::smoothstep((t - (duration - window)) / window));
 }
 
 void grip(RigPose& pose, Hand h, HandholdId hold, const Vec3& at) {

@@ -95,6 +95,7 @@ TEST_CASE("the motion sweep: 1,000 random courses through both solvers and blend
   // 0.5 m): 450 key-based, 450 physics, 100 blends at 0.25, 0.5 and 0.75.
   struct Tally {
     int swings = 0, reached = 0, non_finite = 0, core = 0, core_reached = 0, turn_broken = 0;
+    int shoulder_steps = 0, elbow_steps = 0;  // swings whose largest step over the limit is a shoulder's, an elbow's
     double turn = 0, lock = 0, bone = 0, hand_speed = 0;
   };
   Tally key, phys, blend;
@@ -124,7 +125,15 @@ TEST_CASE("the motion sweep: 1,000 random courses through both solvers and blend
     }
     t.non_finite += q.total.non_finite_frames;
     t.turn = std::max(t.turn, q.total.max_torso_turn);
-    for (const SwingQuality& sq : q.swings) t.turn_broken += sq.max_torso_turn > q.limits.torso_turn ? 1 : 0;
+    for (const SwingQuality& sq : q.swings) {
+      t.turn_broken += sq.max_torso_turn > q.limits.torso_turn ? 1 : 0;
+      if (sq.max_joint_step > q.limits.joint_step) {
+        const bool elbow = sq.max_step_joint.find("ForeArm") != std::string::npos;
+        const bool shoulder = !elbow && sq.max_step_joint.find("Arm") != std::string::npos;
+        t.shoulder_steps += shoulder ? 1 : 0;
+        t.elbow_steps += elbow ? 1 : 0;
+      }
+    }
     t.lock = std::max(t.lock, q.total.locked_hand_error);
     t.bone = std::max(t.bone, q.total.bone_length_error);
     t.hand_speed = std::max(t.hand_speed, q.total.max_hand_foot_speed);
@@ -139,7 +148,15 @@ TEST_CASE("the motion sweep: 1,000 random courses through both solvers and blend
     CHECK(t->non_finite == 0);
     CHECK(t->lock <= 1e-3);
     CHECK(t->bone <= 1e-3);
+    // Shoulders no longer jump when an arm straightens or a handover lets the old hold go (the
+    // clavicle swept its range in a frame: 2.4% of key-based swings, 3% of physics ones).
+    INFO("swings whose shoulder steps over 5 cm a frame: " << t->shoulder_steps << ", elbow: " << t->elbow_steps);
+    CHECK(t->shoulder_steps <= 0.01 * t->swings);
   }
+  // Key-based elbows keep to the limit; physics ones still step over it on about 9% of swings,
+  // where the free hand passes close by its shoulder (was 19%: the elbow whipped straight).
+  CHECK(key.elbow_steps <= 0.01 * key.swings);
+  CHECK(phys.elbow_steps <= 0.12 * phys.swings);
   CHECK(key.turn <= 6.0);
   // The physics torso no longer snaps at a grasp (it turned up to 88 degrees in a frame, at every
   // grasp); the 6-degree limit is still broken on about 1.4% of swings, exact two-reach gaps that

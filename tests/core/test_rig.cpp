@@ -125,6 +125,69 @@ TEST_CASE("poses change continuously with the hand targets", "[rig]") {
   }
 }
 
+TEST_CASE("a free hand in mid-swing eases into full reach: its elbow never whips straight", "[rig]") {
+  // The free hand's target runs out from 0.8 to 1.2 x the arm's length, in 1 mm steps. Stopped
+  // dead at full reach (a grasp, free_exact 1), the elbow moves over three times as far as the
+  // target near the end; eased (mid-swing, free_exact 0), at most about as far.
+  const Rig rig = make_rig({});
+  const double arm = rig.params.upper_arm_length + rig.params.forearm_length;
+  const Vec3 body{0, 0, 5};
+  const Vec3 hold = body + Vec3{-0.2, 0, rig.params.arm_length};
+  auto worst_ratio = [&](double free_exact) {
+    const RigPose p0 = pose_rig(rig, body, Quat(1, 0, 0, 0), {hold, body}, Hand::Left, 0.0, free_exact);
+    const Vec3 shoulder = p0.at(Joint::RightArm);
+    const Vec3 dir = glm::normalize(Vec3{1, 0.3, -0.2});
+    double worst = 0.0;
+    Vec3 prev_elbow{0.0};
+    for (int i = 0; i <= 400; ++i) {
+      const Vec3 target = shoulder + (0.8 + 0.001 * i) * arm * dir;
+      const RigPose p = pose_rig(rig, body, Quat(1, 0, 0, 0), {hold, target}, Hand::Left, 0.0, free_exact);
+      REQUIRE(glm::length(p.at(Joint::LeftHand) - hold) < 1e-9);  // the locked hand stays put
+      if (i > 0) worst = std::max(worst, glm::length(p.at(Joint::RightForeArm) - prev_elbow) / (0.001 * arm));
+      prev_elbow = p.at(Joint::RightForeArm);
+    }
+    return worst;
+  };
+  CHECK(worst_ratio(1.0) > 3.0);
+  CHECK(worst_ratio(0.0) < 1.3);
+  // The ease is exact at both ends of a swing and soft in between, continuously.
+  CHECK(free_reach_exact(0.0, 1.0) == 1.0);
+  CHECK(free_reach_exact(1.0, 1.0) == 1.0);
+  CHECK(free_reach_exact(0.5, 1.0) == 0.0);
+  for (int i = 1; i <= 1000; ++i)
+    REQUIRE(std::abs(free_reach_exact(i * 1e-3, 1.0) - free_reach_exact((i - 1) * 1e-3, 1.0)) < 0.01);
+}
+
+TEST_CASE("through a handover the locked hand slides off its hold, the clavicle turning smoothly", "[rig]") {
+  // An exact two-reach gap: over the swing's last quarter second the body swings on its arc round
+  // the locked hold towards the midpoint, the thorax handing it over to the grasping hand. The
+  // locked shoulder moves in even steps (its clavicle once swept its range in one frame, chasing a
+  // centimetre of reach) and the grasping hand lands exactly.
+  const Rig rig = make_rig({});
+  const double L = rig.params.arm_length;
+  const Vec3 a{0, 0, 5}, b{2 * L, 0, 5};
+  const double duration = 1.0;
+  RigPose prev;
+  double worst = 0.0, path = 0.0;
+  const int steps = 300;  // the last 0.3 s at 1,000 steps a second
+  for (int i = 0; i <= steps; ++i) {
+    const double t = duration - 0.3 + 0.3 * i / steps;
+    const double u = t / duration, ang = 0.5 * 3.141592653589793 * (0.55 + 0.45 * u * u * (3 - 2 * u));  // from below
+    const Vec3 body = a + L * Vec3{std::sin(ang), 0, -std::cos(ang)};
+    const Quat o = body_orientation(glm::normalize(0.5 * (a + b) + Vec3{0, 0, 0.3} - body), Vec3{1, 0, 0});
+    const RigPose p = pose_rig(rig, body, o, {a, b}, Hand::Left, handover_weight(t, duration, true), 1.0);
+    if (i > 0) {
+      const double step = glm::length(p.at(Joint::LeftArm) - prev.at(Joint::LeftArm));
+      worst = std::max(worst, step);
+      path += step;
+    }
+    prev = p;
+  }
+  INFO("locked shoulder: largest step " << worst << " m, mean " << path / steps);
+  CHECK(worst < 3.0 * path / steps);
+  CHECK(glm::length(prev.at(Joint::RightHand) - b) < 1e-9);
+}
+
 TEST_CASE("bad gibbon parameters are refused by name and range", "[rig]") {
   GibbonParams g;
   g.arm_length = -1;

@@ -56,6 +56,8 @@ struct Rig {
   double clavicle_length = 0.0;      // sternoclavicular joint to shoulder joint
   double shoulder_height = 0.0;      // shoulder joints above the body centre at rest
   double max_arm_extension = 0.99;   // shoulder-to-hand distance at most this x (upper + fore)
+  double soft_reach_start = 0.9;     // a free hand in mid-swing eases into full extension from
+                                     // this x (upper + fore), so its elbow never whips straight
   double girdle_follow = 0.25;       // share of the arm's swing the clavicle turns with it
   double girdle_max_angle = 0.96;    // radians (55 deg) the clavicle turns from rest at most
   double shoulder_zone_radius = 0.0; // the torso's shoulder zone: a capsule between the rest
@@ -110,8 +112,15 @@ inline constexpr double kHandoverTime = 0.25;  // s
 // turns from where the locked hand needs it to where the other (grasping) hand needs it, so at 1
 // the grasping hand lands exactly and the locked hand may fall short of its hold: it lets go a
 // moment before the catch instead of the arm stretching or the body snapping.
+// `free_exact` (0 to 1) is how exactly the other, free hand follows a target near full reach: 1
+// stops it dead at max_arm_extension (a grasp); 0 eases it from soft_reach_start (mid-swing),
+// so the elbow moves no faster than the hand. Solvers pass free_reach_exact(t, duration).
 RigPose pose_rig(const Rig& rig, const Vec3& body, const Quat& orientation,
-                 const std::array<Vec3, 2>& hand_targets, Hand pinned, double handover);
+                 const std::array<Vec3, 2>& hand_targets, Hand pinned, double handover, double free_exact = 1.0);
+
+// How exactly a swing's free hand follows its target at time t (0 mid-swing, easing to 1 over the
+// last kHandoverTime, 1 at and after the end): it lands exactly, at the low speed of a grasp.
+double free_reach_exact(double t, double duration);
 
 // True when, with the body here, both hands lie exactly (1e-9 m) on their holds with `pinned`
 // pinned: no handover is needed.
