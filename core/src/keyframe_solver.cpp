@@ -30,6 +30,8 @@ struct Plan {
   Vec3 e, w;          // swing basis: e horizontal towards the end, w = down x e
   double alpha0, alpha1, beta0, beta1;
   double amplitude, duration;
+  double pendulum_duration;  // the pendulum's half period; `duration` is longer where the free hand
+                             // would otherwise move faster than kFreeHandSpeed
   Quat tilt0, tilt1;  // from "arm straight to the locked hold" to the torso's up at each end
   double psi0, dpsi;  // yaw of the shoulder line about the torso axis
   Vec3 l0, lm, l1;    // free hand in the body frame: start, mid-swing, end
@@ -55,7 +57,8 @@ Vec3 direction(const Plan& p, double alpha, double beta) {
 
 // Progress of the swing in [0, 1], following a pendulum of the swing's amplitude.
 double progress(const Plan& p, double t) {
-  const double theta = pendulum_angle(p.reach, p.g, p.amplitude, std::clamp(t, 0.0, p.duration));
+  const double tp = p.duration > 0 ? t * p.pendulum_duration / p.duration : t;
+  const double theta = pendulum_angle(p.reach, p.g, p.amplitude, std::clamp(tp, 0.0, p.pendulum_duration));
   const double s = p.amplitude > 1e-9 ? theta / p.amplitude : -std::cos(kPi * t / p.duration);
   return std::clamp(0.5 * (s + 1.0), 0.0, 1.0);
 }
@@ -122,6 +125,21 @@ struct Frame {
   Vec3 free_hand;
 };
 
+// The free hand's own progress along its path round the shoulder. The swing's progress is a
+// pendulum's, fastest mid-swing, when the body is fastest too: a hand keeping to it adds its
+// speed round the shoulder to the body's (7 m/s and more). The hand goes ahead instead, reaching
+// forward while the body is still slow and easing towards the hold as the body swings up (a cubic
+// Bezier in u with control values 0, 0.73, 0.97, 1: monotone, and at rest where the swing is).
+double hand_progress(double u) {
+  constexpr double c1 = 0.73, c2 = 0.97;
+  const double v = 1.0 - u;
+  return 3 * u * v * v * c1 + 3 * u * u * v * c2 + u * u * u;
+}
+
+// The fastest a key-based free hand moves (m/s): under the motion-quality report's 5 cm a frame
+// at 120 fps (6 m/s), with room for the rig's own reach near the ends.
+constexpr double kFreeHandSpeed = 5.5;
+
 Frame evaluate(const Plan& p, double t) {
   const double u = progress(p, t);
   const double alpha = p.alpha0 + (p.alpha1 - p.alpha0) * u;
@@ -130,7 +148,7 @@ Frame evaluate(const Plan& p, double t) {
   f.body = p.a + p.reach * direction(p, alpha, beta);
   Vec3 up = up_at(p, f.body, u);
   f.orientation = orientation_at(p, up, p.psi0 + p.dpsi * u);
-  Vec3 local = free_hand_local(p, u);
+  Vec3 local = free_hand_local(p, hand_progress(u));
   if (p.lateral_gain != 0.0) {
     // Lateral corrective: the body moves against the free arm's sideways offset so that the
     // centre of gravity stays in the swing plane. It fades out at the contact poses.
@@ -183,6 +201,7 @@ Plan make_plan(const SwingInput& in, const KeyframeSettings& settings) {
   angles(p1, p.alpha1, p.beta1);
   p.amplitude = 0.5 * std::abs(p.alpha1 - p.alpha0);
   p.duration = pendulum_half_period(p.reach, p.g, p.amplitude);
+  p.pendulum_duration = p.duration;
   if (!std::isfinite(p.duration) || !(p.duration > 0) || !std::isfinite(p.alpha1) || !std::isfinite(p.beta1))
     throw InvalidArgument("keyframe solver: swing " + std::to_string(in.swing.index) +
                           " has no finite timing (check the holds, gravity and reach for NaN or extreme values)");
@@ -234,6 +253,22 @@ Plan make_plan(const SwingInput& in, const KeyframeSettings& settings) {
   std::array<Vec3, 2> holds;
   holds[static_cast<std::size_t>(p.locked)] = p.a;
   holds[static_cast<std::size_t>(p.lead)] = p.b;
+  // The free hand sweeps round the shoulder while the torso turns half round and the body swings:
+  // on short reach-overs and on long swings alike that can take it past 7 m/s, over the 5 cm a
+  // frame (6 m/s) an animator's joints keep to. Such a swing is slowed, as a whole, until its
+  // free hand keeps to kFreeHandSpeed (sampled at 120 Hz, the report's rate; the motion is smooth between samples).
+  double peak = 0.0;
+  {
+    const int n = std::max(2, static_cast<int>(std::ceil(p.duration * 120.0)));
+    Vec3 prev = evaluate(p, 0.0).free_hand;
+    for (int i = 1; i <= n; ++i) {
+      const double t = p.duration * i / n;
+      const Vec3 h = evaluate(p, t).free_hand;
+      if (i > 1 && i < n) peak = std::max(peak, glm::length(h - prev) * n / p.duration);  // the end samples snap to the holds
+      prev = h;
+    }
+  }
+  if (peak > kFreeHandSpeed) p.duration *= peak / kFreeHandSpeed;
   const Frame last = evaluate(p, p.duration);
   p.handover = !holds_both(*p.rig, last.body, last.orientation, holds, p.locked);
   return p;

@@ -95,7 +95,7 @@ TEST_CASE("the motion sweep: 1,000 random courses through both solvers and blend
   // 0.5 m): 450 key-based, 450 physics, 100 blends at 0.25, 0.5 and 0.75.
   struct Tally {
     int swings = 0, reached = 0, non_finite = 0, core = 0, core_reached = 0, turn_broken = 0;
-    int shoulder_steps = 0, elbow_steps = 0;  // swings whose largest step over the limit is a shoulder's, an elbow's
+    int shoulder_steps = 0, elbow_steps = 0, hand_steps = 0;  // swings whose largest step over the limit is a shoulder's, an elbow's
     double turn = 0, lock = 0, bone = 0, hand_speed = 0;
   };
   Tally key, phys, blend;
@@ -132,6 +132,7 @@ TEST_CASE("the motion sweep: 1,000 random courses through both solvers and blend
         const bool shoulder = !elbow && sq.max_step_joint.find("Arm") != std::string::npos;
         t.shoulder_steps += shoulder ? 1 : 0;
         t.elbow_steps += elbow ? 1 : 0;
+        t.hand_steps += sq.max_step_joint.find("Hand") != std::string::npos ? 1 : 0;
       }
     }
     t.lock = std::max(t.lock, q.total.locked_hand_error);
@@ -156,6 +157,11 @@ TEST_CASE("the motion sweep: 1,000 random courses through both solvers and blend
   // Key-based elbows keep to the limit; physics ones still step over it on about 9% of swings,
   // where the free hand passes close by its shoulder (was 19%: the elbow whipped straight).
   CHECK(key.elbow_steps <= 0.01 * key.swings);
+  // The key-based free hand goes ahead of the swing and a swing it would still cross too fast
+  // is slowed: no hand over 5 cm a frame (it was on 23% of swings, at up to 7.8 m/s).
+  INFO("key-based swings whose hand steps over 5 cm a frame: " << key.hand_steps << "; hand speed " << key.hand_speed);
+  CHECK(key.hand_steps == 0);
+  CHECK(key.hand_speed <= 6.6);
   CHECK(phys.elbow_steps <= 0.12 * phys.swings);
   CHECK(key.turn <= 6.0);
   // The physics torso no longer snaps at a grasp (it turned up to 88 degrees in a frame, at every
