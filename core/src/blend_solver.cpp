@@ -60,10 +60,7 @@ SwingResult BlendSolver::solve(const SwingInput& in) const {
   dense.sample_rate = std::max(240.0, 2.0 * in.sample_rate);
   dense.first_sample = 0.0;
   const SwingResult phys = physics_.solve(dense);
-  if (!phys.diagnostics.reached) {
-    SwingResult failed = physics_.solve(in);
-    return failed;
-  }
+  if (!phys.diagnostics.reached) return physics_.solve(in);
   // Both motions sampled densely once (the key-based one as cheaply as the physics), then read
   // at each frame's phase.
   const SwingResult key = keyframe_.solve(dense);
@@ -75,17 +72,34 @@ SwingResult BlendSolver::solve(const SwingInput& in) const {
   const Vec3 B = scene.handhold(in.swing.to).position;
   const Vec3 down = detail::safe_normalize(scene.world.gravity, Vec3{0, 0, -1});
   const double Tk = key.duration, Tp = phys.duration;
+  // A physics swing that caught only after retrying pumps to and fro first: the key-based swing
+  // is blended with its last attempt (from the turning point where the body last starts towards
+  // the hold), and before that the pumping is blended with the key-based start pose. Phase by
+  // phase over the whole, the body jumped across its hold (up to 1.5 m in a frame).
+  double T0 = 0.0;
+  if (phys.diagnostics.retries > 0 && phys.poses.size() > 2) {
+    const Vec3 e = detail::safe_normalize(B - A - glm::dot(B - A, down) * down, B - A);
+    for (std::size_t i = phys.poses.size() - 1; i >= 2; --i) {
+      const double v1 = glm::dot(phys.poses[i].body() - phys.poses[i - 1].body(), e);
+      const double v0 = glm::dot(phys.poses[i - 1].body() - phys.poses[i - 2].body(), e);
+      if (v0 <= 0.0 && v1 > 0.0) {
+        T0 = phys.times[i - 1];
+        break;
+      }
+    }
+  }
   SwingResult out;
-  out.duration = (1 - w) * Tk + w * Tp;
+  out.duration = T0 + (1 - w) * Tk + w * (Tp - T0);
 
   Quat prev_k = key.poses.empty() ? key.end_pose.rotation[index(Joint::Hips)] : key.poses.front().rotation[index(Joint::Hips)];
   Quat prev_p = phys.poses.empty() ? phys.end_pose.rotation[index(Joint::Hips)] : phys.poses.front().rotation[index(Joint::Hips)];
   if (glm::dot(prev_k, prev_p) < 0) prev_p = -prev_p;
   bool handover = false;
   auto blended = [&](double t, bool end) {
-    const double u = out.duration > 0 ? std::clamp(t / out.duration, 0.0, 1.0) : 1.0;
+    const double span = out.duration - T0;
+    const double u = t <= T0 ? 0.0 : span > 0 ? std::clamp((t - T0) / span, 0.0, 1.0) : 1.0;
     Key k = end ? key_of(key.end_pose, lead) : physics_at(key, u * Tk, lead);
-    Key p = end ? key_of(phys.end_pose, lead) : physics_at(phys, u * Tp, lead);
+    Key p = end ? key_of(phys.end_pose, lead) : physics_at(phys, t <= T0 ? t : T0 + u * (Tp - T0), lead);
     // Each torso's rotation kept on one side of the quaternion sphere from frame to frame, and
     // the two interpolated along the great arc between them as they are (not the shorter way
     // round, which flips by a half turn when the two torsos face apart): the blend turns
@@ -123,7 +137,7 @@ SwingResult BlendSolver::solve(const SwingInput& in) const {
     grip(pose, locked, in.swing.from, A);
     if (end)
       grip(pose, lead, in.swing.to, B);
-    else if (u <= 0 && in.incoming.hands[static_cast<std::size_t>(lead)].on_hold())
+    else if (t <= 0 && in.incoming.hands[static_cast<std::size_t>(lead)].on_hold())
       grip(pose, lead, in.incoming.hands[static_cast<std::size_t>(lead)].hold, in.incoming.hands[static_cast<std::size_t>(lead)].position);
     return pose;
   };

@@ -113,7 +113,7 @@ MotionQuality quality(const Animation& anim, const QualityLimits& lim) {
   mq.limits = lim;
   const Rig& rig = anim.rig;
   const double fps = anim.fps;
-  const double to120 = fps / 120.0;  // a per-frame measure at this rate, expressed per 1/120 s
+  const double to120 = fps / 120.0;  // a step per frame at this rate times this is a step per 1/120 s
   const double L = rig.params.arm_length;
   const std::size_t n = anim.frames.size();
 
@@ -151,11 +151,11 @@ MotionQuality quality(const Animation& anim, const QualityLimits& lim) {
   for (std::size_t j = 0; j < kJointCount; ++j) rest_len[j] = glm::length(rig.rest_offset[j]);
   const double zone = 0.75 * rig.params.shoulder_width;
 
-  // Loop-around and hover watch per swing: the free hand's angle round the locked hold in the
-  // swing plane, unwrapped; the body's height over its hold.
+  // Loop-around and hover watch per swing: the free hand's winding round the locked hold in the
+  // swing plane (half turns), the body's angle round it; the body's height over its hold.
   struct Watch {
     bool started = false;
-    double prev = 0, acc = 0, lo = 0, hi = 0;
+    double prev = 0, acc = 0, lo = 0, hi = 0;  // prev: the hand's offset along the swing (m)
     double body_prev = 0, body_acc = 0;
     bool over = false;
   };
@@ -199,8 +199,8 @@ MotionQuality quality(const Animation& anim, const QualityLimits& lim) {
       for (std::size_t j = 0; j < kJointCount; ++j) {
         const double step = glm::length(p.position[j] - a.position[j]);
         const double speed = step * fps;
-        if (step / to120 > q.max_joint_step) {
-          q.max_joint_step = step / to120;
+        if (step * to120 > q.max_joint_step) {
+          q.max_joint_step = step * to120;
           q.max_step_joint = joint_name(static_cast<Joint>(j));
           q.max_step_frame = f;
         }
@@ -211,8 +211,8 @@ MotionQuality quality(const Animation& anim, const QualityLimits& lim) {
         }
       }
       const double turn = turn_angle(a.rotation[index(Joint::Hips)], p.rotation[index(Joint::Hips)]) * kDeg;
-      if (turn / to120 > q.max_torso_turn) {
-        q.max_torso_turn = turn / to120;
+      if (turn * to120 > q.max_torso_turn) {
+        q.max_torso_turn = turn * to120;
         q.max_turn_frame = f;
       }
     }
@@ -224,25 +224,32 @@ MotionQuality quality(const Animation& anim, const QualityLimits& lim) {
       e = detail::safe_normalize(e, Vec3{1, 0, 0});
       const Vec3 down{0, 0, -1};
       Watch& w = watch[pi];
+      // The free hand's winding round the hold, by ray crossings (a winding number): a half turn
+      // each time the hand crosses the vertical through the hold, above it or below, farther than
+      // a fifth of a reach from it; a loop-around is a full turn one way. A hand passing close by
+      // its hold crosses neither ray (its angle about the hold is then ill-defined: unwrapping it
+      // counted passes by the hold as half turns, one way or the other at random).
       const Vec3 dh = p.at(hand_joint(s.swing.leading)) - A;
-      const double planar = std::hypot(glm::dot(dh, e), glm::dot(dh, down));
-      if (planar > 0.2 * L) {
-        const double ang = std::atan2(glm::dot(dh, e), glm::dot(dh, down));
-        if (!w.started) {
-          w.started = true;
-          w.prev = ang;
-          const Vec3 db = p.body() - A;
-          w.body_prev = std::atan2(glm::dot(db, e), glm::dot(db, down));
-        }
-        w.acc += detail::wrap_angle(ang - w.prev);
-        w.prev = ang;
+      const double he = glm::dot(dh, e), hd = glm::dot(dh, down);
+      if (!w.started) {
+        w.started = true;
+        w.prev = he;
+        const Vec3 db = p.body() - A;
+        w.body_prev = std::atan2(glm::dot(db, e), glm::dot(db, down));
+      }
+      if ((w.prev < 0.0) != (he < 0.0) && std::abs(hd) > 0.2 * L) {
+        // Crossing the ray below the hold (hd > 0) forwards (he rising) turns one way; the ray
+        // above it forwards, the other way.
+        const double sense = (he > w.prev ? 1.0 : -1.0) * (hd > 0.0 ? 1.0 : -1.0);
+        w.acc += sense;
         w.lo = std::min(w.lo, w.acc);
         w.hi = std::max(w.hi, w.acc);
-        if (w.hi - w.lo > 2 * kPi) {
+        if (w.hi - w.lo >= 2.0) {
           ++q.loop_arounds;
           w.lo = w.hi = w.acc;
         }
       }
+      w.prev = he;
       // The body over the top of its hold: more than 0.9 pi from hanging, round either way.
       const Vec3 db = p.body() - A;
       const double bang = std::atan2(glm::dot(db, e), glm::dot(db, down));

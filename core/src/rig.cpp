@@ -151,23 +151,32 @@ Vec3 Rig::pole_local(Hand h) const {
   return glm::normalize(Vec3{0.0, -1.0, -0.2});
 }
 
-// The rest pole carried to the arm's direction by the shortest turn from straight out sideways:
-// back for an arm overhead or hanging, out for an arm reaching forward. It turns smoothly with
-// the arm everywhere except pointing straight into the chest, where no hand goes. (A fixed pole
-// flips the elbow round whenever the arm passes through it: a gibbon's arm reaching back and up
-// to the hold it leaves passed through "back", and its elbow spun at up to 16 m/s.)
+// The rest pole carried to the arm's direction by the shortest turn from raised sideways (45
+// degrees up, in the body's side plane): back for an arm overhead or hanging, out for an arm
+// reaching forward. It turns smoothly with the arm everywhere except pointing down and across into
+// the belly, where no hand goes. (A fixed pole flips the elbow round whenever the arm passes
+// through it: a gibbon's arm reaching back and up to the hold it leaves passed through "back",
+// and its elbow spun at up to 16 m/s. Carried from straight out sideways, the pole flipped for an
+// arm across the chest, where a physics free hand passes: the elbow jumped 0.43 m in a frame.)
+// In the side plane (overhead, out, hanging) both carries give the same pole.
+namespace {
+Vec3 carry(const Vec3& from, const Vec3& to, const Vec3& p) {
+  // Rodrigues' rotation of p by the shortest turn taking unit `from` to unit `to` (axis from x to).
+  const double c = glm::dot(from, to);
+  const Vec3 k = glm::cross(from, to);
+  return p * c + glm::cross(k, p) + k * (glm::dot(k, p) / (1.0 + c));
+}
+}  // namespace
+
 Vec3 Rig::pole_for(Hand h, const Vec3& arm) const {
   const Vec3 out{side(h), 0.0, 0.0};
+  const Vec3 raised = glm::normalize(Vec3{side(h), 0.0, 1.0});
   const double n = glm::length(arm);
   if (!(n > 1e-12)) return pole_local(h);
   const Vec3 d = arm / n;
-  const double c = glm::dot(out, d);
-  if (c < -0.999999) return pole_local(h);
-  // Rodrigues' rotation of the rest pole by the turn taking `out` to d (axis out x d).
-  const Vec3 k = glm::cross(out, d);
-  const Vec3 p = pole_local(h);
-  const Vec3 r = p * c + glm::cross(k, p) + k * (glm::dot(k, p) / (1.0 + c));
-  return glm::normalize(r);
+  const Vec3 pole_raised = carry(out, raised, pole_local(h));
+  if (glm::dot(raised, d) < -0.999999) return glm::normalize(pole_raised);
+  return glm::normalize(carry(raised, d, pole_raised));
 }
 
 double Rig::max_reach() const {
@@ -341,9 +350,21 @@ RigPose pose_with_chest(const Rig& rig, const Vec3& body, const Quat& orientatio
     if (reach < dist || dist < fold)
       t = shoulder + std::max(reach, fold) * detail::safe_normalize(t - shoulder, chest.q * Vec3{side(h), 0, 0});
     const Vec3 pole = chest.q * rig.pole_for(h, glm::inverse(chest.q) * (t - shoulder));
-    const Vec3 elbow = two_bone_elbow(shoulder, t, a, b, pole);
+    Vec3 elbow = two_bone_elbow(shoulder, t, a, b, pole);
     // The hand lies exactly on the target when reachable.
-    const Vec3 hand = t;
+    Vec3 hand = t;
+    // A soft hand passing close by its shoulder: the direction to it turns as fast as the hand
+    // moves over its distance, and the elbow with it (0.45 m in a frame where a free hand passed
+    // 5 cm from its shoulder). The elbow eases instead towards hanging folded, down and a little
+    // out, and the forearm points from it at the target (the hand within centimetres of it).
+    const double fold_hi = 0.35 * (a + b), fold_lo = 0.12 * (a + b);
+    const double k = (1.0 - ex) * detail::smoothstep((fold_hi - dist) / (fold_hi - fold_lo));
+    if (k > 0.0) {
+      const Vec3 folded = chest.q * glm::normalize(Vec3{0.3 * side(h), -0.2, -1.0});
+      const Vec3 dir = detail::safe_normalize(glm::mix(detail::safe_normalize(elbow - shoulder, folded), folded, k), folded);
+      elbow = shoulder + a * dir;
+      hand = elbow + b * detail::safe_normalize(t - elbow, -dir);
+    }
     pose.position[index(shoulder_joint(h))] = shoulder;
     pose.position[index(elbow_joint(h))] = elbow;
     pose.position[index(hand_joint(h))] = hand;

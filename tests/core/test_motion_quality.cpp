@@ -28,6 +28,44 @@ TEST_CASE("the quality report catches a torso snap, a joint pop and a hand off i
   CHECK_THAT(q1.summary(), Catch::Contains("torso turn"));
 }
 
+TEST_CASE("per-frame measures are per 1/120 s at every frame rate", "[quality]") {
+  // The same key-based motion exported at 30, 60 and 120 fps: a joint's step and the torso's turn
+  // per 1/120 s agree (a 30 fps frame moves four times as far; it was counted 16 times over, and
+  // every swing of the default scene at 30 fps was marked broken in the editor).
+  const Scene s = testing::course({{0, 0, 5}, {1.2, 0, 5}, {2.4, 0.3, 5.2}, {3.5, 0, 5}});
+  const MotionQuality q120 = quality(animate(s, testing::all_ids(s), KeyframeSolver{}, {120}));
+  for (double fps : {30.0, 60.0}) {
+    const MotionQuality q = quality(animate(s, testing::all_ids(s), KeyframeSolver{}, {fps}));
+    INFO(fps << " fps: step " << q.total.max_joint_step << " m, turn " << q.total.max_torso_turn << " deg, at 120: "
+              << q120.total.max_joint_step << ", " << q120.total.max_torso_turn);
+    CHECK(q.total.max_joint_step == Approx(q120.total.max_joint_step).epsilon(0.15));
+    CHECK(q.total.max_torso_turn == Approx(q120.total.max_torso_turn).epsilon(0.15));
+    CHECK(q.ok());
+  }
+}
+
+TEST_CASE("a loop-around is a free hand winding a full turn round its hold, not passing by it", "[quality]") {
+  // The first swing's free hand is moved onto a path round the locked hold, in the swing plane:
+  // two full turns count as loop-arounds; forty passes to and fro within 5 cm of the hold, and a
+  // hand swinging over the top and back, count none.
+  const Scene s = testing::course({{0, 0, 5}, {1.2, 0, 5}, {2.4, 0, 5}});
+  const Animation clean = animate(s, testing::all_ids(s), KeyframeSolver{}, {120});
+  const SwingRecord& sw = clean.swings[0];
+  const std::size_t f0 = static_cast<std::size_t>(std::ceil(sw.start_time * 120)) + 2;
+  const std::size_t f1 = static_cast<std::size_t>(std::floor((sw.start_time + sw.duration) * 120)) - 2;
+  REQUIRE(f1 > f0 + 50);
+  const Joint hand = hand_joint(sw.swing.leading);
+  auto with_path = [&](auto&& at) {
+    Animation a = clean;
+    for (std::size_t f = f0; f <= f1; ++f) a.frames[f].position[index(hand)] = sw.from_position + at(double(f - f0) / double(f1 - f0));
+    return quality(a).swings[0].loop_arounds;
+  };
+  const double pi = 3.141592653589793;
+  CHECK(with_path([&](double u) { return 0.4 * Vec3{std::sin(4 * pi * u), 0, -std::cos(4 * pi * u)}; }) == 2);
+  CHECK(with_path([&](double u) { return Vec3{0.3 * std::sin(40 * pi * u), 0, 0.04 * std::cos(40 * pi * u)}; }) == 0);
+  CHECK(with_path([&](double u) { const double a = 0.9 * pi * std::sin(6 * pi * u); return 0.4 * Vec3{std::sin(a), 0, -std::cos(a)}; }) == 0);
+}
+
 TEST_CASE("holds exactly two reaches apart animate for each solver and blend weight", "[quality]") {
   const double g = 2 * GibbonParams{}.arm_length;
   const Scene two = testing::course({{0, 0, 5}, {g, 0, 5}});

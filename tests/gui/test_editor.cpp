@@ -190,11 +190,13 @@ class EditorTest : public QObject {
     QVERIFY(!w.document()->previewed(0));  // before the handhold: still the remembered blend
     const Animation key = w.document()->pure_animation(false);
     const std::size_t k = static_cast<std::size_t>(on_path - 1);
-    const double t_key = key.swings[k].start_time + 0.3;  // the same moment of swing k in each
-    const double t_mid = w.document()->animation().swings[k].start_time + 0.3;
-    // Key-based timing (from the blended swing's end state, so to 1 ms) and poses (to the
+    // Key-based timing (from the blended swing's end state: the pendulum's to 1 ms, or a little
+    // longer where that state's free hand would be too fast) and poses at the same phase (to the
     // interpolation between frames: the swings start at different times in the two animations).
-    QVERIFY(std::abs(w.document()->animation().swings[k].duration - key.swings[k].duration) < 1e-3);
+    const SwingRecord& mid = w.document()->animation().swings[k];
+    QVERIFY(std::abs(mid.duration / key.swings[k].duration - 1.0) < 0.1);
+    const double t_key = key.swings[k].start_time + 0.3 * key.swings[k].duration;  // the same phase of swing k in each
+    const double t_mid = mid.start_time + 0.3 * mid.duration;
     QVERIFY(glm::length(w.document()->animation().sample(t_mid).body() - key.sample(t_key).body()) < 0.01);
     send_mouse(vp, QEvent::MouseButtonRelease, at + QPoint(9, -6), Qt::LeftButton, Qt::NoButton);
     // Released: every swing is the true 0.5 blend, bit for bit.
