@@ -95,6 +95,8 @@ SwingResult BlendSolver::solve(const SwingInput& in) const {
   Quat prev_p = phys.poses.empty() ? phys.end_pose.rotation[index(Joint::Hips)] : phys.poses.front().rotation[index(Joint::Hips)];
   if (glm::dot(prev_k, prev_p) < 0) prev_p = -prev_p;
   bool handover = false;
+  const RigPose* previous = nullptr;  // the frame before, for the free elbow's memory
+  double previous_t = 0.0;
   auto blended = [&](double t, bool end) {
     const double span = out.duration - T0;
     const double u = t <= T0 ? 0.0 : span > 0 ? std::clamp((t - T0) / span, 0.0, 1.0) : 1.0;
@@ -131,7 +133,9 @@ SwingResult BlendSolver::solve(const SwingInput& in) const {
     targets[static_cast<std::size_t>(locked)] = A;
     targets[static_cast<std::size_t>(lead)] = end ? B : glm::mix(k.free_hand, p.free_hand, w);
     const double hw = handover_weight(end ? out.duration : t, out.duration, handover);
-    RigPose pose = pose_rig(*in.rig, body, o, targets, locked, hw, end ? 1.0 : free_reach_exact(t, out.duration));
+    const ElbowMemory memory{end ? nullptr : previous,
+                             previous ? elbow_keep(t - previous_t) * (1.0 - handover_weight(t, out.duration, true)) : 0.0};
+    RigPose pose = pose_rig(*in.rig, body, o, targets, locked, hw, end ? 1.0 : free_reach_exact(t, out.duration), memory);
     pose.contact = {false, false};
     pose.hold = {-1, -1};
     grip(pose, locked, in.swing.from, A);
@@ -157,6 +161,8 @@ SwingResult BlendSolver::solve(const SwingInput& in) const {
     if (t >= out.duration - 1e-12) break;
     out.times.push_back(t);
     out.poses.push_back(blended(t, false));
+    previous = &out.poses.back();  // stable until the next push_back, which reads it first
+    previous_t = t;
     if (handover_weight(t, out.duration, handover) <= 0.0)  // held exactly until a handover begins
       max_err = std::max(max_err, glm::length(out.poses.back().at(hand_joint(locked)) - A));
   }

@@ -557,6 +557,8 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
   // Beyond the span both arms can hold at once (about 1.2 m) the thorax hands the body over to the
   // grasping hand over the swing's last moment (see pose_rig); the old hold's hand lets go.
   bool handover = false;
+  const RigPose* previous = nullptr;  // the frame before, for the free elbow's memory
+  double previous_t = 0.0;
   auto pose_at_sample = [&](const Sample& sm, double psi, bool free_on_hold, HandholdId free_hold, bool end) {
     const Vec3 xh = end && captured ? B : sm.xh;
     const Quat o = orientation(sm.t, sm.xb, xh, sm.lean, psi);
@@ -564,7 +566,8 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
     targets[Lk] = A;
     targets[F] = xh;
     const double w = handover_weight(end ? t : sm.t, t, handover);
-    RigPose p = pose_rig(rig, sm.xb, o, targets, locked, w, end ? 1.0 : free_reach_exact(sm.t, t));
+    const ElbowMemory memory{previous, previous ? elbow_keep(sm.t - previous_t) * (1.0 - handover_weight(sm.t, t, true)) : 0.0};
+    RigPose p = pose_rig(rig, sm.xb, o, targets, locked, w, end ? 1.0 : free_reach_exact(sm.t, t), memory);
     grip(p, locked, in.swing.from, A);
     if (free_on_hold) grip(p, in.swing.leading, free_hold, end ? B : free_in.position);
     return p;
@@ -590,6 +593,8 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
     const bool start = ts <= 0.0 && free_in.on_hold();
     out.times.push_back(ts);
     out.poses.push_back(pose_at_sample(sm, yaws[k] + (yaws[k + 1] - yaws[k]) * u, start, free_in.hold, false));
+    previous = &out.poses.back();  // stable until the next push_back, which reads it first
+    previous_t = ts;
     if (handover_weight(ts, t, handover) <= 0.0)  // held exactly until a handover begins
       max_err = std::max(max_err, glm::length(out.poses.back().at(hand_joint(locked)) - A));
     max_err = std::max(max_err, std::abs(glm::length(sm.xb - A) - sm.len));

@@ -312,7 +312,8 @@ struct HeldClavicle {
 
 RigPose pose_with_chest(const Rig& rig, const Vec3& body, const Quat& orientation,
                         const std::array<Vec3, 2>& hand_targets, const Chest& chest,
-                        const std::array<double, 2>& exact = {1.0, 1.0}, const HeldClavicle& held = {}) {
+                        const std::array<double, 2>& exact = {1.0, 1.0}, const HeldClavicle& held = {},
+                        const ElbowMemory& memory = {}) {
   const GibbonParams& p = rig.params;
   const double a = p.upper_arm_length, b = p.forearm_length;
   auto target = [&](Hand h) { return hand_targets[static_cast<std::size_t>(h)]; };
@@ -349,7 +350,14 @@ RigPose pose_with_chest(const Rig& rig, const Vec3& body, const Quat& orientatio
                              : ex * std::min(dist, reach_limit) + (1.0 - ex) * soft_reach(dist, soft_start, reach_limit);
     if (reach < dist || dist < fold)
       t = shoulder + std::max(reach, fold) * detail::safe_normalize(t - shoulder, chest.q * Vec3{side(h), 0, 0});
-    const Vec3 pole = chest.q * rig.pole_for(h, glm::inverse(chest.q) * (t - shoulder));
+    Vec3 pole = chest.q * rig.pole_for(h, glm::inverse(chest.q) * (t - shoulder));
+    const double keep = std::clamp(memory.keep, 0.0, 1.0);
+    if (memory.previous && keep > 0.0 && memory.hand == static_cast<int>(h)) {
+      const RigPose& prev = *memory.previous;
+      const Vec3 was = prev.at(elbow_joint(h)) - prev.at(shoulder_joint(h));
+      const Vec3 kept = chest.q * (glm::inverse(prev.rotation[index(Joint::Spine)]) * detail::safe_normalize(was, pole));
+      pole = detail::safe_normalize(keep * kept + (1.0 - keep) * pole, pole);
+    }
     Vec3 elbow = two_bone_elbow(shoulder, t, a, b, pole);
     // The hand lies exactly on the target when reachable.
     Vec3 hand = t;
@@ -399,20 +407,25 @@ RigPose pose_rig(const Rig& rig, const Vec3& body, const Quat& orientation,
                          pinned_chest(rig, body, orientation, pin, hand_targets[static_cast<std::size_t>(pin)]));
 }
 
+double elbow_keep(double dt) { return std::isfinite(dt) && dt > 0.0 ? std::exp(-dt / 0.1) : 0.0; }
+
 RigPose pose_rig(const Rig& rig, const Vec3& body, const Quat& orientation,
-                 const std::array<Vec3, 2>& hand_targets, Hand pinned, double handover, double free_exact) {
+                 const std::array<Vec3, 2>& hand_targets, Hand pinned, double handover, double free_exact,
+                 const ElbowMemory& memory_in) {
   const double w = std::isfinite(handover) ? std::clamp(handover, 0.0, 1.0) : 0.0;
   const auto at = [&](Hand h) { return hand_targets[static_cast<std::size_t>(h)]; };
   // The free hand as the caller asks; the locked hand through a handover lets go as gently: it
   // follows its hold less exactly as the thorax turns to the grasping hand.
   std::array<double, 2> exact{1.0, 1.0};
   exact[static_cast<std::size_t>(other(pinned))] = std::isfinite(free_exact) ? std::clamp(free_exact, 0.0, 1.0) : 1.0;
+  ElbowMemory memory = memory_in;
+  memory.hand = static_cast<int>(other(pinned));
   exact[static_cast<std::size_t>(pinned)] = 1.0 - w;
   if (w <= 0.0)
-    return pose_with_chest(rig, body, orientation, hand_targets, pinned_chest(rig, body, orientation, pinned, at(pinned)), exact);
+    return pose_with_chest(rig, body, orientation, hand_targets, pinned_chest(rig, body, orientation, pinned, at(pinned)), exact, {}, memory);
   const Hand next = other(pinned);
   if (w >= 1.0)
-    return pose_with_chest(rig, body, orientation, hand_targets, pinned_chest(rig, body, orientation, next, at(next)), exact);
+    return pose_with_chest(rig, body, orientation, hand_targets, pinned_chest(rig, body, orientation, next, at(next)), exact, {}, memory);
   const Chest from = pinned_chest(rig, body, orientation, pinned, at(pinned));
   const Chest to = pinned_chest(rig, body, orientation, next, at(next));
   // The locked hand's clavicle stays where it held the hold, in the thorax frame, and eases back
@@ -423,7 +436,7 @@ RigPose pose_rig(const Rig& rig, const Vec3& body, const Quat& orientation,
   held.w = w;
   held.local = glm::inverse(from.q) * girdle(rig, from, pinned, at(pinned), false).turn * from.q;
   return pose_with_chest(rig, body, orientation, hand_targets, Chest{from.spine, glm::normalize(glm::slerp(from.q, to.q, w))},
-                         exact, held);
+                         exact, held, memory);
 }
 
 bool holds_both(const Rig& rig, const Vec3& body, const Quat& orientation, const std::array<Vec3, 2>& holds, Hand pinned) {

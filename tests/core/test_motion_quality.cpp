@@ -134,7 +134,7 @@ TEST_CASE("the motion sweep: 1,000 random courses through both solvers and blend
   struct Tally {
     int swings = 0, reached = 0, non_finite = 0, core = 0, core_reached = 0, turn_broken = 0;
     int shoulder_steps = 0, elbow_steps = 0, hand_steps = 0;  // swings whose largest step over the limit is a shoulder's, an elbow's
-    double turn = 0, lock = 0, bone = 0, hand_speed = 0;
+    double turn = 0, lock = 0, bone = 0, hand_speed = 0, step = 0;
   };
   Tally key, phys, blend;
   const BlendSolver blender;
@@ -176,6 +176,7 @@ TEST_CASE("the motion sweep: 1,000 random courses through both solvers and blend
     t.lock = std::max(t.lock, q.total.locked_hand_error);
     t.bone = std::max(t.bone, q.total.bone_length_error);
     t.hand_speed = std::max(t.hand_speed, q.total.max_hand_foot_speed);
+    t.step = std::max(t.step, q.total.max_joint_step);
   }
   for (const Tally* t : {&key, &phys, &blend}) {
     INFO((t == &key ? "key-based" : t == &phys ? "physics" : "blends") << ": reached " << t->reached << " of "
@@ -201,6 +202,10 @@ TEST_CASE("the motion sweep: 1,000 random courses through both solvers and blend
   CHECK(key.hand_steps == 0);
   CHECK(key.hand_speed <= 6.6);
   CHECK(phys.elbow_steps <= 0.12 * phys.swings);
+  // Where the free hand crosses the elbow pole's singular direction the physics elbow flipped
+  // round (0.47 m in a frame); it now turns over a few frames from where it was.
+  INFO("worst joint step per frame: key-based " << key.step << " m, physics " << phys.step << " m, blends " << blend.step << " m");
+  CHECK(phys.step <= 0.3);
   CHECK(key.turn <= 6.0);
   // The physics torso no longer snaps at a grasp (it turned up to 88 degrees in a frame, at every
   // grasp); the 6-degree limit is still broken on about 1.4% of swings, exact two-reach gaps that

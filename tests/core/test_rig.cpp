@@ -188,6 +188,34 @@ TEST_CASE("through a handover the locked hand slides off its hold, the clavicle 
   CHECK(glm::length(prev.at(Joint::RightHand) - b) < 1e-9);
 }
 
+TEST_CASE("a free elbow remembers its last frame where no pole is smooth", "[rig]") {
+  // The left hand's target passes, 0.25 m from its shoulder, through the direction where the
+  // elbow pole turns round (down and across into the belly), 1 mm a frame. Posed from the pole
+  // alone the elbow jumps round; carried on from the frame before it moves in small steps.
+  const Rig rig = make_rig({});
+  const Vec3 body{0, 0, 5};
+  const Vec3 hold = body + Vec3{0.2, 0, rig.params.arm_length};
+  const RigPose rest = pose_rig(rig, body, Quat(1, 0, 0, 0), {body, hold}, Hand::Right, 0.0, 0.0);
+  const Vec3 shoulder = rest.at(Joint::LeftArm);
+  const Vec3 singular = glm::normalize(Vec3{1, 0, -1});
+  auto worst_step = [&](bool remember) {
+    RigPose prev;
+    double worst = 0.0;
+    for (int i = 0; i <= 200; ++i) {
+      const Vec3 target = shoulder + 0.25 * singular + Vec3{0, 0.001 * (i - 100), 0};
+      const ElbowMemory memory{remember && i > 0 ? &prev : nullptr, elbow_keep(1.0 / 120)};
+      const RigPose p = pose_rig(rig, body, Quat(1, 0, 0, 0), {target, hold}, Hand::Right, 0.0, 0.0, memory);
+      if (i > 0) worst = std::max(worst, glm::length(p.at(Joint::LeftForeArm) - prev.at(Joint::LeftForeArm)));
+      prev = p;
+    }
+    return worst;
+  };
+  CHECK(worst_step(false) > 0.05);
+  CHECK(worst_step(true) < 0.03);
+  CHECK(elbow_keep(0.0) == 0.0);
+  CHECK(elbow_keep(0.1) == Approx(std::exp(-1.0)));
+}
+
 TEST_CASE("bad gibbon parameters are refused by name and range", "[rig]") {
   GibbonParams g;
   g.arm_length = -1;

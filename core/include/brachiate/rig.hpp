@@ -115,8 +115,25 @@ inline constexpr double kHandoverTime = 0.25;  // s
 // `free_exact` (0 to 1) is how exactly the other, free hand follows a target near full reach: 1
 // stops it dead at max_arm_extension (a grasp); 0 eases it from soft_reach_start (mid-swing),
 // so the elbow moves no faster than the hand. Solvers pass free_reach_exact(t, duration).
+//
+// `memory` carries a free elbow on from the frame before. No pole the elbow's bend can follow is
+// smooth for every arm direction (a field of directions across every arm direction has a
+// singularity somewhere: the hairy-ball theorem), and a simulated free hand goes everywhere: where
+// it crosses the pole's singular direction the elbow flipped round, up to 0.45 m in a frame.
+// The free elbow instead keeps `keep` of its direction in the thorax from the previous frame and
+// turns towards the pole by the rest. Solvers let it settle onto the pole over a swing's last
+// moment (elbow_keep(dt) x (1 - handover_weight(t, duration, true))), where the next swing,
+// starting from the pole, picks it up.
+struct ElbowMemory {
+  const RigPose* previous = nullptr;  // the frame before, or none
+  double keep = 0.0;                  // 0 to 1
+  int hand = -1;                      // set by pose_rig: the free hand
+};
+double elbow_keep(double dt);  // exp(-dt / 0.1 s): the elbow turns onto its pole over about 0.3 s, under 5 degrees a frame
+
 RigPose pose_rig(const Rig& rig, const Vec3& body, const Quat& orientation,
-                 const std::array<Vec3, 2>& hand_targets, Hand pinned, double handover, double free_exact = 1.0);
+                 const std::array<Vec3, 2>& hand_targets, Hand pinned, double handover, double free_exact = 1.0,
+                 const ElbowMemory& memory = {});
 
 // How exactly a swing's free hand follows its target at time t (0 mid-swing, easing to 1 over the
 // last kHandoverTime, 1 at and after the end): it lands exactly, at the low speed of a grasp.
