@@ -279,6 +279,7 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
   auto guide_at = [&](double time, Vec3& x, Vec3& v) { sample_of(guide, time, x, v); };
 
   double since_miss = 1e9;
+  double still_time = 0.0;  // how long an active body has hung still
 
   bool active = false, captured = false, failed = false;
   double near_time = 0.0;
@@ -462,11 +463,17 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
       }
       const double gap = glm::length(s.xb - p1);
       if (active && gap < ps.near_radius) near_time += dt;
+      still_time = glm::length(s.vb) < 0.15 ? still_time + dt : 0.0;
       // A miss: the frontswing turned short of the contact pose, or the body spent too long
-      // near it without the hand getting there.
-      if (active && since_miss > 0.3 && ((prev_s > 0.05 && sp <= 0 && gap > ps.near_radius) || near_time > ps.grasp_time)) {
+      // near it without the hand getting there, or it hung still short of the pose (a weak
+      // preset's body hung there until the 15 s ran out, never counting a miss, so never
+      // retrying with more energy).
+      const bool stalled = active && still_time > ps.grasp_time && gap > ps.near_radius;
+      if (active && since_miss > 0.3 &&
+          ((prev_s > 0.05 && sp <= 0 && gap > ps.near_radius) || near_time > ps.grasp_time || stalled)) {
         near_time = 0.0;
         since_miss = 0.0;
+        still_time = 0.0;
         // The frontswing ended, or the body waited at the contact pose, without a grasp.
         active = false;
         if (++retries > ps.max_retries) {

@@ -89,6 +89,19 @@ TEST_CASE("physics reaches every hold of 200 random 3D courses without loop-arou
   CHECK(retries < 100);
 }
 
+TEST_CASE("a weak swing that hangs still short of its contact pose retries and reaches", "[physics]") {
+  // A 1.5 m climb of 30 degrees (sweep course 23's first swing): the lethargic preset's body came
+  // to rest short of the contact pose and hung there for the whole 15 s, never counting a miss,
+  // so it never retried with more energy. A body hanging still for the grasp time is a miss now.
+  const Scene s = testing::sweep_course(23).scene;
+  const Animation a = animate(s, {s.handholds[0].id, s.handholds[1].id}, PhysicsSolver{physics_preset("lethargic")}, {60});
+  REQUIRE(a.swings.size() == 1);
+  INFO(a.swings[0].diagnostics.message);
+  CHECK(a.swings[0].diagnostics.reached);
+  CHECK(a.swings[0].diagnostics.retries >= 1);
+  CHECK(a.swings[0].duration < 15.0);
+}
+
 TEST_CASE("an unreachable gap mid-course fails with a diagnostic, not a hang", "[physics]") {
   Scene s = level(6);
   s.handholds[3].position.x += 1.2;  // 2.4 m from hold 2: beyond two reaches
