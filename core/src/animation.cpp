@@ -89,6 +89,8 @@ void settle_at_goal(Animation& anim, const Scene& scene, const SwingState& state
   };
   Vec3 x_next = x, v_next = v;
   step(x_next, v_next);
+  Quat hang = o0;     // the torso hanging from the hold (see below)
+  Vec3 hang_up = up0;
   double grid = 0.0;  // time of x (x_next is one step later)
   for (std::size_t f = anim.frames.size();; ++f) {
     const double t = anim.time(f);
@@ -104,7 +106,12 @@ void settle_at_goal(Animation& anim, const Scene& scene, const SwingState& state
     const Vec3 xb = A + L * detail::safe_normalize(glm::mix(x, x_next, frac) - A, r0);
     const Vec3 to_hold = detail::safe_normalize(A - xb, up0);
     const double e = detail::smoothstep(tau / 0.6);
-    const Quat o = glm::normalize(glm::slerp(o0, glm::normalize(detail::rotation_between(up0, to_hold) * o0), e));
+    // The hanging torso, its up axis towards the hold, carried from frame to frame by the least
+    // turn (one turn from the last swing's torso flipped by a half turn when the hold's direction
+    // passed opposite that torso's up: 47 degrees in a frame after a blended course).
+    hang = glm::normalize(detail::rotation_between(hang_up, to_hold) * hang);
+    hang_up = to_hold;
+    const Quat o = glm::normalize(glm::slerp(o0, hang, e));
     std::array<Vec3, 2> targets;
     targets[static_cast<std::size_t>(lead)] = A;
     targets[ti] = glm::mix(h0, xb + o * rest_hand, detail::smoothstep(tau / 0.7));

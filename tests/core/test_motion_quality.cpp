@@ -28,6 +28,29 @@ TEST_CASE("the quality report catches a torso snap, a joint pop and a hand off i
   CHECK_THAT(q1.summary(), Catch::Contains("torso turn"));
 }
 
+TEST_CASE("the hang at the goal turns the torso smoothly after any solver", "[quality]") {
+  // Sweep course 829 blended at 0.5 ends with its torso far from hanging under the goal; the
+  // settle turned it by 47 degrees in one frame 0.8 s in (one turn from the last swing's torso,
+  // flipped when the hold's direction passed opposite it).
+  const Scene s = testing::sweep_course(829).scene;
+  for (double w : {0.0, 0.5, 1.0}) {
+    AnimateOptions opt;
+    opt.fps = 120;
+    opt.default_weight = w;
+    const Animation a = animate(s, testing::all_ids(s), BlendSolver{}, opt);
+    REQUIRE(complete(a));
+    const double end = a.swings.back().start_time + a.swings.back().duration;
+    double worst = 0.0;
+    for (std::size_t f = 1; f < a.frames.size(); ++f) {
+      if (a.time(f - 1) < end) continue;
+      const Quat q0 = a.frames[f - 1].rotation[index(Joint::Hips)], q1 = a.frames[f].rotation[index(Joint::Hips)];
+      worst = std::max(worst, 2.0 * std::acos(std::min(1.0, std::abs(glm::dot(q0, q1)))) * 180.0 / 3.141592653589793);
+    }
+    INFO("weight " << w << ": the settle's largest torso turn " << worst << " degrees a frame");
+    CHECK(worst <= 6.0);
+  }
+}
+
 TEST_CASE("per-frame measures are per 1/120 s at every frame rate", "[quality]") {
   // The same key-based motion exported at 30, 60 and 120 fps: a joint's step and the torso's turn
   // per 1/120 s agree (a 30 fps frame moves four times as far; it was counted 16 times over, and
