@@ -10,10 +10,84 @@
 
 namespace brachiate {
 
-std::ptrdiff_t Scene::index_of(HandholdId id) const {
-  for (std::size_t i = 0; i < handholds.size(); ++i)
-    if (handholds[i].id == id) return static_cast<std::ptrdiff_t>(i);
+namespace {
+
+std::ptrdiff_t linear_index(const std::vector<Handhold>& hs, HandholdId id) {
+  for (std::size_t i = 0; i < hs.size(); ++i)
+    if (hs[i].id == id) return static_cast<std::ptrdiff_t>(i);
   return -1;
+}
+
+// The solvers look handholds up by id several times a swing: at 10,000 handholds the linear search
+// was 9% of an editor drag step. Each thread keeps id -> index tables for the last two handhold
+// vectors it looked in more than once (keyed by their storage). Scene stays a plain value with a
+// public vector, so a table can go stale on any edit; every hit is checked against the vector
+// (handholds[i].id == id) and anything else falls back to the linear search, which rebuilds the
+// table when it finds the id. With unique ids (what validate() requires) the answer is always the
+// linear search's; with duplicate ids a hit may name another handhold with the same id.
+struct IdTable {
+  const Handhold* data = nullptr;
+  std::size_t size = 0;
+  bool built = false;                   // false: seen once, not indexed yet (one-off lookups stay linear)
+  std::vector<std::uint32_t> dense;     // ids 0 .. dense.size() - 1; kNone where absent
+  std::unordered_map<HandholdId, std::uint32_t> sparse;  // the other ids
+  static constexpr std::uint32_t kNone = UINT32_MAX;
+
+  void build(const std::vector<Handhold>& hs) {
+    built = true;
+    dense.assign(hs.size() + 1024, kNone);
+    sparse.clear();
+    for (std::size_t i = 0; i < hs.size(); ++i) {  // the first index of an id, as the linear search
+      const HandholdId id = hs[i].id;
+      if (id >= 0 && static_cast<std::uint64_t>(id) < dense.size()) {
+        std::uint32_t& slot = dense[static_cast<std::size_t>(id)];
+        if (slot == kNone) slot = static_cast<std::uint32_t>(i);
+      } else {
+        sparse.emplace(id, static_cast<std::uint32_t>(i));
+      }
+    }
+  }
+  std::uint32_t find(HandholdId id) const {
+    if (id >= 0 && static_cast<std::uint64_t>(id) < dense.size()) return dense[static_cast<std::size_t>(id)];
+    const auto it = sparse.find(id);
+    return it == sparse.end() ? kNone : it->second;
+  }
+};
+
+constexpr std::size_t kIndexFrom = 64;  // below this the linear search is as quick
+
+struct IdTables {
+  IdTable t[2];
+  int last = 0;  // the one used last; the other is replaced first
+};
+
+}  // namespace
+
+std::ptrdiff_t Scene::index_of(HandholdId id) const {
+  const std::size_t n = handholds.size();
+  if (n < kIndexFrom || n >= IdTable::kNone) return linear_index(handholds, id);
+  thread_local IdTables tables;
+  IdTable* table = nullptr;
+  for (int k = 0; k < 2; ++k)
+    if (tables.t[k].data == handholds.data() && tables.t[k].size == n) table = &tables.t[k], tables.last = k;
+  if (table && table->built) {
+    const std::uint32_t i = table->find(id);
+    if (i != IdTable::kNone && handholds[i].id == id) return static_cast<std::ptrdiff_t>(i);
+  }
+  const std::ptrdiff_t i = linear_index(handholds, id);
+  if (i < 0) return i;  // an unknown id: no table would have it either
+  if (!table) {         // first look into this vector: remember it, index it on the next miss
+    tables.last = 1 - tables.last;
+    table = &tables.t[tables.last];
+    table->data = handholds.data();
+    table->size = n;
+    table->built = false;
+    table->dense.clear();
+    table->sparse.clear();
+  } else {
+    table->build(handholds);
+  }
+  return i;
 }
 
 const Handhold& Scene::handhold(HandholdId id) const {

@@ -11,6 +11,7 @@ add_executable(brachiate_core_tests
   test_replanner.cpp
   test_search_heap.cpp
   test_scene_validate.cpp
+  test_scene_index.cpp
   test_physics_solver.cpp
   test_rig.cpp
   test_body_mesh.cpp

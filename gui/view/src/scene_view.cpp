@@ -271,12 +271,29 @@ bool SceneView::update(const Scene& scene, const std::optional<Path>& path, cons
   vtkPoints* pts = m.cloud->GetPoints();
   if (m.options.reach_edges || !pts || pts->GetNumberOfPoints() != static_cast<vtkIdType>(scene.handholds.size()))
     return false;  // the caller builds a new view
-  for (std::size_t i = 0; i < scene.handholds.size(); ++i) {
-    const Vec3& p = scene.handholds[i].position;
-    pts->SetPoint(static_cast<vtkIdType>(i), p.x, p.y, p.z);
+  // A drag step moves one handhold: write only the points that changed, and mark the cloud modified
+  // (which re-uploads its buffers) only when one did. Playback and selection edits change none.
+  bool moved = false;
+  if (pts->GetDataType() == VTK_FLOAT) {
+    auto* xyz = static_cast<float*>(pts->GetVoidPointer(0));
+    for (std::size_t i = 0; i < scene.handholds.size(); ++i, xyz += 3) {
+      const Vec3& p = scene.handholds[i].position;
+      const float v[3] = {static_cast<float>(p.x), static_cast<float>(p.y), static_cast<float>(p.z)};
+      if (xyz[0] != v[0] || xyz[1] != v[1] || xyz[2] != v[2]) xyz[0] = v[0], xyz[1] = v[1], xyz[2] = v[2], moved = true;
+    }
+  } else {
+    for (std::size_t i = 0; i < scene.handholds.size(); ++i) {
+      const Vec3& p = scene.handholds[i].position;
+      double q[3];
+      pts->GetPoint(static_cast<vtkIdType>(i), q);
+      if (q[0] != p.x || q[1] != p.y || q[2] != p.z) pts->SetPoint(static_cast<vtkIdType>(i), p.x, p.y, p.z), moved = true;
+    }
   }
-  pts->Modified();
-  m.cloud->Modified();
+  if (moved) {
+    pts->GetData()->Modified();
+    pts->Modified();
+    m.cloud->Modified();
+  }
   m.scene = &scene;
   m.animation = animation;
   if (!(scene.gibbon == m.rig.params)) {  // a new build: a new body mesh (cached by the core)
