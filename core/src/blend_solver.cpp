@@ -133,8 +133,7 @@ SwingResult BlendSolver::solve(const SwingInput& in) const {
     targets[static_cast<std::size_t>(locked)] = A;
     targets[static_cast<std::size_t>(lead)] = end ? B : glm::mix(k.free_hand, p.free_hand, w);
     const double hw = handover_weight(end ? out.duration : t, out.duration, handover);
-    const ElbowMemory memory{end ? nullptr : previous,
-                             previous ? elbow_keep(t - previous_t) * (1.0 - handover_weight(t, out.duration, true)) : 0.0};
+    const ElbowMemory memory = end ? ElbowMemory{} : swing_elbow_memory(previous, previous_t, t, out.duration);
     RigPose pose = pose_rig(*in.rig, body, o, targets, locked, hw, end ? 1.0 : free_reach_exact(t, out.duration), memory);
     pose.contact = {false, false};
     pose.hold = {-1, -1};

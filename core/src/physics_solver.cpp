@@ -573,7 +573,7 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
     targets[Lk] = A;
     targets[F] = xh;
     const double w = handover_weight(end ? t : sm.t, t, handover);
-    const ElbowMemory memory{previous, previous ? elbow_keep(sm.t - previous_t) * (1.0 - handover_weight(sm.t, t, true)) : 0.0};
+    const ElbowMemory memory = swing_elbow_memory(previous, previous_t, sm.t, t);
     RigPose p = pose_rig(rig, sm.xb, o, targets, locked, w, end ? 1.0 : free_reach_exact(sm.t, t), memory);
     grip(p, locked, in.swing.from, A);
     if (free_on_hold) grip(p, in.swing.leading, free_hold, end ? B : free_in.position);

@@ -330,8 +330,10 @@ RigPose pose_with_chest(const Rig& rig, const Vec3& body, const Quat& orientatio
   for (Hand h : {Hand::Left, Hand::Right}) {
     Vec3 t = target(h);
     const double ex = std::clamp(exact[static_cast<std::size_t>(h)], 0.0, 1.0);
-    Girdle g = girdle(rig, chest, h, t, false, ex);
-    if (held.hand == static_cast<int>(h)) {
+    Girdle g;
+    if (held.hand != static_cast<int>(h)) {
+      g = girdle(rig, chest, h, t, false, ex);
+    } else {
       const Girdle follow = girdle(rig, chest, h, t, false, 0.0);
       const Quat follow_local = glm::inverse(chest.q) * follow.turn * chest.q;
       g.turn = glm::normalize(chest.q * glm::slerp(held.local, follow_local, held.w) * glm::inverse(chest.q));
@@ -408,6 +410,11 @@ RigPose pose_rig(const Rig& rig, const Vec3& body, const Quat& orientation,
 }
 
 double elbow_keep(double dt) { return std::isfinite(dt) && dt > 0.0 ? std::exp(-dt / 0.1) : 0.0; }
+
+ElbowMemory swing_elbow_memory(const RigPose* previous, double previous_t, double t, double duration) {
+  if (!previous) return {};
+  return {previous, elbow_keep(t - previous_t) * (1.0 - handover_weight(t, duration, true))};
+}
 
 RigPose pose_rig(const Rig& rig, const Vec3& body, const Quat& orientation,
                  const std::array<Vec3, 2>& hand_targets, Hand pinned, double handover, double free_exact,

@@ -121,14 +121,17 @@ inline constexpr double kHandoverTime = 0.25;  // s
 // singularity somewhere: the hairy-ball theorem), and a simulated free hand goes everywhere: where
 // it crosses the pole's singular direction the elbow flipped round, up to 0.45 m in a frame.
 // The free elbow instead keeps `keep` of its direction in the thorax from the previous frame and
-// turns towards the pole by the rest. Solvers let it settle onto the pole over a swing's last
-// moment (elbow_keep(dt) x (1 - handover_weight(t, duration, true))), where the next swing,
-// starting from the pole, picks it up.
+// turns towards the pole by the rest. Solvers take it from swing_elbow_memory, which lets it
+// settle onto the pole over a swing's last moment, where the next swing, starting from the pole,
+// picks it up.
 struct ElbowMemory {
   const RigPose* previous = nullptr;  // the frame before, or none
   double keep = 0.0;                  // 0 to 1
   int hand = -1;                      // set by pose_rig: the free hand
 };
+// A swing's free elbow memory at time t of a swing of `duration`, the frame before posed at
+// previous_t (none: no memory): elbow_keep(t - previous_t) x (1 - handover_weight(t, duration, true)).
+ElbowMemory swing_elbow_memory(const RigPose* previous, double previous_t, double t, double duration);
 double elbow_keep(double dt);  // exp(-dt / 0.1 s): the elbow turns onto its pole over about 0.3 s, under 5 degrees a frame
 
 RigPose pose_rig(const Rig& rig, const Vec3& body, const Quat& orientation,
