@@ -19,9 +19,7 @@ from __future__ import annotations
 
 import json
 import sys
-import time
 from pathlib import Path
-from statistics import median
 
 import numpy as np
 
@@ -29,11 +27,10 @@ import brachiate
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
-from animation_bench import course  # noqa: E402
+from animation_bench import REPEATS, course, timed  # noqa: E402
 
 SWINGS = 100
 FPS = 30.0
-REPEATS = 5
 TARGET_RATIO = 10.0  # brachiate steps per second / MuJoCo rollout steps per second
 
 CHAIN = """
@@ -53,15 +50,6 @@ CHAIN = """
   </worldbody>
 </mujoco>
 """
-
-
-def timed(fn, repeats: int = REPEATS) -> float:
-    out = []
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        fn()
-        out.append(time.perf_counter() - t0)
-    return median(out)
 
 
 def mujoco_chain(settings: brachiate.PhysicsSettings, gibbon: brachiate.GibbonParams):

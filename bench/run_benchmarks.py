@@ -337,6 +337,17 @@ def reach_graph_peers(report: Report, build: Path, names: list[str], out: Path) 
     return json.loads(out.read_text()) if out.exists() else None
 
 
+def echo_part(report: Report, what: str, cmd: list[str], env: dict, cwd: Path | None = None) -> None:
+    """Runs one benchmark's own script or binary and copies its table into the report; a failure is
+    recorded with the last line it printed to stderr."""
+    done = subprocess.run(cmd, env=env, capture_output=True, text=True, cwd=cwd)
+    for line in done.stdout.splitlines():
+        report(line)
+    if done.returncode != 0:
+        report.failures.append(f"{what} failed: " + (done.stderr.strip().splitlines() or ["?"])[-1])
+    report()
+
+
 def physics_vs_mujoco(report: Report, env: dict, out: Path) -> dict | None:
     """The physics solver beside MuJoCo (physics_vs_mujoco.py), its table and physics.json."""
     report()
@@ -477,37 +488,17 @@ def main() -> None:
     report()
     if "animation" in parts:
         # Key-based animation and export of a 100-swing path (its own table and animation.json).
-        anim = subprocess.run([sys.executable, str(HERE / "animation_bench.py")], env=env, capture_output=True, text=True)
-        for line in anim.stdout.splitlines():
-            report(line)
-        if anim.returncode != 0:
-            report.failures.append("animation_bench.py failed: " + anim.stderr.strip().splitlines()[-1])
-        report()
+        echo_part(report, "animation_bench.py", [sys.executable, str(HERE / "animation_bench.py")], env)
     if "usd" in parts:
         # USD export of the same 100-swing path beside its glTF export (usd_export.json; needs usd-core).
-        usd = subprocess.run([sys.executable, str(HERE / "usd_export_bench.py")], env=env, capture_output=True, text=True)
-        for line in usd.stdout.splitlines():
-            report(line)
-        if usd.returncode != 0:
-            report.failures.append("usd_export_bench.py failed: " + (usd.stderr.strip().splitlines() or ["?"])[-1])
-        report()
+        echo_part(report, "usd_export_bench.py", [sys.executable, str(HERE / "usd_export_bench.py")], env)
     if "batch" in parts:
         # Courses per second: a serial loop beside brachiate.batch serial and on 1 and 2 Dask workers (batch.json).
-        bat = subprocess.run([sys.executable, str(HERE / "batch_bench.py")], env=env, capture_output=True, text=True)
-        for line in bat.stdout.splitlines():
-            report(line)
-        if bat.returncode != 0:
-            report.failures.append("batch_bench.py failed: " + (bat.stderr.strip().splitlines() or ["?"])[-1])
-        report()
+        echo_part(report, "batch_bench.py", [sys.executable, str(HERE / "batch_bench.py")], env)
     # Rendering (needs X: a virtual server unless there is a display).
     xrun = [] if os.environ.get("DISPLAY") else ["xvfb-run", "-a", "-s", "-screen 0 1280x1024x24"]
     if "render" in parts:
-        rend = subprocess.run(xrun + [sys.executable, str(HERE / "render_bench.py")], env=env, capture_output=True, text=True)
-        for line in rend.stdout.splitlines():
-            report(line)
-        if rend.returncode != 0:
-            report.failures.append("render_bench.py failed: " + (rend.stderr.strip().splitlines() or ["?"])[-1])
-        report()
+        echo_part(report, "render_bench.py", xrun + [sys.executable, str(HERE / "render_bench.py")], env)
     drag_bin = args.build / "bench" / "editor_drag_bench"
     if "editor" in parts and drag_bin.exists():
         drag = subprocess.run(xrun[:-1] + ["-screen 0 1600x1000x24"] + [str(drag_bin)] if xrun else [str(drag_bin)],
@@ -520,13 +511,7 @@ def main() -> None:
     # Drawing the gibbon per frame: the skinned body mesh beside the old parts drawing (body_draw.json).
     body_bin = args.build / "bench" / "body_draw_bench"
     if "body" in parts and body_bin.exists():
-        body = subprocess.run(xrun + [str(body_bin), "--out", str(args.out / "body_draw.json")], env=env,
-                              capture_output=True, text=True, cwd=ROOT)
-        for line in body.stdout.splitlines():
-            report(line)
-        if body.returncode != 0:
-            report.failures.append("body_draw_bench failed: " + (body.stderr.strip().splitlines() or ["?"])[-1])
-        report()
+        echo_part(report, "body_draw_bench", xrun + [str(body_bin), "--out", str(args.out / "body_draw.json")], env, cwd=ROOT)
     # The motion sweep: 10,000 random courses through both solvers, 1,000 through each blend weight
     # (a blend runs both solvers and costs several times either), every count and figure as JSON.
     sweep_bin = args.build / "bench" / "motion_sweep"

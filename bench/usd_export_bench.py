@@ -13,28 +13,15 @@ from __future__ import annotations
 import json
 import sys
 import tempfile
-import time
 from pathlib import Path
-from statistics import median
 
 import brachiate
 from brachiate.usd import local_transforms
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
-from animation_bench import FPS, SWINGS, course  # noqa: E402
+from animation_bench import FPS, REPEATS, SWINGS, course, timed  # noqa: E402
 from machine import machine_info  # noqa: E402
-
-REPEATS = 5
-
-
-def timed(fn, repeats=REPEATS):
-    out = []
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        fn()
-        out.append(time.perf_counter() - t0)
-    return median(out)
 
 
 def main() -> int:
