@@ -689,6 +689,18 @@ void ReachGraph::move(HandholdId id, const Vec3& position) {
 
 void ReachGraph::add(const Handhold& h) {
   Impl& m = *impl_;
+  // What validate(Scene) asks of a handhold, so that the graph's handholds make a valid scene.
+  if (h.id < 0)
+    throw InvalidArgument("reach graph: handhold id " + std::to_string(h.id) + " is negative; ids must be 0 or more");
+  if (!(h.radius > 0.0 && h.radius <= 1.0)) {
+    char buf[200];
+    std::snprintf(buf, sizeof buf, "handhold %lld: radius is %g m; it must be greater than 0 and at most 1",
+                  static_cast<long long>(h.id), h.radius);
+    throw InvalidArgument(buf);
+  }
+  if (h.branch && *h.branch < 0)
+    throw InvalidArgument("handhold " + std::to_string(h.id) + ": branch is " + std::to_string(*h.branch) +
+                          "; it must be 0 or more");
   m.check_position(h);
   if (m.index.find(h.id) != kNone)
     throw InvalidArgument("reach graph: handhold id " + std::to_string(h.id) + " is already used");

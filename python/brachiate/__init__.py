@@ -83,10 +83,17 @@ def plan_result(
     max_gap: Optional[float] = None,
 ) -> PlanResult:
     """Plans without raising on NoPath: returns a PlanResult (``.ok``, ``.path``, ``.no_path``)."""
+    if not isinstance(algorithm, str):
+        raise InvalidArgument(f'plan: algorithm is {type(algorithm).__name__} {algorithm!r}; use "astar" or "dijkstra"')
     if isinstance(target, ReachGraph):
         if start is None or goal is None:
             raise InvalidArgument("plan: a ReachGraph needs start and goal ids")
+        if max_gap is not None:
+            raise InvalidArgument(f"plan: max_gap={max_gap!r} is for a Scene; the ReachGraph has its own "
+                                  f"({target.max_gap:g} m): build it with ReachGraph(scene, max_gap=...)")
         return plan_graph(target, start, goal, algorithm)
+    if not isinstance(target, Scene):
+        raise InvalidArgument(f"plan: the target is {type(target).__name__}; it must be a Scene or a ReachGraph")
     if start is not None or goal is not None:
         raise InvalidArgument("plan: a Scene plans from its own start and goal; set scene.start / scene.goal")
     return plan_scene(target, algorithm, max_gap)

@@ -47,6 +47,23 @@ std::function<double(const Handhold&, const Handhold&)> cost_function(const py::
   if (!PyCallable_Check(f.ptr()))
     throw InvalidArgument("ReachGraph: cost is " + type_name(f) + " " + excerpt(f) +
                           "; it must be a callable cost(a, b) -> float of two Handholds");
+  // One that cannot take two arguments is refused here, not by a TypeError from its first call
+  // (a callable without a signature, a builtin for one, is only called).
+  py::object signature;
+  try {
+    signature = py::module_::import("inspect").attr("signature")(f);
+  } catch (py::error_already_set&) {
+  }
+  if (signature) {
+    try {
+      signature.attr("bind")(py::none(), py::none());
+    } catch (py::error_already_set& e) {
+      if (!e.matches(PyExc_TypeError)) throw;
+      throw InvalidArgument("ReachGraph: cost " + excerpt(f) + " has the signature " +
+                            py::str(signature).cast<std::string>() + " (" + py::str(e.value()).cast<std::string>() +
+                            "); it must take two Handholds: cost(a, b) -> float");
+    }
+  }
   // The object is released under the GIL, whichever thread drops the last copy.
   auto held = std::shared_ptr<py::object>(new py::object(f), [](py::object* o) {
     py::gil_scoped_acquire gil;
@@ -67,10 +84,10 @@ std::function<double(const Handhold&, const Handhold&)> cost_function(const py::
   };
 }
 
-CostModel make_cost(const std::optional<PyCost>& cost, std::optional<double> min_cost_per_metre) {
+CostModel make_cost(const std::optional<PyCost>& cost, const NumberArg& min_cost_per_metre_arg) {
   CostModel m;
   if (cost) m.cost = cost_function(cost->f);
-  if (min_cost_per_metre) {
+  if (const auto min_cost_per_metre = number_arg(min_cost_per_metre_arg, "ReachGraph", "min_cost_per_metre")) {
     if (!std::isfinite(*min_cost_per_metre) || *min_cost_per_metre < 0.0)
       throw InvalidArgument("ReachGraph: min_cost_per_metre is " + py::repr(py::float_(*min_cost_per_metre)).cast<std::string>() +
                             "; it must be a finite number >= 0, or None (the graph measures the bound itself)");
@@ -80,13 +97,27 @@ CostModel make_cost(const std::optional<PyCost>& cost, std::optional<double> min
 }
 }  // namespace
 
+std::optional<double> number_arg(const NumberArg& a, const char* where, const char* name) {
+  PyObject* o = a.o.ptr();
+  if (o == Py_None) return std::nullopt;
+  if (!PyBool_Check(o) && (PyFloat_Check(o) || PyLong_Check(o) || PyObject_HasAttrString(o, "__float__") ||
+                           PyObject_HasAttrString(o, "__index__"))) {
+    const double v = PyFloat_AsDouble(o);
+    if (!(v == -1.0 && PyErr_Occurred())) return v;
+    PyErr_Clear();
+  }
+  throw InvalidArgument(std::string(where) + ": " + name + " is " + type_name(a.o) + " " + excerpt(a.o) +
+                        "; it must be a number or None");
+}
+
 void bind_graph(py::module_& m) {
   py::class_<ReachGraph>(m, "ReachGraph",
                          "Edges between every two handholds at most max_gap apart "
                          "(default two arm lengths). Edits in place: move, add, remove.")
-      .def(py::init([](const Scene& scene, std::optional<double> max_gap, std::optional<PyCost> cost,
-                       std::optional<double> min_cost_per_metre) {
-             return ReachGraph(scene, max_gap, make_cost(cost, min_cost_per_metre));
+      .def(py::init([](const Scene& scene, const NumberArg& max_gap, std::optional<PyCost> cost,
+                       const NumberArg& min_cost_per_metre) {
+             return ReachGraph(scene, number_arg(max_gap, "ReachGraph", "max_gap"),
+                               make_cost(cost, min_cost_per_metre));
            }),
            "scene"_a, "max_gap"_a = py::none(), "cost"_a = py::none(), "min_cost_per_metre"_a = py::none(),
            "cost(a, b) -> float replaces the distance cost; it is called once for each direction of every edge "

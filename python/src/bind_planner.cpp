@@ -101,9 +101,9 @@ void bind_planner(py::module_& m) {
         "Shortest path through a reach graph; returns a PlanResult.");
   m.def(
       "plan_scene",
-      [](const Scene& s, const std::string& alg, std::optional<double> max_gap) {
+      [](const Scene& s, const std::string& alg, const NumberArg& max_gap) {
         validate(s);
-        const ReachGraph g(s, max_gap);
+        const ReachGraph g(s, number_arg(max_gap, "plan", "max_gap"));
         return plan_graph(g, s.start, s.goal, alg);
       },
       "scene"_a, "algorithm"_a = "astar", "max_gap"_a = py::none());

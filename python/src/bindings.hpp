@@ -5,6 +5,7 @@
 #include <brachiate/sampling.hpp>
 #include <brachiate/scene.hpp>
 
+#include <optional>
 #include <vector>
 
 namespace pybind11::detail {
@@ -29,6 +30,30 @@ struct type_caster<brachiate::Vec3> {
   }
 };
 
+}  // namespace pybind11::detail
+
+namespace brachiate::python {
+// A number argument that may be None, taken as any object so that a wrong one is refused with
+// InvalidArgument naming the argument (number_arg) rather than pybind11's "incompatible arguments".
+struct __attribute__((visibility("hidden"))) NumberArg {  // hidden, like its py::object
+  pybind11::object o;
+};
+// The value of an argument `name` of `where`: None -> nullopt; a bool, str or other non-number
+// throws InvalidArgument ("ReachGraph: max_gap is str '1'; it must be a number or None").
+std::optional<double> number_arg(const NumberArg& a, const char* where, const char* name);
+}  // namespace brachiate::python
+
+namespace pybind11::detail {
+template <>
+struct type_caster<brachiate::python::NumberArg> {
+  PYBIND11_TYPE_CASTER(brachiate::python::NumberArg, const_name("Optional[float]"));
+  bool load(handle src, bool) {
+    if (!src) return false;
+    value.o = reinterpret_borrow<object>(src);
+    return true;
+  }
+  static handle cast(const brachiate::python::NumberArg& a, return_value_policy, handle) { return a.o.inc_ref(); }
+};
 }  // namespace pybind11::detail
 
 namespace brachiate::python {

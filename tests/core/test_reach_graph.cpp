@@ -88,6 +88,12 @@ TEST_CASE("bad edits are refused and change nothing", "[reach_graph]") {
   CHECK_THROWS_WITH(g.remove(-5), Catch::Contains("no handhold has id -5"));
   CHECK_THROWS_WITH(g.move(hs[3].id, {0, std::numeric_limits<double>::quiet_NaN(), 0}),
                     Catch::Contains("position[1] is not a finite number"));
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  CHECK_THROWS_WITH(g.add(Handhold{-1, {0, 0, 0}}), Catch::Contains("handhold id -1 is negative"));
+  CHECK_THROWS_WITH(g.add(Handhold{7001, {0, 0, 0}, 0.0}), Catch::Contains("handhold 7001: radius is 0 m"));
+  CHECK_THROWS_WITH(g.add(Handhold{7001, {0, 0, 0}, 1.5}), Catch::Contains("radius is 1.5 m; it must be greater"));
+  CHECK_THROWS_WITH(g.add(Handhold{7001, {0, 0, 0}, nan}), Catch::Contains("radius is nan m"));
+  CHECK_THROWS_WITH(g.add(Handhold{7001, {0, 0, 0}, 0.03, -2}), Catch::Contains("branch is -2"));
   CHECK(g.edges() == before);
   CHECK(g.handhold_count() == 100);
   CHECK_THROWS_WITH(ReachGraph(hs, -1.0), Catch::Contains("max_gap is -1"));

@@ -1,6 +1,7 @@
 """Custom costs: A*, Dijkstra and the Replanner against networkx; bad costs and arguments refused."""
 
 import math
+import re
 
 import networkx as nx
 import numpy as np
@@ -119,3 +120,64 @@ def test_far_coordinates_and_overflowing_costs_are_refused():
     graph = brachiate.ReachGraph(row, cost=lambda a, b: 1e308)
     with pytest.raises(brachiate.InvalidArgument, match="path costs overflow"):
         brachiate.plan(graph, 0, 2)
+
+
+@pytest.mark.parametrize("bad, what", [
+    (lambda a: 1.0, "(a)"),
+    (lambda a, b, c: 1.0, "(a, b, c)"),
+    (lambda: 1.0, "()"),
+])
+def test_a_cost_that_cannot_take_two_handholds_is_refused_before_it_is_called(bad, what):
+    scene = brachiate.sample_scene(box_min=(0, 0, 0), box_max=(4, 2, 1), seed=3)
+    with pytest.raises(brachiate.InvalidArgument, match="must take two Handholds") as e:
+        brachiate.ReachGraph(scene, cost=bad)
+    assert f"has the signature {what}" in str(e.value)
+    # Defaults, *args and callable objects are fine.
+    assert brachiate.ReachGraph(scene, cost=lambda a, b, c=2.0: c).min_cost_per_metre > 0
+    assert brachiate.ReachGraph(scene, cost=lambda *args: 1.0).edge_count > 0
+
+    class Cost:
+        def __call__(self, a, b):
+            return dist(a, b)
+
+    assert brachiate.ReachGraph(scene, cost=Cost()).min_cost_per_metre == pytest.approx(1.0)
+
+
+@pytest.mark.parametrize("value, what", [("1.5", "str '1.5'"), (True, "bool True"), ([1.5], "list [1.5]"),
+                                         (1j, "complex 1j")])
+def test_number_arguments_of_the_wrong_type_are_refused_naming_the_argument(value, what):
+    scene = brachiate.sample_scene(box_min=(0, 0, 0), box_max=(4, 2, 1), seed=3)
+    with pytest.raises(brachiate.InvalidArgument, match=re.escape(f"ReachGraph: max_gap is {what}; it must be a number")):
+        brachiate.ReachGraph(scene, max_gap=value)
+    with pytest.raises(brachiate.InvalidArgument, match=re.escape(f"ReachGraph: min_cost_per_metre is {what}")):
+        brachiate.ReachGraph(scene, min_cost_per_metre=value)
+    with pytest.raises(brachiate.InvalidArgument, match=re.escape(f"plan: max_gap is {what}")):
+        brachiate.plan(scene, max_gap=value)
+    # Numbers of any kind are numbers.
+    assert brachiate.ReachGraph(scene, max_gap=np.float32(1.5)).max_gap == 1.5
+    assert brachiate.ReachGraph(scene, max_gap=2).max_gap == 2.0
+    assert brachiate.ReachGraph(scene, min_cost_per_metre=np.int64(0)).min_cost_per_metre == 0.0
+
+
+def test_plan_refuses_arguments_it_would_ignore_or_cannot_use():
+    scene = brachiate.sample_scene(box_min=(0, 0, 0), box_max=(4, 2, 1), seed=3)
+    graph = brachiate.ReachGraph(scene)
+    with pytest.raises(brachiate.InvalidArgument, match="max_gap=0.5 is for a Scene; the ReachGraph has its own"):
+        brachiate.plan(graph, scene.start, scene.goal, max_gap=0.5)
+    with pytest.raises(brachiate.InvalidArgument, match='algorithm is int 3; use "astar" or "dijkstra"'):
+        brachiate.plan(scene, algorithm=3)
+    with pytest.raises(brachiate.InvalidArgument, match="the target is list; it must be a Scene or a ReachGraph"):
+        brachiate.plan([1, 2, 3])
+
+
+@pytest.mark.parametrize("kwargs, what", [({"radius": -1.0}, "radius is -1 m"), ({"radius": float("nan")}, "radius is nan m"),
+                                          ({"radius": 2.0}, "radius is 2 m")])
+def test_a_graph_edit_with_a_bad_radius_or_id_is_refused(kwargs, what):
+    scene = brachiate.sample_scene(box_min=(0, 0, 0), box_max=(4, 2, 1), seed=3)
+    graph = brachiate.ReachGraph(scene)
+    edges = graph.edge_count
+    with pytest.raises(brachiate.InvalidArgument, match=what):
+        graph.add(99999, (1, 1, 0.5), **kwargs)
+    with pytest.raises(brachiate.InvalidArgument, match="handhold id -3 is negative"):
+        graph.add(-3, (1, 1, 0.5))
+    assert graph.edge_count == edges and len(graph) == len(scene)
