@@ -31,6 +31,10 @@
 #include "timeline_dock.hpp"
 #include "parameters_dock.hpp"
 #include <QComboBox>
+#include <QDialogButtonBox>
+#include <QFontMetrics>
+#include <QSpinBox>
+#include <functional>
 #include <QLabel>
 #include <QMenu>
 #include <QMenuBar>
@@ -104,6 +108,25 @@ Vec3 run_and_kill_editor(const QString& dir, const QString& recovery, const QStr
   if (written.isEmpty()) return {};
   const SceneDocument d = load_scene_document(written.toStdString());
   return d.scene.handhold(middle_of_path_of(kDefault)).position;
+}
+
+// The viewport as it is on screen (after a render).
+QImage grab_viewport(MainWindow& w) {
+  auto* vp = w.viewport();
+  vp->renderWindow()->Render();
+  QTest::qWait(150);
+  const QPoint at = vp->mapToGlobal(QPoint(0, 0));
+  return w.screen()->grabWindow(0, at.x(), at.y(), vp->width(), vp->height()).toImage();
+}
+
+// Pixels within `radius` of `centre` whose colour passes `is`.
+template <class F>
+int count_pixels(const QImage& img, QPoint centre, int radius, F is) {
+  int n = 0;
+  for (int y = std::max(0, centre.y() - radius); y <= std::min(img.height() - 1, centre.y() + radius); ++y)
+    for (int x = std::max(0, centre.x() - radius); x <= std::min(img.width() - 1, centre.x() + radius); ++x)
+      n += is(img.pixelColor(x, y)) ? 1 : 0;
+  return n;
 }
 
 }  // namespace
@@ -1072,6 +1095,176 @@ class EditorTest : public QObject {
     QCOMPARE(w.document()->weight(2), 0.4);
     QCOMPARE(w.document()->weight(1), 0.0);
     QVERIFY(!dock->apply_weight()->text().endsWith("..."));
+  }
+
+  void help_and_version_answer_without_a_window() {
+    // As a command-line tool answers: printed, exit 0, no display needed (none is given).
+    QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
+    env.remove("DISPLAY");
+    env.remove("QT_QPA_PLATFORM");
+    for (const QString& arg : {QString("--help"), QString("--version")}) {
+      QProcess p;
+      p.setProcessEnvironment(env);
+      p.start(BRACHIATE_EDITOR_EXE, {arg});
+      QVERIFY(p.waitForFinished(10000));
+      QCOMPARE(p.exitStatus(), QProcess::NormalExit);
+      QCOMPARE(p.exitCode(), 0);
+      const QString out = QString::fromUtf8(p.readAllStandardOutput());
+      QVERIFY2(arg == "--help" ? out.startsWith("usage: brachiate-editor") : out.startsWith("brachiate-editor "),
+               qPrintable(out + QString::fromUtf8(p.readAllStandardError())));
+    }
+  }
+
+  void a_selected_start_or_goal_keeps_its_colour() {
+    MainWindow w;
+    w.resize(1280, 800);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    QVERIFY(w.open_file(kDefault));
+    auto* vp = w.viewport();
+    auto green = [](const QColor& c) { return c.green() > c.red() + 40 && c.green() > c.blue() + 40; };
+    auto red = [](const QColor& c) { return c.red() > c.green() + 60 && c.red() > c.blue() + 60; };
+    auto cyan = [](const QColor& c) { return c.blue() > 180 && c.green() > 150 && c.red() < 120; };
+    const Scene& s = w.document()->scene();
+    for (auto [id, colour] : {std::pair{s.start, std::function<bool(const QColor&)>(green)},
+                              std::pair{s.goal, std::function<bool(const QColor&)>(red)}}) {
+      vp->select(-1);
+      const QPoint at = vp->screen_position(id);
+      const int plain = count_pixels(grab_viewport(w), at, 4, colour);
+      QVERIFY2(plain >= 9, qPrintable(QString("%1 marker pixels unselected").arg(plain)));
+      // Selected by a click, as an artist selects it: the marker keeps its colour inside the ring.
+      QTest::mouseClick(vp->embeddedOpenGLWindow(), Qt::LeftButton, Qt::NoModifier, at);
+      QTRY_COMPARE(vp->selected(), id);
+      const QImage img = grab_viewport(w);
+      const int selected = count_pixels(img, at, 4, colour);
+      QVERIFY2(selected >= plain * 8 / 10, qPrintable(QString("%1 of %2 marker pixels left").arg(selected).arg(plain)));
+      QVERIFY(count_pixels(img, at, 16, cyan) > 20);  // and the ring is round it
+    }
+  }
+
+  void the_path_shows_among_10000_handholds_at_frame_all() {
+    // The drag bench's forest: 40 x 76 m, about 10,000 handholds.
+    SamplingParams p;
+    p.box = {{0, 0, 3}, {40, 76, 6}};
+    p.cell_size = 0.9;
+    p.empty_probability = 0.1;
+    p.seed = 5;
+    const RegenerateResult r = sample_until_path(p, {}, 20);
+    QVERIFY(r.ok() && r.scene.handholds.size() > 9000);
+    MainWindow w;
+    w.resize(1280, 800);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    w.document()->set_scene(r.scene);
+    auto* vp = w.viewport();
+    const QImage img = grab_viewport(w);
+    // Every handhold is a few pixels at most here: drawn as a point, not a shaded sphere.
+    const auto all = vp->holds_drawn();
+    QCOMPARE(all.points + all.spheres + all.culled, r.scene.handholds.size());
+    QVERIFY2(all.spheres < 50, qPrintable(QString("%1 spheres").arg(all.spheres)));
+    // The path is a line of a few pixels whatever the distance, with its start and goal.
+    auto amber = [](const QColor& c) { return c.red() > 200 && c.green() > 130 && c.green() < 210 && c.blue() < 90; };
+    const int path_px = count_pixels(img, QPoint(img.width() / 2, img.height() / 2), std::max(img.width(), img.height()), amber);
+    QVERIFY2(path_px > 800, qPrintable(QString("%1 path pixels").arg(path_px)));
+    const QPoint start = vp->screen_position(r.scene.start), goal = vp->screen_position(r.scene.goal);
+    QVERIFY(count_pixels(img, start, 4, [](const QColor& c) { return c.green() > c.red() + 40 && c.green() > c.blue() + 40; }) >= 9);
+    QVERIFY(count_pixels(img, goal, 4, [](const QColor& c) { return c.red() > c.green() + 60 && c.red() > c.blue() + 60; }) >= 9);
+    // Framed on a handhold: the near ones are spheres, those out of view are not drawn, and a
+    // handhold drawn as a point is picked as before.
+    const HandholdId id = middle_of_path(w);
+    vp->select(id);
+    vp->frame_selected();
+    vp->renderWindow()->Render();
+    const auto near = vp->holds_drawn();
+    QVERIFY2(near.spheres > 20 && near.culled > r.scene.handholds.size() / 2,
+             qPrintable(QString("%1 spheres, %2 points, %3 culled").arg(near.spheres).arg(near.points).arg(near.culled)));
+    vp->set_camera(view::Camera::FrameAll);
+    QCOMPARE(vp->pick(vp->screen_position(id), 1.0), id);
+  }
+
+  void generate_handholds_fits_its_title_and_keeps_the_seed() {
+    MainWindow w;
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    QVERIFY(w.open_file(kDefault));
+    QSignalSpy generated(&w, &MainWindow::generated);
+    bool seen = false;
+    int width = 0, title = 0;
+    QTimer::singleShot(200, [&] {
+      auto* dlg = qobject_cast<QDialog*>(QApplication::activeModalWidget());
+      if (!dlg || dlg->objectName() != "generate_dialog") return;
+      seen = true;
+      width = dlg->width();
+      title = QFontMetrics(dlg->font()).horizontalAdvance(dlg->windowTitle());
+      dlg->findChild<QDoubleSpinBox*>("generate_length")->setValue(8);
+      dlg->findChild<QDoubleSpinBox*>("generate_width")->setValue(3);
+      auto* seed = dlg->findChild<QSpinBox*>("generate_seed");
+      seed->setValue(1);
+      QCOMPARE(seed->value(), 1);
+      QTest::mouseClick(dlg->findChild<QDialogButtonBox*>()->button(QDialogButtonBox::Ok), Qt::LeftButton);
+    });
+    w.action("generate")->trigger();  // File > Generate Handholds...
+    QVERIFY(seen);
+    QVERIFY2(width >= title + 200, qPrintable(QString("%1 px wide for a %2 px title").arg(width).arg(title)));
+    QTRY_COMPARE_WITH_TIMEOUT(generated.count(), 1, 30000);
+    // Seed 1 is used, or the message says why another one was.
+    const QString m = w.last_message();
+    QVERIFY2(m.contains("with seed 1") || m.contains("seed 1 gave no path"), qPrintable(m));
+    QVERIFY(w.document()->undo_stack()->undoText().contains("seed"));
+  }
+
+  void keys_go_to_the_view_under_the_mouse() {
+    MainWindow w;
+    w.show();
+    w.activateWindow();
+    QVERIFY(QTest::qWaitForWindowActive(&w));
+    QVERIFY(w.open_file(kDefault));
+    auto* vp = w.viewport();
+    const HandholdId id = middle_of_path(w);
+    vp->select(id);
+    const std::size_t n = w.document()->scene().handholds.size();
+    QDoubleSpinBox* x = w.coordinate(0);
+    QTest::mouseClick(x, Qt::LeftButton);
+    QTRY_VERIFY(x->hasFocus());
+    // The mouse comes over the view (no click): Delete deletes the handhold.
+    QCursor::setPos(vp->mapToGlobal(QPoint(vp->width() / 2, vp->height() / 2)));  // the pointer itself
+    QTRY_VERIFY(vp->hasFocus());
+    QTest::keyClick(QApplication::focusWidget(), Qt::Key_Delete);
+    QTRY_COMPARE(w.document()->scene().handholds.size(), n - 1);
+    // Typing in the console is not taken away by the mouse passing over the view.
+    w.console()->input()->setFocus();
+    QTRY_VERIFY(w.console()->input()->hasFocus());
+    QCursor::setPos(w.mapToGlobal(QPoint(w.width() - 5, w.height() - 5)));
+    QTest::qWait(50);
+    QCursor::setPos(vp->mapToGlobal(QPoint(vp->width() / 3, vp->height() / 3)));
+    QTest::qWait(150);
+    QVERIFY(w.console()->input()->hasFocus());
+  }
+
+  void ctrl_click_adds_on_the_plane_through_the_selected_handhold() {
+    MainWindow w;
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    QVERIFY(w.open_file(kDefault));
+    auto* vp = w.viewport();
+    const HandholdId sel = middle_of_path(w);
+    vp->select(sel);
+    const Vec3 anchor = w.document()->scene().handhold(sel).position;
+    // Far from the selected one on screen, near another path handhold: the selection decides.
+    const Path& path = *w.document()->plan().path;
+    const HandholdId other = path.handholds[1];
+    const QPoint at = vp->screen_position(other) + QPoint(10, -10);
+    send_mouse(vp, QEvent::MouseMove, at, Qt::NoButton, Qt::NoButton, Qt::ControlModifier);
+    QVERIFY(vp->add_preview());
+    send_mouse(vp, QEvent::MouseButtonPress, at, Qt::LeftButton, Qt::LeftButton, Qt::ControlModifier);
+    send_mouse(vp, QEvent::MouseButtonRelease, at, Qt::LeftButton, Qt::NoButton, Qt::ControlModifier);
+    const HandholdId added = vp->selected();
+    QVERIFY(added >= 0 && added != sel);
+    double dir[3];
+    vp->renderWindow()->GetRenderers()->GetFirstRenderer()->GetActiveCamera()->GetDirectionOfProjection(dir);
+    const Vec3 p = w.document()->scene().handhold(added).position;
+    QVERIFY(std::abs(glm::dot(p - anchor, Vec3{dir[0], dir[1], dir[2]})) < 1e-6);
+    QVERIFY(std::abs(glm::dot(p - w.document()->scene().handhold(other).position, Vec3{dir[0], dir[1], dir[2]})) > 1e-3);
   }
 
   void main_window_screenshot_matches_its_baseline() {

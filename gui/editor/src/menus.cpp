@@ -10,6 +10,7 @@
 #include <QDoubleSpinBox>
 #include <QFileDialog>
 #include <QFileInfo>
+#include <QFontMetrics>
 #include <QFormLayout>
 #include <QFutureWatcher>
 #include <QHeaderView>
@@ -269,10 +270,14 @@ void MainWindow::add_bookmark(const QString& name) {
 
 void MainWindow::generate_dialog() {
   QDialog dlg(this);
-  dlg.setWindowTitle("Generate handholds");
+  dlg.setObjectName("generate_dialog");
+  dlg.setWindowTitle("Generate Handholds");
+  // Wide enough for its title beside a window manager's buttons.
+  dlg.setMinimumWidth(QFontMetrics(dlg.font()).horizontalAdvance(dlg.windowTitle()) + 240);
   auto* form = new QFormLayout(&dlg);
-  auto spin = [&](double lo, double hi, double v, double step, int dec, const QString& tip) {
+  auto spin = [&](const char* name, double lo, double hi, double v, double step, int dec, const QString& tip) {
     auto* b = new QDoubleSpinBox(&dlg);
+    b->setObjectName(name);
     b->setRange(lo, hi);
     b->setValue(v);
     b->setSingleStep(step);
@@ -280,13 +285,14 @@ void MainWindow::generate_dialog() {
     b->setToolTip(tip);
     return b;
   };
-  QDoubleSpinBox* len = spin(1, 1000, 16, 1, 1, "Length of the box along x, metres");
-  QDoubleSpinBox* wid = spin(0.5, 1000, 5, 1, 1, "Width of the box along y, metres");
-  QDoubleSpinBox* low = spin(-100, 100, 3, 0.5, 1, "Height of the lowest handholds, metres");
-  QDoubleSpinBox* high = spin(-100, 200, 6, 0.5, 1, "Height of the highest handholds, metres");
-  QDoubleSpinBox* cell = spin(0.2, 10, 0.9, 0.1, 2, "Edge of a sampling cell (one handhold each), metres");
-  QDoubleSpinBox* empty = spin(0, 0.95, 0.15, 0.05, 2, "Chance that a cell holds no handhold, 0 to 0.95");
+  QDoubleSpinBox* len = spin("generate_length", 1, 1000, 16, 1, 1, "Length of the box along x, metres");
+  QDoubleSpinBox* wid = spin("generate_width", 0.5, 1000, 5, 1, 1, "Width of the box along y, metres");
+  QDoubleSpinBox* low = spin("generate_lowest", -100, 100, 3, 0.5, 1, "Height of the lowest handholds, metres");
+  QDoubleSpinBox* high = spin("generate_highest", -100, 200, 6, 0.5, 1, "Height of the highest handholds, metres");
+  QDoubleSpinBox* cell = spin("generate_cell", 0.2, 10, 0.9, 0.1, 2, "Edge of a sampling cell (one handhold each), metres");
+  QDoubleSpinBox* empty = spin("generate_empty", 0, 0.95, 0.15, 0.05, 2, "Chance that a cell holds no handhold, 0 to 0.95");
   auto* seed = new QSpinBox(&dlg);
+  seed->setObjectName("generate_seed");
   seed->setRange(1, 1 << 30);
   seed->setToolTip("Random seed; when its forest has no path, the next seeds are tried (and the one used is reported)");
   form->addRow("length (x), m", len);

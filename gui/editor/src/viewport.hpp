@@ -63,6 +63,8 @@ class Viewport : public QVTKOpenGLStereoWidget {
   // held): where it is, or nothing when hidden.
   std::optional<Vec3> add_preview() const { return preview_; }
   int reach_edge_builds() const { return edge_builds_; }  // full rebuilds with reach edges on
+  // How the handholds were drawn at the last render (spheres near, points far, none out of view).
+  view::SceneView::HoldsDrawn holds_drawn() const { return view_ ? view_->holds_drawn() : view::SceneView::HoldsDrawn{}; }
 
  signals:
   void selection_changed(HandholdId id);

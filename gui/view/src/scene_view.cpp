@@ -4,8 +4,15 @@
 #include <brachiate/view_vtk.hpp>
 #include <vtkLineSource.h>
 #include <vtkActor.h>
+#include <vtkActor2D.h>
+#include <vtkCallbackCommand.h>
+#include <vtkCoordinate.h>
+#include <vtkDiskSource.h>
+#include <vtkPolyDataMapper2D.h>
+#include <vtkProperty2D.h>
 #include <vtkCamera.h>
 #include <vtkCellArray.h>
+#include <vtkCellData.h>
 #include <vtkCullerCollection.h>
 #include <vtkDoubleArray.h>
 #include <vtkGlyph3D.h>
@@ -32,6 +39,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <tuple>
+#include <vector>
 
 #include "vtk_image.hpp"
 
@@ -40,6 +49,14 @@ namespace brachiate::view {
 namespace {
 
 constexpr double kFur[3] = {0.36, 0.26, 0.18};
+constexpr double kHoldRadius = 0.045, kPathHoldRadius = 0.06, kEndRadius = 0.09;  // metres
+// A handhold less than 4 pixels across on screen is drawn as a flat point of about its size (3, 2
+// or 1 pixels) instead of a shaded sphere impostor: at that size the two look alike, and the
+// point costs a tenth as much under a software rasteriser (at 10,000 handholds the impostors
+// were half of a frame). kPointSizes[k] is drawn for diameters from kPointMinPx[k].
+constexpr double kSphereMinPx = 4.0;
+constexpr float kPointSizes[3] = {3.0f, 2.0f, 1.0f};
+constexpr double kPointMinPx[3] = {2.5, 1.5, 0.0};
 vtkSmartPointer<vtkActor> actor_for(vtkAlgorithmOutput* port, const double rgb[3]) {
   vtkNew<vtkPolyDataMapper> m;
   m->SetInputConnection(port);
@@ -83,8 +100,31 @@ struct SceneView::Impl {
     void show(bool on);
   };
   Figure gibbon, ghost[2];
-  vtkSmartPointer<vtkActor> selection, gap;
+  vtkSmartPointer<vtkActor> gap;
+  // The selection: two rings drawn over the scene in screen space round the selected handhold
+  // (cyan, a dark edge outside), never over its colour: a selected start stays green.
+  vtkNew<vtkDiskSource> ring, ring_edge;
+  vtkNew<vtkActor2D> selection, selection_edge;
+  Vec3 selected_at{0.0};
+  double selected_radius = kHoldRadius;
   vtkNew<vtkPolyData> cloud, path_line, path_holds;
+  // The handholds by level of detail, chosen before each render from their size on screen:
+  // shaded sphere impostors (their own copy of the points), and two sizes of flat points (index
+  // lists into the cloud's points). Those out of view are drawn by none.
+  vtkNew<vtkPolyData> near_holds, far_holds[3];
+  vtkSmartPointer<vtkActor> near_actor, far_actor[3];
+  std::vector<vtkIdType> lod_near, lod_far[3];
+  // The path, its holds and the start and goal also as points and a line of a few pixels,
+  // hidden inside their spheres and tube when near, their least size on screen when far: the
+  // path stays in sight among 10,000 handholds.
+  vtkNew<vtkPolyData> ends;
+  vtkMTimeType lod_camera = 0, lod_cloud = 0;
+  int lod_size[2] = {0, 0};
+  vtkNew<vtkCallbackCommand> before_render;
+  unsigned long observer = 0;
+  HoldsDrawn drawn;
+  void choose_detail();
+  void place_selection();
   vtkNew<vtkSphereSource> start_src, goal_src;
 
   void set_markers(const Scene& s, const std::optional<Path>& path) {
@@ -105,6 +145,13 @@ struct SceneView::Impl {
     path_line->SetPoints(pp);
     path_line->SetLines(cells);
     path_holds->SetPoints(inner);
+    vtkNew<vtkCellArray> verts;
+    for (vtkIdType i = 0; i < inner->GetNumberOfPoints(); ++i) verts->InsertNextCell(1, &i);
+    path_holds->SetVerts(verts);
+    vtkNew<vtkPoints> ep;
+    ep->InsertNextPoint(a.x, a.y, a.z);
+    ep->InsertNextPoint(b.x, b.y, b.z);
+    ends->SetPoints(ep);
   }
   vtkNew<vtkLineSource> gap_line;
   const Scene* scene = nullptr;
@@ -149,34 +196,55 @@ SceneView::SceneView(const Scene& scene, std::optional<Path> path, const Animati
   hi += Vec3{0.3, 0.3, 0.3};
   m.bounds[0] = lo.x, m.bounds[1] = hi.x, m.bounds[2] = lo.y, m.bounds[3] = hi.y, m.bounds[4] = lo.z, m.bounds[5] = hi.z;
   m.cloud->SetPoints(pts);
-  {
-    vtkNew<vtkCellArray> verts;
-    for (vtkIdType i = 0; i < pts->GetNumberOfPoints(); ++i) verts->InsertNextCell(1, &i);
-    m.cloud->SetVerts(verts);
-  }
-  // Handholds as sphere impostors: one screen-facing triangle each, shaded and depth-correct in
-  // the fragment shader, so a drag re-uploads 840 points instead of 840 tessellated spheres and
-  // the rasteriser sees 1 triangle a hold instead of about 80.
+  // Near handholds as sphere impostors: one screen-facing triangle each, shaded and depth-correct
+  // in the fragment shader (1 triangle a hold instead of about 80 for a tessellated sphere).
   vtkNew<vtkOpenGLSphereMapper> holds_mapper;
-  holds_mapper->SetInputData(m.cloud);
-  holds_mapper->SetRadius(0.045f);
+  holds_mapper->SetInputData(m.near_holds);
+  holds_mapper->SetRadius(static_cast<float>(kHoldRadius));
   const double wood[3] = {0.45, 0.36, 0.24};
-  {
-    vtkNew<vtkActor> a;
-    a->SetMapper(holds_mapper);
-    a->GetProperty()->SetColor(wood[0], wood[1], wood[2]);
-    a->GetProperty()->SetSpecular(0.15);
-    a->GetProperty()->SetSpecularPower(20);
-    m.renderer->AddActor(a);
+  m.near_actor = vtkSmartPointer<vtkActor>::New();
+  m.near_actor->SetMapper(holds_mapper);
+  m.near_actor->GetProperty()->SetColor(wood[0], wood[1], wood[2]);
+  m.near_actor->GetProperty()->SetSpecular(0.15);
+  m.near_actor->GetProperty()->SetSpecularPower(20);
+  m.renderer->AddActor(m.near_actor);
+  // Far ones as flat points in the colour a small lit sphere averages to.
+  for (int k = 0; k < 3; ++k) {
+    m.far_holds[k]->SetPoints(pts);
+    vtkNew<vtkPolyDataMapper> pm;
+    pm->SetInputData(m.far_holds[k]);
+    m.far_actor[k] = vtkSmartPointer<vtkActor>::New();
+    m.far_actor[k]->SetMapper(pm);
+    m.far_actor[k]->GetProperty()->SetColor(0.38, 0.31, 0.22);
+    m.far_actor[k]->GetProperty()->LightingOff();
+    m.far_actor[k]->GetProperty()->SetPointSize(kPointSizes[k]);
+    m.renderer->AddActor(m.far_actor[k]);
   }
   const double green[3] = {0.20, 0.70, 0.25}, red[3] = {0.85, 0.22, 0.18}, amber[3] = {0.95, 0.70, 0.20};
   for (auto* src : {m.start_src.Get(), m.goal_src.Get()}) {
-    src->SetRadius(0.09);
+    src->SetRadius(kEndRadius);
     src->SetThetaResolution(20);
     src->SetPhiResolution(14);
   }
   m.renderer->AddActor(actor_for(m.start_src->GetOutputPort(), green));
   m.renderer->AddActor(actor_for(m.goal_src->GetOutputPort(), red));
+  {
+    vtkNew<vtkCellArray> two;
+    for (vtkIdType i = 0; i < 2; ++i) two->InsertNextCell(1, &i);
+    m.ends->SetVerts(two);
+    vtkNew<vtkUnsignedCharArray> rgb;
+    rgb->SetNumberOfComponents(3);
+    rgb->InsertNextTuple3(255 * green[0], 255 * green[1], 255 * green[2]);
+    rgb->InsertNextTuple3(255 * red[0], 255 * red[1], 255 * red[2]);
+    m.ends->GetCellData()->SetScalars(rgb);
+    vtkNew<vtkPolyDataMapper> em;
+    em->SetInputData(m.ends);
+    vtkNew<vtkActor> a;
+    a->SetMapper(em);
+    a->GetProperty()->SetRenderPointsAsSpheres(true);
+    a->GetProperty()->SetPointSize(8);
+    m.renderer->AddActor(a);
+  }
   // The path: a tube through its holds, and amber spheres on them.
   vtkNew<vtkTubeFilter> tube;
   tube->SetInputData(m.path_line);
@@ -184,7 +252,7 @@ SceneView::SceneView(const Scene& scene, std::optional<Path> path, const Animati
   tube->SetNumberOfSides(10);
   m.renderer->AddActor(actor_for(tube->GetOutputPort(), amber));  // opaque: see the selection
   vtkNew<vtkSphereSource> amber_ball;
-  amber_ball->SetRadius(0.06);
+  amber_ball->SetRadius(kPathHoldRadius);
   amber_ball->SetThetaResolution(16);
   amber_ball->SetPhiResolution(10);
   vtkNew<vtkGlyph3D> path_glyphs;
@@ -192,6 +260,22 @@ SceneView::SceneView(const Scene& scene, std::optional<Path> path, const Animati
   path_glyphs->SetSourceConnection(amber_ball->GetOutputPort());
   path_glyphs->ScalingOff();
   m.renderer->AddActor(actor_for(path_glyphs->GetOutputPort(), amber));
+  {
+    vtkNew<vtkPolyDataMapper> lm, hm;
+    lm->SetInputData(m.path_line);
+    hm->SetInputData(m.path_holds);
+    vtkNew<vtkActor> line, holds;
+    line->SetMapper(lm);
+    line->GetProperty()->SetColor(amber[0], amber[1], amber[2]);
+    line->GetProperty()->SetLineWidth(3);
+    line->GetProperty()->LightingOff();
+    holds->SetMapper(hm);
+    holds->GetProperty()->SetColor(amber[0], amber[1], amber[2]);
+    holds->GetProperty()->SetRenderPointsAsSpheres(true);
+    holds->GetProperty()->SetPointSize(5);
+    m.renderer->AddActor(line);
+    m.renderer->AddActor(holds);
+  }
   m.set_markers(scene, path);
 
   if (options.reach_edges) {
@@ -235,20 +319,21 @@ SceneView::SceneView(const Scene& scene, std::optional<Path> path, const Animati
   m.ghost[1].show(false);
 
   {
-    // The selection: an opaque wire cage round the handhold (a translucent shell would send every
-    // frame of a drag through the order-independent transparency passes, which cost more than
-    // the rest of the scene under a software rasteriser).
-    vtkNew<vtkSphereSource> ring;
-    ring->SetRadius(0.11);
-    ring->SetThetaResolution(12);
-    ring->SetPhiResolution(7);
-    const double cyan[3] = {0.2, 0.85, 0.95};
-    m.selection = actor_for(ring->GetOutputPort(), cyan);
-    m.selection->GetProperty()->SetRepresentationToWireframe();
-    m.selection->GetProperty()->SetLineWidth(2);
-    m.selection->GetProperty()->LightingOff();
-    m.selection->VisibilityOff();
-    m.renderer->AddActor(m.selection);
+    // The selection rings are opaque (a translucent shell would send every frame of a drag
+    // through the order-independent transparency passes, which cost more than the rest of the
+    // scene under a software rasteriser).
+    const double cyan[3] = {0.2, 0.85, 0.95}, dark[3] = {0.05, 0.12, 0.16};
+    for (auto [src, actor, rgb] : {std::tuple{m.ring.Get(), m.selection.Get(), cyan}, std::tuple{m.ring_edge.Get(), m.selection_edge.Get(), dark}}) {
+      src->SetCircumferentialResolution(40);
+      src->SetRadialResolution(1);
+      vtkNew<vtkPolyDataMapper2D> mapper;
+      mapper->SetInputConnection(src->GetOutputPort());
+      actor->SetMapper(mapper);
+      actor->GetProperty()->SetColor(rgb[0], rgb[1], rgb[2]);
+      actor->GetPositionCoordinate()->SetCoordinateSystemToWorld();
+      actor->VisibilityOff();
+      m.renderer->AddActor2D(actor);
+    }
     const double redline[3] = {0.95, 0.1, 0.1};
     m.gap = actor_for(m.gap_line->GetOutputPort(), redline);
     m.gap->GetProperty()->SetLineWidth(4);
@@ -260,9 +345,97 @@ SceneView::SceneView(const Scene& scene, std::optional<Path> path, const Animati
   else set_pose(pose_rig(m.rig, scene.handhold(scene.start).position - Vec3{0, 0, scene.gibbon.arm_length},
                          Quat(1, 0, 0, 0), {scene.handhold(scene.start).position, scene.handhold(scene.start).position - Vec3{0.1, 0, 0.6}}));
   set_camera(options.camera);
+  // The level of detail and the selection ring's size follow the camera: chosen as each render starts.
+  m.before_render->SetClientData(&m);
+  m.before_render->SetCallback([](vtkObject*, unsigned long, void* impl, void*) {
+    auto* i = static_cast<Impl*>(impl);
+    i->choose_detail();
+    i->place_selection();
+  });
+  m.observer = m.renderer->AddObserver(vtkCommand::StartEvent, m.before_render);
 }
 
-SceneView::~SceneView() = default;
+void SceneView::Impl::choose_detail() {
+  vtkCamera* cam = renderer->GetActiveCamera();
+  const int* size = renderer->GetSize();
+  if (cam->GetMTime() == lod_camera && cloud->GetMTime() == lod_cloud && size[0] == lod_size[0] && size[1] == lod_size[1])
+    return;
+  lod_camera = cam->GetMTime();
+  lod_cloud = cloud->GetMTime();
+  lod_size[0] = size[0], lod_size[1] = size[1];
+  const double aspect = size[1] > 0 ? static_cast<double>(size[0]) / size[1] : 1.0;
+  double m[16];
+  vtkMatrix4x4::DeepCopy(m, cam->GetCompositeProjectionTransformMatrix(aspect, -1, 1));
+  const double focal = cam->GetProjectionTransformMatrix(aspect, -1, 1)->GetElement(1, 1);
+  // A handhold's radius on screen in pixels is r * focal * (height / 2) / w, w its clip coordinate.
+  const double px = kHoldRadius * focal * 0.5 * size[1];
+  const double rx = kHoldRadius * focal / std::max(aspect, 1e-9), ry = kHoldRadius * focal;  // in clip units
+  std::vector<vtkIdType> near, far[3];
+  vtkPoints* pts = cloud->GetPoints();
+  const vtkIdType n = pts->GetNumberOfPoints();
+  drawn = {};
+  for (vtkIdType i = 0; i < n; ++i) {
+    double p[3];
+    pts->GetPoint(i, p);
+    const double x = m[0] * p[0] + m[1] * p[1] + m[2] * p[2] + m[3];
+    const double y = m[4] * p[0] + m[5] * p[1] + m[6] * p[2] + m[7];
+    const double w = m[12] * p[0] + m[13] * p[1] + m[14] * p[2] + m[15];
+    // Out of view (behind the camera, or beyond the frustum's sides by more than the radius).
+    if (w <= 1e-9 || std::abs(x) > w + rx || std::abs(y) > w + ry) {
+      ++drawn.culled;
+      continue;
+    }
+    const double d = 2.0 * px / w;  // across on screen, pixels
+    if (d >= kSphereMinPx) near.push_back(i);
+    else far[d >= kPointMinPx[0] ? 0 : d >= kPointMinPx[1] ? 1 : 2].push_back(i);
+  }
+  drawn.spheres = near.size();
+  drawn.points = far[0].size() + far[1].size() + far[2].size();
+  // Only what changed is handed to VTK (each hand-over re-uploads that actor's buffers).
+  if (near != lod_near || cloud->GetMTime() != near_holds->GetMTime()) {
+    vtkNew<vtkPoints> np;
+    np->SetDataTypeToFloat();
+    np->SetNumberOfPoints(static_cast<vtkIdType>(near.size()));
+    for (std::size_t k = 0; k < near.size(); ++k) np->SetPoint(static_cast<vtkIdType>(k), pts->GetPoint(near[k]));
+    near_holds->SetPoints(np);
+    near_actor->SetVisibility(!near.empty());
+    lod_near = std::move(near);
+  }
+  for (int k = 0; k < 3; ++k) {
+    if (far[k] == lod_far[k]) continue;
+    vtkNew<vtkCellArray> verts;
+    verts->AllocateExact(static_cast<vtkIdType>(far[k].size()), static_cast<vtkIdType>(far[k].size()));
+    for (vtkIdType id : far[k]) verts->InsertNextCell(1, &id);
+    far_holds[k]->SetVerts(verts);
+    far_actor[k]->SetVisibility(!far[k].empty());
+    lod_far[k] = std::move(far[k]);
+  }
+}
+
+void SceneView::Impl::place_selection() {
+  if (!selection->GetVisibility()) return;
+  // The ring hugs the handhold's sphere as drawn, and never shrinks below 7 pixels.
+  vtkCamera* cam = renderer->GetActiveCamera();
+  const int* size = renderer->GetSize();
+  const double aspect = size[1] > 0 ? static_cast<double>(size[0]) / size[1] : 1.0;
+  vtkMatrix4x4* c = cam->GetCompositeProjectionTransformMatrix(aspect, -1, 1);
+  const double w = c->GetElement(3, 0) * selected_at.x + c->GetElement(3, 1) * selected_at.y +
+                   c->GetElement(3, 2) * selected_at.z + c->GetElement(3, 3);
+  const double focal = cam->GetProjectionTransformMatrix(aspect, -1, 1)->GetElement(1, 1);
+  const double r = w > 1e-9 ? selected_radius * focal * 0.5 * size[1] / w : 0.0;
+  const double inner = std::max(7.0, r + 2.5);
+  ring->SetInnerRadius(inner);
+  ring->SetOuterRadius(inner + 2.5);
+  ring_edge->SetInnerRadius(inner + 2.5);
+  ring_edge->SetOuterRadius(inner + 3.5);
+}
+
+SceneView::HoldsDrawn SceneView::holds_drawn() const { return impl_->drawn; }
+
+SceneView::~SceneView() {
+  // The renderer may outlive the view in its caller's window (the editor's): it must not call back.
+  impl_->renderer->RemoveObserver(impl_->observer);
+}
 
 vtkRenderer* renderer_of(SceneView& v) { return v.impl_renderer(); }
 
@@ -311,11 +484,23 @@ void SceneView::set_selection(HandholdId id) {
   const std::ptrdiff_t i = m.scene->index_of(id);
   if (id < 0 || i < 0) {
     m.selection->VisibilityOff();
+    m.selection_edge->VisibilityOff();
     return;
   }
   const Vec3 p = m.scene->handholds[static_cast<std::size_t>(i)].position;
-  m.selection->SetPosition(p.x, p.y, p.z);
-  m.selection->VisibilityOn();
+  m.selected_at = p;
+  bool on_path = false;
+  for (vtkIdType k = 0; k < m.path_holds->GetNumberOfPoints() && !on_path; ++k) {
+    double q[3];
+    m.path_holds->GetPoint(k, q);
+    on_path = q[0] == p.x && q[1] == p.y && q[2] == p.z;
+  }
+  m.selected_radius = (id == m.scene->start || id == m.scene->goal) ? kEndRadius : on_path ? kPathHoldRadius : kHoldRadius;
+  for (vtkActor2D* a : {m.selection.Get(), m.selection_edge.Get()}) {
+    a->GetPositionCoordinate()->SetValue(p.x, p.y, p.z);
+    a->VisibilityOn();
+  }
+  m.place_selection();
 }
 
 void SceneView::set_gap(const std::optional<std::pair<Vec3, Vec3>>& gap) {

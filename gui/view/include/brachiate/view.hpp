@@ -75,6 +75,12 @@ class SceneView {
   bool update(const Scene& scene, const std::optional<Path>& path, const Animation* animation);
   Image render();
   const ViewOptions& options() const;
+  // How the handholds were drawn at the last render: shaded spheres (large enough on screen),
+  // flat points (small on screen) and none (out of view).
+  struct HoldsDrawn {
+    std::size_t spheres = 0, points = 0, culled = 0;
+  };
+  HoldsDrawn holds_drawn() const;
 
  private:
   friend vtkRenderer* renderer_of(SceneView&);
