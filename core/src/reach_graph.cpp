@@ -132,6 +132,7 @@ struct ReachGraph::Impl {
   double max_gap = 1.5;
   double gap2 = 2.25;
   double inv_cell = 1.0 / 1.5;
+  double gap_wide = 1.5 * (1.0 + 1e-12);  // beyond any rounding of a distance tested against gap2
   CostModel cost;
   double bound = 1.0;  // least cost per metre over the edges (see min_cost_per_metre())
 
@@ -173,6 +174,21 @@ struct ReachGraph::Impl {
   Cell cell_of(const Vec3& p) const {
     return {static_cast<std::int64_t>(std::floor(p.x * inv_cell)), static_cast<std::int64_t>(std::floor(p.y * inv_cell)),
             static_cast<std::int64_t>(std::floor(p.z * inv_cell))};
+  }
+
+  // The cells that can hold a handhold within max_gap of p: floor((p -+ a little over max_gap) /
+  // max_gap) per axis. Rounding is monotone, so this holds whatever the rounding of p / max_gap
+  // and of the distance test. It is p's cell +-1 but for a point within rounding of a cell face,
+  // where a pair exactly max_gap apart can lie two cells apart (p.x = -1e-320 in cell -1 and
+  // 1.5 in cell 1 for max_gap 1.5): such "wide" points are queried over the cells found here.
+  void reach_cells(const Vec3& p, Cell& l, Cell& h) const {
+    l = cell_of(p - Vec3{gap_wide});
+    h = cell_of(p + Vec3{gap_wide});
+  }
+  bool wide(const Vec3& p, const Cell& c) const {
+    Cell l, h;
+    reach_cells(p, l, h);
+    return l.x < c.x - 1 || l.y < c.y - 1 || l.z < c.z - 1 || h.x > c.x + 1 || h.y > c.y + 1 || h.z > c.z + 1;
   }
 
   bool close(const Vec3& a, const Vec3& b) const {
@@ -412,9 +428,49 @@ struct ReachGraph::Impl {
     return k;
   }
 
+  // Candidates [b, e) of slot s at p, written always and kept when within max_gap (branch-free).
+  void keep_close(std::size_t s, const Vec3& p, std::uint32_t b, std::uint32_t e, Row& out) const {
+    std::uint32_t* w = out.room(e - b);
+    std::uint32_t m = 0;
+    for (std::uint32_t t = b; t < e; ++t) {
+      w[m] = t;
+      m += static_cast<std::uint32_t>(close(p, pos[t]) & (t != s));
+    }
+    out.grow(m);
+  }
+
+  // f(range) for the built runs of slots of every cell in the box [l, h].
+  template <class F>
+  void for_runs_in(const Cell& l, const Cell& h, F&& f) const {
+    for (std::int64_t z = l.z; z <= h.z; ++z)
+      for (std::int64_t y = l.y; y <= h.y; ++y) {
+        if (dense) {
+          if (z < lo.z || z >= lo.z + ez || y < lo.y || y >= lo.y + ey) continue;
+          const std::int64_t x0 = std::max(l.x, lo.x) - lo.x, x1 = std::min(h.x, lo.x + ex - 1) - lo.x;
+          if (x0 > x1) continue;
+          const std::int64_t row = ((z - lo.z) * ey + (y - lo.y)) * ex;
+          const Range r{cell_start[static_cast<std::size_t>(row + x0)], cell_start[static_cast<std::size_t>(row + x1 + 1)]};
+          if (r.begin < r.end) f(r);
+        } else {
+          for (std::int64_t x = l.x; x <= h.x; ++x) {
+            auto it = runs.find(Cell{x, y, z});
+            if (it != runs.end()) f(it->second);
+          }
+        }
+      }
+  }
+
+  // Slot s's neighbours when s is a wide point (see reach_cells).
+  void keep_close_wide(std::size_t s, const Vec3& p, Row& out) const {
+    Cell l, h;
+    reach_cells(p, l, h);
+    for_runs_in(l, h, [&](const Range& r) { keep_close(s, p, r.begin, r.end, out); });
+  }
+
   // Neighbour lists of slots [first, last), which start and end at cell boundaries.
   void fill_rows(std::size_t first, std::size_t last, Row& out) {
     out.room((last - first) * 36);
+    if (dense) return fill_rows_dense(first, last, out);
     std::array<Range, 27> near{};
     for (std::size_t s = first; s < last;) {
       const Cell c = cell_of(pos[s]);
@@ -424,6 +480,11 @@ struct ReachGraph::Impl {
       for (; s < e; ++s) {
         const Vec3 p = pos[s];
         const std::size_t before = out.size();
+        if (wide(p, c)) {
+          keep_close_wide(s, p, out);
+          deg[s] = static_cast<std::uint32_t>(out.size() - before);
+          continue;
+        }
         for (int r = 0; r < k; ++r) {
           const std::uint32_t b = near[r].begin, n = near[r].end - b;
           std::uint32_t* w = out.room(n);
@@ -441,20 +502,83 @@ struct ReachGraph::Impl {
     out.shrink_to_fit();
   }
 
+  // The dense grid's row fill. Of the 27 cells around a point, those whose box lies farther than
+  // max_gap from it hold no neighbour; skipping them per point (a row of three cells along x
+  // shortened at either end, or left out) spares about a quarter of the distance tests. Boxes
+  // are compared in cell units (a cell's edge is max_gap) with a margin of 1e-5 cells, far above
+  // the rounding of p * inv_cell below 2^30 cells; farther out nothing is skipped.
+  void fill_rows_dense(std::size_t first, std::size_t last, Row& out) {
+    constexpr double kPruneLimit = 1073741824.0;  // 2^30 cells
+    constexpr double kMargin = 1e-5;
+    constexpr double kReach2 = (1.0 + kMargin) * (1.0 + kMargin);
+    struct Line {
+      std::uint32_t at[4];  // slots of the cells x-1, x, x+1 begin at at[0..2]; at[3] ends x+1
+      int dy, dz;
+    };
+    std::array<Line, 9> lines{};
+    for (std::size_t s = first; s < last;) {
+      const Cell c = cell_of(pos[s]);
+      std::size_t e = s + 1;
+      while (e < last && cell_of(pos[e]) == c) ++e;
+      int k = 0;
+      const std::int64_t x = c.x - lo.x;
+      for (std::int64_t z = std::max(c.z - 1, lo.z); z <= std::min(c.z + 1, lo.z + ez - 1); ++z)
+        for (std::int64_t y = std::max(c.y - 1, lo.y); y <= std::min(c.y + 1, lo.y + ey - 1); ++y) {
+          const auto row = static_cast<std::size_t>(((z - lo.z) * ey + (y - lo.y)) * ex + x);
+          Line& l = lines[k++];
+          l.at[1] = cell_start[row];
+          l.at[2] = cell_start[row + 1];
+          l.at[0] = x > 0 ? cell_start[row - 1] : l.at[1];
+          l.at[3] = x + 1 < ex ? cell_start[row + 2] : l.at[2];
+          l.dy = static_cast<int>(y - c.y);
+          l.dz = static_cast<int>(z - c.z);
+        }
+      for (; s < e; ++s) {
+        const Vec3 p = pos[s];
+        const std::size_t before = out.size();
+        const double qx = p.x * inv_cell, qy = p.y * inv_cell, qz = p.z * inv_cell;
+        if (wide(p, c)) {
+          keep_close_wide(s, p, out);
+        } else if (std::abs(qx) < kPruneLimit && std::abs(qy) < kPruneLimit && std::abs(qz) < kPruneLimit) {
+          // Where p sits in its cell, in [0, 1) along each axis, and its gaps to the faces.
+          const double ux = qx - static_cast<double>(c.x), uy = qy - static_cast<double>(c.y),
+                       uz = qz - static_cast<double>(c.z);
+          const double gy[3] = {uy * uy, 0.0, (1.0 - uy) * (1.0 - uy)};
+          const double gz[3] = {uz * uz, 0.0, (1.0 - uz) * (1.0 - uz)};
+          const double gx_lo = ux * ux, gx_hi = (1.0 - ux) * (1.0 - ux);
+          for (int r = 0; r < k; ++r) {
+            const Line& l = lines[r];
+            const double yz = gy[l.dy + 1] + gz[l.dz + 1];
+            if (yz > kReach2) continue;
+            keep_close(s, p, yz + gx_lo <= kReach2 ? l.at[0] : l.at[1], yz + gx_hi <= kReach2 ? l.at[3] : l.at[2],
+                       out);
+          }
+        } else {
+          for (int r = 0; r < k; ++r) keep_close(s, p, lines[r].at[0], lines[r].at[3], out);
+        }
+        deg[s] = static_cast<std::uint32_t>(out.size() - before);
+      }
+    }
+    out.shrink_to_fit();
+  }
+
   // ---- edits -------------------------------------------------------------------------------
 
   template <class F>
   void for_each_near(const Vec3& p, F&& f) const {
-    const Cell c = cell_of(p);
-    std::array<Range, 27> near{};
-    const int k = near_runs(c, near);
-    for (int r = 0; r < k; ++r)
-      for (std::uint32_t t = near[r].begin; t < near[r].end; ++t)
+    Cell l, h;
+    reach_cells(p, l, h);
+    const Cell c = cell_of(p);  // the box is c +-1 but for a wide point
+    l = {std::min(l.x, c.x - 1), std::min(l.y, c.y - 1), std::min(l.z, c.z - 1)};
+    h = {std::max(h.x, c.x + 1), std::max(h.y, c.y + 1), std::max(h.z, c.z + 1)};
+    for_runs_in(l, h, [&](const Range& r) {
+      for (std::uint32_t t = r.begin; t < r.end; ++t)
         if (!displaced[t] && close(p, pos[t])) f(t);
-    for (std::int64_t dz = -1; dz <= 1; ++dz)
-      for (std::int64_t dy = -1; dy <= 1; ++dy)
-        for (std::int64_t dx = -1; dx <= 1; ++dx) {
-          auto it = edited_cells.find(Cell{c.x + dx, c.y + dy, c.z + dz});
+    });
+    for (std::int64_t z = l.z; z <= h.z; ++z)
+      for (std::int64_t y = l.y; y <= h.y; ++y)
+        for (std::int64_t x = l.x; x <= h.x; ++x) {
+          auto it = edited_cells.find(Cell{x, y, z});
           if (it == edited_cells.end()) continue;
           for (std::uint32_t t : it->second)
             if (close(p, pos[t])) f(t);
@@ -592,6 +716,7 @@ ReachGraph::ReachGraph(std::vector<Handhold> handholds, double max_gap, CostMode
   checked_cap(cost.min_cost_per_metre);
   impl_->gap2 = impl_->max_gap * impl_->max_gap;
   impl_->inv_cell = 1.0 / impl_->max_gap;
+  impl_->gap_wide = impl_->max_gap * (1.0 + 1e-12);
   impl_->cost = std::move(cost);
   impl_->holds = std::move(handholds);
   impl_->build();

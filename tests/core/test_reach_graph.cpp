@@ -210,6 +210,91 @@ TEST_CASE("a graph large enough to be built on several threads has exactly the p
   }
 }
 
+TEST_CASE("cells farther than max_gap from a handhold are skipped without losing a pair on their faces",
+          "[reach_graph]") {
+  // The dense build skips, per handhold, the cells whose box is beyond max_gap: lattices with
+  // spacings that put handholds exactly on cell faces and pairs exactly max_gap apart, jittered
+  // by an ulp or two, near the origin, at negative coordinates and 1e8 cells out (where p / max_gap
+  // rounds the most the skipping allows).
+  std::mt19937_64 rng(23);
+  std::uniform_int_distribution<int> ulps(-2, 2);
+  for (const double gap : {1.5, 0.1, 0.7, 1.0 / 3.0}) {
+    for (const double origin : {0.0, -37.0 * gap, 1e8 * gap}) {
+      for (const double step : {gap, 0.5 * gap, gap / 3.0, gap * std::sqrt(0.5)}) {
+        std::vector<Handhold> hs;
+        for (int i = 0; i < 14; ++i)
+          for (int j = 0; j < 9; ++j)
+            for (int k = 0; k < 6; ++k) {
+              Vec3 p{origin + i * step, origin + j * step, origin - k * step};
+              for (int a = 0; a < 3; ++a)
+                for (int n = ulps(rng); n != 0; n += n > 0 ? -1 : 1)
+                  p[a] = std::nextafter(p[a], n > 0 ? 1e300 : -1e300);
+              hs.push_back(Handhold{static_cast<HandholdId>(hs.size()), p});
+            }
+        for (std::size_t copies = hs.size(), i = 0; i < copies; i += 97) hs.push_back({static_cast<HandholdId>(hs.size()), hs[i].position});
+        const ReachGraph g(hs, gap);
+        std::vector<std::pair<HandholdId, HandholdId>> expected;  // the graph's test: squared distance
+        for (std::size_t i = 0; i < hs.size(); ++i)
+          for (std::size_t j = i + 1; j < hs.size(); ++j) {
+            const Vec3 d = hs[i].position - hs[j].position;
+            if (d.x * d.x + d.y * d.y + d.z * d.z <= gap * gap) expected.emplace_back(hs[i].id, hs[j].id);
+          }
+        std::sort(expected.begin(), expected.end());
+        INFO("gap " << gap << " origin " << origin << " step " << step);
+        REQUIRE(g.edges() == expected);
+      }
+    }
+  }
+}
+
+TEST_CASE("pairs exactly max_gap apart across two cell faces are edges, built or edited", "[reach_graph]") {
+  // With max_gap 1.5, x = -1e-320 lies in cell -1 and x = 1.5 in cell 1 (1.5 / 1.5 rounds to 1):
+  // a pair 1.5 m apart two cells apart, which a query of the 27 cells around either would miss.
+  const double tiny = -1e-320;
+  std::vector<Handhold> row{{0, {tiny, 0, 0}}, {1, {1.5, 0, 0}}, {2, {7, tiny, 3}}, {3, {7, 1.5, 3}}};
+  const ReachGraph built(row, 1.5);
+  CHECK(built.has_edge(0, 1));
+  CHECK(built.has_edge(2, 3));
+  // Edits onto such places, in a graph large enough for the dense grid, equal a rebuild.
+  std::mt19937_64 rng(29);
+  std::uniform_int_distribution<int> cell(-6, 6), ulps(-3, 3);
+  auto on_face = [&] {
+    Vec3 p;
+    for (int a = 0; a < 3; ++a) {
+      p[a] = 1.5 * cell(rng);
+      for (int n = ulps(rng); n != 0; n += n > 0 ? -1 : 1) p[a] = std::nextafter(p[a], n > 0 ? 1e300 : -1e300);
+      if (cell(rng) == 0) p[a] = std::uniform_int_distribution<int>(0, 1)(rng) ? tiny : -tiny;
+    }
+    return p;
+  };
+  std::vector<Handhold> hs;
+  for (int i = 0; i < 1500; ++i) hs.push_back({i, on_face()});
+  ReachGraph g(hs, 1.5);
+  HandholdId next_id = 5000;
+  for (int step = 0; step < 900; ++step) {
+    const auto& cur = g.handholds();
+    const auto pick = cur[std::uniform_int_distribution<std::size_t>(0, cur.size() - 1)(rng)].id;
+    switch (step % 3) {
+      case 0: g.move(pick, on_face()); break;
+      case 1: g.add(Handhold{next_id++, on_face()}); break;
+      case 2: g.remove(pick); break;
+    }
+    if (step % 100 == 99) {
+      std::vector<std::pair<HandholdId, HandholdId>> expected;
+      const auto& now = g.handholds();
+      for (std::size_t i = 0; i < now.size(); ++i)
+        for (std::size_t j = i + 1; j < now.size(); ++j) {
+          const Vec3 d = now[i].position - now[j].position;
+          if (d.x * d.x + d.y * d.y + d.z * d.z <= 1.5 * 1.5)
+            expected.emplace_back(std::min(now[i].id, now[j].id), std::max(now[i].id, now[j].id));
+        }
+      std::sort(expected.begin(), expected.end());
+      REQUIRE(g.edges() == expected);
+      REQUIRE(ReachGraph(now, 1.5).edges() == expected);
+    }
+  }
+}
+
 TEST_CASE("a bad position in a large graph is refused naming the first bad handhold", "[reach_graph]") {
   std::vector<Handhold> hs(60000);
   for (std::size_t i = 0; i < hs.size(); ++i)
