@@ -109,16 +109,19 @@ struct SceneView::Impl {
   double selected_radius = kHoldRadius;
   vtkNew<vtkPolyData> cloud, path_line, path_holds;
   // The handholds by level of detail, chosen before each render from their size on screen:
-  // shaded sphere impostors (their own copy of the points), and two sizes of flat points (index
-  // lists into the cloud's points). Those out of view are drawn by none.
-  vtkNew<vtkPolyData> near_holds, far_holds[3];
-  vtkSmartPointer<vtkActor> near_actor, far_actor[3];
+  // shaded sphere impostors and three sizes of flat points, each its own copy of its points.
+  // Those out of view are drawn by none. The selected handhold (the one a drag moves) is drawn
+  // by an actor of its own, so a drag step hands VTK one point instead of the whole forest.
+  vtkNew<vtkPolyData> near_holds, far_holds[3], sel_hold;
+  vtkSmartPointer<vtkActor> near_actor, far_actor[3], sel_sphere, sel_point;
   std::vector<vtkIdType> lod_near, lod_far[3];
+  vtkIdType sel_index = -1;
+  bool others_moved = true, sel_moved = true;  // since the last choice
   // The path, its holds and the start and goal also as points and a line of a few pixels,
   // hidden inside their spheres and tube when near, their least size on screen when far: the
   // path stays in sight among 10,000 handholds.
   vtkNew<vtkPolyData> ends;
-  vtkMTimeType lod_camera = 0, lod_cloud = 0;
+  vtkMTimeType lod_camera = 0;
   int lod_size[2] = {0, 0};
   vtkNew<vtkCallbackCommand> before_render;
   unsigned long observer = 0;
@@ -198,28 +201,37 @@ SceneView::SceneView(const Scene& scene, std::optional<Path> path, const Animati
   m.cloud->SetPoints(pts);
   // Near handholds as sphere impostors: one screen-facing triangle each, shaded and depth-correct
   // in the fragment shader (1 triangle a hold instead of about 80 for a tessellated sphere).
-  vtkNew<vtkOpenGLSphereMapper> holds_mapper;
-  holds_mapper->SetInputData(m.near_holds);
-  holds_mapper->SetRadius(static_cast<float>(kHoldRadius));
   const double wood[3] = {0.45, 0.36, 0.24};
-  m.near_actor = vtkSmartPointer<vtkActor>::New();
-  m.near_actor->SetMapper(holds_mapper);
-  m.near_actor->GetProperty()->SetColor(wood[0], wood[1], wood[2]);
-  m.near_actor->GetProperty()->SetSpecular(0.15);
-  m.near_actor->GetProperty()->SetSpecularPower(20);
-  m.renderer->AddActor(m.near_actor);
+  auto sphere_actor = [&](vtkPolyData* input) {
+    vtkNew<vtkOpenGLSphereMapper> sm;
+    sm->SetInputData(input);
+    sm->SetRadius(static_cast<float>(kHoldRadius));
+    auto a = vtkSmartPointer<vtkActor>::New();
+    a->SetMapper(sm);
+    a->GetProperty()->SetColor(wood[0], wood[1], wood[2]);
+    a->GetProperty()->SetSpecular(0.15);
+    a->GetProperty()->SetSpecularPower(20);
+    m.renderer->AddActor(a);
+    return a;
+  };
+  m.near_actor = sphere_actor(m.near_holds);
+  m.sel_sphere = sphere_actor(m.sel_hold);
   // Far ones as flat points in the colour a small lit sphere averages to.
-  for (int k = 0; k < 3; ++k) {
-    m.far_holds[k]->SetPoints(pts);
+  auto point_actor = [&](vtkPolyData* input, float size) {
     vtkNew<vtkPolyDataMapper> pm;
-    pm->SetInputData(m.far_holds[k]);
-    m.far_actor[k] = vtkSmartPointer<vtkActor>::New();
-    m.far_actor[k]->SetMapper(pm);
-    m.far_actor[k]->GetProperty()->SetColor(0.38, 0.31, 0.22);
-    m.far_actor[k]->GetProperty()->LightingOff();
-    m.far_actor[k]->GetProperty()->SetPointSize(kPointSizes[k]);
-    m.renderer->AddActor(m.far_actor[k]);
-  }
+    pm->SetInputData(input);
+    auto a = vtkSmartPointer<vtkActor>::New();
+    a->SetMapper(pm);
+    a->GetProperty()->SetColor(0.38, 0.31, 0.22);
+    a->GetProperty()->LightingOff();
+    a->GetProperty()->SetPointSize(size);
+    m.renderer->AddActor(a);
+    return a;
+  };
+  for (int k = 0; k < 3; ++k) m.far_actor[k] = point_actor(m.far_holds[k], kPointSizes[k]);
+  m.sel_point = point_actor(m.sel_hold, kPointSizes[0]);
+  m.sel_sphere->VisibilityOff();
+  m.sel_point->VisibilityOff();
   const double green[3] = {0.20, 0.70, 0.25}, red[3] = {0.85, 0.22, 0.18}, amber[3] = {0.95, 0.70, 0.20};
   for (auto* src : {m.start_src.Get(), m.goal_src.Get()}) {
     src->SetRadius(kEndRadius);
@@ -358,10 +370,9 @@ SceneView::SceneView(const Scene& scene, std::optional<Path> path, const Animati
 void SceneView::Impl::choose_detail() {
   vtkCamera* cam = renderer->GetActiveCamera();
   const int* size = renderer->GetSize();
-  if (cam->GetMTime() == lod_camera && cloud->GetMTime() == lod_cloud && size[0] == lod_size[0] && size[1] == lod_size[1])
-    return;
+  const bool view_changed = cam->GetMTime() != lod_camera || size[0] != lod_size[0] || size[1] != lod_size[1];
+  if (!view_changed && !others_moved && !sel_moved) return;
   lod_camera = cam->GetMTime();
-  lod_cloud = cloud->GetMTime();
   lod_size[0] = size[0], lod_size[1] = size[1];
   const double aspect = size[1] > 0 ? static_cast<double>(size[0]) / size[1] : 1.0;
   double m[16];
@@ -370,46 +381,71 @@ void SceneView::Impl::choose_detail() {
   // A handhold's radius on screen in pixels is r * focal * (height / 2) / w, w its clip coordinate.
   const double px = kHoldRadius * focal * 0.5 * size[1];
   const double rx = kHoldRadius * focal / std::max(aspect, 1e-9), ry = kHoldRadius * focal;  // in clip units
-  std::vector<vtkIdType> near, far[3];
   vtkPoints* pts = cloud->GetPoints();
-  const vtkIdType n = pts->GetNumberOfPoints();
-  drawn = {};
-  for (vtkIdType i = 0; i < n; ++i) {
-    double p[3];
-    pts->GetPoint(i, p);
+  // -1: out of view; 0: a sphere; 1 + k: a point of kPointSizes[k].
+  auto level = [&](const double* p) {
     const double x = m[0] * p[0] + m[1] * p[1] + m[2] * p[2] + m[3];
     const double y = m[4] * p[0] + m[5] * p[1] + m[6] * p[2] + m[7];
     const double w = m[12] * p[0] + m[13] * p[1] + m[14] * p[2] + m[15];
-    // Out of view (behind the camera, or beyond the frustum's sides by more than the radius).
-    if (w <= 1e-9 || std::abs(x) > w + rx || std::abs(y) > w + ry) {
-      ++drawn.culled;
-      continue;
-    }
+    // Out of view: behind the camera, or beyond the frustum's sides by more than the radius.
+    if (w <= 1e-9 || std::abs(x) > w + rx || std::abs(y) > w + ry) return -1;
     const double d = 2.0 * px / w;  // across on screen, pixels
-    if (d >= kSphereMinPx) near.push_back(i);
-    else far[d >= kPointMinPx[0] ? 0 : d >= kPointMinPx[1] ? 1 : 2].push_back(i);
+    return d >= kSphereMinPx ? 0 : d >= kPointMinPx[0] ? 1 : d >= kPointMinPx[1] ? 2 : 3;
+  };
+  drawn = {};
+  auto count = [this](int l) { (l < 0 ? drawn.culled : l == 0 ? drawn.spheres : drawn.points) += 1; };
+  if (view_changed || others_moved) {
+    std::vector<vtkIdType> near, far[3];
+    const vtkIdType n = pts->GetNumberOfPoints();
+    for (vtkIdType i = 0; i < n; ++i) {
+      if (i == sel_index) continue;
+      const int l = level(pts->GetPoint(i));
+      count(l);
+      if (l == 0) near.push_back(i);
+      else if (l > 0) far[l - 1].push_back(i);
+    }
+    // Only what changed is handed to VTK (each hand-over re-uploads that actor's buffers).
+    auto hand_over = [&](std::vector<vtkIdType>& ids, std::vector<vtkIdType>& kept, vtkPolyData* pd, vtkActor* a) {
+      if (ids == kept && !others_moved) return;
+      vtkNew<vtkPoints> own;
+      own->SetDataTypeToFloat();
+      own->SetNumberOfPoints(static_cast<vtkIdType>(ids.size()));
+      vtkNew<vtkCellArray> verts;
+      verts->AllocateExact(static_cast<vtkIdType>(ids.size()), static_cast<vtkIdType>(ids.size()));
+      for (vtkIdType k = 0; k < static_cast<vtkIdType>(ids.size()); ++k) {
+        own->SetPoint(k, pts->GetPoint(ids[static_cast<std::size_t>(k)]));
+        verts->InsertNextCell(1, &k);
+      }
+      pd->SetPoints(own);
+      pd->SetVerts(verts);
+      a->SetVisibility(!ids.empty());
+      kept = std::move(ids);
+    };
+    hand_over(near, lod_near, near_holds, near_actor);
+    for (int k = 0; k < 3; ++k) hand_over(far[k], lod_far[k], far_holds[k], far_actor[k]);
+  } else {
+    drawn.spheres = lod_near.size();
+    drawn.points = lod_far[0].size() + lod_far[1].size() + lod_far[2].size();
+    drawn.culled = static_cast<std::size_t>(pts->GetNumberOfPoints()) - drawn.spheres - drawn.points - (sel_index >= 0 ? 1 : 0);
   }
-  drawn.spheres = near.size();
-  drawn.points = far[0].size() + far[1].size() + far[2].size();
-  // Only what changed is handed to VTK (each hand-over re-uploads that actor's buffers).
-  if (near != lod_near || cloud->GetMTime() != near_holds->GetMTime()) {
-    vtkNew<vtkPoints> np;
-    np->SetDataTypeToFloat();
-    np->SetNumberOfPoints(static_cast<vtkIdType>(near.size()));
-    for (std::size_t k = 0; k < near.size(); ++k) np->SetPoint(static_cast<vtkIdType>(k), pts->GetPoint(near[k]));
-    near_holds->SetPoints(np);
-    near_actor->SetVisibility(!near.empty());
-    lod_near = std::move(near);
-  }
-  for (int k = 0; k < 3; ++k) {
-    if (far[k] == lod_far[k]) continue;
-    vtkNew<vtkCellArray> verts;
-    verts->AllocateExact(static_cast<vtkIdType>(far[k].size()), static_cast<vtkIdType>(far[k].size()));
-    for (vtkIdType id : far[k]) verts->InsertNextCell(1, &id);
-    far_holds[k]->SetVerts(verts);
-    far_actor[k]->SetVisibility(!far[k].empty());
-    lod_far[k] = std::move(far[k]);
-  }
+  others_moved = false;
+  sel_moved = false;
+  sel_sphere->VisibilityOff();
+  sel_point->VisibilityOff();
+  if (sel_index < 0 || sel_index >= pts->GetNumberOfPoints()) return;
+  const int l = level(pts->GetPoint(sel_index));
+  count(l);
+  if (l < 0) return;
+  vtkNew<vtkPoints> one;
+  one->SetDataTypeToFloat();
+  one->InsertNextPoint(pts->GetPoint(sel_index));
+  vtkNew<vtkCellArray> vert;
+  const vtkIdType zero = 0;
+  vert->InsertNextCell(1, &zero);
+  sel_hold->SetPoints(one);
+  sel_hold->SetVerts(vert);
+  (l == 0 ? sel_sphere : sel_point)->VisibilityOn();
+  if (l > 0) sel_point->GetProperty()->SetPointSize(kPointSizes[l - 1]);
 }
 
 void SceneView::Impl::place_selection() {
@@ -447,19 +483,23 @@ bool SceneView::update(const Scene& scene, const std::optional<Path>& path, cons
   // A drag step moves one handhold: write only the points that changed, and mark the cloud modified
   // (which re-uploads its buffers) only when one did. Playback and selection edits change none.
   bool moved = false;
+  auto changed = [&](std::size_t i) {
+    moved = true;
+    (static_cast<vtkIdType>(i) == m.sel_index ? m.sel_moved : m.others_moved) = true;
+  };
   if (pts->GetDataType() == VTK_FLOAT) {
     auto* xyz = static_cast<float*>(pts->GetVoidPointer(0));
     for (std::size_t i = 0; i < scene.handholds.size(); ++i, xyz += 3) {
       const Vec3& p = scene.handholds[i].position;
       const float v[3] = {static_cast<float>(p.x), static_cast<float>(p.y), static_cast<float>(p.z)};
-      if (xyz[0] != v[0] || xyz[1] != v[1] || xyz[2] != v[2]) xyz[0] = v[0], xyz[1] = v[1], xyz[2] = v[2], moved = true;
+      if (xyz[0] != v[0] || xyz[1] != v[1] || xyz[2] != v[2]) xyz[0] = v[0], xyz[1] = v[1], xyz[2] = v[2], changed(i);
     }
   } else {
     for (std::size_t i = 0; i < scene.handholds.size(); ++i) {
       const Vec3& p = scene.handholds[i].position;
       double q[3];
       pts->GetPoint(static_cast<vtkIdType>(i), q);
-      if (q[0] != p.x || q[1] != p.y || q[2] != p.z) pts->SetPoint(static_cast<vtkIdType>(i), p.x, p.y, p.z), moved = true;
+      if (q[0] != p.x || q[1] != p.y || q[2] != p.z) pts->SetPoint(static_cast<vtkIdType>(i), p.x, p.y, p.z), changed(i);
     }
   }
   if (moved) {
@@ -482,6 +522,10 @@ bool SceneView::update(const Scene& scene, const std::optional<Path>& path, cons
 void SceneView::set_selection(HandholdId id) {
   Impl& m = *impl_;
   const std::ptrdiff_t i = m.scene->index_of(id);
+  if (i != m.sel_index) {  // the old one goes back into the forest, the new one comes out of it
+    m.sel_index = i;
+    m.others_moved = true;
+  }
   if (id < 0 || i < 0) {
     m.selection->VisibilityOff();
     m.selection_edge->VisibilityOff();
