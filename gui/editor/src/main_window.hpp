@@ -97,7 +97,11 @@ class MainWindow : public QMainWindow {
   void closeEvent(QCloseEvent* e) override;
 
  private:
-  void build_menus();
+  void build_menus();  // menus.cpp: one function a menu
+  void build_file_menu();
+  void build_edit_menu();
+  void build_view_menu();
+  void build_help_menu();
   void build_docks();
   void refresh();
   void update_title();

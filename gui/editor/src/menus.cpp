@@ -63,39 +63,62 @@ const std::vector<std::pair<QString, QString>>& shortcut_table() {
   return t;
 }
 
+namespace {
+
+// A menu entry: its object name (what the tests and scripts find it by), text, keys and tip.
+template <class Slot>
+QAction* add(QMainWindow* w, QMenu* menu, const QString& name, const QString& text, QList<QKeySequence> keys,
+             const QString& tip, Slot slot) {
+  QAction* a = menu->addAction(text);
+  a->setObjectName(name);
+  if (!keys.isEmpty()) a->setShortcuts(keys);
+  a->setStatusTip(tip);
+  a->setToolTip(tip);
+  QObject::connect(a, &QAction::triggered, w, slot);
+  return a;
+}
+
+}  // namespace
+
+// One function a menu, as ParaView's menu builders.
 void MainWindow::build_menus() {
-  auto add = [this](QMenu* menu, const QString& name, const QString& text, QList<QKeySequence> keys, const QString& tip,
-                    auto slot) {
-    QAction* a = menu->addAction(text);
-    a->setObjectName(name);
-    if (!keys.isEmpty()) a->setShortcuts(keys);
-    a->setStatusTip(tip);
-    a->setToolTip(tip);
-    connect(a, &QAction::triggered, this, slot);
-    return a;
-  };
+  build_file_menu();
+  build_edit_menu();
+  build_view_menu();
+  build_help_menu();
+  // Esc out of a menu leaves the menu bar in keyboard mode, where letters open menus: the keys
+  // go back to the view instead.
+  for (QMenu* m : menuBar()->findChildren<QMenu*>())
+    connect(m, &QMenu::aboutToHide, this, [this] {
+      QTimer::singleShot(0, this, [this] {
+        if (!QApplication::activePopupWidget() && (!focusWidget() || focusWidget() == menuBar())) viewport_->setFocus();
+      });
+    });
+}
+
+void MainWindow::build_file_menu() {
   QMenu* file = menuBar()->addMenu("&File");
-  add(file, "new", "&New", {QKeySequence::New}, "A new scene: a sampled forest with a path", [this] {
+  add(this, file, "new", "&New", {QKeySequence::New}, "A new scene: a sampled forest with a path", [this] {
     if (!maybe_save()) return;
     doc_.set_scene(sample_until_path(SamplingParams{}).scene);
     viewport_->select(-1);
     message("New scene");
   });
-  add(file, "open", "&Open...", {QKeySequence::Open}, "Open a scene file (.json)", [this] {
+  add(this, file, "open", "&Open...", {QKeySequence::Open}, "Open a scene file (.json)", [this] {
     if (!maybe_save()) return;
     const QString f = QFileDialog::getOpenFileName(this, "Open scene", QString(), "Scenes (*.json)");
     if (!f.isEmpty()) open_file(f);
   });
-  add(file, "generate", "&Generate Handholds...", {QKeySequence("Ctrl+G")},
+  add(this, file, "generate", "&Generate Handholds...", {QKeySequence("Ctrl+G")},
       "Sample a new forest of handholds in a box (stratified sampling); undoable", [this] { generate_dialog(); });
   recent_menu_ = file->addMenu("Open &Recent");
   add_recent(QString());
-  add(file, "save", "&Save", {QKeySequence::Save}, "Save the scene, its plan settings and camera bookmarks", [this] {
+  add(this, file, "save", "&Save", {QKeySequence::Save}, "Save the scene, its plan settings and camera bookmarks", [this] {
     QString f = doc_.file();
     if (f.isEmpty()) f = QFileDialog::getSaveFileName(this, "Save scene", "scene.json", "Scenes (*.json)");
     if (!f.isEmpty()) save_file(f);
   });
-  add(file, "save_as", "Save &As...", {QKeySequence::SaveAs}, "Save under another name", [this] {
+  add(this, file, "save_as", "Save &As...", {QKeySequence::SaveAs}, "Save under another name", [this] {
     const QString f = QFileDialog::getSaveFileName(this, "Save scene as", doc_.file().isEmpty() ? "scene.json" : doc_.file(),
                                                    "Scenes (*.json)");
     if (!f.isEmpty()) save_file(f);
@@ -107,7 +130,7 @@ void MainWindow::build_menus() {
       {"export_png", "PNG image (*.png)"}};
   for (const auto& [name, filter] : exports) {
     const QString n = name, flt = filter;
-    add(file, n, "Export " + flt.section(' ', 0, 0) + "...", {}, "Export the animation as " + flt, [this, flt] {
+    add(this, file, n, "Export " + flt.section(' ', 0, 0) + "...", {}, "Export the animation as " + flt, [this, flt] {
       const QString f = QFileDialog::getSaveFileName(this, "Export", QString(), flt);
       if (f.isEmpty()) return;
       if (flt.startsWith("MP4")) {  // the video's size, as a render dialog asks it
@@ -122,14 +145,16 @@ void MainWindow::build_menus() {
       export_file(f);
     });
   }
-  add(file, "run_script", "&Run Script...", {QKeySequence("Ctrl+R")},
+  add(this, file, "run_script", "&Run Script...", {QKeySequence("Ctrl+R")},
       "Run a Python file in the console (in the background; Stop interrupts it; its edits are one undo step)", [this] {
         const QString f = QFileDialog::getOpenFileName(this, "Run Python script", QString(), "Python (*.py)");
         if (!f.isEmpty()) run_script(f);
       });
   file->addSeparator();
-  add(file, "quit", "&Quit", {QKeySequence::Quit}, "Close the editor (asks to save unsaved edits)", [this] { close(); });
+  add(this, file, "quit", "&Quit", {QKeySequence::Quit}, "Close the editor (asks to save unsaved edits)", [this] { close(); });
+}
 
+void MainWindow::build_edit_menu() {
   QMenu* edit = menuBar()->addMenu("&Edit");
   QAction* undo = doc_.undo_stack()->createUndoAction(this, "&Undo");
   undo->setObjectName("undo");
@@ -141,7 +166,7 @@ void MainWindow::build_menus() {
   edit->addAction(undo);
   edit->addAction(redo);
   edit->addSeparator();
-  add(edit, "delete", "&Delete Handhold", {QKeySequence::Delete}, "Delete the selected handhold", [this] {
+  add(this, edit, "delete", "&Delete Handhold", {QKeySequence::Delete}, "Delete the selected handhold", [this] {
     try {
       if (viewport_->selected() >= 0) doc_.delete_handhold(viewport_->selected());
       viewport_->select(-1);
@@ -149,10 +174,12 @@ void MainWindow::build_menus() {
       show_error(e.what());
     }
   });
-  add(edit, "deselect", "Select &None", {QKeySequence(Qt::Key_Escape)}, "Deselect the handhold", [this] { viewport_->select(-1); });
+  add(this, edit, "deselect", "Select &None", {QKeySequence(Qt::Key_Escape)}, "Deselect the handhold", [this] { viewport_->select(-1); });
+}
 
+void MainWindow::build_view_menu() {
   QMenu* viewm = menuBar()->addMenu("&View");
-  add(viewm, "frame_selected", "&Frame Selected", {QKeySequence(Qt::Key_F), QKeySequence(Qt::KeypadModifier | Qt::Key_Period)},
+  add(this, viewm, "frame_selected", "&Frame Selected", {QKeySequence(Qt::Key_F), QKeySequence(Qt::KeypadModifier | Qt::Key_Period)},
       "Centre the view on the selected handhold (on the path when none is selected)", [this] { viewport_->frame_selected(); });
   const std::pair<const char*, view::Camera> cams[] = {{"Frame &All", view::Camera::FrameAll}, {"F&ollow", view::Camera::Follow},
                                                        {"&Side", view::Camera::Side}, {"&Top", view::Camera::Top},
@@ -160,7 +187,7 @@ void MainWindow::build_menus() {
   int key = 1;
   for (const auto& [text, cam] : cams) {
     const view::Camera c = cam;
-    add(viewm, QString("camera_%1").arg(key), text, {QKeySequence(QString("Ctrl+%1").arg(key))},
+    add(this, viewm, QString("camera_%1").arg(key), text, {QKeySequence(QString("Ctrl+%1").arg(key))},
         QString(text).remove('&') + " camera", [this, c] { viewport_->set_camera(c); });
     ++key;
   }
@@ -168,23 +195,25 @@ void MainWindow::build_menus() {
   connect(&doc_, &Document::cameras_changed, this, [this] { fill_bookmarks(); });
   fill_bookmarks();
   viewm->addSeparator();
-  QAction* edges = add(viewm, "reach_edges", "Reach &Edges", {QKeySequence("E")},
+  QAction* edges = add(this, viewm, "reach_edges", "Reach &Edges", {QKeySequence("E")},
                        "Lines between handholds within reach (at most 2 arm lengths apart)", [] {});
   edges->setCheckable(true);
   connect(edges, &QAction::toggled, this, [this](bool on) { viewport_->set_reach_edges(on); });
-  QAction* ghost = add(viewm, "ghost", "G&hosts of the Key-Based and Physics Poses", {QKeySequence("H")},
+  QAction* ghost = add(this, viewm, "ghost", "G&hosts of the Key-Based and Physics Poses", {QKeySequence("H")},
                        "Translucent poses of each pure solver at the same moment of the swing", [] {});
   ghost->setCheckable(true);
   connect(ghost, &QAction::toggled, this, [this](bool on) { viewport_->set_ghost(on); });
-  QAction* snap = add(viewm, "grid_snap", "&Grid Snap (0.1 m)", {QKeySequence("G")}, "Dragged handholds snap to a 0.1 m grid", [] {});
+  QAction* snap = add(this, viewm, "grid_snap", "&Grid Snap (0.1 m)", {QKeySequence("G")}, "Dragged handholds snap to a 0.1 m grid", [] {});
   snap->setCheckable(true);
   connect(snap, &QAction::toggled, this, [this](bool on) { viewport_->set_snap(on ? 0.1 : 0.0); });
   viewm->addSeparator();
   QMenu* panels = viewm->addMenu("&Docks");
   for (QDockWidget* d : findChildren<QDockWidget*>()) panels->addAction(d->toggleViewAction());
+}
 
+void MainWindow::build_help_menu() {
   QMenu* help = menuBar()->addMenu("&Help");
-  add(help, "shortcuts", "&Shortcuts", {QKeySequence::HelpContents}, "Every key and mouse action", [this] {
+  add(this, help, "shortcuts", "&Shortcuts", {QKeySequence::HelpContents}, "Every key and mouse action", [this] {
     QDialog dlg(this);
     dlg.setWindowTitle("Shortcuts");
     auto* t = new QTableWidget(static_cast<int>(shortcut_table().size()), 2, &dlg);
@@ -214,18 +243,10 @@ void MainWindow::build_menus() {
     }
     dlg.exec();
   });
-  add(help, "about", "&About", {}, "About brachiate", [this] {
+  add(this, help, "about", "&About", {}, "About brachiate", [this] {
     QMessageBox::about(this, "About brachiate",
                        "brachiate " BRACHIATE_VERSION ": motion planning and animation of gibbon brachiation.");
   });
-  // Esc out of a menu leaves the menu bar in keyboard mode, where letters open menus: the keys
-  // go back to the view instead.
-  for (QMenu* m : menuBar()->findChildren<QMenu*>())
-    connect(m, &QMenu::aboutToHide, this, [this] {
-      QTimer::singleShot(0, this, [this] {
-        if (!QApplication::activePopupWidget() && (!focusWidget() || focusWidget() == menuBar())) viewport_->setFocus();
-      });
-    });
 }
 
 void MainWindow::fill_bookmarks() {
