@@ -198,6 +198,10 @@ Animation animate(const Scene& scene, const std::vector<HandholdId>& path, const
     anim.swings.push_back({sw, solver.name(), start, r.duration, r.diagnostics, scene.handhold(sw.from).position,
                            scene.handhold(sw.to).position});
     state = r.outgoing;
+    // The thorax's turn on the pelvis where the last frame shown left it (the next swing's first
+    // frame follows that one; a blend's end pose may differ from it after a retry).
+    const RigPose& shown = r.poses.empty() ? r.end_pose : r.poses.back();
+    state.chest = glm::normalize(glm::inverse(shown.rotation[index(Joint::Hips)]) * shown.rotation[index(Joint::Spine)]);
     last = r.end_pose;
     start = end;
     if (!r.diagnostics.reached) break;  // the rest of the path cannot follow a missed grasp

@@ -134,7 +134,8 @@ SwingResult BlendSolver::solve(const SwingInput& in) const {
     targets[static_cast<std::size_t>(lead)] = end ? B : glm::mix(k.free_hand, p.free_hand, w);
     const double hw = handover_weight(end ? out.duration : t, out.duration, handover);
     const ElbowMemory memory = end ? ElbowMemory{} : swing_elbow_memory(previous, previous_t, t, out.duration);
-    RigPose pose = pose_rig(*in.rig, body, o, targets, locked, hw, end ? 1.0 : free_reach_exact(t, out.duration), memory);
+    const double release = in.incoming.hands[static_cast<std::size_t>(lead)].on_hold() && !end ? release_weight(t) : 0.0;
+    RigPose pose = pose_rig(*in.rig, body, o, targets, locked, hw, end ? 1.0 : free_reach_exact(t, out.duration), memory, release, in.incoming.chest);
     pose.contact = {false, false};
     pose.hold = {-1, -1};
     grip(pose, locked, in.swing.from, A);

@@ -348,6 +348,23 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
       if (glm::length(servo) > amax) servo *= amax / glm::length(servo);
       ah += servo - scene.world.gravity;
     }
+    {
+      // The free hand keeps out of a sphere of 0.3 m about the top of the thorax (the shoulders
+      // are 0.08 m either side of it): a hand servoed along the key-based path, with the simulated
+      // body elsewhere than the key-based one, could pass through its own shoulder, and the elbow
+      // of an arm folded that tight flips round (0.34 m in a frame). A stiff, critically damped
+      // push out along the radius, acting only inside the sphere.
+      const Vec3 neck = st.xb + rig.shoulder_height * safe_normalize(A - st.xb, up);
+      const Vec3 r = st.xh - neck;
+      const double dist = glm::length(r);
+      const double radius = 0.3;
+      if (dist < radius && dist > 1e-9) {
+        const Vec3 n = r / dist;
+        const double k = 2000.0;
+        const double inward = std::min(0.0, glm::dot(st.vh - st.vb, n));
+        ah += (k * (radius - dist) - 2.0 * std::sqrt(k) * inward) * n;
+      }
+    }
     if (active) {
       // Energy shaping: pump along the way to the contact pose while the body lacks the energy
       // to get there (arriving at arrival_speed), brake along its velocity when it has more.
@@ -358,7 +375,12 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
       // way there would otherwise hold the body past it).
       const double fade = std::clamp(glm::length(p1 - st.xb) / ps.near_radius, 0.0, 1.0);
       const double pump = fade * std::clamp((target - energy) / (gmag * 0.05), 0.0, 1.0);
-      const double brake = fade * std::clamp((energy - target) / (gmag * 0.05), 0.0, 1.0);
+      // Above its hold the brake acts only while the body rises (a gibbon checks its swing on
+      // the way up): braking a fall from up there (a steep descent's contact pose leaves the
+      // body above the next hold) held the body in slow motion.
+      const double below = std::clamp((glm::dot(A - st.xb, up) - 0.05 * L) / (0.1 * L), 0.0, 1.0);
+      const double rising = std::max(below, std::clamp(glm::dot(st.vb, up) / 0.2, 0.0, 1.0));
+      const double brake = fade * rising * std::clamp((energy - target) / (gmag * 0.05), 0.0, 1.0);
       const Vec3 r = safe_normalize(st.xb - A, down);
       Vec3 to_goal = p1 - st.xb;
       to_goal -= glm::dot(to_goal, r) * r;
@@ -408,7 +430,13 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
     return std::max(near(B), free_in.on_hold() ? near(free_in.position) : 0.0);
   };
   double lean = free_in.on_hold() ? std::clamp(in.incoming.torso_lean, 0.0, 1.0) : lean_goal(s.xh);
-  double len, rate;
+  // The lean's pull towards the free hand shrinks with the hand's distance inside 0.35 m: a free
+  // hand swinging past close by the body turned the direction to it round in a frame or two, and
+  // the leaning torso with it (16 degrees in a frame).
+  auto torso_axis = [&](const Vec3& xb, const Vec3& xh, double lean) {
+    const Vec3 to_hold = safe_normalize(A - xb, up);
+    return detail::torso_up(to_hold, (xh - xb) / std::max(glm::length(xh - xb), 0.35), lean, up);
+  };  double len, rate;
   rod(0.0, len, rate);
   samples.push_back({0.0, s.xb, s.xh, len, lean});
   while (true) {
@@ -432,7 +460,14 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
       // arms' roles swap there, which only leaves the torso still at a lean of 1).
       // It rises at up to 6 per second (a grasp waits for it) and falls at up to 3 (after a
       // release nothing does, and the torso turns more gently).
-      lean = std::clamp(lean + std::clamp(lean_goal(s.xh) - lean, -3.0 * dt, 6.0 * dt), 0.0, 1.0);
+      // Both rates are capped further so the torso's axis turns no faster than 8 rad/s (about 4
+      // degrees a frame at 120 fps): where the two holds pull the axis opposite ways (a gap near
+      // two reaches), a small change of lean swings it through a right angle.
+      const double step = 0.02;
+      const double turn = std::acos(std::clamp(glm::dot(torso_axis(s.xb, s.xh, lean),
+                                                        torso_axis(s.xb, s.xh, std::min(1.0, lean + step))), -1.0, 1.0)) / step;
+      const double cap = turn > 1e-9 ? 8.0 / turn : 1e9;
+      lean = std::clamp(lean + std::clamp(lean_goal(s.xh) - lean, -std::min(3.0, cap) * dt, std::min(6.0, cap) * dt), 0.0, 1.0);
     }
     samples.push_back({t, s.xb, s.xh, len, lean});
     if (glm::length(s.xh - A) > 0.2 * L) {  // near the hold its angle means nothing
@@ -529,10 +564,7 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
   // shoulder line turns a half circle with the swing's progress; that turn follows its target
   // through a critically damped spring with a capped rate, from the incoming turn rate, so that
   // short swings and retries never spin the torso faster than a gibbon turns (12 rad/s).
-  auto torso_axis = [&](const Vec3& xb, const Vec3& xh, double lean) {
-    const Vec3 to_hold = safe_normalize(A - xb, up);
-    return detail::torso_up(to_hold, safe_normalize(xh - xb, to_hold), lean, up);
-  };
+
   std::vector<double> yaws(samples.size());
   double yaw_rate_out = 0.0;
   {
@@ -574,7 +606,8 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
     targets[F] = xh;
     const double w = handover_weight(end ? t : sm.t, t, handover);
     const ElbowMemory memory = swing_elbow_memory(previous, previous_t, sm.t, t);
-    RigPose p = pose_rig(rig, sm.xb, o, targets, locked, w, end ? 1.0 : free_reach_exact(sm.t, t), memory);
+    const double release = free_in.on_hold() && !end ? release_weight(sm.t) : 0.0;
+    RigPose p = pose_rig(rig, sm.xb, o, targets, locked, w, end ? 1.0 : free_reach_exact(sm.t, t), memory, release, in.incoming.chest);
     grip(p, locked, in.swing.from, A);
     if (free_on_hold) grip(p, in.swing.leading, free_hold, end ? B : free_in.position);
     return p;

@@ -158,6 +158,8 @@ MotionQuality quality(const Animation& anim, const QualityLimits& lim) {
     double prev = 0, acc = 0, lo = 0, hi = 0;  // prev: the hand's offset along the swing (m)
     double body_prev = 0, body_acc = 0;
     bool over = false;
+    bool above = false;  // the body above its hold (hover watch), since at most `high`
+    double high = 0;
   };
   std::vector<Watch> watch(ns);
 
@@ -260,10 +262,24 @@ MotionQuality quality(const Animation& anim, const QualityLimits& lim) {
       const bool over = std::abs(std::atan2(std::sin(bang), std::cos(bang))) > 0.9 * kPi;
       if (over && !w.over) ++q.loop_arounds;
       w.over = over;
-      // Hovering: the body above both its hold and the midpoint of the two holds by a tenth of
-      // a reach (a contact pose never is).
+      // Hovering: the body held up above both its hold and the midpoint of the two holds by a
+      // tenth of a reach (a contact pose never is). A body that starts there (the contact pose
+      // of a steep descent leaves it above the next hold) and falls round its arm is not held up;
+      // one that falls slower than from the highest point it reached up there, by 30% (a brake
+      // holding it), or hangs near still (under 0.3 m/s) is.
       const double top = std::max(A.z, 0.5 * (A.z + B.z)) + 0.1 * L;
-      if (glm::dot(p.body(), up) > top) q.hover_time += 1.0 / fps;
+      const double z = glm::dot(p.body(), up);
+      if (z > top) {
+        w.high = w.above ? std::max(w.high, z) : z;
+        w.above = true;
+        if (f + 1 < n && finite(anim.frames[f + 1])) {
+          const double speed = glm::length(anim.frames[f + 1].body() - p.body()) * fps;
+          const double g = 9.81;
+          if (speed < std::max(0.3, 0.7 * std::sqrt(2.0 * g * (w.high - z)))) q.hover_time += 1.0 / fps;
+        }
+      } else {
+        w.above = false;
+      }
     }
   }
 

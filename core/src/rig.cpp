@@ -89,9 +89,16 @@ Girdle girdle(const Rig& r, const Chest& c, Hand h, const Vec3& target, bool as_
   Vec3 axis = glm::cross(d0, dir);
   axis = glm::length(axis) > 1e-12 ? glm::normalize(axis) : any_perpendicular(d0);
   const double amax = angle > 1e-12 ? std::min(1.0, r.girdle_max_angle / angle) : 0.0;
+  // Towards a target nearly opposite the clavicle's rest direction (an arm raised forward over
+  // the head and across) the least turn's axis is undefined, and it flipped round as a hand
+  // passed there: the shoulder jumped 10-12 cm in a frame. From 153 to 171 degrees the turn
+  // goes over to one about a fixed axis, the one that lifts the clavicle towards the chest's up.
+  const Vec3 lift = detail::safe_normalize(glm::cross(d0, c.q * Vec3{0, 0, 1}), any_perpendicular(d0));
+  const double over = detail::smoothstep((angle - 0.85 * std::numbers::pi) / (0.1 * std::numbers::pi));
   auto at = [&](double a) {
     Girdle g;
     g.turn = glm::angleAxis(a * angle, axis);
+    if (over > 0.0) g.turn = glm::normalize(glm::slerp(g.turn, glm::angleAxis(a * angle, lift), over));
     g.shoulder = root + r.clavicle_length * (g.turn * d0);
     g.reaches = glm::length(target - g.shoulder) <= limit;
     return g;
@@ -225,7 +232,11 @@ Rig make_rig(const GibbonParams& p) {
     P[index(elbow_joint(h))] = P[index(shoulder_joint(h))] + Vec3{s * p.upper_arm_length, 0, 0};
     P[index(hand_joint(h))] = P[index(elbow_joint(h))] + Vec3{s * p.forearm_length, 0, 0};
   }
-  // Legs tucked as a brachiating gibbon holds them: thighs drawn up forward, shins down.
+  // Legs tucked as a brachiating gibbon holds them: thighs drawn up forward to about level, knees
+  // bent about 140 degrees, the feet tucked under, 0.22 m from the body centre. The feet are the
+  // joints farthest from the hold; hanging 0.37 m below the body (knees bent 90 degrees, shins
+  // down) they swept 6-7 m/s through the bottom of a two-reach swing where the body moves at 4.
+  // (Leg flexion is also one of a gibbon's levers on its swing: Usherwood, Larson and Bertram.)
   const double hip_drop = T - r.shoulder_height;
   const double thigh = 0.5 * p.leg_length, shin = 0.5 * p.leg_length;  // femur about as long as tibia
   const Joint up_leg[2] = {Joint::LeftUpLeg, Joint::RightUpLeg};
@@ -234,8 +245,8 @@ Rig make_rig(const GibbonParams& p) {
   for (int i = 0; i < 2; ++i) {
     const double s = i == 0 ? -1.0 : 1.0;
     P[index(up_leg[i])] = {s * 0.3 * W, 0, -hip_drop};
-    P[index(leg[i])] = P[index(up_leg[i])] + thigh * glm::normalize(Vec3{s * 0.25, 0.85, -0.3});
-    P[index(foot[i])] = P[index(leg[i])] + shin * glm::normalize(Vec3{s * 0.05, -0.3, -1.0});
+    P[index(leg[i])] = P[index(up_leg[i])] + thigh * glm::normalize(Vec3{s * 0.25, 0.9, 0.09});
+    P[index(foot[i])] = P[index(leg[i])] + shin * glm::normalize(Vec3{s * 0.05, -0.76, -0.72});
   }
   for (std::size_t j = 0; j < kJointCount; ++j) {
     const int parent = kParents[j];
@@ -361,20 +372,11 @@ RigPose pose_with_chest(const Rig& rig, const Vec3& body, const Quat& orientatio
       pole = detail::safe_normalize(keep * kept + (1.0 - keep) * pole, pole);
     }
     Vec3 elbow = two_bone_elbow(shoulder, t, a, b, pole);
-    // The hand lies exactly on the target when reachable.
-    Vec3 hand = t;
-    // A soft hand passing close by its shoulder: the direction to it turns as fast as the hand
-    // moves over its distance, and the elbow with it (0.45 m in a frame where a free hand passed
-    // 5 cm from its shoulder). The elbow eases instead towards hanging folded, down and a little
-    // out, and the forearm points from it at the target (the hand within centimetres of it).
-    const double fold_hi = 0.35 * (a + b), fold_lo = 0.12 * (a + b);
-    const double k = (1.0 - ex) * detail::smoothstep((fold_hi - dist) / (fold_hi - fold_lo));
-    if (k > 0.0) {
-      const Vec3 folded = chest.q * glm::normalize(Vec3{0.3 * side(h), -0.2, -1.0});
-      const Vec3 dir = detail::safe_normalize(glm::mix(detail::safe_normalize(elbow - shoulder, folded), folded, k), folded);
-      elbow = shoulder + a * dir;
-      hand = elbow + b * detail::safe_normalize(t - elbow, -dir);
-    }
+    // The hand lies exactly on the target when reachable. (A soft hand passing close by its
+    // shoulder once had its elbow eased towards hanging folded over a band of distances; a hand
+    // crossing that band in two or three frames swung the elbow 10 cm a frame, and the memory
+    // above, which keeps the elbow's direction through such a pass, does better without it.)
+    const Vec3 hand = t;
     pose.position[index(shoulder_joint(h))] = shoulder;
     pose.position[index(elbow_joint(h))] = elbow;
     pose.position[index(hand_joint(h))] = hand;
@@ -418,9 +420,26 @@ ElbowMemory swing_elbow_memory(const RigPose* previous, double previous_t, doubl
 
 RigPose pose_rig(const Rig& rig, const Vec3& body, const Quat& orientation,
                  const std::array<Vec3, 2>& hand_targets, Hand pinned, double handover, double free_exact,
-                 const ElbowMemory& memory_in) {
+                 const ElbowMemory& memory_in, double release, const Quat& release_chest) {
   const double w = std::isfinite(handover) ? std::clamp(handover, 0.0, 1.0) : 0.0;
+  const double rel = std::isfinite(release) ? std::clamp(release, 0.0, 1.0) : 0.0;
   const auto at = [&](Hand h) { return hand_targets[static_cast<std::size_t>(h)]; };
+  // The thorax the locked hand needs, or through a release still partly turned as the last swing
+  // left it.
+  auto locked_chest = [&]() {
+    Chest c = pinned_chest(rig, body, orientation, pinned, at(pinned));
+    if (rel <= 0.0) return c;
+    const Quat held = glm::normalize(orientation * release_chest);
+    auto turned = [&](double u) { return Chest{c.spine, glm::normalize(glm::slerp(c.q, held, u))}; };
+    // No more of the old turn than lets the locked hand still reach its hold exactly.
+    if (girdle(rig, turned(rel), pinned, at(pinned), true).reaches) return turned(rel);
+    double lo = 0.0, hi = rel;
+    for (int it = 0; it < 30; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      (girdle(rig, turned(mid), pinned, at(pinned), true).reaches ? lo : hi) = mid;
+    }
+    return turned(lo);
+  };
   // The free hand as the caller asks; the locked hand through a handover lets go as gently: it
   // follows its hold less exactly as the thorax turns to the grasping hand.
   std::array<double, 2> exact{1.0, 1.0};
@@ -428,12 +447,11 @@ RigPose pose_rig(const Rig& rig, const Vec3& body, const Quat& orientation,
   ElbowMemory memory = memory_in;
   memory.hand = static_cast<int>(other(pinned));
   exact[static_cast<std::size_t>(pinned)] = 1.0 - w;
-  if (w <= 0.0)
-    return pose_with_chest(rig, body, orientation, hand_targets, pinned_chest(rig, body, orientation, pinned, at(pinned)), exact, {}, memory);
+  if (w <= 0.0) return pose_with_chest(rig, body, orientation, hand_targets, locked_chest(), exact, {}, memory);
   const Hand next = other(pinned);
   if (w >= 1.0)
     return pose_with_chest(rig, body, orientation, hand_targets, pinned_chest(rig, body, orientation, next, at(next)), exact, {}, memory);
-  const Chest from = pinned_chest(rig, body, orientation, pinned, at(pinned));
+  const Chest from = locked_chest();
   const Chest to = pinned_chest(rig, body, orientation, next, at(next));
   // The locked hand's clavicle stays where it held the hold, in the thorax frame, and eases back
   // to following the arm as the thorax turns away: the hand slides off its hold smoothly instead
@@ -452,6 +470,8 @@ bool holds_both(const Rig& rig, const Vec3& body, const Quat& orientation, const
     if (!(glm::length(p.at(hand_joint(h)) - holds[static_cast<std::size_t>(h)]) <= 1e-9)) return false;
   return true;
 }
+
+double release_weight(double t) { return std::isfinite(t) ? 1.0 - detail::smoothstep(t / kHandoverTime) : 0.0; }
 
 double handover_weight(double t, double duration, bool needed) {
   if (!needed) return 0.0;

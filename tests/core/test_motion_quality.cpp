@@ -89,6 +89,33 @@ TEST_CASE("a loop-around is a free hand winding a full turn round its hold, not 
   CHECK(with_path([&](double u) { const double a = 0.9 * pi * std::sin(6 * pi * u); return 0.4 * Vec3{std::sin(a), 0, -std::cos(a)}; }) == 0);
 }
 
+TEST_CASE("hovering is a body held up over its hold, not one falling from up there", "[quality]") {
+  // The first swing's whole body is moved onto a path above its locked hold (every joint by the
+  // same offset): held still 0.3 m above it for the swing counts its whole time; let go from
+  // there and falling round the arm (a pendulum from 0.3 m up, as after a steep descent) counts
+  // none; falling at half a free fall's speed (braked) counts as held up.
+  const Scene s = testing::course({{0, 0, 5}, {1.2, 0, 5}, {2.4, 0, 5}});
+  const Animation clean = animate(s, testing::all_ids(s), KeyframeSolver{}, {120});
+  const SwingRecord& sw = clean.swings[0];
+  const std::size_t f0 = static_cast<std::size_t>(std::ceil(sw.start_time * 120));
+  const std::size_t f1 = static_cast<std::size_t>(std::floor((sw.start_time + sw.duration) * 120)) - 1;
+  REQUIRE(f1 > f0 + 60);
+  auto hover = [&](auto&& height) {  // height above the hold at time t after the swing starts
+    Animation a = clean;
+    for (std::size_t f = f0; f <= f1; ++f) {
+      const Vec3 want = sw.from_position + Vec3{0.2, 0, height(double(f - f0) / 120.0)};
+      const Vec3 shift = want - a.frames[f].body();
+      for (Vec3& x : a.frames[f].position) x += shift;
+    }
+    return quality(a).swings[0].hover_time;
+  };
+  const double g = 9.81;
+  const double held = hover([](double) { return 0.3; });
+  CHECK(held == Approx(double(f1 - f0) / 120.0).margin(2.0 / 120.0));
+  CHECK(hover([&](double t) { return 0.3 - 0.5 * g * t * t; }) <= 5.0 / 120.0);  // only its first 30 ms, near still
+  CHECK(hover([&](double t) { return 0.3 - 0.125 * g * t * t; }) >= 0.2);
+}
+
 TEST_CASE("holds exactly two reaches apart animate for each solver and blend weight", "[quality]") {
   const double g = 2 * GibbonParams{}.arm_length;
   const Scene two = testing::course({{0, 0, 5}, {g, 0, 5}});
@@ -157,6 +184,7 @@ TEST_CASE("the motion sweep: 1,000 random courses through both solvers and blend
   struct Tally {
     int swings = 0, reached = 0, non_finite = 0, core = 0, core_reached = 0, turn_broken = 0;
     int shoulder_steps = 0, elbow_steps = 0, hand_steps = 0;  // swings whose largest step over the limit is a shoulder's, an elbow's
+    int foot_steps = 0, hovering = 0;                         // ... a foot's; swings with the body held up over the hold
     double turn = 0, lock = 0, bone = 0, hand_speed = 0, step = 0;
   };
   Tally key, phys, blend;
@@ -194,7 +222,9 @@ TEST_CASE("the motion sweep: 1,000 random courses through both solvers and blend
         t.shoulder_steps += shoulder ? 1 : 0;
         t.elbow_steps += elbow ? 1 : 0;
         t.hand_steps += sq.max_step_joint.find("Hand") != std::string::npos ? 1 : 0;
+        t.foot_steps += sq.max_step_joint.find("Foot") != std::string::npos ? 1 : 0;
       }
+      t.hovering += sq.hover_time > 0.25 ? 1 : 0;
     }
     t.lock = std::max(t.lock, q.total.locked_hand_error);
     t.bone = std::max(t.bone, q.total.bone_length_error);
@@ -214,7 +244,13 @@ TEST_CASE("the motion sweep: 1,000 random courses through both solvers and blend
     // Shoulders no longer jump when an arm straightens or a handover lets the old hold go (the
     // clavicle swept its range in a frame: 2.4% of key-based swings, 3% of physics ones).
     INFO("swings whose shoulder steps over 5 cm a frame: " << t->shoulder_steps << ", elbow: " << t->elbow_steps);
-    CHECK(t->shoulder_steps <= 0.01 * t->swings);
+    CHECK(t->shoulder_steps <= 0.005 * t->swings);
+    // The feet, tucked, no longer sweep 6-7 m/s through the bottom of a two-reach swing (they
+    // stepped over 5 cm a frame on 4% of physics swings); no body is held up over its hold (a
+    // braked fall from a steep descent's contact pose hovered on 4% of swings).
+    INFO("swings whose feet step over 5 cm a frame: " << t->foot_steps << "; hovering: " << t->hovering);
+    CHECK(t->foot_steps <= 0.005 * t->swings);
+    CHECK(t->hovering == 0);
   }
   // Key-based elbows keep to the limit; physics ones still step over it on about 9% of swings,
   // where the free hand passes close by its shoulder (was 19%: the elbow whipped straight).
@@ -224,18 +260,20 @@ TEST_CASE("the motion sweep: 1,000 random courses through both solvers and blend
   INFO("key-based swings whose hand steps over 5 cm a frame: " << key.hand_steps << "; hand speed " << key.hand_speed);
   CHECK(key.hand_steps == 0);
   CHECK(key.hand_speed <= 6.6);
-  CHECK(phys.elbow_steps <= 0.12 * phys.swings);
+  // Physics elbows step over it on 1.4% of swings (was 9%: the free hand passed through its own
+  // shoulder; it now keeps 0.3 m from the top of the thorax).
+  CHECK(phys.elbow_steps <= 0.02 * phys.swings);
   // Where the free hand crosses the elbow pole's singular direction the physics elbow flipped
   // round (0.47 m in a frame); it now turns over a few frames from where it was.
   INFO("worst joint step per frame: key-based " << key.step << " m, physics " << phys.step << " m, blends " << blend.step << " m");
-  CHECK(phys.step <= 0.3);
+  CHECK(phys.step <= 0.12);  // 0.081 m measured (was 0.33: an elbow flipping where the hand crossed the shoulder)
   CHECK(key.turn <= 6.0);
   // The physics torso no longer snaps at a grasp (it turned up to 88 degrees in a frame, at every
-  // grasp); the 6-degree limit is still broken on about 1.4% of swings, exact two-reach gaps that
-  // climb or drop steeply, where the body passes close over its hold (held here to 20 degrees).
+  // grasp), nor where the lean swung its axis through a right angle at a two-reach gap (1.4% of
+  // swings, up to 16 degrees a frame); the 6-degree limit is broken on 0.14% of swings.
   INFO("physics swings over the torso-turn limit: " << phys.turn_broken << " of " << phys.swings);
-  CHECK(phys.turn_broken <= 0.02 * phys.swings);  // 1.4% measured
-  CHECK(phys.turn <= 20.0);
+  CHECK(phys.turn_broken <= 0.003 * phys.swings);
+  CHECK(phys.turn <= 10.0);  // 7.7 measured
 }
 
 TEST_CASE("physics settings out of range are refused by name, and the pendulum's too", "[quality]") {

@@ -52,7 +52,7 @@ struct SwingQuality {
   double grasp_speed = 0.0;           // m/s of the free hand as it takes the hold
   double early_release = 0.0;         // s before the swing's end its locked hand left its hold
   int loop_arounds = 0;               // free hand wound round the locked hold, or body over it
-  double hover_time = 0.0;            // s the body spent above its hold and contact pose
+  double hover_time = 0.0;            // s the body was held up above its hold and contact pose
   double min_duration = 0.0;          // s this swing may not be shorter than (0: a reach-over)
   int non_finite_frames = 0;
   std::vector<std::string> broken;    // names of the limits broken, with value and limit

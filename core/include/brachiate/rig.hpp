@@ -134,9 +134,18 @@ struct ElbowMemory {
 ElbowMemory swing_elbow_memory(const RigPose* previous, double previous_t, double t, double duration);
 double elbow_keep(double dt);  // exp(-dt / 0.1 s): the elbow turns onto its pole over about 0.3 s, under 5 degrees a frame
 
+//
+// `release` (0 to 1) is the handover's mirror at a swing's start: by that weight the thorax keeps
+// the turn on the pelvis the last swing left it with (`release_chest`, in the hips frame: the
+// incoming SwingState::chest), easing to where the locked hand needs it. Solvers pass
+// release_weight(t) when the swing starts from the other hand's hold.
 RigPose pose_rig(const Rig& rig, const Vec3& body, const Quat& orientation,
                  const std::array<Vec3, 2>& hand_targets, Hand pinned, double handover, double free_exact = 1.0,
-                 const ElbowMemory& memory = {});
+                 const ElbowMemory& memory = {}, double release = 0.0, const Quat& release_chest = Quat(1, 0, 0, 0));
+// 1 - smoothstep(t / kHandoverTime): the thorax turns from the old hold's hand to the locked one
+// over a swing's first quarter second (a physics grasp, short of the contact pose, left the
+// thorax turned; the next swing's first frame straightened it, the shoulders 5-6 cm in a frame).
+double release_weight(double t);
 
 // How exactly a swing's free hand follows its target at time t (0 mid-swing, easing to 1 over the
 // last kHandoverTime, 1 at and after the end): it lands exactly, at the low speed of a grasp.

@@ -39,6 +39,8 @@ struct SwingState {
   double torso_lean = 1.0;               // 0-1: how far the torso leans from the locked arm towards
                                          // the other (1: between the two arms, both holding)
   std::array<HandState, 2> hands{};      // left, right
+  Quat chest{1.0, 0.0, 0.0, 0.0};        // the thorax's turn on the pelvis (hips frame) at the end
+                                         // of the last swing: the next one turns it on from there
 };
 
 // Hanging still from `hold` by the `locked` hand, one reach below it, the shoulder line along
