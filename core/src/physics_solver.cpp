@@ -18,6 +18,8 @@ constexpr double kPi = std::numbers::pi;
 // short of the contact pose (the rig's arm reaches one reach exactly, so the new locked arm
 // starts at one reach: the body moves those 2 mm in one step).
 constexpr double kReachSlack = 0.03;
+// The key-based reference is sampled every this many physics steps (8 ms at the default 1 ms).
+constexpr double kGuideStride = 8.0;
 
 using detail::any_perpendicular;
 using detail::safe_normalize;
@@ -263,18 +265,32 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
   KeyframeSolver::Path guide_path;
   if (ps.controls && ps.guidance > 0 && d_span <= 2 * L) {
     try {
-      guide_path = KeyframeSolver{}.reference_path(in, dt * ps.tempo);
+      guide_path = KeyframeSolver{}.reference_path(in, dt * kGuideStride * ps.tempo);
     } catch (const InvalidArgument&) {
       guide_path = {};
     }
   }
   const std::vector<Vec3>& guide = guide_path.body;
+  // The reference is sampled every kGuideStride steps and read between its samples: the position
+  // linearly, the velocity between the samples' central differences (evaluating the key-based
+  // swing at every step was three quarters of a physics course's time).
+  const double guide_step = dt * kGuideStride;
   auto sample_of = [&](const std::vector<Vec3>& path, double time, Vec3& x, Vec3& v) {
-    const double f = time / dt;
     const std::size_t n = path.size();
-    const auto i = static_cast<std::size_t>(std::min(f, static_cast<double>(n - 1)));
-    x = path[i];
-    v = i + 1 < n ? (path[i + 1] - path[i]) / dt : Vec3{0.0};
+    const double f = std::max(0.0, time / guide_step);
+    if (n < 2 || f >= static_cast<double>(n - 1)) {
+      x = path[n - 1];
+      v = Vec3{0.0};
+      return;
+    }
+    const auto i = static_cast<std::size_t>(f);
+    const double u = f - static_cast<double>(i);
+    auto node_v = [&](std::size_t j) {
+      if (j + 1 >= n) return Vec3{0.0};  // held at the contact pose after the reference ends
+      return j == 0 ? (path[1] - path[0]) / guide_step : (path[j + 1] - path[j - 1]) / (2.0 * guide_step);
+    };
+    x = glm::mix(path[i], path[i + 1], u);
+    v = glm::mix(node_v(i), node_v(i + 1), u);
   };
   auto guide_at = [&](double time, Vec3& x, Vec3& v) { sample_of(guide, time, x, v); };
 
