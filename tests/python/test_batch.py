@@ -444,7 +444,9 @@ def test_an_interrupted_batch_keeps_what_finished_and_the_rerun_does_the_rest(tm
             run.wait()
     assert run.returncode == 130 and err.strip().endswith("brachiate: interrupted"), out + err
     kept = len(batch.read_manifest(tmp_path / "out"))
-    assert 5 <= kept < 40  # the runs finished before Ctrl+C are in the manifest
+    # The runs finished before Ctrl+C are in the manifest: at least the 5 whose files were seen,
+    # less the one (a serial batch runs one at a time) whose file may be written and its row not yet.
+    assert 4 <= kept < 40
     again = cli(tmp_path / "spec.json", "--serial")
     assert again.returncode == 0, again.stdout + again.stderr
     assert f"40 runs: {40 - kept} done, 0 failed, 0 not finished, {kept} finished before" in again.stdout
