@@ -95,6 +95,7 @@ SwingResult BlendSolver::solve(const SwingInput& in) const {
   Quat prev_p = phys.poses.empty() ? phys.end_pose.rotation[index(Joint::Hips)] : phys.poses.front().rotation[index(Joint::Hips)];
   if (glm::dot(prev_k, prev_p) < 0) prev_p = -prev_p;
   bool handover = false;
+  const HandState& lead_in = in.incoming.hands[static_cast<std::size_t>(lead)];  // where the free hand starts
   const RigPose* previous = nullptr;  // the frame before, for the free elbow's memory
   double previous_t = 0.0;
   auto blended = [&](double t, bool end) {
@@ -134,15 +135,15 @@ SwingResult BlendSolver::solve(const SwingInput& in) const {
     targets[static_cast<std::size_t>(lead)] = end ? B : glm::mix(k.free_hand, p.free_hand, w);
     const double hw = handover_weight(end ? out.duration : t, out.duration, handover);
     const ElbowMemory memory = end ? ElbowMemory{} : swing_elbow_memory(previous, previous_t, t, out.duration);
-    const double release = in.incoming.hands[static_cast<std::size_t>(lead)].on_hold() && !end ? release_weight(t) : 0.0;
+    const double release = lead_in.on_hold() && !end ? release_weight(t) : 0.0;
     RigPose pose = pose_rig(*in.rig, body, o, targets, locked, hw, end ? 1.0 : free_reach_exact(t, out.duration), memory, release, in.incoming.chest);
     pose.contact = {false, false};
     pose.hold = {-1, -1};
     grip(pose, locked, in.swing.from, A);
     if (end)
       grip(pose, lead, in.swing.to, B);
-    else if (t <= 0 && in.incoming.hands[static_cast<std::size_t>(lead)].on_hold())
-      grip(pose, lead, in.incoming.hands[static_cast<std::size_t>(lead)].hold, in.incoming.hands[static_cast<std::size_t>(lead)].position);
+    else if (t <= 0 && lead_in.on_hold())
+      grip(pose, lead, lead_in.hold, lead_in.position);
     return pose;
   };
   {

@@ -449,10 +449,11 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
   // The lean's pull towards the free hand shrinks with the hand's distance inside 0.35 m: a free
   // hand swinging past close by the body turned the direction to it round in a frame or two, and
   // the leaning torso with it (16 degrees in a frame).
-  auto torso_axis = [&](const Vec3& xb, const Vec3& xh, double lean) {
+  auto torso_axis = [&](const Vec3& xb, const Vec3& xh, double amount) {
     const Vec3 to_hold = safe_normalize(A - xb, up);
-    return detail::torso_up(to_hold, (xh - xb) / std::max(glm::length(xh - xb), 0.35), lean, up);
-  };  double len, rate;
+    return detail::torso_up(to_hold, (xh - xb) / std::max(glm::length(xh - xb), 0.35), amount, up);
+  };
+  double len, rate;
   rod(0.0, len, rate);
   samples.push_back({0.0, s.xb, s.xh, len, lean});
   while (true) {
@@ -479,11 +480,15 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
       // Both rates are capped further so the torso's axis turns no faster than 8 rad/s (about 4
       // degrees a frame at 120 fps): where the two holds pull the axis opposite ways (a gap near
       // two reaches), a small change of lean swings it through a right angle.
-      const double step = 0.02;
-      const double turn = std::acos(std::clamp(glm::dot(torso_axis(s.xb, s.xh, lean),
-                                                        torso_axis(s.xb, s.xh, std::min(1.0, lean + step))), -1.0, 1.0)) / step;
-      const double cap = turn > 1e-9 ? 8.0 / turn : 1e9;
-      lean = std::clamp(lean + std::clamp(lean_goal(s.xh) - lean, -std::min(3.0, cap) * dt, std::min(6.0, cap) * dt), 0.0, 1.0);
+      // (The axis's turn is probed only while the lean has somewhere to go.)
+      const double goal = lean_goal(s.xh);
+      if (goal != lean) {
+        const double step = 0.02;
+        const double turn = std::acos(std::clamp(glm::dot(torso_axis(s.xb, s.xh, lean),
+                                                          torso_axis(s.xb, s.xh, std::min(1.0, lean + step))), -1.0, 1.0)) / step;
+        const double cap = turn > 1e-9 ? 8.0 / turn : 1e9;
+        lean = std::clamp(lean + std::clamp(goal - lean, -std::min(3.0, cap) * dt, std::min(6.0, cap) * dt), 0.0, 1.0);
+      }
     }
     samples.push_back({t, s.xb, s.xh, len, lean});
     if (glm::length(s.xh - A) > 0.2 * L) {  // near the hold its angle means nothing
@@ -580,7 +585,6 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
   // shoulder line turns a half circle with the swing's progress; that turn follows its target
   // through a critically damped spring with a capped rate, from the incoming turn rate, so that
   // short swings and retries never spin the torso faster than a gibbon turns (12 rad/s).
-
   std::vector<double> yaws(samples.size());
   double yaw_rate_out = 0.0;
   {

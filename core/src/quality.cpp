@@ -14,6 +14,7 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 constexpr double kDeg = 180.0 / kPi;
+constexpr double kGravity = 9.81;  // m/s^2: the report judges motion against standard gravity
 
 bool finite(const RigPose& p) {
   for (const Vec3& v : p.position)
@@ -133,8 +134,7 @@ MotionQuality quality(const Animation& anim, const QualityLimits& lim) {
     q.start_time = s.start_time;
     q.duration = s.duration;
     q.gap = glm::length(s.to_position - s.from_position);
-    const double g = 9.81;
-    if (q.gap >= lim.reach_over_gap * L / 0.75) q.min_duration = lim.min_swing_fraction * kPi * std::sqrt(L / g);
+    if (q.gap >= lim.reach_over_gap * L / 0.75) q.min_duration = lim.min_swing_fraction * kPi * std::sqrt(L / kGravity);
   }
   parts[ns].swing = ns;
   const double goal_time = ns > 0 ? anim.swings[ns - 1].start_time + anim.swings[ns - 1].duration : 0.0;
@@ -274,8 +274,7 @@ MotionQuality quality(const Animation& anim, const QualityLimits& lim) {
         w.above = true;
         if (f + 1 < n && finite(anim.frames[f + 1])) {
           const double speed = glm::length(anim.frames[f + 1].body() - p.body()) * fps;
-          const double g = 9.81;
-          if (speed < std::max(0.3, 0.7 * std::sqrt(2.0 * g * (w.high - z)))) q.hover_time += 1.0 / fps;
+          if (speed < std::max(0.3, 0.7 * std::sqrt(2.0 * kGravity * (w.high - z)))) q.hover_time += 1.0 / fps;
         }
       } else {
         w.above = false;

@@ -70,6 +70,13 @@ Vec3 camera_position(QVTKOpenGLStereoWidget* w) {
   return {p[0], p[1], p[2]};
 }
 
+// Shows the window and waits until it is the active one (the key and focus tests need it).
+bool show_active(MainWindow& w) {
+  w.show();
+  w.activateWindow();
+  return QTest::qWaitForWindowActive(&w);
+}
+
 HandholdId middle_of_path(MainWindow& w) {
   const Path& p = *w.document()->plan().path;
   return p.handholds[p.handholds.size() / 2];
@@ -244,9 +251,7 @@ class EditorTest : public QObject {
     // Through the window system's path (QTest on the QWindow): the click focuses the viewport's
     // embedded OpenGL window, and the main window's shortcuts must still reach their actions.
     MainWindow w;
-    w.show();
-    w.activateWindow();
-    QVERIFY(QTest::qWaitForWindowActive(&w));
+    QVERIFY(show_active(w));
     QVERIFY(w.open_file(kDefault));
     const std::size_t n = w.document()->scene().handholds.size();
     const HandholdId id = middle_of_path(w);
@@ -446,9 +451,7 @@ class EditorTest : public QObject {
 
   void python_that_never_ends_keeps_the_window_responsive_and_stops() {
     MainWindow w;
-    w.show();
-    w.activateWindow();
-    QVERIFY(QTest::qWaitForWindowActive(&w));
+    QVERIFY(show_active(w));
     QVERIFY(w.open_file(kDefault));
     editor::install_interrupt_handler(&w);
     editor::PythonConsole* c = w.console();
@@ -818,9 +821,7 @@ class EditorTest : public QObject {
 
   void keys_go_to_the_view_after_a_field_and_after_a_menu() {
     MainWindow w;
-    w.show();
-    w.activateWindow();
-    QVERIFY(QTest::qWaitForWindowActive(&w));
+    QVERIFY(show_active(w));
     QVERIFY(w.open_file(kDefault));
     auto* vp = w.viewport();
     const HandholdId id = middle_of_path(w);
@@ -854,9 +855,7 @@ class EditorTest : public QObject {
 
   void frame_selected_centres_the_view_on_the_handhold() {
     MainWindow w;
-    w.show();
-    w.activateWindow();
-    QVERIFY(QTest::qWaitForWindowActive(&w));
+    QVERIFY(show_active(w));
     QVERIFY(w.open_file(kDefault));
     auto* vp = w.viewport();
     const HandholdId id = middle_of_path(w);
@@ -882,9 +881,7 @@ class EditorTest : public QObject {
 
   void redo_answers_ctrl_y_and_ctrl_shift_z() {
     MainWindow w;
-    w.show();
-    w.activateWindow();
-    QVERIFY(QTest::qWaitForWindowActive(&w));
+    QVERIFY(show_active(w));
     QVERIFY(w.open_file(kDefault));
     const HandholdId id = middle_of_path(w);
     const Vec3 p = w.document()->scene().handhold(id).position;
@@ -1215,9 +1212,7 @@ class EditorTest : public QObject {
 
   void keys_go_to_the_view_under_the_mouse() {
     MainWindow w;
-    w.show();
-    w.activateWindow();
-    QVERIFY(QTest::qWaitForWindowActive(&w));
+    QVERIFY(show_active(w));
     QVERIFY(w.open_file(kDefault));
     auto* vp = w.viewport();
     const HandholdId id = middle_of_path(w);
