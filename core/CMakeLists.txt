@@ -24,6 +24,7 @@ add_library(brachiate_core
   src/forest.cpp
   src/branch_handholds.cpp
   src/swing_clearance.cpp
+  src/quality_geometry.cpp
 )
 add_library(brachiate::core ALIAS brachiate_core)
 target_include_directories(brachiate_core PUBLIC

@@ -6,7 +6,7 @@ import numpy
 import numpy.typing
 import os
 import typing
-__all__: list[str] = ['Animation', 'BlendSolver', 'BlockedSwing', 'BodyMesh', 'Branch', 'ContactEvent', 'ContactPose', 'Error', 'Forest', 'Geometry', 'GeometryReference', 'GibbonParams', 'Handhold', 'InvalidArgument', 'IoError', 'JOINT_NAMES', 'JOINT_PARENTS', 'KeyframeSettings', 'KeyframeSolver', 'MotionQuality', 'NoPath', 'Path', 'PendulumRun', 'PhysicsSettings', 'PhysicsSolver', 'PlanResult', 'ReachGraph', 'RegenerateResult', 'Replanner', 'Rig', 'RigPose', 'Scene', 'SceneError', 'SweepClearance', 'Swing', 'SwingDiagnostics', 'SwingQuality', 'SwingRecord', 'SwingSolver', 'WorldSettings', 'animate', 'body_mesh', 'contact_pose', 'export_bvh', 'export_csv', 'export_gltf', 'export_json', 'generate_forest', 'load_scene_geometry', 'pendulum_half_period', 'physics_preset', 'plan_graph', 'plan_scene', 'run_pendulum', 'sample_handholds', 'sample_scene', 'sample_until_path', 'skeleton_branches']
+__all__: list[str] = ['Animation', 'BlendSolver', 'BlockedSwing', 'BodyMesh', 'Branch', 'ContactEvent', 'ContactPose', 'Error', 'Forest', 'Geometry', 'GeometryReference', 'GibbonParams', 'Handhold', 'InvalidArgument', 'IoError', 'JOINT_NAMES', 'JOINT_PARENTS', 'KeyframeSettings', 'KeyframeSolver', 'MeshClearance', 'MeshClearanceReport', 'MotionQuality', 'NoPath', 'Path', 'PendulumRun', 'PhysicsSettings', 'PhysicsSolver', 'PlanResult', 'ReachGraph', 'RegenerateResult', 'Replanner', 'Rig', 'RigPose', 'Scene', 'SceneError', 'SweepClearance', 'Swing', 'SwingDiagnostics', 'SwingQuality', 'SwingRecord', 'SwingSolver', 'WorldSettings', 'animate', 'body_mesh', 'contact_pose', 'export_bvh', 'export_csv', 'export_gltf', 'export_json', 'generate_forest', 'load_scene_geometry', 'mesh_clearance', 'pendulum_half_period', 'physics_preset', 'plan_graph', 'plan_scene', 'run_pendulum', 'sample_handholds', 'sample_scene', 'sample_until_path', 'skeleton_branches']
 class Error(Exception):
     """Base of brachiate's errors."""
 class SceneError(Error, ValueError):
@@ -929,6 +929,10 @@ class Animation:
         ...
     def frame(self, index: int) -> RigPose:
         ...
+    def mesh_clearance(self, geometry: Geometry, body_radius: float | None = None, hold_zone: float = 0.18) -> MeshClearanceReport:
+        """
+        The least distance from the body to the mesh, per swing and in all, with the frame and the frames inside: the body sphere (the reach graph's: the body centre, body_radius, default the gibbon's), the rig's trunk, neck, head and legs (capsules of the body mesh's thickness) and, apart, the arms; the hands and hold_zone m of forearm beside each hand (at a 0.75 m reach) are left out, since they close round branches.
+        """
     def quality(self) -> MotionQuality:
         """
         The motion-quality report: speeds, torso turn and joint steps per frame, bone lengths, hands on holds, velocity jumps and hand speed at grasps, loop-arounds, swing durations, each against its limit.
@@ -1203,6 +1207,100 @@ class Forest:
     @property
     def mesh(self) -> Geometry:
         ...
+class MeshClearance:
+    """
+    One swing's (or the whole clip's) clearance of the mesh: the body sphere's least distance, the rig's and the arms' least gap (negative inside), their frames, the frames inside.
+    """
+    def __repr__(self) -> str:
+        ...
+    @property
+    def arm_frame(self) -> int:
+        ...
+    @property
+    def arm_gap(self) -> float:
+        """
+        m, the arms away from the hands (not in ok)
+        """
+    @property
+    def arm_part(self) -> str:
+        ...
+    @property
+    def arm_penetrations(self) -> int:
+        ...
+    @property
+    def body_distance(self) -> float:
+        """
+        m from the body centre to the mesh, least
+        """
+    @property
+    def body_frame(self) -> int:
+        ...
+    @property
+    def body_penetrations(self) -> int:
+        """
+        frames whose body centre is nearer the mesh than the body radius
+        """
+    @property
+    def end_frame(self) -> int:
+        """
+        one past the last frame measured
+        """
+    @property
+    def first_frame(self) -> int:
+        ...
+    @property
+    def ok(self) -> bool:
+        """
+        the body sphere and the rig keep outside the mesh
+        """
+    @property
+    def rig_frame(self) -> int:
+        ...
+    @property
+    def rig_gap(self) -> float:
+        """
+        m between the trunk, neck, head or legs and the mesh, least
+        """
+    @property
+    def rig_part(self) -> str:
+        ...
+    @property
+    def rig_penetrations(self) -> int:
+        """
+        frames where a part meets the mesh
+        """
+    @property
+    def swing(self) -> int:
+        """
+        index; for the whole clip the number of swings
+        """
+class MeshClearanceReport:
+    """
+    An animation's clearance of the mesh, per swing and in all.
+    """
+    def __repr__(self) -> str:
+        ...
+    def summary(self) -> str:
+        ...
+    @property
+    def body_radius(self) -> float:
+        """
+        m, the body sphere's
+        """
+    @property
+    def hold_zone(self) -> float:
+        """
+        m of forearm beside each hand left out
+        """
+    @property
+    def ok(self) -> bool:
+        ...
+    @property
+    def swings(self) -> list[MeshClearance]:
+        ...
+    @property
+    def total(self) -> MeshClearance:
+        ...
 class GeometryReference:
     """
     A mesh a scene stands in: its path and transform.
@@ -1266,6 +1364,10 @@ def generate_forest(trees: int = 4, seed: int = 1, spacing: float = 4.0, height_
 def load_scene_geometry(scene: Scene, scene_file: str | os.PathLike[str]) -> Geometry:
     """
     The scene's meshes, paths taken relative to scene_file's folder, loaded and merged.
+    """
+def mesh_clearance(animation: Animation, geometry: Geometry, body_radius: float | None = None, hold_zone: float = 0.18) -> MeshClearanceReport:
+    """
+    The least distance from the body to the mesh, per swing and in all, with the frame and the frames inside: the body sphere (the reach graph's: the body centre, body_radius, default the gibbon's), the rig's trunk, neck, head and legs (capsules of the body mesh's thickness) and, apart, the arms; the hands and hold_zone m of forearm beside each hand (at a 0.75 m reach) are left out, since they close round branches.
     """
 def pendulum_half_period(length: float, gravity: float, amplitude: float) -> float:
     """

@@ -718,6 +718,11 @@ GEOMETRY_EPILOG = """examples:
   brachiate geometry tree.glb --scene tree.json        # handholds on the branches of its skeleton
   brachiate geometry tree.stl --scale 0.01 --allow-open"""
 
+CLEARANCE_EPILOG = """examples:
+  brachiate clearance examples/scenes/forest.json                      # key-based, the scene's meshes
+  brachiate clearance forest.json --solver physics --json
+  brachiate clearance planned.json --mesh trees.obj --solver blend --weight 0.5"""
+
 
 def _scene_on(mesh_path: str, scene_path: str, branches: List[Any], mesh: Any, args: argparse.Namespace,
               transform: Any = None, allow_open: bool = False) -> str:
@@ -768,6 +773,53 @@ def _cmd_geometry(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_clearance(args: argparse.Namespace) -> int:
+    scene = brachiate.Scene.load(args.scene)
+    if args.mesh:
+        mesh = brachiate.Geometry.load(args.mesh)
+    elif scene.geometry:
+        mesh = scene.load_geometry(args.scene)
+    else:
+        raise brachiate.InvalidArgument(f"{args.scene}: stands in no mesh; give one with --mesh MESH")
+    if scene.path is not None and not args.replan:
+        path, how = [int(i) for i in scene.path], "the scene's stored path"
+    else:
+        with Busy("planning round the mesh"):
+            result = brachiate.plan_result(brachiate.ReachGraph(scene, geometry=mesh), scene.start, scene.goal,
+                                            algorithm=args.algorithm)
+        if not result.ok:
+            print(f"brachiate: {result.no_path.message}", file=sys.stderr)
+            return EXIT_NO_PATH
+        assert result.path is not None
+        path, how = [int(i) for i in result.path.handholds], "planned round the mesh"
+    solver = _solver(args)
+    with Busy(f"animating {len(path) - 1} swings ({solver.name})"):
+        anim = brachiate.animate(scene, path, solver, fps=args.fps, first_leading=args.first_hand,
+                                 weights=args.weights or [], default_weight=args.weight)
+    r = brachiate.mesh_clearance(anim, mesh, hold_zone=args.hold_zone)
+    t = r.total
+
+    def gap(x: float) -> Optional[float]:
+        return round(x, 5) if math.isfinite(x) else None
+
+    info = {
+        "file": args.scene, "mesh": mesh.source, "path": how, "solver": solver.name, "swings": len(r.swings),
+        "complete": anim.complete, "clear": r.ok, "body_radius_m": round(r.body_radius, 5),
+        "body_distance_m": gap(t.body_distance), "body_frame": t.body_frame, "body_frames_inside": t.body_penetrations,
+        "rig_gap_m": gap(t.rig_gap), "rig_part": t.rig_part, "rig_frame": t.rig_frame,
+        "rig_frames_inside": t.rig_penetrations, "arm_gap_m": gap(t.arm_gap), "arm_part": t.arm_part,
+        "arm_frame": t.arm_frame, "arm_frames_inside": t.arm_penetrations,
+        "swings_inside": [s.swing for s in r.swings if not s.ok],
+    }
+    if args.json:
+        print(json.dumps(info))
+    else:
+        print(f"clearance  {args.scene}: {len(r.swings)} swings ({how}) with the {solver.name} solver against "
+              f"{mesh.source}")
+        print(r.summary().rstrip())
+    return 0 if r.ok else EXIT_ERROR
+
+
 def _add_geometry_parsers(sub: Any, raw: Any) -> None:
     f = sub.add_parser("forest", help="grow a procedural forest mesh (and a scene of handholds on it)",
                        formatter_class=raw, epilog=FOREST_EPILOG,
@@ -798,6 +850,20 @@ def _add_geometry_parsers(sub: Any, raw: Any) -> None:
                    help="with --scene: m of branch per handhold drawn (default 0.5)")
     g.add_argument("--scene", metavar="SCENE.json", help="write a scene of handholds on the mesh's branches")
     g.set_defaults(func=_cmd_geometry)
+    c = sub.add_parser("clearance", help="how near an animation's body comes to the scene's mesh",
+                       formatter_class=raw, epilog=CLEARANCE_EPILOG, parents=[_animation_options()],
+                       description=_wrap("Animates the scene's path (planned round the mesh unless the scene holds "
+                       "one) and reports, per swing and in all, the least distance from the body to the mesh, its "
+                       "frame and the frames inside: the body sphere the planner tests (the body centre, half the "
+                       "torso), the rig's trunk, neck, head and legs and, apart, its arms (the hands and the "
+                       "forearm beside them close round branches and are left out). Exit status 1 if the body "
+                       "sphere or the rig meets the mesh."))
+    c.add_argument("scene", metavar="SCENE.json")
+    c.add_argument("--mesh", metavar="MESH", help="the mesh to measure against (default: the scene's meshes)")
+    c.add_argument("--hold-zone", type=float, default=0.18, metavar="M",
+                   help="m of forearm beside each hand left out, at a 0.75 m reach (default 0.18)")
+    c.add_argument("--json", action="store_true", help="one JSON object on stdout")
+    c.set_defaults(func=_cmd_clearance)
 # --- end of geometry --------------------------------------------------------------------------
 
 

@@ -1,10 +1,11 @@
 // Geometry: meshes (load, repair, clearance queries), the procedural forest, branch skeletons and
-// handholds sampled on branches. Mesh arrays are read-only numpy views of the mesh (no copy);
+// handholds sampled on branches, and an animation's clearance of the mesh. Mesh arrays are read-only numpy views of the mesh (no copy);
 // batched queries take (n, 3) arrays and release the GIL.
 #include <brachiate/branch_skeleton.hpp>
 #include <brachiate/error.hpp>
 #include <brachiate/forest.hpp>
 #include <brachiate/geometry.hpp>
+#include <brachiate/quality_geometry.hpp>
 #include <pybind11/operators.h>
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
@@ -312,6 +313,62 @@ void bind_geometry(py::module_& m) {
       "seed"_a = hd.seed, "first_id"_a = hd.first_id,
       "Handholds stratified along the branches a gibbon can grasp (radius 0.5-7.5 cm), each on top of its branch "
       "on the surface, with the branch's direction, radius and id.");
+
+  py::class_<MeshClearance>(m, "MeshClearance",
+                            "One swing's (or the whole clip's) clearance of the mesh: the body sphere's least distance, "
+                            "the rig's and the arms' least gap (negative inside), their frames, the frames inside.")
+      .def_readonly("swing", &MeshClearance::swing, "index; for the whole clip the number of swings")
+      .def_readonly("first_frame", &MeshClearance::first_frame)
+      .def_readonly("end_frame", &MeshClearance::end_frame, "one past the last frame measured")
+      .def_readonly("body_distance", &MeshClearance::body_distance, "m from the body centre to the mesh, least")
+      .def_readonly("body_frame", &MeshClearance::body_frame)
+      .def_readonly("body_penetrations", &MeshClearance::body_penetrations,
+                    "frames whose body centre is nearer the mesh than the body radius")
+      .def_readonly("rig_gap", &MeshClearance::rig_gap, "m between the trunk, neck, head or legs and the mesh, least")
+      .def_readonly("rig_part", &MeshClearance::rig_part)
+      .def_readonly("rig_frame", &MeshClearance::rig_frame)
+      .def_readonly("rig_penetrations", &MeshClearance::rig_penetrations, "frames where a part meets the mesh")
+      .def_readonly("arm_gap", &MeshClearance::arm_gap, "m, the arms away from the hands (not in ok)")
+      .def_readonly("arm_part", &MeshClearance::arm_part)
+      .def_readonly("arm_frame", &MeshClearance::arm_frame)
+      .def_readonly("arm_penetrations", &MeshClearance::arm_penetrations)
+      .def_property_readonly("ok", &MeshClearance::ok, "the body sphere and the rig keep outside the mesh")
+      .def("__repr__", [](const MeshClearance& c) {
+        std::ostringstream o;
+        o << "MeshClearance(swing=" << c.swing << ", body_distance=" << c.body_distance << ", rig_gap=" << c.rig_gap
+          << ", body_penetrations=" << c.body_penetrations << ", rig_penetrations=" << c.rig_penetrations << ")";
+        return o.str();
+      });
+
+  py::class_<MeshClearanceReport>(m, "MeshClearanceReport", "An animation's clearance of the mesh, per swing and in all.")
+      .def_readonly("body_radius", &MeshClearanceReport::body_radius, "m, the body sphere's")
+      .def_readonly("hold_zone", &MeshClearanceReport::hold_zone, "m of forearm beside each hand left out")
+      .def_readonly("swings", &MeshClearanceReport::swings)
+      .def_readonly("total", &MeshClearanceReport::total)
+      .def_property_readonly("ok", &MeshClearanceReport::ok)
+      .def("summary", &MeshClearanceReport::summary)
+      .def("__repr__", [](const MeshClearanceReport& r) {
+        return "MeshClearanceReport(" + std::to_string(r.swings.size()) + " swings, ok=" + (r.ok() ? "True" : "False") + ")";
+      });
+
+  const MeshClearanceOptions mco{};
+  auto mesh_clearance_of = [](const Animation& a, const Geometry& g, const NumberArg& body_radius, double hold_zone) {
+    MeshClearanceOptions o;
+    if (auto r = number_arg(body_radius, "mesh_clearance", "body_radius")) o.body_radius = *r;
+    o.hold_zone = hold_zone;
+    py::gil_scoped_release release;
+    return mesh_clearance(a, g, o);
+  };
+  const char* mesh_clearance_doc =
+      "The least distance from the body to the mesh, per swing and in all, with the frame and the frames inside: "
+      "the body sphere (the reach graph's: the body centre, body_radius, default the gibbon's), the rig's trunk, "
+      "neck, head and legs (capsules of the body mesh's thickness) and, apart, the arms; the hands and hold_zone m "
+      "of forearm beside each hand (at a 0.75 m reach) are left out, since they close round branches.";
+  m.def("mesh_clearance", mesh_clearance_of, "animation"_a, "geometry"_a, "body_radius"_a = py::none(),
+        "hold_zone"_a = mco.hold_zone, mesh_clearance_doc);
+  auto animation = py::reinterpret_borrow<py::class_<Animation>>(m.attr("Animation"));
+  animation.def("mesh_clearance", mesh_clearance_of, "geometry"_a, "body_radius"_a = py::none(),
+                "hold_zone"_a = mco.hold_zone, mesh_clearance_doc);
 
   m.def("load_scene_geometry", &load_scene_geometry, "scene"_a, "scene_file"_a,
         "The scene's meshes, paths taken relative to scene_file's folder, loaded and merged.");

@@ -7,6 +7,7 @@ add_executable(brachiate_core_tests
   test_sampling.cpp
   test_reach_graph.cpp
   test_swing_clearance.cpp
+  test_forest_clearance.cpp
   test_planner.cpp
   test_keyframe_solver.cpp
   test_replanner.cpp

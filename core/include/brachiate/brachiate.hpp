@@ -12,6 +12,7 @@
 #include <brachiate/physics_solver.hpp>
 #include <brachiate/planner.hpp>
 #include <brachiate/quality.hpp>
+#include <brachiate/quality_geometry.hpp>
 #include <brachiate/reach_graph.hpp>
 #include <brachiate/replanner.hpp>
 #include <brachiate/rig.hpp>
