@@ -7,6 +7,7 @@
 
 #include <CGAL/Mean_curvature_flow_skeletonization.h>
 #include <CGAL/Polygon_mesh_processing/connected_components.h>
+#include <CGAL/Polygon_mesh_processing/measure.h>
 #include <CGAL/Simple_cartesian.h>
 #include <CGAL/Surface_mesh.h>
 
@@ -152,6 +153,8 @@ std::vector<Branch> skeleton_branches(const Geometry& geometry, const SkeletonPa
   std::vector<Mesh> parts;
   CGAL::Polygon_mesh_processing::split_connected_components(mesh, parts);
   std::vector<Branch> out;
+  const std::size_t total = std::max<std::size_t>(1, mesh.number_of_faces());
+  std::size_t done = 0;
   for (std::size_t i = 0; i < parts.size(); ++i) {
     Mesh& part = parts[i];
     if (part.number_of_faces() > params.max_triangles_per_part)
@@ -161,12 +164,28 @@ std::vector<Branch> skeleton_branches(const Geometry& geometry, const SkeletonPa
     Skeletonization mcs(part);
     mcs.set_quality_speed_tradeoff(params.quality_speed_tradeoff);
     mcs.set_medially_centered_speed_tradeoff(params.medially_centered_speed_tradeoff);
-    mcs.contract_until_convergence();
+    if (!params.progress) {
+      mcs.contract_until_convergence();
+    } else {
+      // contract_until_convergence()'s loop, asking between its steps whether to go on.
+      const double original = CGAL::Polygon_mesh_processing::area(part);
+      double last = 0;
+      for (std::size_t step = 0;;) {
+        if (!params.progress(static_cast<double>(done) / static_cast<double>(total))) throw SkeletonCancelled();
+        mcs.contract();
+        const double now = CGAL::Polygon_mesh_processing::area(mcs.meso_skeleton());
+        if (std::abs(last - now) / original < mcs.area_variation_factor()) break;
+        last = now;
+        if (++step >= mcs.max_iterations()) break;
+      }
+    }
+    done += part.number_of_faces();
     Skeleton sk;
     mcs.convert_to_skeleton(sk);
     chains(sk, part, static_cast<std::int64_t>(i), params.min_tip_branch_length, out);
   }
   for (std::size_t i = 0; i < out.size(); ++i) out[i].id = static_cast<std::int64_t>(i);
+  if (params.progress && !params.progress(1.0)) throw SkeletonCancelled();
   return out;
 }
 

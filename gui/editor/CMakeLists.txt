@@ -25,6 +25,7 @@ add_library(brachiate_editor_lib STATIC
   src/messages_dock.cpp
   src/startup.cpp
   src/interrupt.cpp
+  src/branch_holds.cpp
 )
 target_include_directories(brachiate_editor_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src PRIVATE ${PROJECT_SOURCE_DIR}/python/src)
 target_link_libraries(brachiate_editor_lib PUBLIC brachiate::view brachiate::core Qt5::Widgets Qt5::Concurrent ${VTK_LIBRARIES}

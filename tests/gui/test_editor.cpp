@@ -51,6 +51,9 @@
 #include "plots.hpp"
 #include "python_console.hpp"
 #include "viewport.hpp"
+#include <QStandardPaths>
+#include <QProgressDialog>
+#include <QComboBox>
 
 using namespace brachiate;
 using brachiate::editor::MainWindow;
@@ -58,6 +61,7 @@ using brachiate::editor::MainWindow;
 namespace {
 
 const QString kDefault = QString(BRACHIATE_SOURCE_DIR) + "/examples/scenes/default.json";
+const QString kForest = QString(BRACHIATE_SOURCE_DIR) + "/examples/scenes/forest.json";  // 24,156 triangles
 
 // Mouse events go where the window system delivers them: the viewport's embedded OpenGL window.
 void send_mouse(editor::Viewport* vp, QEvent::Type type, QPoint p, Qt::MouseButton button, Qt::MouseButtons buttons,
@@ -143,7 +147,10 @@ int count_pixels(const QImage& img, QPoint centre, int radius, F is) {
 class EditorTest : public QObject {
   Q_OBJECT
  private slots:
-  void initTestCase() { qputenv("BRACHIATE_NO_DIALOGS", "1"); }
+  void initTestCase() {
+    qputenv("BRACHIATE_NO_DIALOGS", "1");
+    QStandardPaths::setTestModeEnabled(true);  // QSettings (recent files, Snap to Branches) out of the user's
+  }
 
   void drag_a_handhold_then_undo_and_redo() {
     QTemporaryDir tmp;
@@ -1149,6 +1156,184 @@ class EditorTest : public QObject {
     // A file that is not a mesh is refused; nothing changes.
     QVERIFY(!w.import_geometry(dir.filePath("scene.json")));
     QVERIFY(w.document()->scene().geometry.empty());
+  }
+
+  void handholds_from_geometry_lie_on_the_mesh_and_undo_as_one_step() {
+    MainWindow w;
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    QVERIFY(w.open_file(kForest));
+    QVERIFY(!w.document()->geometry().empty());
+    const Scene before = w.document()->scene();
+    const int steps = w.document()->undo_stack()->count();
+    // Edit > Handholds from Geometry..., its dialog filled in and accepted.
+    bool seen = false;
+    QTimer poll;
+    connect(&poll, &QTimer::timeout, [&] {
+      auto* dlg = qobject_cast<QDialog*>(QApplication::activeModalWidget());
+      if (!dlg || dlg->objectName() != "branch_holds_dialog") return;
+      poll.stop();
+      // The core's defaults: 0.5 m spacing, 1 to 15 cm across, seed 1.
+      seen = std::abs(dlg->findChild<QDoubleSpinBox*>("branch_holds_spacing")->value() - 0.5) < 1e-9 &&
+             std::abs(dlg->findChild<QDoubleSpinBox*>("branch_holds_min_diameter")->value() - 1.0) < 1e-9 &&
+             std::abs(dlg->findChild<QDoubleSpinBox*>("branch_holds_max_diameter")->value() - 15.0) < 1e-9 &&
+             dlg->findChild<QLabel*>("branch_holds_note")->text().contains("24,156 triangles");
+      dlg->findChild<QDoubleSpinBox*>("branch_holds_spacing")->setValue(0.4);
+      dlg->findChild<QSpinBox*>("branch_holds_seed")->setValue(7);
+      dlg->findChild<QComboBox*>("branch_holds_mode")->setCurrentIndex(0);  // replace
+      dlg->findChild<QDialogButtonBox*>()->button(QDialogButtonBox::Ok)->click();
+    });
+    poll.start(50);
+    QTimer::singleShot(30000, [&] {  // never hang the suite
+      if (auto* dlg = qobject_cast<QDialog*>(QApplication::activeModalWidget())) dlg->reject();
+    });
+    QSignalSpy done(&w, &MainWindow::branch_holds_finished);
+    w.action("handholds_from_geometry")->trigger();
+    QVERIFY(seen);
+    QVERIFY(w.branch_holds_running());  // off the GUI thread: the trigger returned before the result
+    QVERIFY(done.wait(120000));
+    QCOMPARE(done.at(0).at(0).toBool(), true);
+    const Scene& s = w.document()->scene();
+    const Geometry& mesh = w.document()->geometry();
+    QVERIFY2(s.handholds.size() >= 40, qPrintable(QString("%1 handholds").arg(s.handholds.size())));
+    QVERIFY(s.handholds != before.handholds);
+    double worst = 0;
+    for (const Handhold& h : s.handholds) {
+      worst = std::max(worst, mesh.distance(h.position));
+      QVERIFY(h.direction && std::abs(glm::length(*h.direction) - 1.0) < 1e-9);
+      QVERIFY(h.branch.has_value());
+      QVERIFY(h.radius >= 0.005 - 1e-12 && h.radius <= 0.075 + 1e-12);  // within the grasp range asked
+    }
+    QVERIFY2(worst < 1e-3, qPrintable(QString("a handhold %1 m from the mesh").arg(worst)));
+    QVERIFY(w.document()->branches_known());
+    QCOMPARE(w.document()->undo_stack()->count(), steps + 1);  // one undoable edit
+    QVERIFY(w.last_message().contains("Placed"));
+    // Undo takes every one of them back.
+    w.action("undo")->trigger();
+    QVERIFY(w.document()->scene().handholds == before.handholds);
+    QCOMPARE(w.document()->scene().start, before.start);
+    QCOMPARE(w.document()->scene().goal, before.goal);
+    w.action("redo")->trigger();
+    QCOMPARE(w.document()->scene().handholds.size(), s.handholds.size());
+    // Add: beside the scene's, new ids, start and goal kept; the branches known, so no flow runs.
+    const Scene replaced = w.document()->scene();
+    editor::BranchHoldsRequest add;
+    add.replace = false;
+    add.sampling.seed = 8;
+    w.handholds_from_geometry(add);
+    QVERIFY(done.wait(60000));
+    QCOMPARE(done.at(1).at(0).toBool(), true);
+    const Scene& both = w.document()->scene();
+    QVERIFY(both.handholds.size() > replaced.handholds.size());
+    QCOMPARE(both.start, replaced.start);
+    QCOMPARE(both.goal, replaced.goal);
+    for (std::size_t i = 0; i < replaced.handholds.size(); ++i) QVERIFY(both.handholds[i] == replaced.handholds[i]);
+    for (std::size_t i = replaced.handholds.size(); i < both.handholds.size(); ++i) {
+      QVERIFY(mesh.distance(both.handholds[i].position) < 1e-3);
+      for (const Handhold& k : replaced.handholds) QVERIFY(glm::length(k.position - both.handholds[i].position) >= 0.15);
+    }
+    // Without a mesh the dialog says to import one; nothing changes.
+    MainWindow plain;
+    QVERIFY(plain.open_file(kDefault));
+    const int n = static_cast<int>(plain.document()->scene().handholds.size());
+    plain.action("handholds_from_geometry")->trigger();
+    QVERIFY(plain.last_message().contains("Import Geometry"));
+    QCOMPARE(static_cast<int>(plain.document()->scene().handholds.size()), n);
+  }
+
+  void cancelled_handholds_from_geometry_leave_the_scene_unchanged() {
+    MainWindow w;
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    QVERIFY(w.open_file(kForest));
+    const Scene before = w.document()->scene();
+    QVERIFY(!w.document()->branches_known());
+    QSignalSpy done(&w, &MainWindow::branch_holds_finished);
+    w.handholds_from_geometry({});
+    auto* progress = w.findChild<QProgressDialog*>("branch_holds_progress");
+    QVERIFY(progress);
+    QTest::qWait(100);  // the flow under way
+    QVERIFY(w.branch_holds_running());
+    auto* cancel = progress->findChild<QPushButton*>();
+    QVERIFY(cancel && cancel->text().contains("Cancel"));
+    cancel->click();
+    QVERIFY(done.wait(60000));
+    QCOMPARE(done.at(0).at(0).toBool(), false);
+    QVERIFY(w.document()->scene() == before);
+    QVERIFY(!w.document()->modified());
+    QCOMPARE(w.document()->undo_stack()->count(), 0);
+    QVERIFY(!w.document()->branches_known());  // stopped inside the flow, not after it
+    QVERIFY(w.last_message().contains("cancelled"));
+    QVERIFY(!w.branch_holds_running());
+    QVERIFY(!w.findChild<QProgressDialog*>("branch_holds_progress"));
+  }
+
+  void a_drag_with_snap_to_branches_ends_on_the_branch() {
+    QSettings("brachiate", "editor").setValue("snap_to_branches", false);  // as a first start (a failed run may have left it on)
+    MainWindow w;
+    w.resize(1280, 800);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    QVERIFY(w.open_file(kForest));
+    const Geometry& mesh = w.document()->geometry();
+    auto* vp = w.viewport();
+    QVERIFY(!vp->branch_snap());
+    // A handhold on screen, away from the others (so the press picks it).
+    HandholdId id = -1;
+    QPoint at;
+    for (const Handhold& h : w.document()->scene().handholds) {
+      const QPoint q = vp->screen_position(h.id);
+      if (q.x() < 100 || q.y() < 100 || q.x() > vp->width() - 100 || q.y() > vp->height() - 100) continue;
+      if (vp->pick(q) != h.id) continue;
+      id = h.id, at = q;
+      break;
+    }
+    QVERIFY(id >= 0);
+    const Handhold start = w.document()->scene().handhold(id);
+    QVERIFY(mesh.distance(start.position) < 1e-6);  // the bundled scene's holds are on the bark
+    auto drag = [&](QPoint by) {
+      const QPoint from = vp->screen_position(id);
+      send_mouse(vp, QEvent::MouseButtonPress, from, Qt::LeftButton, Qt::LeftButton);
+      for (int i = 1; i <= 4; ++i) send_mouse(vp, QEvent::MouseMove, from + by * i / 4, Qt::NoButton, Qt::LeftButton);
+      send_mouse(vp, QEvent::MouseButtonRelease, from + by, Qt::LeftButton, Qt::NoButton);
+    };
+    // Snapping off: the drag leaves the bark (the view plane is not the branch's).
+    drag(QPoint(40, -20));
+    const double off = mesh.distance(w.document()->scene().handhold(id).position);
+    QVERIFY2(off > 0.01, qPrintable(QString("%1 m").arg(off)));
+    w.action("undo")->trigger();
+    QVERIFY(w.document()->scene().handhold(id) == start);
+    // Snapping on: persisted, the mesh's branches found in the background.
+    w.action("snap_to_branches")->trigger();
+    QVERIFY(vp->branch_snap());
+    QVERIFY(QSettings("brachiate", "editor").value("snap_to_branches").toBool());
+    QTRY_VERIFY_WITH_TIMEOUT(w.document()->branches_known(), 60000);
+    QVERIFY(w.last_message().contains("branches found"));
+    const int steps = w.document()->undo_stack()->index();
+    drag(QPoint(40, -20));
+    const Handhold snapped = w.document()->scene().handhold(id);
+    QVERIFY2(mesh.distance(snapped.position) < 1e-3, qPrintable(QString("%1 m").arg(mesh.distance(snapped.position))));
+    QVERIFY(glm::length(snapped.position - start.position) > 0.01);  // it moved
+    QVERIFY(snapped.direction && std::abs(glm::length(*snapped.direction) - 1.0) < 1e-9);
+    QVERIFY(snapped.branch.has_value());
+    // The direction and radius are those of the skeleton's branch the hold went onto.
+    const auto& branches = w.document()->branches();
+    const auto b = std::find_if(branches.begin(), branches.end(), [&](const Branch& x) { return x.id == *snapped.branch; });
+    QVERIFY(b != branches.end());
+    const auto [lo, hi] = std::minmax_element(b->radii.begin(), b->radii.end());
+    QVERIFY(snapped.radius >= *lo - 1e-12 && snapped.radius <= *hi + 1e-12);
+    QCOMPARE(w.document()->undo_stack()->index(), steps + 1);  // the drag is one step
+    w.action("undo")->trigger();
+    QVERIFY(w.document()->scene().handhold(id) == start);  // position, radius, branch, direction
+    // A second window reads the setting; switching it off is remembered too.
+    {
+      MainWindow again;
+      QVERIFY(again.viewport()->branch_snap());
+      again.action("snap_to_branches")->trigger();
+    }
+    QVERIFY(!QSettings("brachiate", "editor").value("snap_to_branches").toBool());
+    MainWindow third;
+    QVERIFY(!third.viewport()->branch_snap());
   }
 
   void the_smaller_things() {

@@ -2,10 +2,12 @@
 // Branch centre lines and radii from an arbitrary closed mesh: the mean curvature flow skeleton
 // (Tagliasacchi, Alhashim, Olson, Zhang, "Mean Curvature Skeletons", SGP 2012) of each connected
 // part, split into branches between its forks and tips.
+#include <brachiate/error.hpp>
 #include <brachiate/forest.hpp>
 #include <brachiate/geometry.hpp>
 
 #include <cstddef>
+#include <functional>
 #include <vector>
 
 namespace brachiate {
@@ -21,6 +23,16 @@ struct SkeletonParams {
   // Branches shorter than this (m) that end in a tip are dropped: the flow leaves short spurs at
   // the caps of tubes and at sharp corners.
   double min_tip_branch_length = 0.0;
+  // Called before each step of the flow with the fraction of the mesh's triangles whose parts are
+  // done (0 to 1; 1 once, at the end); returning false stops the flow and skeleton_branches throws
+  // SkeletonCancelled. For an editor's progress bar and Cancel button; empty: runs to the end.
+  std::function<bool(double done)> progress;
+};
+
+// What skeleton_branches throws when SkeletonParams::progress asked it to stop.
+class SkeletonCancelled : public Error {
+ public:
+  SkeletonCancelled() : Error("skeleton_branches: cancelled") {}
 };
 
 // The branches of every connected part of `mesh`: each a chain of skeleton points between two

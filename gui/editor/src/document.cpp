@@ -153,8 +153,10 @@ std::optional<HandholdId> single_move(const Scene& before, const Scene& after) {
   std::optional<HandholdId> moved;
   for (std::size_t i = 0; i < after.handholds.size(); ++i) {
     const Handhold &a = before.handholds[i], &b = after.handholds[i];
-    if (a.id != b.id || a.radius != b.radius || a.branch != b.branch) return std::nullopt;
-    if (a.position != b.position) {
+    if (a.id != b.id) return std::nullopt;
+    // The graph's edges and costs are the positions' alone: a hold moved onto another branch
+    // (a new radius, branch and direction) is still one move.
+    if (a.position != b.position || a.radius != b.radius || a.branch != b.branch || a.direction != b.direction) {
       if (moved) return std::nullopt;
       moved = b.id;
     }
@@ -180,6 +182,8 @@ void Document::refresh_geometry() {
   geometry_refs_ = scene_.geometry;
   geometry_base_ = base / "scene.json";
   geometry_error_.clear();
+  branches_.clear();
+  branches_known_ = false;
   graph_.reset();  // the swings are tested anew
   try {
     geometry_ = load_scene_geometry(scene_, scene_path());
@@ -202,6 +206,12 @@ void Document::import_geometry(const QString& file) {
   after.geometry.push_back(ref);
   validate(after);
   push(new SceneCommand(this, scene_, after, "Import geometry " + QString::fromStdString(f.filename().string())));
+}
+
+void Document::set_branches(std::vector<Branch> branches, const Geometry& of) {
+  if (&of.vertices() != &geometry_.vertices() || geometry_.empty()) return;
+  branches_ = std::move(branches);
+  branches_known_ = true;
 }
 
 void Document::replan() {
@@ -337,6 +347,16 @@ void Document::move_handhold(HandholdId id, const Vec3& to, int gesture) {
   after.handholds[static_cast<std::size_t>(i)].position = to;
   after.path.reset();
   push(new SceneCommand(this, scene_, after, QString("Move handhold %1").arg(id), gesture < 0 ? -1 : kDragMerge + gesture % 100000));
+}
+
+void Document::set_handhold(const Handhold& h, int gesture) {
+  Scene after = scene_;
+  const auto i = after.index_of(h.id);
+  if (i < 0) throw InvalidArgument("move: no handhold has id " + std::to_string(h.id));
+  after.handholds[static_cast<std::size_t>(i)] = h;
+  after.path.reset();
+  validate(after);
+  push(new SceneCommand(this, scene_, after, QString("Move handhold %1").arg(h.id), gesture < 0 ? -1 : kDragMerge + gesture % 100000));
 }
 
 HandholdId Document::add_handhold(const Vec3& at) {

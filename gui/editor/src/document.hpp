@@ -89,6 +89,9 @@ class Document : public QObject {
   // Undoable edits. Each throws brachiate::Error (and changes nothing) for a value it refuses.
   // Moves with one `gesture` id (a drag) merge into one undo step; -1 never merges.
   void move_handhold(HandholdId id, const Vec3& to, int gesture = -1);
+  // The handhold of h.id given h's position, radius, branch and direction (a move onto a branch);
+  // merges with moves of the same gesture.
+  void set_handhold(const Handhold& h, int gesture = -1);
   HandholdId add_handhold(const Vec3& at);
   void delete_handhold(HandholdId id);
   void set_weights(const std::vector<std::size_t>& swings, double weight);  // weight in [0, 1]
@@ -112,6 +115,12 @@ class Document : public QObject {
   // when it has a file, else by its absolute path. Throws brachiate::Error (nothing changed) for
   // a mesh that does not load.
   void import_geometry(const QString& file);
+  // The branches of geometry() (its skeleton, found once per mesh: Handholds from Geometry and
+  // branch snapping share it). Not undoable state: a function of the mesh, forgotten with it.
+  bool branches_known() const { return branches_known_; }
+  const std::vector<Branch>& branches() const { return branches_; }
+  // Kept only when `of` is still geometry() (a search that outlived its mesh is dropped).
+  void set_branches(std::vector<Branch> branches, const Geometry& of);
 
   // Called before each edit goes on the undo stack (after it was checked): the Python console
   // opens its undo step there, so code whose edits were all refused leaves no empty step.
@@ -135,6 +144,8 @@ class Document : public QObject {
   std::vector<GeometryReference> geometry_refs_;  // what geometry_ was loaded from
   std::filesystem::path geometry_base_;
   std::string geometry_error_;
+  std::vector<Branch> branches_;
+  bool branches_known_ = false;
   void ensure_solver();
   // The reach graph and re-planner kept across edits: an edit that moved one handhold (each step
   // of a drag) moves it in the graph and re-plans through it, two short searches, instead of

@@ -42,7 +42,10 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   statusBar()->addPermanentWidget(plan_status_, 2);
   build_docks();
   build_menus();
-  connect(&doc_, &Document::changed, this, [this] { refresh(); });
+  connect(&doc_, &Document::changed, this, [this] {
+    refresh();
+    find_branches_for_snapping();  // a new mesh while snapping is on
+  });
   connect(doc_.undo_stack(), &QUndoStack::cleanChanged, this, [this](bool clean) {
     update_title();
     if (clean && recovery_) recovery_->remove();  // saved, or undone to the saved state
@@ -66,6 +69,7 @@ MainWindow::~MainWindow() {
   doc_.undo_stack()->disconnect(this);  // the document outlives the members its signals reach
   doc_.disconnect(this);
   stop_video();
+  stop_branch_job();
 }
 
 QAction* MainWindow::action(const QString& name) { return findChild<QAction*>(name); }
@@ -315,6 +319,7 @@ void MainWindow::closeEvent(QCloseEvent* e) {
     return;
   }
   stop_video();
+  stop_branch_job();
   if (recovery_) recovery_->remove();  // a clean exit leaves nothing to recover
   e->accept();
 }

@@ -9,8 +9,10 @@
 #include <QTimer>
 #include <atomic>
 #include <memory>
+#include <optional>
 #include <vector>
 
+#include "branch_holds.hpp"
 #include "document.hpp"
 #include "messages_dock.hpp"
 
@@ -87,6 +89,16 @@ class MainWindow : public QMainWindow {
   bool editing_enabled() const { return editing_enabled_; }
   // Samples a forest off the GUI thread (File > Generate Handholds); generated() tells the end.
   void generate(const SamplingParams& p);
+  // Edit > Handholds from Geometry without its dialog: the mesh's branches found (unless known) and
+  // handholds placed on them off the GUI thread, with a progress dialog whose Cancel leaves the
+  // scene unchanged; the result is one undoable edit. branch_holds_finished() tells the end.
+  void handholds_from_geometry(const BranchHoldsRequest& r);
+  bool branch_holds_running() const { return branch_job_ && branch_job_->request.has_value(); }
+  void cancel_branch_holds();  // the worker stops before the flow's next step
+  // View > Snap to Branches: dragged handholds stay on top of their nearest branch. The mesh's
+  // branches are found in the background when first needed (snapping is to the nearest surface
+  // point until then). Persisted across sessions.
+  void set_snap_to_branches(bool on);
   void run_script(const QString& file);  // in the console, in the background
   void add_bookmark(const QString& name);  // the current view, undoable
   int shortcuts_shown() const { return shortcuts_shown_; }  // rows of the last Help > Shortcuts
@@ -94,6 +106,7 @@ class MainWindow : public QMainWindow {
  signals:
   void video_finished(const QString& file, const QString& error);  // error empty: written
   void generated();
+  void branch_holds_finished(bool applied);  // applied false: cancelled or refused, scene unchanged
 
  protected:
   void closeEvent(QCloseEvent* e) override;
@@ -113,6 +126,8 @@ class MainWindow : public QMainWindow {
   void fill_bookmarks();
   void generate_dialog();
   void set_editing_enabled(bool on);
+  void branch_holds_dialog();
+  void find_branches_for_snapping();
 
   Document doc_;
   Viewport* viewport_ = nullptr;
@@ -147,6 +162,29 @@ class MainWindow : public QMainWindow {
   QString last_video_error_;
   void start_video(const QString& file);
   void stop_video();
+  // The branch search under way (branch_holds.cpp): for Handholds from Geometry (request set,
+  // with a progress dialog) or, in the background, for snapping.
+  struct BranchJob {
+    struct Outcome {
+      std::vector<Branch> branches;
+      std::optional<BranchHolds> holds;
+      QString error;
+      bool cancelled = false;
+    };
+    std::optional<BranchHoldsRequest> request;
+    Scene before;              // the scene it started from
+    const void* mesh = nullptr;  // the mesh it ran on (its vertex storage)
+    std::atomic<bool> cancel{false};
+    std::atomic<double> done{0.0};
+    std::unique_ptr<QFutureWatcher<Outcome>> watcher = std::make_unique<QFutureWatcher<Outcome>>();
+    QPointer<QProgressDialog> dialog;
+    ~BranchJob();
+  };
+  std::unique_ptr<BranchJob> branch_job_;
+  const void* branches_searched_ = nullptr;  // the mesh a background search last ran on
+  void start_branch_job(std::optional<BranchHoldsRequest> request);
+  void finish_branch_job(BranchJob* job);
+  void stop_branch_job();
 };
 
 }  // namespace brachiate::editor

@@ -19,6 +19,7 @@
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QProgressDialog>
+#include <QSettings>
 #include <QSpinBox>
 #include <QTableWidget>
 #include <QVBoxLayout>
@@ -47,6 +48,7 @@ const std::vector<std::pair<QString, QString>>& shortcut_table() {
       {"E", "reach edges on or off"},
       {"B", "blocked swings (the mesh is in the way) on or off"},
       {"Ctrl+I", "import geometry (a mesh: OBJ, PLY, OFF, STL, glTF)"},
+      {"Ctrl+Shift+G", "handholds from the scene's geometry (on its branches)"},
       {"H", "ghosts of the key-based and physics poses on or off"},
       {"G", "grid snap (0.1 m) on or off"},
       {"Delete", "delete the selected handhold"},
@@ -187,6 +189,12 @@ void MainWindow::build_edit_menu() {
       show_error(e.what());
     }
   });
+  edit->addSeparator();
+  add(this, edit, "handholds_from_geometry", "&Handholds from Geometry...", {QKeySequence("Ctrl+Shift+G")},
+      "Place handholds on top of the graspable branches of the scene's mesh (its branches found by mean curvature "
+      "flow, in the background, cancellable); replaces or adds to the handholds, undoable",
+      [this] { branch_holds_dialog(); });
+  edit->addSeparator();
   add(this, edit, "deselect", "Select &None", {QKeySequence(Qt::Key_Escape)}, "Deselect the handhold", [this] { viewport_->select(-1); });
 }
 
@@ -228,7 +236,7 @@ void MainWindow::build_view_menu() {
   }
   mesh->addSeparator();
   QAction* blocked = add(this, mesh, "blocked_swings", "&Blocked Swings", {QKeySequence("B")},
-                         "Pairs in reach whose swing the mesh blocks: orange between the holds, a red tick to the mesh", [] {});
+                         "Pairs in reach whose swing the mesh blocks: violet dashes between the holds, a pink tick and dot where the body would meet the mesh", [] {});
   blocked->setCheckable(true);
   connect(blocked, &QAction::toggled, this, [this](bool on) { viewport_->set_blocked_swings_shown(on); });
   QAction* ghost = add(this, viewm, "ghost", "G&hosts of the Key-Based and Physics Poses", {QKeySequence("H")},
@@ -238,6 +246,12 @@ void MainWindow::build_view_menu() {
   QAction* snap = add(this, viewm, "grid_snap", "&Grid Snap (0.1 m)", {QKeySequence("G")}, "Dragged handholds snap to a 0.1 m grid", [] {});
   snap->setCheckable(true);
   connect(snap, &QAction::toggled, this, [this](bool on) { viewport_->set_snap(on ? 0.1 : 0.0); });
+  QAction* branch_snap = add(this, viewm, "snap_to_branches", "Snap to &Branches", {},
+                             "Dragged handholds stay on top of the nearest branch of the scene's mesh, taking its "
+                             "direction and radius (kept on between sessions)", [] {});
+  branch_snap->setCheckable(true);
+  connect(branch_snap, &QAction::toggled, this, [this](bool on) { set_snap_to_branches(on); });
+  branch_snap->setChecked(QSettings("brachiate", "editor").value("snap_to_branches", false).toBool());
   viewm->addSeparator();
   QMenu* panels = viewm->addMenu("&Docks");
   for (QDockWidget* d : findChildren<QDockWidget*>()) panels->addAction(d->toggleViewAction());

@@ -1,5 +1,7 @@
 #include "viewport.hpp"
 
+#include "branch_holds.hpp"
+
 #include <QApplication>
 #include <QKeyEvent>
 #include <QLineEdit>
@@ -474,6 +476,17 @@ bool Viewport::move(QMouseEvent* e) {
     const Vec3 now = doc_->scene().handhold(selected_).position;
     Vec3 to = world_at(e->pos(), now);
     if (e->modifiers() & Qt::ShiftModifier) to = Vec3{now.x, now.y, to.z};  // along the vertical axis only
+    const Geometry& mesh = doc_->geometry();
+    if (branch_snap_ && !mesh.empty()) {
+      if (const std::optional<Handhold> h = on_branch(doc_->scene().handhold(selected_), to, doc_->branches(), mesh)) {
+        try {
+          doc_->set_handhold(*h, gesture_);
+        } catch (const std::exception& ex) {
+          emit message(ex.what());
+        }
+        return true;
+      }
+    }
     doc_->move_handhold(selected_, to, gesture_);
   }
   return true;

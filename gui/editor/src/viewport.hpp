@@ -43,6 +43,10 @@ class Viewport : public QVTKOpenGLStereoWidget {
   void set_blocked_swings_shown(bool on);
   bool blocked_swings_shown() const { return show_blocked_; }
   void set_snap(double grid);  // 0: off
+  // On: a dragged handhold stays on top of the branch nearest the cursor (the document's branches;
+  // the nearest point of the mesh while they are not known), its direction and radius updated.
+  void set_branch_snap(bool on) { branch_snap_ = on; }
+  bool branch_snap() const { return branch_snap_; }
   // Off: clicks select and the camera turns, but nothing is moved, added or deleted.
   void set_editable(bool on) { editable_ = on; }
   bool editable() const { return editable_; }
@@ -103,6 +107,7 @@ class Viewport : public QVTKOpenGLStereoWidget {
   std::optional<RigPose> ghost_pose_[2];
   void pose_ghost();
   double snap_ = 0.0;
+  bool branch_snap_ = false;
   double time_ = 0.0;
   HandholdId selected_ = -1;
   bool dragging_ = false;
