@@ -1252,7 +1252,7 @@ class EditorTest : public QObject {
     w.handholds_from_geometry({});
     auto* progress = w.findChild<QProgressDialog*>("branch_holds_progress");
     QVERIFY(progress);
-    QTest::qWait(100);  // the flow under way
+    QTest::qWait(30);  // the flow under way (it takes about 0.6 s)
     QVERIFY(w.branch_holds_running());
     auto* cancel = progress->findChild<QPushButton*>();
     QVERIFY(cancel && cancel->text().contains("Cancel"));

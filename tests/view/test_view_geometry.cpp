@@ -98,4 +98,15 @@ TEST_CASE("the mesh is drawn solid or translucent, with the swings it blocks", "
   }
   CHECK(bark > 500);
   CHECK(violet > 20);
+  // Among bark the handholds are pale (wood-coloured holds on bark vanish); without it, wood.
+  auto pale = [](const view::Image& im) {
+    int n = 0;
+    for (std::size_t i = 0; i + 2 < im.rgb.size(); i += 3) {
+      const int r = im.rgb[i], b = im.rgb[i + 2];
+      if (r > 150 && b > 0.45 * r && r > b + 15) ++n;  // warm and light: not sky, bark, amber path or red goal
+    }
+    return n;
+  };
+  CHECK(pale(solid) > 30);
+  CHECK(pale(bare) < 5);
 }

@@ -359,7 +359,7 @@ SceneView::SceneView(const Scene& scene, std::optional<Path> path, const Animati
       actor->VisibilityOff();
       m.renderer->AddActor2D(actor);
     }
-    // The mesh: bark, a little darker than the handholds, with a faint sheen. Normals split at
+    // The mesh: bark with a faint sheen (the handholds on it drawn pale). Normals split at
     // sharp edges, so a post's faces stay flat and a branch's tube round.
     vtkNew<vtkPolyDataNormals> normals;
     normals->SetInputData(m.mesh_poly);
@@ -640,6 +640,13 @@ void SceneView::set_mesh_style(MeshStyle style) {
   // Translucent: the back faces are culled, so a trunk reads as one veil, not two.
   m.mesh_actor->GetProperty()->SetOpacity(style == MeshStyle::Translucent ? 0.3 : 1.0);
   m.mesh_actor->GetProperty()->SetBackfaceCulling(style == MeshStyle::Translucent);
+  // Among drawn bark the handholds are pale, grip-worn wood: wood-coloured holds on bark vanish.
+  const bool bark = any && style != MeshStyle::Hidden;
+  const Vec3 sphere = bark ? Vec3{0.93, 0.89, 0.76} : Vec3{0.45, 0.36, 0.24};  // bone, apart from the amber path
+  const Vec3 point = bark ? Vec3{0.84, 0.80, 0.68} : Vec3{0.38, 0.31, 0.22};  // what a small lit sphere averages to
+  for (vtkActor* a : {m.near_actor.Get(), m.sel_sphere.Get()}) a->GetProperty()->SetColor(sphere.x, sphere.y, sphere.z);
+  for (vtkActor* a : {m.far_actor[0].Get(), m.far_actor[1].Get(), m.far_actor[2].Get(), m.sel_point.Get()})
+    a->GetProperty()->SetColor(point.x, point.y, point.z);
 }
 
 void SceneView::set_blocked_swings(const Scene& scene, const std::vector<BlockedSwing>& blocked) {
