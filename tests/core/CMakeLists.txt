@@ -25,6 +25,11 @@ add_executable(brachiate_core_tests
 # test_search_heap.cpp tests the planners' internal queues through their headers.
 target_include_directories(brachiate_core_tests PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
 target_link_libraries(brachiate_core_tests PRIVATE brachiate::core nlohmann_json::nlohmann_json Catch2::Catch2 brachiate_warnings)
+# libstdc++'s checks make a test that reads an empty optional (a plan with no path) abort instead
+# of comparing whatever the memory held.
+target_compile_definitions(brachiate_core_tests PRIVATE _GLIBCXX_ASSERTIONS)
 include(Catch)
-catch_discover_tests(brachiate_core_tests PROPERTIES LABELS "core;unit" TIMEOUT 300
+# ctest runs each test case by its name, which the discovery splits at a ';': with --warn NoTests a
+# name that selects no test case fails instead of passing having run nothing.
+catch_discover_tests(brachiate_core_tests EXTRA_ARGS --warn NoTests PROPERTIES LABELS "core;unit" TIMEOUT 300
                      WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})

@@ -175,7 +175,7 @@ TEST_CASE("handholds are stratified: one drawn per spacing of centre line on a s
   CHECK_THAT(refusal([&] { sample_handholds({b}, Geometry(), {}); }), Catch::Contains("the surface has no triangles"));
 }
 
-TEST_CASE("a scene with a mesh saves its reference and transform and loads them back; version 2 files still load") {
+TEST_CASE("a scene with a mesh saves its reference and transform and loads them back, and version 2 files still load") {
   const fs::path dir = fs::temp_directory_path() / ("brachiate-forest-test-" + std::to_string(::getpid()));
   fs::create_directories(dir / "meshes");
   const Forest f = generate_forest(small_forest(5));

@@ -146,7 +146,7 @@ TEST_CASE("character presets change the swing measurably", "[physics]") {
   CHECK_THROWS_WITH(physics_preset("sleepy"), Catch::Contains("use lethargic, normal or vigorous"));
 }
 
-TEST_CASE("blend weights 0 and 1 reproduce each solver; between, the constraints hold", "[blend]") {
+TEST_CASE("blend weights 0 and 1 reproduce each solver, and between them the constraints hold", "[blend]") {
   std::mt19937_64 rng(3);
   const Scene s = random_course(rng, 5);
   const BlendSolver blend;

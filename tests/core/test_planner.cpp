@@ -251,14 +251,32 @@ TEST_CASE("A* equals Dijkstra and Bellman-Ford for random cost models, also afte
   CHECK(cases > 300);
 }
 
-TEST_CASE("the distance cost keeps the bound 1; a cap lowers it", "[planner]") {
-  const Scene s = sample_scene({});
-  CHECK(ReachGraph(s).min_cost_per_metre() == 1.0);
+TEST_CASE("the distance cost keeps the bound 1, a cap lowers it and A* stays exact", "[planner]") {
+  // The default parameters' first seed isolates the start (its nearest hold is 1.74 m away, the
+  // max gap 1.5 m): sample until a scene has a path.
+  const RegenerateResult regen = sample_until_path({});
+  REQUIRE(regen.ok());
+  const Scene& s = regen.scene;
+  const ReachGraph plain(s);
+  CHECK(plain.min_cost_per_metre() == 1.0);
   CostModel capped;
   capped.min_cost_per_metre = 0.25;
   const ReachGraph g(s, std::nullopt, capped);
   CHECK(g.min_cost_per_metre() == 0.25);
-  CHECK(plan(g, s.start, s.goal).path->length == Approx(plan(ReachGraph(s), s.start, s.goal).path->length).epsilon(1e-12));
+  CostModel loose;  // a cap above the measured bound changes nothing
+  loose.min_cost_per_metre = 2.0;
+  CHECK(ReachGraph(s, std::nullopt, loose).min_cost_per_metre() == 1.0);
+  const PlanResult exact = plan(plain, s.start, s.goal, {Algorithm::Dijkstra});
+  const PlanResult bound1 = plan(plain, s.start, s.goal, {Algorithm::AStar});
+  const PlanResult cautious = plan(g, s.start, s.goal, {Algorithm::AStar});
+  REQUIRE(exact.ok());
+  REQUIRE(bound1.ok());
+  REQUIRE(cautious.ok());
+  CHECK(bound1.path->length == Approx(exact.path->length).epsilon(1e-12));
+  CHECK(cautious.path->length == Approx(exact.path->length).epsilon(1e-12));
+  // A weaker heuristic settles at least as many handholds, at most as many as Dijkstra.
+  CHECK(cautious.expanded >= bound1.expanded);
+  CHECK(cautious.expanded <= exact.expanded);
   for (double bad : {-1.0, std::numeric_limits<double>::quiet_NaN()}) {
     CostModel m;
     m.min_cost_per_metre = bad;

@@ -52,7 +52,7 @@ TEST_CASE("the body's path of a swing hangs one reach below each hold and meets 
   CHECK(body_radius(GibbonParams{}) == Approx(0.15));
 }
 
-TEST_CASE("a trunk between two holds blocks their edge; moved away, it unblocks", "[swing_clearance]") {
+TEST_CASE("a trunk between two holds blocks their edge, and moved away it unblocks", "[swing_clearance]") {
   // Two holds 1.2 m apart at 10 m; the trunk stands between them, under the span.
   const std::vector<Handhold> holds{{0, {0, 0, 10}}, {1, {1.2, 0, 10}}, {2, {2.4, 0, 10}}};
   const ReachGraph open(holds, 1.5, {}, obstacles(trunk(5.0, 5.0)));

@@ -4,7 +4,7 @@ find_package(VTK 9.1 REQUIRED COMPONENTS RenderingCore)
 add_executable(brachiate_view_tests ../core/main.cpp test_view.cpp test_view_geometry.cpp)
 target_link_libraries(brachiate_view_tests PRIVATE brachiate::view brachiate::core VTK::RenderingCore Catch2::Catch2
                       brachiate_warnings)
-target_compile_definitions(brachiate_view_tests PRIVATE BRACHIATE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+target_compile_definitions(brachiate_view_tests PRIVATE _GLIBCXX_ASSERTIONS BRACHIATE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                            BRACHIATE_BINARY_DIR="${CMAKE_CURRENT_BINARY_DIR}")
 find_program(XVFB_RUN xvfb-run REQUIRED)
 # One X server for the whole executable: the view tests run in one process, in order.
