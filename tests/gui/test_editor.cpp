@@ -150,6 +150,7 @@ class EditorTest : public QObject {
   void initTestCase() {
     qputenv("BRACHIATE_NO_DIALOGS", "1");
     QStandardPaths::setTestModeEnabled(true);  // QSettings (recent files, Snap to Branches) out of the user's
+    QSettings("brachiate", "editor").remove("snap_to_branches");  // as a first start
   }
 
   void drag_a_handhold_then_undo_and_redo() {
@@ -1193,7 +1194,7 @@ class EditorTest : public QObject {
     QVERIFY(w.branch_holds_running());  // off the GUI thread: the trigger returned before the result
     QVERIFY(done.wait(120000));
     QCOMPARE(done.at(0).at(0).toBool(), true);
-    const Scene& s = w.document()->scene();
+    const Scene s = w.document()->scene();
     const Geometry& mesh = w.document()->geometry();
     QVERIFY2(s.handholds.size() >= 40, qPrintable(QString("%1 handholds").arg(s.handholds.size())));
     QVERIFY(s.handholds != before.handholds);
@@ -1214,7 +1215,7 @@ class EditorTest : public QObject {
     QCOMPARE(w.document()->scene().start, before.start);
     QCOMPARE(w.document()->scene().goal, before.goal);
     w.action("redo")->trigger();
-    QCOMPARE(w.document()->scene().handholds.size(), s.handholds.size());
+    QVERIFY(w.document()->scene().handholds == s.handholds);
     // Add: beside the scene's, new ids, start and goal kept; the branches known, so no flow runs.
     const Scene replaced = w.document()->scene();
     editor::BranchHoldsRequest add;
@@ -1232,6 +1233,17 @@ class EditorTest : public QObject {
       QVERIFY(mesh.distance(both.handholds[i].position) < 1e-3);
       for (const Handhold& k : replaced.handholds) QVERIFY(glm::length(k.position - both.handholds[i].position) >= 0.15);
     }
+    // From the Python console: the same placement, one undo step.
+    w.action("undo")->trigger();
+    const std::size_t kept = w.document()->scene().handholds.size();
+    bool ok = false;
+    const QString out = w.console()->run("print(doc.handholds_from_geometry(spacing=0.4, seed=7))", &ok);
+    QVERIFY2(ok, qPrintable(out));
+    QCOMPARE(out.trimmed().toULongLong(), static_cast<qulonglong>(s.handholds.size()));  // as the dialog's run
+    QCOMPARE(kept, replaced.handholds.size());
+    QVERIFY(w.document()->scene().handholds == s.handholds);  // the same branches, spacing and seed
+    w.action("undo")->trigger();
+    QCOMPARE(w.document()->scene().handholds.size(), kept);
     // Without a mesh the dialog says to import one; nothing changes.
     MainWindow plain;
     QVERIFY(plain.open_file(kDefault));
@@ -1266,6 +1278,16 @@ class EditorTest : public QObject {
     QVERIFY(w.last_message().contains("cancelled"));
     QVERIFY(!w.branch_holds_running());
     QVERIFY(!w.findChild<QProgressDialog*>("branch_holds_progress"));
+    // The Python console's Stop interrupts the flow too: KeyboardInterrupt, nothing placed.
+    QSignalSpy ended(w.console(), &editor::PythonConsole::finished);
+    QVERIFY(w.console()->start("n = doc.handholds_from_geometry()"));
+    QTest::qWait(30);
+    w.console()->interrupt();
+    QVERIFY(ended.wait(60000));
+    QCOMPARE(ended.at(0).at(0).toBool(), false);
+    QVERIFY2(ended.at(0).at(1).toString().contains("KeyboardInterrupt"), qPrintable(ended.at(0).at(1).toString()));
+    QVERIFY(w.document()->scene() == before);
+    QVERIFY(!w.document()->branches_known());
   }
 
   void a_drag_with_snap_to_branches_ends_on_the_branch() {

@@ -48,11 +48,13 @@ BranchHolds place_on_branches(const Scene& scene, const Geometry& mesh, std::vec
     next_id = std::max(next_id, h.id + 1);
     if (h.branch) next_branch = std::max(next_branch, *h.branch + 1);
   }
-  // Branch ids after the scene's: a branch id never names two branches.
-  for (Branch& b : branches) b.id += next_branch;
+  // The new holds' branch ids after the scene's (a branch id never names two branches); the
+  // branches themselves are kept as found, so a later run on them draws as the first did.
+  std::vector<Branch> shifted = branches;
+  for (Branch& b : shifted) b.id += next_branch;
   HandholdSamplingParams p = request.sampling;
   p.first_id = next_id;
-  std::vector<Handhold> drawn = sample_handholds(branches, mesh, p);
+  std::vector<Handhold> drawn = sample_handholds(shifted, mesh, p);
   for (Handhold& h : drawn) {
     bool free = true;
     for (const Handhold& k : scene.handholds)
@@ -293,6 +295,7 @@ void MainWindow::finish_branch_job(BranchJob* job) {
     }
   }
   if (request) emit branch_holds_finished(applied);
+  find_branches_for_snapping();  // the mesh may have changed meanwhile
 }
 
 void MainWindow::set_snap_to_branches(bool on) {
@@ -311,6 +314,7 @@ void MainWindow::stop_branch_job() {
   branch_job_->cancel = true;
   branch_job_->watcher->waitForFinished();
   branch_job_->watcher->disconnect();
+  if (!branch_job_->request) branches_searched_ = nullptr;  // stopped, not failed: it may run again
   branch_job_.reset();
 }
 

@@ -21,7 +21,7 @@ struct BranchHoldsRequest {
 
 struct BranchHolds {
   Scene scene;                      // the scene with the new handholds (its path cleared)
-  std::vector<Branch> branches;     // the mesh's branches, with the ids the new handholds carry
+  std::vector<Branch> branches;     // the mesh's branches as found (Add shifts the new holds' branch ids)
   std::size_t added = 0;            // handholds placed
 };
 
@@ -31,7 +31,7 @@ std::vector<Branch> find_branches(const Geometry& mesh, const std::function<bool
 
 // Handholds sampled on `branches` (sample_handholds) on top of `mesh`. Replace: the scene's
 // handholds are replaced, its start the westmost and its goal the eastmost (as
-// place_handholds_on_branches). Add: new ids and branch ids after the scene's, handholds nearer
+// place_handholds_on_branches). Add: new ids, and branch ids after the scene's, handholds nearer
 // than the sampling's min_separation to one the scene has left out. Throws InvalidArgument when
 // none (replace: fewer than two) are found, saying what to widen.
 BranchHolds place_on_branches(const Scene& scene, const Geometry& mesh, std::vector<Branch> branches,

@@ -22,9 +22,11 @@
 #include <QVBoxLayout>
 #include <chrono>
 #include <exception>
+#include <atomic>
 #include <optional>
 #include <type_traits>
 
+#include "branch_holds.hpp"
 #include "main_window.hpp"
 
 namespace py = pybind11;
@@ -43,6 +45,8 @@ bool g_macro_open = false;
 // What the code running now printed (the worker writes, run() reads after the end).
 std::mutex g_printed_mutex;
 std::string g_printed;
+// Stop asked of the code running now: long C++ calls (the branch skeleton) look at it.
+std::atomic<bool> g_stop{false};
 
 // Runs f on the GUI thread (where the document, its views and VTK live) and returns its value.
 // From the worker the GIL is let go meanwhile, so Stop can reach the interpreter; f's exception
@@ -204,6 +208,46 @@ PYBIND11_EMBEDDED_MODULE(brachiate_editor, m) {
       }, "path"_a, "wait"_a = true, "size"_a = std::pair<int, int>{1280, 720},
       "by extension (.glb .gltf .bvh .csv .json .usdc .usda .usdz .png .mp4); an .mp4 renders in the background: "
       "wait=False returns at once, size is the video's width and height")
+      .def("handholds_from_geometry", [](Doc&, double spacing, double min_diameter, double max_diameter,
+                                         std::uint64_t seed, bool replace) -> py::object {
+        // As Edit > Handholds from Geometry: computed here, on the console's thread, then one edit.
+        struct In {
+          Scene scene;
+          Geometry mesh;
+          std::optional<std::vector<Branch>> known;
+        };
+        const In in = on_gui([] {
+          In i{doc().scene(), doc().geometry(), std::nullopt};
+          if (doc().branches_known()) i.known = doc().branches();
+          return i;
+        }, false);
+        if (in.mesh.empty())
+          throw InvalidArgument("handholds_from_geometry: the scene has no mesh; import one first (File > Import Geometry)");
+        brachiate::editor::BranchHoldsRequest r;
+        r.sampling.spacing = spacing;
+        r.sampling.min_radius = 0.5 * min_diameter;
+        r.sampling.max_radius = 0.5 * max_diameter;
+        r.sampling.seed = seed;
+        r.replace = replace;
+        brachiate::editor::BranchHolds h;
+        try {
+          py::gil_scoped_release release;
+          auto go_on = [](double) { return !brachiate::editor::g_stop.load(); };
+          h = brachiate::editor::place_on_branches(in.scene, in.mesh, in.known ? *in.known : brachiate::editor::find_branches(in.mesh, go_on), r);
+        } catch (const SkeletonCancelled&) {
+          return py::none();  // Stop: its KeyboardInterrupt is raised as the call returns
+        }
+        const Geometry mesh = in.mesh;
+        on_gui([&h, &mesh, seed] {
+          doc().set_branches(h.branches, mesh);
+          doc().replace_scene(h.scene, QString("Handholds from geometry (%1 on %2 branches, seed %3)")
+                                           .arg(h.added).arg(h.branches.size()).arg(seed));
+        }, true);
+        return py::int_(h.added);
+      }, "spacing"_a = HandholdSamplingParams{}.spacing, "min_diameter"_a = 2 * HandholdSamplingParams{}.min_radius,
+      "max_diameter"_a = 2 * HandholdSamplingParams{}.max_radius, "seed"_a = HandholdSamplingParams{}.seed, "replace"_a = true,
+      "handholds on top of the graspable branches of the scene's mesh (metres; its branches by mean curvature flow, "
+      "found once a mesh); replace=False adds them beside the scene's. Returns how many were placed (None if stopped)")
       .def_property_readonly("exporting_video", [](Doc&) {
         return on_gui([] { return brachiate::editor::g_window->exporting_video(); }, false);
       });
@@ -343,6 +387,7 @@ void PythonConsole::interrupt() {
   const unsigned long id = worker_id_;
   if (!running_ || !id) return;
   py::gil_scoped_acquire gil;
+  g_stop = true;
   PyThreadState_SetAsyncExc(id, PyExc_KeyboardInterrupt);
 }
 
@@ -353,6 +398,7 @@ bool PythonConsole::launch(const std::string& code, Mode mode, const QString& la
   g_console = this;
   g_macro_label = label;
   g_macro_open = false;
+  g_stop = false;
   Document* d = window_->document();
   d->set_before_push([d] {
     if (g_macro_open) return;
