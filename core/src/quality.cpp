@@ -294,9 +294,27 @@ MotionQuality quality(const Animation& anim, const QualityLimits& lim) {
       const Vec3 v1 = (anim.frames[c + 1].body() - anim.frames[c].body()) * fps;
       q.boundary_velocity_jump = std::max(q.boundary_velocity_jump, glm::length(v1 - v0));
     }
-    for (std::size_t c = f >= 2 ? f - 1 : 1; c <= f; ++c) {
-      const double v = glm::length(anim.frames[c].at(hand_joint(ev.hand)) - anim.frames[c - 1].at(hand_joint(ev.hand))) * fps;
-      q.grasp_speed = std::max(q.grasp_speed, v);
+    const Joint hj = hand_joint(ev.hand);
+    if (f >= 2 && fps < 120.0) {
+      // Read as at 120 fps, whatever the file's rate: the hand's path through its last three
+      // frames as a parabola, and its mean speed over the last two 1/120 s before the grasp (at
+      // 120 fps exactly the reading below). A hand easing onto its hold read over one 1/30 s
+      // frame showed four times the speed it arrives with.
+      const Vec3 p0 = anim.frames[f - 2].at(hj), p1 = anim.frames[f - 1].at(hj), p2 = anim.frames[f].at(hj);
+      const double h = 1.0 / fps;
+      auto at = [&](double t) {  // t in (-2h, 0], Lagrange through (-2h, p0), (-h, p1), (0, p2)
+        const double l0 = (t + h) * t / (2.0 * h * h), l1 = -(t + 2.0 * h) * t / (h * h),
+                     l2 = (t + 2.0 * h) * (t + h) / (2.0 * h * h);
+        return p0 * l0 + p1 * l1 + p2 * l2;
+      };
+      const double d = 1.0 / 120.0;
+      q.grasp_speed = std::max(q.grasp_speed, glm::length(at(-d) - at(-2.0 * d)) / d);
+      q.grasp_speed = std::max(q.grasp_speed, glm::length(at(0.0) - at(-d)) / d);
+    } else {
+      for (std::size_t c = f >= 2 ? f - 1 : 1; c <= f; ++c) {
+        const double v = glm::length(anim.frames[c].at(hj) - anim.frames[c - 1].at(hj)) * fps;
+        q.grasp_speed = std::max(q.grasp_speed, v);
+      }
     }
   }
 

@@ -65,6 +65,20 @@ TEST_CASE("per-frame measures are per 1/120 s at every frame rate", "[quality]")
     CHECK(q.total.max_torso_turn == Approx(q120.total.max_torso_turn).epsilon(0.15));
     CHECK(q.ok());
   }
+  // The hand's speed as it grasps, too: read over one 1/30 s frame, the default scene's hand
+  // easing onto its hold showed 1.20 m/s (over the limit) where 120 fps reads 0.41 m/s. A
+  // parabola through 1/15 s of frames cannot follow the last 1/60 s exactly: 0.2 m/s apart.
+  const Scene d = load_scene("examples/scenes/default.json");
+  const auto found = plan(d);
+  REQUIRE(found.path);
+  const std::vector<HandholdId> path = found.path->handholds;
+  const MotionQuality d120 = quality(animate(d, path, KeyframeSolver{}, {120}));
+  for (double fps : {30.0, 60.0}) {
+    const MotionQuality q = quality(animate(d, path, KeyframeSolver{}, {fps}));
+    INFO(fps << " fps: grasp speed " << q.total.grasp_speed << " m/s, at 120: " << d120.total.grasp_speed);
+    CHECK(q.total.grasp_speed == Approx(d120.total.grasp_speed).margin(0.2));
+    CHECK(q.ok());
+  }
 }
 
 TEST_CASE("a loop-around is a free hand winding a full turn round its hold, not passing by it", "[quality]") {
