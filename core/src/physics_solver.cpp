@@ -297,6 +297,21 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
     v = glm::mix(node_v(i), node_v(i + 1), u);
   };
   auto guide_at = [&](double time, Vec3& x, Vec3& v) { sample_of(guide, time, x, v); };
+  // The key-based hand path carried with the simulated body in mid-swing: it leaves its old hold
+  // and takes the new one in the world, but in between it moves round the key-based body, which
+  // the simulated one is not (a world path followed from a body elsewhere folded and straightened
+  // the arm in a tenth of a second).
+  const double guide_end = guide_path.hand.size() > 1 ? static_cast<double>(guide_path.hand.size() - 1) * guide_step : 0.0;
+  auto hand_ref_on_body = [&](const State& st, double time, Vec3& xr, Vec3& vr) {
+    if (guide.empty() || guide_end <= 0.0) return;
+    const double window = std::min(kHandoverTime, 0.5 * guide_end);
+    const double on = smoothstep(time / window) * (1.0 - smoothstep((time - (guide_end - window)) / window));
+    if (on <= 0.0) return;
+    Vec3 xg, vg;
+    guide_at(time, xg, vg);
+    xr += on * (st.xb - xg);
+    vr += on * (st.vb - vg);
+  };
 
   double since_miss = 1e9;
   double still_time = 0.0;  // how long an active body has hung still
@@ -370,6 +385,7 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
       // The free arm reaches along the reference from the start, as the key-based arm does.
       Vec3 xr, vr;
       sample_of(guide_path.hand, st_time, xr, vr);
+      hand_ref_on_body(st, st_time, xr, vr);
       Vec3 servo = ps.hand_damping * (vr + std::sqrt(ps.hand_spring) * (xr - st.xh) - st.vh);
       const double amax = 3.0 * gmag + 10.0;
       if (glm::length(servo) > amax) servo *= amax / glm::length(servo);
@@ -436,6 +452,7 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
         // Along the key-based hand path, which reaches the hold when that swing ends.
         Vec3 xr, vr;
         sample_of(guide_path.hand, st_time, xr, vr);
+        hand_ref_on_body(st, st_time, xr, vr);
         v_goal = vr + k * (xr - st.xh);
       }
       const double vmax = 5.0;

@@ -68,6 +68,15 @@ Vec3 chest_point(const Rig& r, const Chest& c, Joint j) {
   return c.spine + c.q * (r.rest_position[index(j)] - r.rest_position[index(Joint::Spine)]);
 }
 
+// The arm's reach near full extension, softened: exact up to soft_start of the hard limit, then
+// easing (C1) towards the limit instead of stopping dead on it. A two-bone elbow moves 3.5 times
+// as fast as the hand's extension at 99% of the arm's length; the ease keeps it near 1 times.
+double soft_reach(double d, double soft_start, double limit) {
+  if (d <= soft_start || limit <= soft_start) return std::min(d, limit);
+  const double w = limit - soft_start;
+  return soft_start + w * (1.0 - std::exp(-(d - soft_start) / w));
+}
+
 // The clavicle for one hand: its rotation (world, applied after the chest's) and the shoulder
 // position it gives.
 struct Girdle {
@@ -127,15 +136,23 @@ Girdle girdle(const Rig& r, const Chest& c, Hand h, const Vec3& target, bool as_
   const double gain = std::max(0.0, d_follow - d_far) + (1.0 - ex) * std::max(0.0, kMinGirdleGain - (d_follow - d_far));
   const double span = limit - onset + gain;
   const double share = span > 1e-12 ? std::clamp((d_follow - onset) / span, 0.0, 1.0) : 1.0;
-  const double turn = a + share * (amax - a);
-  if (ex >= 1.0 && far.reaches && !at(turn).reaches) {
-    // The exact least turn, should the distance not be concave in the turn.
-    double lo = turn, hi = amax;
-    for (int it = 0; it < 60; ++it) {
-      const double mid = 0.5 * (lo + hi);
-      (at(mid).reaches ? hi : lo) = mid;
+  double turn = a + share * (amax - a);
+  // No further from its shoulder than soft_reach of the distance the following clavicle leaves
+  // (easing towards full reach instead of stopping dead on it, where an exact hand's elbow whipped
+  // straight at 6 m/s and stopped), the clavicle turning further as far as it goes; a soft hand
+  // by `extra` of that turn, continuously.
+  const double want = soft_reach(d_follow, onset, limit);
+  if (glm::length(target - at(turn).shoulder) > want) {
+    if (d_far >= want) {
+      turn = amax;
+    } else {
+      double lo = turn, hi = amax;
+      for (int it = 0; it < 60; ++it) {
+        const double mid = 0.5 * (lo + hi);
+        (glm::length(target - at(mid).shoulder) <= want ? hi : lo) = mid;
+      }
+      turn = hi;
     }
-    return at(hi);
   }
   return at(a + ex * (turn - a));
 }
@@ -288,9 +305,20 @@ namespace {
 
 // The thorax for a pinned hand: turned on the pelvis only if the hand is out of reach with the
 // girdle raised as far as it goes, towards the target, just as far as needed (monotone in the turn).
-Chest pinned_chest(const Rig& rig, const Vec3& body, const Quat& orientation, Hand pin, const Vec3& target) {
+// By `soft` (0 to 1: the other hand's freedom, 1 - its exactness) it turns further, as far as
+// keeps the raised shoulder soft_reach of the untouched distance from the target: the thorax
+// starts turning as the arm nears full reach and takes over smoothly. (Turning only once the arm
+// was straight, a physics elbow whipped straight at 6 m/s and the neck's speed halved in a frame.)
+// A hand that must be exact too (soft 0: both on holds) keeps the least turn, which lets it reach.
+Chest pinned_chest(const Rig& rig, const Vec3& body, const Quat& orientation, Hand pin, const Vec3& target,
+                   double soft = 0.0) {
   Chest chest{body + orientation * rig.rest_position[index(Joint::Spine)], orientation};
-  if (girdle(rig, chest, pin, target, true).reaches) return chest;
+  const double span = rig.params.upper_arm_length + rig.params.forearm_length;
+  const double limit = rig.max_arm_extension * span, onset = std::min(limit, rig.soft_reach_start * span);
+  const double d0 = glm::length(target - girdle(rig, chest, pin, target, true).shoulder);
+  const double sf = std::isfinite(soft) ? std::clamp(soft, 0.0, 1.0) : 0.0;
+  const double want = sf > 0.0 ? soft_reach(d0, onset, limit) : limit;
+  if (d0 <= want) return chest;
   const Vec3 from = glm::normalize(orientation * (rig.rest_position[index(shoulder_joint(pin))] -
                                                   rig.rest_position[index(Joint::Spine)]));
   const Vec3 to = detail::safe_normalize(target - chest.spine, from);
@@ -298,21 +326,17 @@ Chest pinned_chest(const Rig& rig, const Vec3& body, const Quat& orientation, Ha
   auto chest_at = [&](double beta) {
     return Chest{chest.spine, glm::normalize(glm::slerp(Quat(1, 0, 0, 0), full, beta) * orientation)};
   };
-  double lo = 0.0, hi = 1.0;
-  for (int it = 0; it < 60; ++it) {
-    const double mid = 0.5 * (lo + hi);
-    (girdle(rig, chest_at(mid), pin, target, true).reaches ? hi : lo) = mid;
-  }
-  return chest_at(hi);
-}
-
-// The arm's reach near full extension, softened: exact up to soft_start of the hard limit, then
-// easing (C1) towards the limit instead of stopping dead on it. A two-bone elbow moves 3.5 times
-// as fast as the hand's extension at 99% of the arm's length; the ease keeps it near 1 times.
-double soft_reach(double d, double soft_start, double limit) {
-  if (d <= soft_start || limit <= soft_start) return std::min(d, limit);
-  const double w = limit - soft_start;
-  return soft_start + w * (1.0 - std::exp(-(d - soft_start) / w));
+  auto least = [&](double reach) {
+    double lo = 0.0, hi = 1.0;
+    for (int it = 0; it < 60; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      (glm::length(target - girdle(rig, chest_at(mid), pin, target, true).shoulder) <= reach ? hi : lo) = mid;
+    }
+    return hi;
+  };
+  const double hard = d0 <= limit ? 0.0 : least(limit);
+  if (sf <= 0.0) return chest_at(hard);
+  return chest_at(hard + sf * (std::max(hard, least(want)) - hard));
 }
 
 // A clavicle held through a handover: its turn in the thorax frame where the locked hand had it
@@ -363,8 +387,30 @@ RigPose pose_with_chest(const Rig& rig, const Vec3& body, const Quat& orientatio
     const double reach = ex >= 1.0 || dist <= soft_start
                              ? std::min(dist, reach_limit)
                              : ex * std::min(dist, reach_limit) + (1.0 - ex) * soft_reach(dist, soft_start, reach_limit);
-    if (reach < dist || dist < fold)
-      t = shoulder + std::max(reach, fold) * detail::safe_normalize(t - shoulder, chest.q * Vec3{side(h), 0, 0});
+    double d_new = reach < dist || dist < fold ? std::max(reach, fold) : dist;
+    const double radial = std::clamp(memory.radial, 0.0, 1.0);
+    if (memory.previous && memory.hand == static_cast<int>(h) && radial > 0.0 && memory.dt > 0.0) {
+      // The free arm's extension changes no faster than keeps its elbow under kElbowRadialSpeed
+      // from it: near straight, a two-bone elbow moves 1 / (2 sin phi) times as fast as the
+      // shoulder-to-hand distance changes (phi the upper arm's angle off that line), so a physics
+      // hand folding a straight arm at release, or straightening it towards the next hold, at
+      // 4 m/s swung the elbow over 6 m/s. The hand lags its target by up to a few centimetres
+      // there (a free hand in mid-swing; exact again over the grasp's last kHandoverTime).
+      constexpr double kElbowRadialSpeed = 3.0;  // m/s
+      const RigPose& prev = *memory.previous;
+      const double d_prev = glm::length(prev.at(hand_joint(h)) - prev.at(shoulder_joint(h)));
+      const double d = std::clamp(std::max(d_prev, d_new), fold, a + b);
+      const double cos_phi = std::clamp((a * a + d * d - b * b) / (2.0 * a * d), -1.0, 1.0);
+      const double sin_phi = std::sqrt(std::max(0.0, 1.0 - cos_phi * cos_phi));
+      const double gain = (d * d - a * a + b * b) / (2.0 * d * d);  // |d elbow / d distance| x sin phi
+      const double rate = gain > 1e-12 ? kElbowRadialSpeed * sin_phi / gain : 1e9;
+      // Only straightening is held: a folding arm held out while its target dives past the
+      // shoulder swung the hand round it faster than the target (5-6 cm a frame).
+      const double limited = std::min(d_new, d_prev + rate * memory.dt);
+      d_new += radial * (limited - d_new);
+    }
+    if (d_new != dist)
+      t = shoulder + d_new * detail::safe_normalize(t - shoulder, chest.q * Vec3{side(h), 0, 0});
     Vec3 pole = chest.q * rig.pole_for(h, glm::inverse(chest.q) * (t - shoulder));
     const double keep = std::clamp(memory.keep, 0.0, 1.0);
     if (memory.previous && keep > 0.0 && memory.hand == static_cast<int>(h)) {
@@ -417,7 +463,13 @@ double elbow_keep(double dt) { return std::isfinite(dt) && dt > 0.0 ? std::exp(-
 
 ElbowMemory swing_elbow_memory(const RigPose* previous, double previous_t, double t, double duration) {
   if (!previous) return {};
-  return {previous, elbow_keep(t - previous_t) * (1.0 - handover_weight(t, duration, true))};
+  ElbowMemory m{previous, elbow_keep(t - previous_t) * (1.0 - handover_weight(t, duration, true))};
+  m.dt = t - previous_t;
+  if (duration > 0.0 && std::isfinite(m.dt) && m.dt > 0.0) {
+    const double window = std::min(kHandoverTime, 0.5 * duration);
+    m.radial = 1.0 - detail::smoothstep((t - (duration - window)) / window);
+  }
+  return m;
 }
 
 RigPose pose_rig(const Rig& rig, const Vec3& body, const Quat& orientation,
@@ -426,10 +478,14 @@ RigPose pose_rig(const Rig& rig, const Vec3& body, const Quat& orientation,
   const double w = std::isfinite(handover) ? std::clamp(handover, 0.0, 1.0) : 0.0;
   const double rel = std::isfinite(release) ? std::clamp(release, 0.0, 1.0) : 0.0;
   const auto at = [&](Hand h) { return hand_targets[static_cast<std::size_t>(h)]; };
+  // The free hand as the caller asks; the locked hand through a handover lets go as gently: it
+  // follows its hold less exactly as the thorax turns to the grasping hand.
+  std::array<double, 2> exact{1.0, 1.0};
+  exact[static_cast<std::size_t>(other(pinned))] = std::isfinite(free_exact) ? std::clamp(free_exact, 0.0, 1.0) : 1.0;
   // The thorax the locked hand needs, or through a release still partly turned as the last swing
   // left it.
   auto locked_chest = [&]() {
-    Chest c = pinned_chest(rig, body, orientation, pinned, at(pinned));
+    Chest c = pinned_chest(rig, body, orientation, pinned, at(pinned), 1.0 - exact[static_cast<std::size_t>(other(pinned))]);
     if (rel <= 0.0) return c;
     const Quat held = glm::normalize(orientation * release_chest);
     auto turned = [&](double u) { return Chest{c.spine, glm::normalize(glm::slerp(c.q, held, u))}; };
@@ -442,10 +498,6 @@ RigPose pose_rig(const Rig& rig, const Vec3& body, const Quat& orientation,
     }
     return turned(lo);
   };
-  // The free hand as the caller asks; the locked hand through a handover lets go as gently: it
-  // follows its hold less exactly as the thorax turns to the grasping hand.
-  std::array<double, 2> exact{1.0, 1.0};
-  exact[static_cast<std::size_t>(other(pinned))] = std::isfinite(free_exact) ? std::clamp(free_exact, 0.0, 1.0) : 1.0;
   ElbowMemory memory = memory_in;
   memory.hand = static_cast<int>(other(pinned));
   exact[static_cast<std::size_t>(pinned)] = 1.0 - w;

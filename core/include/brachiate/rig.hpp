@@ -128,9 +128,13 @@ struct ElbowMemory {
   const RigPose* previous = nullptr;  // the frame before, or none
   double keep = 0.0;                  // 0 to 1
   int hand = -1;                      // set by pose_rig: the free hand
+  double dt = 0.0;                    // s since the frame before
+  double radial = 0.0;                // 0 to 1: how far the hand's reach rate is held (see pose_rig)
 };
 // A swing's free elbow memory at time t of a swing of `duration`, the frame before posed at
 // previous_t (none: no memory): elbow_keep(t - previous_t) x (1 - handover_weight(t, duration, true)).
+// Its reach rate is held (radial 1) from the start until the grasp's last kHandoverTime, where it
+// eases to 0 so the hand lands exactly.
 ElbowMemory swing_elbow_memory(const RigPose* previous, double previous_t, double t, double duration);
 double elbow_keep(double dt);  // exp(-dt / 0.1 s): the elbow turns onto its pole over about 0.3 s, under 5 degrees a frame
 
