@@ -112,6 +112,7 @@ struct Sample {
   Vec3 xb, xh;
   double len;
   double lean;  // how far the torso leans towards the free arm, 0-1
+  Vec3 axis{0, 0, 1};  // the torso's axis (set once the swing is simulated)
 };
 
 }  // namespace
@@ -584,6 +585,25 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
     }
   }
 
+  // The torso's axis at every step, turning no faster than 7 rad/s (3.3 degrees a 1/120 s frame):
+  // the lean is capped so its own change turns the axis at most 8 rad/s, but the direction to a
+  // free hand passing close by the body turns too (the lean's pull shrinking inside 0.35 m), and
+  // with the torso's yaw the frame's turn reached 6.7 degrees, just after the release on steep
+  // two-reach descents. Beyond the rate the axis follows a step behind, catching up where it may.
+  {
+    const double axis_rate = 7.0;
+    samples[0].axis = torso_axis(samples[0].xb, samples[0].xh, samples[0].lean);
+    for (std::size_t i = 1; i < samples.size(); ++i) {
+      const Vec3 raw = torso_axis(samples[i].xb, samples[i].xh, samples[i].lean);
+      const Vec3 prev = samples[i - 1].axis;
+      const double angle = std::acos(std::clamp(glm::dot(prev, raw), -1.0, 1.0));
+      const double h = samples[i].t - samples[i - 1].t;
+      const double speed = h > 0.0 ? glm::length(samples[i].xb - samples[i - 1].xb) / h : 0.0;
+      const double most = (axis_rate - 3.0 * smoothstep(speed - 3.0)) * h;
+      samples[i].axis = angle > most ? glm::normalize(glm::slerp(Quat(1, 0, 0, 0), detail::rotation_between(prev, raw), most / angle) * prev) : raw;
+    }
+  }
+
   // Body orientation: the torso between the arms, its shoulder line turning a half circle as the
   // body swings from its start towards the contact pose (as the key-based solver does).
   const double a0 = swing_angle(samples.front().xb), a1 = swing_angle(p1);
@@ -640,13 +660,28 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
     yaw_rate_out = turn_rate;
   }
   // The first 0.15 s ease the axis from the incoming torso's (whichever solver or blend made it).
-  auto orientation = [&](double time, const Vec3& xb, const Vec3& xh, double amount, double psi) {
-    Vec3 u_axis = torso_axis(xb, xh, amount);
+  auto orientation = [&](double time, const Vec3& axis, double psi) {
+    Vec3 u_axis = axis;
     const double ease = smoothstep(time / 0.15);
     if (ease < 1.0) u_axis = glm::normalize(glm::slerp(Quat(1, 0, 0, 0), detail::rotation_between(up_start, u_axis), ease) * up_start);
     const Vec3 r = ref(u_axis);
     return body_orientation(u_axis, std::cos(psi) * r + std::sin(psi) * glm::cross(u_axis, r));
   };
+  // The torso at every step, turning no faster than 11.5 rad/s in all (5.5 degrees a 1/120 s
+  // frame) however its axis and its yaw add up (each capped alone: a body swinging fast round
+  // its hold turned its torso 6.1 degrees a frame for a tenth of a second on a retried swing).
+  std::vector<Quat> turns(samples.size());
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    Quat q = orientation(samples[i].t, samples[i].axis, yaws[i]);
+    if (i > 0) {
+      const Quat& prev = turns[i - 1];
+      if (glm::dot(prev, q) < 0.0) q = -q;
+      const double angle = 2.0 * std::acos(std::clamp(glm::dot(prev, q), -1.0, 1.0));
+      const double most = 11.5 * (samples[i].t - samples[i - 1].t);
+      if (angle > most) q = glm::normalize(glm::slerp(prev, q, most / angle));
+    }
+    turns[i] = q;
+  }
 
   SwingResult out;
   out.duration = t;
@@ -655,9 +690,8 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
   bool handover = false;
   const RigPose* previous = nullptr;  // the frame before, for the free elbow's memory
   double previous_t = 0.0;
-  auto pose_at_sample = [&](const Sample& sm, double psi, bool free_on_hold, HandholdId free_hold, bool end) {
+  auto pose_at_sample = [&](const Sample& sm, const Quat& o, bool free_on_hold, HandholdId free_hold, bool end) {
     const Vec3 xh = end && captured ? B : sm.xh;
-    const Quat o = orientation(sm.t, sm.xb, xh, sm.lean, psi);
     std::array<Vec3, 2> targets;
     targets[Lk] = A;
     targets[F] = xh;
@@ -674,7 +708,7 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
     std::array<Vec3, 2> holds;
     holds[Lk] = A;
     holds[F] = B;
-    handover = !holds_both(rig, last.xb, orientation(last.t, last.xb, B, last.lean, yaws.back()), holds, locked);
+    handover = !holds_both(rig, last.xb, turns.back(), holds, locked);
   }
   double max_err = 0.0;
   for (std::size_t i = 0;; ++i) {
@@ -685,18 +719,19 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
     const double u = fk - static_cast<double>(k);
     Sample sm{ts, glm::mix(samples[k].xb, samples[k + 1].xb, u), glm::mix(samples[k].xh, samples[k + 1].xh, u),
               samples[k].len + (samples[k + 1].len - samples[k].len) * u,
-              samples[k].lean + (samples[k + 1].lean - samples[k].lean) * u};
+              samples[k].lean + (samples[k + 1].lean - samples[k].lean) * u,
+              safe_normalize(glm::mix(samples[k].axis, samples[k + 1].axis, u), samples[k].axis)};
     sm.xb = A + sm.len * safe_normalize(sm.xb - A, down);  // back onto the rod
     const bool start = ts <= 0.0 && free_in.on_hold();
     out.times.push_back(ts);
-    out.poses.push_back(pose_at_sample(sm, yaws[k] + (yaws[k + 1] - yaws[k]) * u, start, free_in.hold, false));
+    out.poses.push_back(pose_at_sample(sm, glm::normalize(glm::slerp(turns[k], turns[k + 1], u)), start, free_in.hold, false));
     previous = &out.poses.back();  // stable until the next push_back, which reads it first
     previous_t = ts;
     if (handover_weight(ts, t, handover) <= 0.0)  // held exactly until a handover begins
       max_err = std::max(max_err, glm::length(out.poses.back().at(hand_joint(locked)) - A));
     max_err = std::max(max_err, std::abs(glm::length(sm.xb - A) - sm.len));
   }
-  out.end_pose = pose_at_sample(samples.back(), yaws.back(), captured, in.swing.to, true);
+  out.end_pose = pose_at_sample(samples.back(), turns.back(), captured, in.swing.to, true);
   if (!handover) max_err = std::max(max_err, glm::length(out.end_pose.at(hand_joint(locked)) - A));
 
   SwingState& o = out.outgoing;
