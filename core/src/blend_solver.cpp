@@ -170,6 +170,57 @@ SwingResult BlendSolver::solve(const SwingInput& in) const {
     const double g = i + 1 < shift.size() ? glm::mix(shift[i], shift[i + 1], f - static_cast<double>(i)) : shift[i];
     return w >= 0.5 ? w + (1.0 - w) * g : w * (1.0 - g);
   };
+  // The blended torso on the probe's grid, turning no faster than 11.5 rad/s (5.5 degrees a
+  // 1/120 s frame), a step behind where it would turn faster: two torsos far apart (but short of
+  // the 150 degrees where the weight moves) blend along their great arc to a point that swings
+  // further than either (8 degrees a frame while a retried physics swing pumped at 0.5).
+  // The blended free hand likewise, no faster than 5.6 m/s: the key-based hand read faster where
+  // the physics swing is shorter (its phase compressed), mixed with the physics hand, stepped
+  // 5.0-5.3 cm a frame at weight 0.25.
+  std::vector<double> grid_t;
+  std::vector<Quat> grid_o;
+  std::vector<Vec3> grid_h;
+  {
+    Quat pk = prev_k, pp = prev_p;
+    for (double t = 0.0;; t += kProbe) {
+      const bool end = t >= out.duration;
+      const double at = end ? out.duration : t;
+      auto [k, p] = sources(at, end);
+      keep_side(k.orientation, pk);
+      keep_side(p.orientation, pp);
+      Quat o = arc_blend(k.orientation, p.orientation, weight_at(at));
+      Vec3 h = glm::mix(k.free_hand, p.free_hand, weight_at(at));
+      if (!grid_o.empty()) {
+        const Vec3 step = h - grid_h.back();
+        const double most_h = 5.6 * (at - grid_t.back());
+        if (glm::length(step) > most_h) h = grid_h.back() + most_h * glm::normalize(step);
+        const Quat& prev = grid_o.back();
+        if (glm::dot(prev, o) < 0) o = -o;
+        const double angle = 2.0 * std::acos(std::clamp(glm::dot(prev, o), -1.0, 1.0));
+        const double most = 11.5 * (at - grid_t.back());
+        if (angle > most) o = glm::normalize(glm::slerp(prev, o, most / angle));
+      }
+      grid_t.push_back(at);
+      grid_o.push_back(o);
+      grid_h.push_back(h);
+      if (end) break;
+    }
+  }
+  auto grid_at = [&](double t) {  // the grid interval holding t, and how far into it
+    const auto i = std::min(static_cast<std::size_t>(std::max(0.0, t) / kProbe), grid_t.size() - 2);
+    const double span = grid_t[i + 1] - grid_t[i];
+    return std::make_pair(i, span > 1e-12 ? std::clamp((t - grid_t[i]) / span, 0.0, 1.0) : 1.0);
+  };
+  auto torso_at = [&](double t) {
+    if (t >= grid_t.back() || grid_t.size() < 2) return grid_o.back();
+    const auto [i, u] = grid_at(t);
+    return glm::normalize(glm::slerp(grid_o[i], grid_o[i + 1], u));
+  };
+  auto hand_at = [&](double t) {
+    if (t >= grid_t.back() || grid_t.size() < 2) return grid_h.back();
+    const auto [i, u] = grid_at(t);
+    return glm::mix(grid_h[i], grid_h[i + 1], u);
+  };
   bool handover = false;
   const HandState& lead_in = in.incoming.hands[static_cast<std::size_t>(lead)];  // where the free hand starts
   const RigPose* previous = nullptr;  // the frame before, for the free elbow's memory
@@ -198,10 +249,10 @@ SwingResult BlendSolver::solve(const SwingInput& in) const {
       }
       body = A + reach * glm::normalize(glm::mix(body, fixed, detail::smoothstep(ramp)) - A);
     }
-    const Quat o = arc_blend(k.orientation, p.orientation, wt);
+    const Quat o = torso_at(end ? out.duration : t);
     std::array<Vec3, 2> targets;
     targets[static_cast<std::size_t>(locked)] = A;
-    targets[static_cast<std::size_t>(lead)] = end ? B : glm::mix(k.free_hand, p.free_hand, wt);
+    targets[static_cast<std::size_t>(lead)] = end ? B : hand_at(t);
     const double hw = handover_weight(end ? out.duration : t, out.duration, handover);
     const ElbowMemory memory = end ? ElbowMemory{} : swing_elbow_memory(previous, previous_t, t, out.duration);
     const double release = lead_in.on_hold() && !end ? release_weight(t) : 0.0;
