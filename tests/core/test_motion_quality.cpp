@@ -266,7 +266,7 @@ TEST_CASE("the motion sweep: 1,000 random courses through both solvers and blend
     // stepped over 5 cm a frame on 4% of physics swings); no body is held up over its hold (a
     // braked fall from a steep descent's contact pose hovered on 4% of swings).
     INFO("swings whose feet step over 5 cm a frame: " << t->foot_steps << "; hovering: " << t->hovering);
-    CHECK(t->foot_steps <= 0.005 * t->swings);
+    CHECK(t->foot_steps <= 0.002 * t->swings);
     CHECK(t->hovering == 0);
   }
   // Every key-based course keeps every limit of the report. The last to break were elbow steps
@@ -285,9 +285,9 @@ TEST_CASE("the motion sweep: 1,000 random courses through both solvers and blend
   INFO("key-based swings whose hand steps over 5 cm a frame: " << key.hand_steps << "; hand speed " << key.hand_speed);
   CHECK(key.hand_steps == 0);
   CHECK(key.hand_speed <= 6.6);
-  // Physics elbows step over it on 1.4% of swings (was 9%: the free hand passed through its own
-  // shoulder; it now keeps 0.45 m from the top of the thorax).
-  CHECK(phys.elbow_steps <= 0.02 * phys.swings);
+  // Physics elbows step over it on under 0.2% of swings (was 9%: the free hand passed through its
+  // own shoulder, and 1.4%: arms whipped straight at full reach; they now ease into it).
+  CHECK(phys.elbow_steps <= 0.002 * phys.swings);
   // Where the free hand crosses the elbow pole's singular direction the physics elbow flipped
   // round (0.47 m in a frame); it now turns over a few frames from where it was.
   INFO("worst joint step per frame: key-based " << key.step << " m, physics " << phys.step << " m, blends " << blend.step << " m");
@@ -295,10 +295,14 @@ TEST_CASE("the motion sweep: 1,000 random courses through both solvers and blend
   CHECK(key.turn <= 6.0);
   // The physics torso no longer snaps at a grasp (it turned up to 88 degrees in a frame, at every
   // grasp), nor where the lean swung its axis through a right angle at a two-reach gap (1.4% of
-  // swings, up to 16 degrees a frame); the 6-degree limit is broken on 0.14% of swings.
-  INFO("physics swings over the torso-turn limit: " << phys.turn_broken << " of " << phys.swings);
-  CHECK(phys.turn_broken <= 0.003 * phys.swings);
-  CHECK(phys.turn <= 10.0);  // 7.7 measured
+  // swings, up to 16 degrees a frame), nor where axis and yaw added up past the limit (0.14% of
+  // swings): no physics or blended torso turns over 6 degrees a frame.
+  INFO("physics swings over the torso-turn limit: " << phys.turn_broken << " of " << phys.swings << "; blends " << blend.turn_broken
+       << ", worst " << phys.turn << " and " << blend.turn);
+  CHECK(phys.turn_broken == 0);
+  CHECK(blend.turn_broken == 0);
+  CHECK(phys.turn <= 6.0);
+  CHECK(blend.turn <= 6.0);
 }
 
 TEST_CASE("physics settings out of range are refused by name, and the pendulum's too", "[quality]") {
