@@ -145,9 +145,14 @@ SwingResult BlendSolver::solve(const SwingInput& in) const {
       const Vec3 body = A + reach * detail::safe_normalize(glm::mix(k.body, p.body, w) - A, down);
       const Vec3 neck = body + in.rig->shoulder_height * (arc_blend(pk, pp, w) * Vec3{0, 0, 1});
       const double hand = glm::length(glm::mix(k.free_hand, p.free_hand, w) - neck);
+      // And near its own shoulder (within 12-22 cm: an arm folded that tight turns its elbow
+      // round fast, 5-7 cm a frame at weight 0.5).
+      const Vec3 shoulder = body + arc_blend(pk, pp, w) * in.rig->rest_position[index(shoulder_joint(lead))];
+      const double near_shoulder = glm::length(glm::mix(k.free_hand, p.free_hand, w) - shoulder);
       apart.push_back(std::max({detail::smoothstep(std::clamp((bodies - 60 * deg) / (40 * deg), 0.0, 1.0)),
                                 detail::smoothstep(std::clamp((torsos - 150 * deg) / (50 * deg), 0.0, 1.0)),
-                                end ? 0.0 : 1.0 - detail::smoothstep(std::clamp((hand - 0.08) / 0.1, 0.0, 1.0))}));
+                                end ? 0.0 : 1.0 - detail::smoothstep(std::clamp((hand - 0.08) / 0.1, 0.0, 1.0)),
+                                end ? 0.0 : 1.0 - detail::smoothstep(std::clamp((near_shoulder - 0.12) / 0.1, 0.0, 1.0))}));
       if (end) break;
     }
   }
@@ -179,7 +184,7 @@ SwingResult BlendSolver::solve(const SwingInput& in) const {
   // 5.0-5.3 cm a frame at weight 0.25.
   std::vector<double> grid_t;
   std::vector<Quat> grid_o;
-  std::vector<Vec3> grid_h;
+  std::vector<Vec3> grid_h, grid_b;
   {
     Quat pk = prev_k, pp = prev_p;
     for (double t = 0.0;; t += kProbe) {
@@ -188,8 +193,18 @@ SwingResult BlendSolver::solve(const SwingInput& in) const {
       auto [k, p] = sources(at, end);
       keep_side(k.orientation, pk);
       keep_side(p.orientation, pp);
-      Quat o = arc_blend(k.orientation, p.orientation, weight_at(at));
-      Vec3 h = glm::mix(k.free_hand, p.free_hand, weight_at(at));
+      const double wa = weight_at(at);
+      Quat o = arc_blend(k.orientation, p.orientation, wa);
+      Vec3 h = glm::mix(k.free_hand, p.free_hand, wa);
+      const double reach = (1 - wa) * glm::length(k.body - A) + wa * glm::length(p.body - A);
+      const Vec3 body = A + reach * detail::safe_normalize(glm::mix(k.body, p.body, wa) - A, down);
+      double rate = 11.5;
+      if (!grid_o.empty()) {
+        // Slower with the body fast: the tucked feet add the torso's turn to the body's speed.
+        const double speed = glm::length(body - grid_b.back()) / std::max(at - grid_t.back(), 1e-12);
+        rate -= 5.5 * detail::smoothstep(std::clamp(speed - 3.0, 0.0, 1.0));
+      }
+      grid_b.push_back(body);
       if (!grid_o.empty()) {
         const Vec3 step = h - grid_h.back();
         const double most_h = 5.6 * (at - grid_t.back());
@@ -197,7 +212,7 @@ SwingResult BlendSolver::solve(const SwingInput& in) const {
         const Quat& prev = grid_o.back();
         if (glm::dot(prev, o) < 0) o = -o;
         const double angle = 2.0 * std::acos(std::clamp(glm::dot(prev, o), -1.0, 1.0));
-        const double most = 11.5 * (at - grid_t.back());
+        const double most = rate * (at - grid_t.back());
         if (angle > most) o = glm::normalize(glm::slerp(prev, o, most / angle));
       }
       grid_t.push_back(at);
