@@ -670,18 +670,30 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
   // The torso at every step, turning no faster than 11.5 rad/s in all (5.5 degrees a 1/120 s
   // frame) however its axis and its yaw add up (each capped alone: a body swinging fast round
   // its hold turned its torso 6.1 degrees a frame for a tenth of a second on a retried swing).
-  std::vector<Quat> turns(samples.size());
-  for (std::size_t i = 0; i < samples.size(); ++i) {
+  // On every 4th step (4 ms; the torso's frame is costly to build at every step), read between.
+  constexpr std::size_t kTurnStride = 4;
+  std::vector<std::size_t> turn_at;  // the step of each node
+  for (std::size_t i = 0; i + 1 < samples.size(); i += kTurnStride) turn_at.push_back(i);
+  turn_at.push_back(samples.size() - 1);
+  std::vector<Quat> turns(turn_at.size());
+  for (std::size_t j = 0; j < turn_at.size(); ++j) {
+    const std::size_t i = turn_at[j];
     Quat q = orientation(samples[i].t, samples[i].axis, yaws[i]);
-    if (i > 0) {
-      const Quat& prev = turns[i - 1];
+    if (j > 0) {
+      const Quat& prev = turns[j - 1];
       if (glm::dot(prev, q) < 0.0) q = -q;
       const double angle = 2.0 * std::acos(std::clamp(glm::dot(prev, q), -1.0, 1.0));
-      const double most = 11.5 * (samples[i].t - samples[i - 1].t);
+      const double most = 11.5 * (samples[i].t - samples[turn_at[j - 1]].t);
       if (angle > most) q = glm::normalize(glm::slerp(prev, q, most / angle));
     }
-    turns[i] = q;
+    turns[j] = q;
   }
+  auto turn_of = [&](double fk) {  // the torso at fractional step fk
+    const std::size_t j = std::min(static_cast<std::size_t>(std::max(0.0, fk)) / kTurnStride, turn_at.size() - 2);
+    const double span = static_cast<double>(turn_at[j + 1] - turn_at[j]);
+    const double u = span > 0 ? std::clamp((fk - static_cast<double>(turn_at[j])) / span, 0.0, 1.0) : 1.0;
+    return glm::normalize(glm::slerp(turns[j], turns[j + 1], u));
+  };
 
   SwingResult out;
   out.duration = t;
@@ -724,7 +736,7 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
     sm.xb = A + sm.len * safe_normalize(sm.xb - A, down);  // back onto the rod
     const bool start = ts <= 0.0 && free_in.on_hold();
     out.times.push_back(ts);
-    out.poses.push_back(pose_at_sample(sm, glm::normalize(glm::slerp(turns[k], turns[k + 1], u)), start, free_in.hold, false));
+    out.poses.push_back(pose_at_sample(sm, turn_of(std::min(fk, static_cast<double>(samples.size() - 1))), start, free_in.hold, false));
     previous = &out.poses.back();  // stable until the next push_back, which reads it first
     previous_t = ts;
     if (handover_weight(ts, t, handover) <= 0.0)  // held exactly until a handover begins
