@@ -61,6 +61,7 @@ double segment_box_bound(const Vec3& a, const Vec3& b, const CGAL::Bbox_3& box) 
   const Vec3 lo{box.xmin(), box.ymin(), box.zmin()}, hi{box.xmax(), box.ymax(), box.zmax()};
   const Vec3 slo = glm::min(a, b), shi = glm::max(a, b);
   const Vec3 gap = glm::max(Vec3(0.0), glm::max(lo - shi, slo - hi));
+  if (a == b) return glm::length(gap);  // a point: the gap is its distance to the box
   const Vec3 c = 0.5 * (lo + hi);
   const double sphere = glm::length(c - closest_on_segment(c, a, b)) - 0.5 * glm::length(hi - lo);
   return std::max(glm::length(gap), sphere);
@@ -72,13 +73,22 @@ class SegmentDistance {
  public:
   using Node = CGAL::AABB_node<Traits>;
   using Priority = double;
-  SegmentDistance(const Vec3& a, const Vec3& b, double bound, const ClearanceTree& t) : a_(a), b_(b), best_(bound), t_(t) {}
+  // With `any`, the traversal stops at the first triangle nearer than the bound (a clearance test
+  // needs one, not the nearest).
+  SegmentDistance(const Vec3& a, const Vec3& b, double bound, const ClearanceTree& t, bool any = false)
+      : a_(a), b_(b), best_(bound), t_(t), any_(any) {}
 
-  bool go_further() const { return best_ > 0.0; }
+  bool go_further() const { return best_ > 0.0 && !(any_ && found_); }
   void intersection(const Vec3&, const Primitive& p) {
     const Tri3& tri = *p.id();
-    Vec3 s, m;
-    const double d2 = segment_triangle(a_, b_, V(tri[0]), V(tri[1]), V(tri[2]), s, m);
+    Vec3 s = a_, m;
+    double d2;
+    if (a_ == b_) {  // a point
+      m = closest_on_triangle(a_, V(tri[0]), V(tri[1]), V(tri[2]));
+      d2 = glm::dot(m - a_, m - a_);
+    } else {
+      d2 = segment_triangle(a_, b_, V(tri[0]), V(tri[1]), V(tri[2]), s, m);
+    }
     const double d = std::sqrt(d2);
     if (d < best_) {
       best_ = d;
@@ -103,6 +113,7 @@ class SegmentDistance {
   Vec3 a_, b_;
   double best_;
   const ClearanceTree& t_;
+  bool any_;
   bool found_ = false;
 };
 
@@ -112,8 +123,9 @@ struct SegmentResult {
   bool found = false;  // below the bound given
 };
 
-// The least distance from a-b to the mesh if below `bound`; otherwise found is false.
-SegmentResult segment_query(const ClearanceTree& t, const Vec3& a, const Vec3& b, double bound) {
+// The least distance from a-b to the mesh if below `bound`; otherwise found is false. With `any`,
+// found says the same but the distance is only some distance below the bound.
+SegmentResult segment_query(const ClearanceTree& t, const Vec3& a, const Vec3& b, double bound, bool any = false) {
   SegmentResult r;
   if (t.triangles.empty()) return r;
   // A first bound from the ends and the middle makes the traversal prune from the start.
@@ -125,8 +137,8 @@ SegmentResult segment_query(const ClearanceTree& t, const Vec3& a, const Vec3& b
       r = {d, p, V(cp), true};
     }
   }
-  if (a == b) return r;
-  SegmentDistance traits(a, b, bound, t);
+  if (a == b || (any && r.found)) return r;
+  SegmentDistance traits(a, b, bound, t, any);
   if (bound > 0.0) t.tree.traversal_with_priority(a, traits);
   if (traits.found()) r = {traits.best(), traits.on_path_, traits.on_mesh_, true};
   return r;
@@ -203,7 +215,55 @@ bool Geometry::segment_clear(const Vec3& a, const Vec3& b, double radius) const 
   // Only a distance below the radius matters: the traversal starts with the radius as its bound
   // (the least positive double for radius 0, so that touching the surface is never clear).
   const double bound = std::max(radius, std::numeric_limits<double>::denorm_min());
-  return !detail::segment_query(tree_of(*impl_), a, b, bound).found;
+  return !detail::segment_query(tree_of(*impl_), a, b, bound, true).found;
+}
+
+namespace detail {
+namespace {
+
+// Whether some triangle lies nearer the segment a-b (or the point a = b) than `bound`: the
+// traversal alone, stopping at the first such triangle.
+bool any_within(const ClearanceTree& t, const Vec3& a, const Vec3& b, double bound) {
+  SegmentDistance traits(a, b, bound, t, true);
+  t.tree.traversal_with_priority(a, traits);
+  return traits.found();
+}
+
+// A margin beyond the rounding of the distances near p (coordinates are at most 1e6 m).
+double rounding_margin(const Vec3& p, double size) { return 1e-9 + 1e-12 * (glm::length(p) + size); }
+
+// Whether segments [i, j) of the polyline keep `radius` clear, as segment_clear says of each. The
+// points' bounding ball (which holds the segments: it is convex) with nothing within `radius` of
+// it, by a margin beyond rounding, clears them all; otherwise each half is tried. A segment with
+// nothing within radius plus the margin is clear; one with something near gets segment_clear's
+// own test, so that the answer is segment_clear's to the last bit.
+bool polyline_clear(const ClearanceTree& t, const std::vector<Vec3>& p, std::size_t i, std::size_t j, double radius,
+                    double bound) {
+  if (j - i == 1) {
+    if (!any_within(t, p[i], p[j], bound + rounding_margin(p[i], glm::length(p[j] - p[i]) + radius))) return true;
+    return !segment_query(t, p[i], p[j], bound, true).found;
+  }
+  Vec3 lo = p[i], hi = p[i];
+  for (std::size_t k = i + 1; k <= j; ++k) lo = glm::min(lo, p[k]), hi = glm::max(hi, p[k]);
+  const Vec3 c = 0.5 * (lo + hi);
+  double ball = 0.0;
+  for (std::size_t k = i; k <= j; ++k) ball = std::max(ball, glm::length(p[k] - c));
+  if (!any_within(t, c, c, ball + radius + rounding_margin(c, ball + radius))) return true;
+  const std::size_t m = i + (j - i) / 2;
+  return polyline_clear(t, p, i, m, radius, bound) && polyline_clear(t, p, m, j, radius, bound);
+}
+
+}  // namespace
+}  // namespace detail
+
+bool Geometry::polyline_clear(const std::vector<Vec3>& points, double radius) const {
+  detail::check_radius(radius, "polyline_clear");
+  if (points.empty()) throw InvalidArgument("polyline_clear: no points; give the body's path as one point or more");
+  if (points.size() == 1) return segment_clear(points[0], points[0], radius);
+  const auto& t = tree_of(*impl_);
+  if (t.triangles.empty()) return true;
+  const double bound = std::max(radius, std::numeric_limits<double>::denorm_min());
+  return detail::polyline_clear(t, points, 0, points.size() - 1, radius, bound);
 }
 
 std::vector<double> Geometry::segment_distances(const std::vector<Vec3>& starts, const std::vector<Vec3>& ends) const {
@@ -230,7 +290,13 @@ SweepClearance Geometry::sweep_clearance(const std::vector<Vec3>& points, double
   for (std::size_t i = 0; i < segments; ++i) {
     const Vec3& a = points[i];
     const Vec3& b = points.size() == 1 ? points[i] : points[i + 1];
-    // Each segment only needs to beat the least so far.
+    // Each segment only needs to beat the least so far: one that lies farther, by the distance from
+    // its middle less its half length (and a margin beyond rounding), is passed over.
+    if (std::isfinite(bound) && !t.triangles.empty()) {
+      const Vec3 c = 0.5 * (a + b);
+      const double half = 0.5 * glm::length(b - a);
+      if (!detail::any_within(t, c, c, half + bound + detail::rounding_margin(c, half + bound))) continue;
+    }
     const auto r = detail::segment_query(t, a, b, bound);
     if (r.found && r.distance < out.min_distance) {
       bound = r.distance;

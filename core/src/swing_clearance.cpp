@@ -122,9 +122,7 @@ std::optional<BlockedSwing> SwingObstacles::blocks(const Handhold& ha, const Han
     sag = std::max(sag, r * (1.0 - std::cos(0.5 * step)));
   }
   const double need = radius + sag;
-  bool clear = true;
-  for (std::size_t i = 0; clear && i + 1 < path.size(); ++i) clear = geometry.segment_clear(path[i], path[i + 1], need);
-  if (clear) return std::nullopt;
+  if (geometry.polyline_clear(path, need)) return std::nullopt;  // segment_clear of each segment
   const SweepClearance s = geometry.sweep_clearance(path, need);
   BlockedSwing out;
   out.a = std::min(ha.id, hb.id);

@@ -1105,6 +1105,10 @@ class Geometry:
         """
         distance() of each row of an (n, 3) array, on all cores.
         """
+    def polyline_clear(self, points: typing.Any, radius: float) -> bool:
+        """
+        segment_clear() of every segment of the polyline (an (n, 3) array), the same answer; parts far from the mesh are cleared by one query each.
+        """
     def save_obj(self, path: str | os.PathLike[str]) -> None:
         """
         Writes Wavefront OBJ atomically (loads back bit for bit).

@@ -229,6 +229,16 @@ void bind_geometry(py::module_& m) {
           },
           "starts"_a, "ends"_a, "segment_distance() of each pair of rows.")
       .def(
+          "polyline_clear",
+          [](const Geometry& g, const py::object& points, double radius) {
+            const auto p = points_arg(points, "polyline_clear: points");
+            py::gil_scoped_release release;
+            return g.polyline_clear(p, radius);
+          },
+          "points"_a, "radius"_a,
+          "segment_clear() of every segment of the polyline (an (n, 3) array), the same answer; parts far from the "
+          "mesh are cleared by one query each.")
+      .def(
           "sweep_clearance",
           [](const Geometry& g, const py::object& points, double radius) {
             const auto p = points_arg(points, "sweep_clearance: points");

@@ -1,6 +1,7 @@
 // Geometry: import of each mesh format, refusals and repairs of bad meshes, clearance queries.
 #include <brachiate/error.hpp>
 #include <brachiate/geometry.hpp>
+#include <brachiate/swing_clearance.hpp>
 #include <unistd.h>
 
 #include <catch2/catch.hpp>
@@ -380,4 +381,54 @@ TEST_CASE("a saved OBJ loads back bit for bit") {
   const Geometry back = Geometry::load(file);
   CHECK(back.vertices() == g.vertices());
   CHECK(back.triangles() == g.triangles());
+}
+
+TEST_CASE("polyline_clear answers as segment_clear of each segment does, and sweep_clearance finds the least segment "
+          "distance, on 3,000 random swing paths and polylines") {
+  // Posts and branches in a 6 m cube; swing paths (the reach graph's) and zig-zags through it.
+  std::vector<Geometry> parts;
+  for (const Mesh& m : {box({1.0, 1.0, 0.0}, {1.3, 1.3, 6.0}), box({4.0, 2.5, 0.0}, {4.4, 2.9, 6.0}),
+                        cylinder({0.5, 3.0, 4.0}, {5.5, 3.5, 4.6}, 0.06), cylinder({2.0, 0.5, 2.5}, {3.0, 5.5, 3.5}, 0.1),
+                        cylinder({3.0, 4.5, 1.0}, {3.2, 4.7, 5.0}, 0.2)})
+    parts.push_back(Geometry::from_triangles(m.v, m.t));
+  const Geometry g = Geometry::merge(parts);
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(0.0, 6.0), r(0.0, 0.5), unit(-1.0, 1.0);
+  int clear = 0, blocked = 0;
+  for (int i = 0; i < 3000; ++i) {
+    std::vector<Vec3> path;
+    if (i % 2 == 0) {
+      const Vec3 a{u(rng), u(rng), 3.0 + 0.5 * u(rng)};
+      const Vec3 b = a + Vec3{unit(rng), unit(rng), 0.3 * unit(rng)} * 1.2;
+      path = swing_body_path(a, b, 0.75);
+    } else {
+      path.push_back({u(rng), u(rng), u(rng)});
+      const int n = 1 + static_cast<int>(r(rng) * 40);
+      for (int k = 0; k < n; ++k) path.push_back(path.back() + 0.4 * Vec3{unit(rng), unit(rng), unit(rng)});
+    }
+    const double radius = i % 7 == 0 ? 0.0 : r(rng);
+    bool each = true;
+    for (std::size_t k = 0; each && k + 1 < path.size(); ++k) each = g.segment_clear(path[k], path[k + 1], radius);
+    INFO("path " << i << ", radius " << radius);
+    REQUIRE(g.polyline_clear(path, radius) == each);
+    (each ? clear : blocked)++;
+    // sweep_clearance passes over segments that cannot beat the least so far: the least is each
+    // segment's distance, tried in turn.
+    double least = INFINITY;
+    std::size_t at = 0;
+    for (std::size_t k = 0; k + 1 < path.size(); ++k) {
+      const double d = g.segment_distance(path[k], path[k + 1]);
+      if (d < least) least = d, at = k;
+    }
+    const SweepClearance sweep = g.sweep_clearance(path, radius);
+    REQUIRE(std::abs(sweep.min_distance - least) < 1e-12);
+    if (least > 0.0) CHECK(sweep.segment == at);
+    CHECK(std::abs(glm::length(sweep.on_path - sweep.on_mesh) - least) < 1e-9);
+  }
+  CHECK(clear > 1000);  // both answers are tried often (2,400 and 600 with this seed)
+  CHECK(blocked > 300);
+  CHECK(g.polyline_clear({{1.15, 1.15, 3.0}}, 0.0) == g.segment_clear({1.15, 1.15, 3.0}, {1.15, 1.15, 3.0}, 0.0));
+  CHECK(Geometry{}.polyline_clear({{0, 0, 0}, {1, 0, 0}}, 0.3));
+  CHECK_THROWS_WITH(g.polyline_clear({}, 0.1), Catch::Contains("polyline_clear: no points"));
+  CHECK_THROWS_WITH(g.polyline_clear({{0, 0, 0}}, -1.0), Catch::Contains("polyline_clear: radius is"));
 }

@@ -101,6 +101,10 @@ class Geometry {
   // distance is at least `radius` (and above 0: touching is not clear). Throws InvalidArgument for
   // a negative or NaN radius.
   bool segment_clear(const Vec3& a, const Vec3& b, double radius) const;
+  // segment_clear() of every segment of the polyline `points` (one point alone: a sphere at rest),
+  // the same answer; parts of the polyline far from the mesh are cleared by one point query each.
+  // Throws InvalidArgument for no points or a bad radius.
+  bool polyline_clear(const std::vector<Vec3>& points, double radius) const;
   // segment_distance() of each segment starts[i] -> ends[i] (the two lists of equal length).
   std::vector<double> segment_distances(const std::vector<Vec3>& starts, const std::vector<Vec3>& ends) const;
   // The clearance of a body of `radius` swept along the polyline `points` (one point alone is a
