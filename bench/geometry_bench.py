@@ -6,13 +6,16 @@ queries beside trimesh's proximity queries on the same mesh and the same points,
 The branches of the 1e6 forest are the generator's own centre lines: the mean curvature flow
 skeleton is timed on a part of it (--skeleton-parts connected tubes) and its rate given per
 triangle, because the flow on the whole forest would take far longer than the rest together.
-Writes bench/results/geometry.json.
+The obstacle-aware reach graph is built on a scene of those handholds, with the mesh and without
+(the same pairs; the difference is the swings' clearance tests). Query and graph rows are medians of
+--repeat runs; generation, save and import run once. Writes bench/results/geometry.json.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import statistics
 import sys
 import tempfile
 import time
@@ -35,6 +38,15 @@ def timed(f):
     return out, time.perf_counter() - t0
 
 
+def median_timed(f, repeat: int):
+    """The last result and the median of `repeat` timings."""
+    times = []
+    for _ in range(repeat):
+        out, dt = timed(f)
+        times.append(dt)
+    return out, statistics.median(times)
+
+
 def forest_of(triangles: int):
     """Fewest trees whose forest has at least `triangles` triangles (about 17,000 a tree)."""
     probe = brachiate.generate_forest(trees=4, seed=SEED)
@@ -54,6 +66,7 @@ def main() -> int:
     ap.add_argument("--ours-points", type=int, default=200_000, help="a larger batch for brachiate alone")
     ap.add_argument("--segments", type=int, default=20_000)
     ap.add_argument("--skeleton-parts", type=int, default=40)
+    ap.add_argument("--repeat", type=int, default=3, help="runs of each query and graph row (medians)")
     ap.add_argument("--out", type=Path, default=HERE / "results" / "geometry.json")
     args = ap.parse_args()
     import trimesh  # the peer: PyPI trimesh with rtree
@@ -92,11 +105,12 @@ def main() -> int:
     lo, hi = (np.array(b) for b in mesh.bounds)
     rng = np.random.default_rng(SEED)
     pts = lo + (hi - lo) * rng.random((args.points, 3))
-    ours_d, rows["points"] = timed(lambda: mesh.distances(pts))
-    ours_c, rows["closest"] = timed(lambda: mesh.closest_points(pts))
+    rep = args.repeat
+    ours_d, rows["points"] = median_timed(lambda: mesh.distances(pts), rep)
+    ours_c, rows["closest"] = median_timed(lambda: mesh.closest_points(pts), rep)
     pq = trimesh.proximity.ProximityQuery(peer_mesh)
     _, rows["peer_tree_build"] = timed(lambda: peer_mesh.triangles_tree)
-    (peer_c, peer_d, _), rows["peer_points"] = timed(lambda: pq.on_surface(pts))
+    (peer_c, peer_d, _), rows["peer_points"] = median_timed(lambda: pq.on_surface(pts), rep)
     worst = float(np.max(np.abs(ours_d - peer_d)))
     big = lo + (hi - lo) * rng.random((args.ours_points, 3))
     _, big_s = timed(lambda: mesh.distances(big))
@@ -105,9 +119,19 @@ def main() -> int:
     starts = lo + (hi - lo) * rng.random((args.segments, 3))
     d = rng.normal(size=(args.segments, 3))
     ends = starts + 1.5 * d / np.linalg.norm(d, axis=1)[:, None]
-    _, rows["segments"] = timed(lambda: mesh.segment_distances(starts, ends))
+    _, rows["segments"] = median_timed(lambda: mesh.segment_distances(starts, ends), rep)
     clear = [(a, b) for a, b in zip(starts[:2000], ends[:2000])]
-    _, rows["segment_clear"] = timed(lambda: [mesh.segment_clear(tuple(a), tuple(b), 0.15) for a, b in clear])
+    _, rows["segment_clear"] = median_timed(lambda: [mesh.segment_clear(tuple(a), tuple(b), 0.15) for a, b in clear],
+                                            rep)
+
+    # The obstacle-aware reach graph on a scene of the handholds: every pair within max_gap (1.5 m)
+    # whose swing brings the body (a 0.15 m sphere along its path) nearer the mesh is blocked.
+    scene = brachiate.Scene()
+    scene.place_handholds_on_branches(forest.branches, mesh, seed=SEED)
+    plain, rows["graph_plain"] = median_timed(lambda: brachiate.ReachGraph(scene), rep)
+    graph, rows["graph"] = median_timed(lambda: brachiate.ReachGraph(scene, geometry=mesh), rep)
+    pairs = plain.edge_count
+    assert graph.edge_count + graph.blocked_count == pairs
 
     print(f"Geometry: a forest of {trees} trees, {n_tri:,} triangles ({size_mb:.0f} MB OBJ), "
           f"{len(forest.branches):,} branches, seed {SEED}")
@@ -126,12 +150,18 @@ def main() -> int:
     row(f"{args.points:,} point distances", rows["points"], rows["peer_points"])
     row(f"{args.segments:,} segment distances (1.5 m)", rows["segments"])
     row("2,000 segment_clear (radius 0.15 m)", rows["segment_clear"])
+    row(f"reach graph with the mesh ({pairs:,} pairs)", rows["graph"])
+    row("  the same graph without the mesh", rows["graph_plain"])
     total = rows["import"] + rows["handholds"] + rows["tree_build"]
     print(f"  import + handholds + tree: {total:.2f} s; point queries {args.ours_points / big_s:,.0f}/s "
           f"({args.ours_points:,} in {big_s:.2f} s); segments {args.segments / rows['segments']:,.0f}/s")
     print(f"  skeleton (mean curvature flow) on {len(tubes)} tubes, {part.triangle_count:,} triangles: "
           f"{skel_s:.2f} s, {skel_rate:,.0f} triangles/s -> about {n_tri / skel_rate:,.0f} s for the whole forest "
           f"at that rate")
+    print(f"  obstacle-aware graph: {len(scene):,} handholds, {pairs:,} pairs within {plain.max_gap:.2f} m, "
+          f"{graph.blocked_count:,} blocked; {1e6 * (rows['graph'] - rows['graph_plain']) / max(pairs, 1):.1f} us a pair "
+          f"for the clearance; import + handholds + tree + graph {total + rows['graph']:.2f} s "
+          f"(+ the skeleton at its rate, about {n_tri / skel_rate:,.0f} s)")
     print(f"  agreement: largest |ours - trimesh| distance {worst:.2e} m over {args.points:,} points; "
           f"handholds within {on_surface:.1e} m of the mesh")
     out = {
@@ -143,6 +173,8 @@ def main() -> int:
         "handholds": len(holds),
         "points": args.points,
         "segments": args.segments,
+        "repeat": args.repeat,
+        "graph": {"handholds": len(scene), "pairs": pairs, "blocked": graph.blocked_count, "edges": graph.edge_count},
         "seconds": rows,
         "ours_points_per_s": args.ours_points / big_s,
         "skeleton": {"tubes": len(tubes), "triangles": part.triangle_count, "seconds": skel_s,

@@ -56,6 +56,23 @@ py::array_t<double> column(const std::vector<double>& v) {
   return py::array_t<double>(std::vector<py::ssize_t>{static_cast<py::ssize_t>(v.size())}, v.data());
 }
 
+// A binding of a Geometry query of an (n, 3) array of points (and `Extra` arguments), the query run
+// without the GIL and its answer made Python's by `out`; `what` names the array in a refusal.
+template <class... Extra, class R, class Out>
+auto on_points(const char* what, R (Geometry::*query)(const std::vector<Vec3>&, Extra...) const, Out out) {
+  return [what, query, out](const Geometry& g, const py::object& points, Extra... extra) {
+    const auto p = points_arg(points, what);
+    R r;
+    {
+      py::gil_scoped_release release;
+      r = (g.*query)(p, extra...);
+    }
+    return out(r);
+  };
+}
+
+constexpr auto as_is = [](const auto& x) { return x; };  // an answer pybind11 converts itself
+
 // A 4x4 transform, row by row as written (numpy's layout), into glm's columns. None: identity.
 Mat4 transform_arg(const py::object& o) {
   if (o.is_none()) return Mat4(1.0);
@@ -187,30 +204,10 @@ void bind_geometry(py::module_& m) {
       .def("distance", &Geometry::distance, "point"_a, "Distance to the surface (unsigned), m.")
       .def("closest_point", &Geometry::closest_point, "point"_a)
       .def("closest_triangle", &Geometry::closest_triangle, "point"_a)
-      .def(
-          "distances",
-          [](const Geometry& g, const py::object& points) {
-            const auto p = points_arg(points, "distances: points");
-            std::vector<double> d;
-            {
-              py::gil_scoped_release release;
-              d = g.distances(p);
-            }
-            return column(d);
-          },
-          "points"_a, "distance() of each row of an (n, 3) array, on all cores.")
-      .def(
-          "closest_points",
-          [](const Geometry& g, const py::object& points) {
-            const auto p = points_arg(points, "closest_points: points");
-            std::vector<Vec3> c;
-            {
-              py::gil_scoped_release release;
-              c = g.closest_points(p);
-            }
-            return rows3(c);
-          },
-          "points"_a, "closest_point() of each row of an (n, 3) array, on all cores.")
+      .def("distances", on_points("distances: points", &Geometry::distances, column), "points"_a,
+           "distance() of each row of an (n, 3) array, on all cores.")
+      .def("closest_points", on_points("closest_points: points", &Geometry::closest_points, rows3), "points"_a,
+           "closest_point() of each row of an (n, 3) array, on all cores.")
       .def("segment_distance", &Geometry::segment_distance, "a"_a, "b"_a,
            "Least distance from the segment a-b to the surface (0 if it passes through).")
       .def("segment_clear", &Geometry::segment_clear, "a"_a, "b"_a, "radius"_a,
@@ -228,24 +225,12 @@ void bind_geometry(py::module_& m) {
             return column(d);
           },
           "starts"_a, "ends"_a, "segment_distance() of each pair of rows.")
-      .def(
-          "polyline_clear",
-          [](const Geometry& g, const py::object& points, double radius) {
-            const auto p = points_arg(points, "polyline_clear: points");
-            py::gil_scoped_release release;
-            return g.polyline_clear(p, radius);
-          },
-          "points"_a, "radius"_a,
-          "segment_clear() of every segment of the polyline (an (n, 3) array), the same answer; parts far from the "
-          "mesh are cleared by one query each.")
-      .def(
-          "sweep_clearance",
-          [](const Geometry& g, const py::object& points, double radius) {
-            const auto p = points_arg(points, "sweep_clearance: points");
-            py::gil_scoped_release release;
-            return g.sweep_clearance(p, radius);
-          },
-          "points"_a, "radius"_a, "The clearance of a body of radius swept along the polyline (an (n, 3) array).")
+      .def("polyline_clear", on_points<double>("polyline_clear: points", &Geometry::polyline_clear, as_is), "points"_a,
+           "radius"_a,
+           "segment_clear() of every segment of the polyline (an (n, 3) array), the same answer; parts far from the "
+           "mesh are cleared by one query each.")
+      .def("sweep_clearance", on_points<double>("sweep_clearance: points", &Geometry::sweep_clearance, as_is),
+           "points"_a, "radius"_a, "The clearance of a body of radius swept along the polyline (an (n, 3) array).")
       .def("__repr__", [](const Geometry& g) {
         return "Geometry(" + std::to_string(g.triangle_count()) + " triangles, " + std::to_string(g.vertex_count()) +
                " vertices, source=" + py::repr(py::str(g.source())).cast<std::string>() + ")";

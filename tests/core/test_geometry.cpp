@@ -24,15 +24,6 @@ fs::path temp_dir() {
   return d;
 }
 
-std::string refusal(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InvalidArgument& e) {
-    return e.what();
-  }
-  return "(not refused)";
-}
-
 // The least distance from segment a-b to any triangle, trying every triangle in turn: the
 // reference the tree's traversal must match.
 double every_triangle(const Geometry& g, const Vec3& a, const Vec3& b) {

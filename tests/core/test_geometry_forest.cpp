@@ -25,15 +25,6 @@ ForestParams small_forest(std::uint64_t seed) {
   return p;
 }
 
-std::string refusal(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InvalidArgument& e) {
-    return e.what();
-  }
-  return "(not refused)";
-}
-
 }  // namespace
 
 TEST_CASE("the forest generator gives the same forest for a seed and another for another seed") {

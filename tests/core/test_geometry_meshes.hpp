@@ -1,6 +1,7 @@
 #pragma once
 // Small meshes and files for the geometry tests: boxes and closed cylinders of known size, and
-// writers for each mesh format brachiate reads (so the tests need no data files).
+// writers for each mesh format brachiate reads (so the tests need no data files), and refusal().
+#include <brachiate/error.hpp>
 #include <brachiate/geometry.hpp>
 
 #include <cmath>
@@ -8,6 +9,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <numbers>
 #include <string>
 #include <vector>
@@ -16,6 +18,16 @@ namespace geometry_test {
 
 using brachiate::Triangle;
 using brachiate::Vec3;
+
+// The message of the InvalidArgument that f throws, or "(not refused)".
+inline std::string refusal(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const brachiate::InvalidArgument& e) {
+    return e.what();
+  }
+  return "(not refused)";
+}
 
 struct Mesh {
   std::vector<Vec3> v;
