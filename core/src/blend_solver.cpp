@@ -184,9 +184,10 @@ SwingResult BlendSolver::solve(const SwingInput& in) const {
   // 5.0-5.3 cm a frame at weight 0.25.
   std::vector<double> grid_t;
   std::vector<Quat> grid_o;
-  std::vector<Vec3> grid_h, grid_b;
+  std::vector<Vec3> grid_h;
   {
     Quat pk = prev_k, pp = prev_p;
+    Vec3 last_body{0.0};
     for (double t = 0.0;; t += kProbe) {
       const bool end = t >= out.duration;
       const double at = end ? out.duration : t;
@@ -198,23 +199,16 @@ SwingResult BlendSolver::solve(const SwingInput& in) const {
       Vec3 h = glm::mix(k.free_hand, p.free_hand, wa);
       const double reach = (1 - wa) * glm::length(k.body - A) + wa * glm::length(p.body - A);
       const Vec3 body = A + reach * detail::safe_normalize(glm::mix(k.body, p.body, wa) - A, down);
-      double rate = 11.5;
       if (!grid_o.empty()) {
+        const double h_t = at - grid_t.back();
         // Slower with the body fast: the tucked feet add the torso's turn to the body's speed.
-        const double speed = glm::length(body - grid_b.back()) / std::max(at - grid_t.back(), 1e-12);
-        rate -= 5.5 * detail::smoothstep(std::clamp(speed - 3.0, 0.0, 1.0));
-      }
-      grid_b.push_back(body);
-      if (!grid_o.empty()) {
+        const double speed = glm::length(body - last_body) / std::max(h_t, 1e-12);
+        const double rate = 11.5 - 5.5 * detail::smoothstep(std::clamp(speed - 3.0, 0.0, 1.0));
+        o = detail::turn_at_most(grid_o.back(), o, rate * h_t);
         const Vec3 step = h - grid_h.back();
-        const double most_h = 5.6 * (at - grid_t.back());
-        if (glm::length(step) > most_h) h = grid_h.back() + most_h * glm::normalize(step);
-        const Quat& prev = grid_o.back();
-        if (glm::dot(prev, o) < 0) o = -o;
-        const double angle = 2.0 * std::acos(std::clamp(glm::dot(prev, o), -1.0, 1.0));
-        const double most = rate * (at - grid_t.back());
-        if (angle > most) o = glm::normalize(glm::slerp(prev, o, most / angle));
+        if (glm::length(step) > 5.6 * h_t) h = grid_h.back() + 5.6 * h_t * glm::normalize(step);
       }
+      last_body = body;
       grid_t.push_back(at);
       grid_o.push_back(o);
       grid_h.push_back(h);
@@ -243,8 +237,6 @@ SwingResult BlendSolver::solve(const SwingInput& in) const {
   auto blended = [&](double t, bool end) {
     const double u = phase(t);
     auto [k, p] = sources(t, end);
-    keep_side(k.orientation, prev_k);
-    keep_side(p.orientation, prev_p);
     // Blend, then put the body back at the blended distance from the locked hold.
     const double wt = weight_at(end ? out.duration : t);  // this moment's weight
     const double reach = (1 - wt) * glm::length(k.body - A) + wt * glm::length(p.body - A);
@@ -283,12 +275,9 @@ SwingResult BlendSolver::solve(const SwingInput& in) const {
   };
   {
     // Beyond the span both arms can hold at once the blend hands over before the catch, as both
-    // solvers do (probed at the end without disturbing the torsos' sign continuity).
-    const Quat keep_k = prev_k, keep_p = prev_p;
+    // solvers do.
     const RigPose probe = blended(out.duration, true);
     handover = glm::length(probe.at(hand_joint(lead)) - B) > kHoldTolerance;
-    prev_k = keep_k;
-    prev_p = keep_p;
   }
 
   double max_err = 0.0;

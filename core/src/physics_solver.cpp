@@ -678,15 +678,8 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
   std::vector<Quat> turns(turn_at.size());
   for (std::size_t j = 0; j < turn_at.size(); ++j) {
     const std::size_t i = turn_at[j];
-    Quat q = orientation(samples[i].t, samples[i].axis, yaws[i]);
-    if (j > 0) {
-      const Quat& prev = turns[j - 1];
-      if (glm::dot(prev, q) < 0.0) q = -q;
-      const double angle = 2.0 * std::acos(std::clamp(glm::dot(prev, q), -1.0, 1.0));
-      const double most = 11.5 * (samples[i].t - samples[turn_at[j - 1]].t);
-      if (angle > most) q = glm::normalize(glm::slerp(prev, q, most / angle));
-    }
-    turns[j] = q;
+    const Quat q = orientation(samples[i].t, samples[i].axis, yaws[i]);
+    turns[j] = j > 0 ? detail::turn_at_most(turns[j - 1], q, 11.5 * (samples[i].t - samples[turn_at[j - 1]].t)) : q;
   }
   auto turn_of = [&](double fk) {  // the torso at fractional step fk
     const std::size_t j = std::min(static_cast<std::size_t>(std::max(0.0, fk)) / kTurnStride, turn_at.size() - 2);
@@ -731,8 +724,7 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
     const double u = fk - static_cast<double>(k);
     Sample sm{ts, glm::mix(samples[k].xb, samples[k + 1].xb, u), glm::mix(samples[k].xh, samples[k + 1].xh, u),
               samples[k].len + (samples[k + 1].len - samples[k].len) * u,
-              samples[k].lean + (samples[k + 1].lean - samples[k].lean) * u,
-              safe_normalize(glm::mix(samples[k].axis, samples[k + 1].axis, u), samples[k].axis)};
+              samples[k].lean + (samples[k + 1].lean - samples[k].lean) * u};
     sm.xb = A + sm.len * safe_normalize(sm.xb - A, down);  // back onto the rod
     const bool start = ts <= 0.0 && free_in.on_hold();
     out.times.push_back(ts);

@@ -56,6 +56,14 @@ inline Vec3 carried_reference(const Vec3& mean, const Vec3& ref, const Vec3& up)
 // the world's `up`. The last term keeps the axis defined, and continuous, when the two arms
 // stretch into one line (holds exactly two reaches apart): the torso then hangs upright between
 // them. Both solvers use it, so a swing made by one starts where the other's ended.
+// q turned from prev by at most `most` radians (q taken on prev's side of the quaternion sphere):
+// an orientation following its target a step behind where the target turns faster.
+inline Quat turn_at_most(const Quat& prev, Quat q, double most) {
+  if (glm::dot(prev, q) < 0.0) q = -q;
+  const double angle = 2.0 * std::acos(std::clamp(glm::dot(prev, q), -1.0, 1.0));
+  return angle > most ? glm::normalize(glm::slerp(prev, q, most / angle)) : q;
+}
+
 inline Vec3 torso_up(const Vec3& a, const Vec3& b, double lean, const Vec3& up) {
   const Vec3 v = a + lean * (b + 0.75 * up);
   return safe_normalize(v, a);
