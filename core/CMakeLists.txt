@@ -11,6 +11,9 @@ add_library(brachiate_core
   src/body_mesh.cpp
   src/solver.cpp
   src/keyframe_solver.cpp
+  src/flight.cpp
+  src/flight_plan.cpp
+  src/flight_swing.cpp
   src/physics_solver.cpp
   src/blend_solver.cpp
   src/animation.cpp

@@ -176,6 +176,16 @@ Animation animate(const Scene& scene, const std::vector<HandholdId>& path, const
   std::vector<Swing> swings = plan_swings(path, options.first_leading);
   for (Swing& sw : swings)
     sw.weight = sw.index < options.weights.size() ? options.weights[sw.index] : options.default_weight;
+  // ---- flight (issue 14): each swing's gait, Auto resolved by the gap.
+  for (Swing& sw : swings) {
+    sw.gait = sw.index < options.gaits.size() ? options.gaits[sw.index] : options.default_gait;
+    if (sw.gait == Gait::Auto)
+      sw.gait = glm::length(scene.handhold(sw.to).position - scene.handhold(sw.from).position) >
+                        2.0 * scene.gibbon.arm_length * (1.0 + 1e-12)
+                    ? Gait::Ricochetal
+                    : Gait::Continuous;
+  }
+  // ---- end flight
   const Hand first_locked = other(options.first_leading);
   const Vec3 travel = scene.handhold(path.back()).position - scene.handhold(path.front()).position;
   SwingState state = hanging_state(scene, anim.rig, path.front(), first_locked, travel);
@@ -213,6 +223,13 @@ Animation animate(const Scene& scene, const std::vector<HandholdId>& path, const
       anim.events.push_back({ContactEvent::Kind::Release, sw.leading, lead_in.hold, frame, start, sw.index});
     }
     const double end = start + r.duration;
+    // ---- flight (issue 14): the locked hand lets go mid-swing.
+    if (r.diagnostics.release_time >= 0.0) {
+      const double at = start + r.diagnostics.release_time;
+      anim.events.push_back({ContactEvent::Kind::Release, other(sw.leading), sw.from,
+                             static_cast<std::size_t>(std::ceil(at * options.fps - 1e-9)), at, sw.index});
+    }
+    // ---- end flight
     if (r.diagnostics.reached) {
       const auto frame = static_cast<std::size_t>(std::ceil(end * options.fps - 1e-9));
       anim.events.push_back({ContactEvent::Kind::Grasp, sw.leading, sw.to, frame, end, sw.index});
@@ -244,6 +261,13 @@ bool complete(const Animation& animation) {
 }
 
 Animation animate(const Scene& scene, const Path& path, const SwingSolver& solver, const AnimateOptions& options) {
+  // ---- flight (issue 14): the planner's gaits, unless the options name their own.
+  if (options.gaits.empty() && !path.gaits.empty()) {
+    AnimateOptions o = options;
+    o.gaits = path.gaits;
+    return animate(scene, path.handholds, solver, o);
+  }
+  // ---- end flight
   return animate(scene, path.handholds, solver, options);
 }
 

@@ -1,4 +1,5 @@
 #include <brachiate/error.hpp>
+#include <brachiate/flight.hpp>
 #include <brachiate/keyframe_solver.hpp>
 
 #include <algorithm>
@@ -394,6 +395,9 @@ RigPose KeyframeSolver::pose_at(const SwingInput& input, double t) const {
 }
 
 SwingResult KeyframeSolver::solve(const SwingInput& in) const {
+  // ---- flight (issue 14): ricochetal swings and swings caught from a flight (flight_swing.cpp).
+  if (flight_swing_applies(in)) return solve_flight_swing(in, settings_);
+  // ---- end flight
   Plan p;
   try {
     p = make_plan(in, settings_);

@@ -1,4 +1,5 @@
 #include <brachiate/error.hpp>
+#include <brachiate/flight.hpp>
 #include <brachiate/planner.hpp>
 
 #include <cmath>
@@ -34,6 +35,23 @@ std::string NoPath::message() const {
                 static_cast<long long>(goal), metres(gap).c_str(), static_cast<long long>(closest_reachable),
                 metres(max_gap).c_str(), reach.c_str(), static_cast<long long>(start));
   std::string out = buf;
+  // ---- flight (issue 14)
+  if (leap > 0.0) {
+    char lb[400];
+    if (leap_limit <= 0.0)
+      std::snprintf(lb, sizeof lb,
+                    ". Leaps would join them, the longest %s from %lld to %lld: plan with gait auto (flights "
+                    "up to gibbon.leap_limit)",
+                    metres(leap).c_str(), static_cast<long long>(leap_from), static_cast<long long>(leap_to));
+    else
+      std::snprintf(lb, sizeof lb,
+                    ". The goal needs a leap of %s, from %lld to %lld, beyond the leap limit %s "
+                    "(gibbon.leap_limit)",
+                    metres(leap).c_str(), static_cast<long long>(leap_from), static_cast<long long>(leap_to),
+                    metres(leap_limit).c_str());
+    out += lb;
+  }
+  // ---- end flight
   if (blocked_swings > 0 && nearest_blocked) {
     out += ". The geometry blocks " +
            (blocked_swings == 1 ? std::string("the one swing") : std::to_string(blocked_swings) + " swings") +
@@ -137,6 +155,12 @@ PlanResult plan(const ReachGraph& graph, HandholdId start, HandholdId goal, cons
     std::reverse(p.handholds.begin(), p.handholds.end());
     std::reverse(p.positions.begin(), p.positions.end());
     p.length = -dist[gs];
+    // ---- flight (issue 14)
+    for (std::size_t i = 0; i + 1 < p.handholds.size(); ++i)
+      p.gaits.push_back(options.gait == Gait::Ricochetal || graph.is_flight(p.handholds[i], p.handholds[i + 1])
+                            ? Gait::Ricochetal
+                            : Gait::Continuous);
+    // ---- end flight
     result.path = std::move(p);
     return result;
   }
@@ -168,12 +192,25 @@ PlanResult plan(const ReachGraph& graph, HandholdId start, HandholdId goal, cons
     if (d < nearest) nearest = d, np.nearest_blocked = b;
   }
   if (graph.obstacles()) np.mesh = graph.obstacles()->geometry.source();
+  // ---- flight (issue 14)
+  {
+    std::vector<char> reached(n, 0);
+    for (std::uint32_t v = 0; v < n; ++v) reached[v] = std::signbit(dist[v]) ? 1 : 0;
+    explain_leap(graph, gs, reached, np);
+  }
+  // ---- end flight
   result.no_path = np;
   return result;
 }
 
 PlanResult plan(const Scene& scene, const PlanOptions& options) {
   validate(scene);
+  // ---- flight (issue 14)
+  if (options.gait != Gait::Continuous) {
+    const ReachGraph graph(scene, std::nullopt, {}, std::nullopt, scene_flights(scene));
+    return plan(graph, scene.start, scene.goal, options);
+  }
+  // ---- end flight
   const ReachGraph graph(scene);
   return plan(graph, scene.start, scene.goal, options);
 }

@@ -1,4 +1,5 @@
 #include <brachiate/error.hpp>
+#include <brachiate/flight.hpp>
 #include <brachiate/reach_graph.hpp>
 
 #include <algorithm>
@@ -234,6 +235,18 @@ struct ReachGraph::Impl {
   HandholdId last_edited = -1;
 
   bool custom() const { return !cost.is_distance(); }
+
+  // ---- flights (issue 14): with flights the grid's radius (max_gap above) is the leap limit;
+  // the swings' own max gap is kept here, and `cost` is the caller's swing cost (`swing_cost`)
+  // joined with the flights' cost.
+  std::optional<Flights> flights;
+  CostModel swing_cost;
+  double swing_gap = 1.5, swing_gap2 = 2.25;
+  bool swing_pair(const Vec3& a, const Vec3& b) const {
+    const double dx = a.x - b.x, dy = a.y - b.y, dz = a.z - b.z;
+    return !flights || dx * dx + dy * dy + dz * dz <= swing_gap2;
+  }
+  // ---- end flights
 
   Cell cell_of(const Vec3& p) const {
     return {static_cast<std::int64_t>(std::floor(p.x * inv_cell)), static_cast<std::int64_t>(std::floor(p.y * inv_cell)),
@@ -508,6 +521,7 @@ struct ReachGraph::Impl {
           for (std::uint32_t k = 0; k < deg[s]; ++k) {
             const std::uint32_t v = nb[s][k];
             if (v <= s) continue;
+            if (!swing_pair(pos[s], pos[v])) continue;  // a flight (issue 14): not a swing's path
             if (auto b = obstacles->blocks(at_slot(static_cast<std::uint32_t>(s)), at_slot(v))) {
               cut[t].emplace_back(static_cast<std::uint32_t>(s), v);
               why[t].push_back(*b);
@@ -887,7 +901,8 @@ struct ReachGraph::Impl {
     if (has_obstacles()) {
       std::size_t m = 0;
       for (std::uint32_t t : near) {
-        if (auto b = obstacles->blocks(h, at_slot(t))) cut.push_back(*b);
+        if (!swing_pair(h.position, pos[t])) near[m++] = t;  // a flight (issue 14)
+        else if (auto b = obstacles->blocks(h, at_slot(t))) cut.push_back(*b);
         else near[m++] = t;
       }
       near.resize(m);
@@ -938,10 +953,82 @@ double checked_cap(double cap) {
 
 ReachGraph::ReachGraph(std::vector<Handhold> handholds, double max_gap, CostModel cost,
                        std::optional<SwingObstacles> obstacles)
+    : ReachGraph(std::move(handholds), max_gap, std::move(cost), std::move(obstacles), std::nullopt) {}
+
+// ---- flights (issue 14) -----------------------------------------------------------------------
+namespace {
+void check_flights(const Flights& f) {
+  auto bad = [](const char* field, double v, const char* range) {
+    char buf[240];
+    std::snprintf(buf, sizeof buf, "reach graph: flights.%s is %g; it must be %s", field, v, range);
+    throw InvalidArgument(buf);
+  };
+  if (!(f.leap_limit >= 0.0 && f.leap_limit <= kMaxLeapLimit))
+    bad("leap_limit", f.leap_limit, "in [0, 50] m (at most max_gap: no flight edges)");
+  if (!(f.reach > 0.0 && f.reach <= kMaxBodyLength)) bad("reach", f.reach, "in (0, 5] m");
+  if (!(f.gravity >= kMinGravity && f.gravity <= kMaxGravity)) bad("gravity", f.gravity, "in [0.1, 100] m/s^2");
+}
+}  // namespace
+
+Flights scene_flights(const Scene& scene) {
+  Flights f;
+  f.leap_limit = scene.gibbon.leap_limit;
+  f.reach = scene.gibbon.arm_length;
+  f.gravity = glm::length(scene.world.gravity);
+  return f;
+}
+
+ReachGraph::ReachGraph(const Scene& scene, std::optional<double> max_gap, CostModel cost,
+                       std::optional<SwingObstacles> obstacles, std::optional<Flights> flights)
+    : ReachGraph(scene.handholds, max_gap.value_or(2.0 * scene.gibbon.arm_length), std::move(cost),
+                 std::move(obstacles), std::move(flights)) {}
+
+bool ReachGraph::has_flights() const { return impl_->flights.has_value(); }
+double ReachGraph::leap_limit() const { return impl_->flights ? impl_->max_gap : max_gap(); }
+const std::optional<Flights>& ReachGraph::flights() const { return impl_->flights; }
+bool ReachGraph::is_flight(HandholdId a, HandholdId b) const {
+  return has_edge(a, b) && !impl_->swing_pair(handhold(a).position, handhold(b).position);
+}
+std::size_t ReachGraph::flight_edge_count() const {
+  if (!impl_->flights) return 0;
+  std::size_t n = 0;
+  for (std::uint32_t s = 0; s < slots_; ++s) {
+    if (impl_->pub_of_slot[s] == kNone) continue;
+    for (std::uint32_t t : neighbours(s))
+      if (t > s && !impl_->swing_pair(pos_[s], pos_[t])) ++n;
+  }
+  return n;
+}
+// ---- end flights
+
+ReachGraph::ReachGraph(std::vector<Handhold> handholds, double max_gap, CostModel cost,
+                       std::optional<SwingObstacles> obstacles, std::optional<Flights> flights)
     : impl_(std::make_unique<Impl>()) {
   impl_->max_gap = checked_gap(max_gap);
   checked_cap(cost.min_cost_per_metre);
   if (obstacles) obstacles->check();
+  // ---- flights (issue 14): the grid reaches to the leap limit and one cost joins both kinds.
+  impl_->swing_gap = impl_->max_gap;
+  impl_->swing_gap2 = impl_->max_gap * impl_->max_gap;
+  impl_->swing_cost = cost;
+  if (flights) {
+    check_flights(*flights);
+    if (flights->leap_limit > max_gap) {
+      impl_->max_gap = flights->leap_limit;
+      CostModel joined;
+      joined.min_cost_per_metre = cost.min_cost_per_metre;
+      joined.cost = [swing = cost.cost, fly = flights->cost, gap2 = impl_->swing_gap2, reach = flights->reach,
+                     g = flights->gravity](const Handhold& a, const Handhold& b) {
+        const double dx = a.position.x - b.position.x, dy = a.position.y - b.position.y,
+                     dz = a.position.z - b.position.z;
+        if (dx * dx + dy * dy + dz * dz <= gap2) return swing ? swing(a, b) : glm::length(a.position - b.position);
+        return fly ? fly(a, b) : flight_cost(a, b, reach, g);
+      };
+      cost = std::move(joined);
+      impl_->flights = std::move(flights);
+    }
+  }
+  // ---- end flights
   impl_->obstacles = std::move(obstacles);
   impl_->gap2 = impl_->max_gap * impl_->max_gap;
   impl_->inv_cell = 1.0 / impl_->max_gap;
@@ -965,12 +1052,12 @@ void ReachGraph::bind_views() {
 ReachGraph::ReachGraph(const Scene& scene, std::optional<double> max_gap, CostModel cost,
                        std::optional<SwingObstacles> obstacles)
     : ReachGraph(scene.handholds, max_gap.value_or(2.0 * scene.gibbon.arm_length), std::move(cost),
-                 std::move(obstacles)) {}
+                 std::move(obstacles), std::nullopt) {}
 
 // A copy is built anew from the handholds (its slots are its own); costs and blocked swings are
 // computed again.
 ReachGraph::ReachGraph(const ReachGraph& o)
-    : ReachGraph(o.impl_->holds, o.impl_->max_gap, o.impl_->cost, o.impl_->obstacles) {
+    : ReachGraph(o.impl_->holds, o.impl_->swing_gap, o.impl_->swing_cost, o.impl_->obstacles, o.impl_->flights) {
   impl_->bound = std::min(impl_->bound, o.impl_->bound);
   impl_->version = o.impl_->version;
   impl_->last_edited = o.impl_->last_edited;
@@ -983,7 +1070,7 @@ ReachGraph::ReachGraph(ReachGraph&&) noexcept = default;
 ReachGraph& ReachGraph::operator=(ReachGraph&&) noexcept = default;
 ReachGraph::~ReachGraph() = default;
 
-double ReachGraph::max_gap() const { return impl_->max_gap; }
+double ReachGraph::max_gap() const { return impl_->swing_gap; }
 std::size_t ReachGraph::handhold_count() const { return impl_->holds.size(); }
 std::size_t ReachGraph::edge_count() const { return impl_->edges; }
 const std::vector<Handhold>& ReachGraph::handholds() const { return impl_->holds; }

@@ -213,6 +213,7 @@ void validate(const Scene& scene, const std::string& where) {
   check_between(where, "gibbon.shoulder_width", g.shoulder_width, kMinBodyLength, kMaxBodyLength, "m");
   check_between(where, "gibbon.torso_length", g.torso_length, kMinBodyLength, kMaxBodyLength, "m");
   check_between(where, "gibbon.leg_length", g.leg_length, kMinBodyLength, kMaxBodyLength, "m");
+  check_between(where, "gibbon.leap_limit", g.leap_limit, 0.0, kMaxLeapLimit, "m");
   if (g.upper_arm_length + g.forearm_length > g.arm_length)
     fail(where, "gibbon.upper_arm_length + gibbon.forearm_length is " +
                     fmt(g.upper_arm_length + g.forearm_length) +

@@ -160,7 +160,7 @@ Scene read_scene(const json& doc, const Reader& r) {
   if (auto it = doc.find("gibbon"); it != doc.end()) {
     const json& g = *it;
     r.expect_object(g, "gibbon", {"mass", "arm_length", "upper_arm_length", "forearm_length",
-                                  "shoulder_width", "torso_length", "leg_length"});
+                                  "shoulder_width", "torso_length", "leg_length", "leap_limit"});
     GibbonParams& p = s.gibbon;
     p.mass = r.optional_number(g, "mass", "gibbon", p.mass);
     p.arm_length = r.optional_number(g, "arm_length", "gibbon", p.arm_length);
@@ -169,6 +169,7 @@ Scene read_scene(const json& doc, const Reader& r) {
     p.shoulder_width = r.optional_number(g, "shoulder_width", "gibbon", p.shoulder_width);
     p.torso_length = r.optional_number(g, "torso_length", "gibbon", p.torso_length);
     p.leg_length = r.optional_number(g, "leg_length", "gibbon", p.leg_length);
+    p.leap_limit = r.optional_number(g, "leap_limit", "gibbon", p.leap_limit);
   }
   if (auto it = doc.find("world"); it != doc.end()) {
     const json& w = *it;
@@ -451,6 +452,8 @@ std::string scene_to_json(const Scene& scene, int indent) {
                     {"shoulder_width", g.shoulder_width},
                     {"torso_length", g.torso_length},
                     {"leg_length", g.leg_length}};
+  // Written when set, so files of scenes without flights read as before (and in older versions).
+  if (g.leap_limit != GibbonParams{}.leap_limit) head["gibbon"]["leap_limit"] = g.leap_limit;
   ojson world;
   world["gravity"] = vec_json(scene.world.gravity);
   if (scene.world.bounds)

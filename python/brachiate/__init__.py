@@ -23,6 +23,8 @@ from ._core import (
     ContactEvent,
     ContactPose,
     Error,
+    FlightArc,
+    FlightStats,
     Forest,
     Geometry,
     GeometryReference,
@@ -62,6 +64,9 @@ from ._core import (
     export_csv,
     export_gltf,
     export_json,
+    flight_graph,
+    flight_stats,
+    plan_flight,
     generate_forest,
     load_scene_geometry,
     mesh_clearance,
@@ -94,6 +99,7 @@ def plan_result(
     goal: Optional[int] = None,
     algorithm: str = "astar",
     max_gap: Optional[float] = None,
+    gait: str = "continuous",
 ) -> PlanResult:
     """Plans without raising on NoPath: returns a PlanResult (``.ok``, ``.path``, ``.no_path``)."""
     if not isinstance(algorithm, str):
@@ -109,6 +115,11 @@ def plan_result(
         raise InvalidArgument(f"plan: the target is {type(target).__name__}; it must be a Scene or a ReachGraph")
     if start is not None or goal is not None:
         raise InvalidArgument("plan: a Scene plans from its own start and goal; set scene.start / scene.goal")
+    if gait != "continuous":  # flight edges up to scene.gibbon.leap_limit (issue 14)
+        if max_gap is not None:
+            raise InvalidArgument(f"plan: max_gap={max_gap!r} with gait={gait!r}: build the graph with "
+                                  f"flight_graph(scene, max_gap=...) and plan that")
+        return _core.plan_scene_gait(target, gait, algorithm)
     return plan_scene(target, algorithm, max_gap)
 
 
@@ -118,12 +129,16 @@ def plan(
     goal: Optional[int] = None,
     algorithm: str = "astar",
     max_gap: Optional[float] = None,
+    gait: str = "continuous",
 ) -> Path:
     """Shortest path from start to goal ("astar" or "dijkstra"; equal lengths).
 
-    Raises NoPathError, whose message says how close the reachable handholds came to the goal.
+    ``gait`` "auto" or "ricochetal" adds flight edges for gaps beyond two reaches, up to
+    ``scene.gibbon.leap_limit`` ("ricochetal" also flies every swing); ``path.gaits`` says which
+    swings fly. Raises NoPathError, whose message says how close the reachable handholds came to
+    the goal and how long a leap would join them.
     """
-    result = plan_result(target, start, goal, algorithm, max_gap)
+    result = plan_result(target, start, goal, algorithm, max_gap, gait)
     if result.path is None:
         raise NoPathError(result.no_path)
     return result.path
@@ -138,6 +153,8 @@ def animate(
     weights: Optional[Sequence[float]] = None,
     default_weight: float = 0.0,
     settle: float = 1.5,
+    gaits: Optional[Sequence[str]] = None,
+    default_gait: str = "continuous",
 ) -> Animation:
     """Animates a path through the scene (planned here when ``path`` is None).
 
@@ -149,10 +166,17 @@ def animate(
     ``animation.positions``, a frames x joints x 3 numpy view (names in ``JOINT_NAMES``).
     After the last grasp the gibbon hangs from the goal for ``settle`` seconds (the other hand
     lets go and drops, the swing dies down); 0 ends the clip on the final contact pose.
+    ``gaits`` gives each swing's gait ("continuous", "ricochetal" or "auto": ricochetal beyond two
+    reaches; missing swings take ``default_gait``); a planned Path brings its own.
     """
     if path is None:
         path = plan(scene)
     ids = [int(i) for i in (path.handholds if isinstance(path, Path) else path)]
+    if gaits is None and isinstance(path, Path):
+        gaits = list(path.gaits)
+    if gaits or default_gait != "continuous":
+        return _core.animate_gaits(scene, ids, solver, fps, first_leading, list(weights or []), default_weight, settle,
+                                   list(gaits or []), default_gait)
     return _core.animate(scene, ids, solver, fps, first_leading, list(weights or []), default_weight, settle)
 
 
@@ -215,6 +239,11 @@ __all__ = [
     "pendulum_half_period",
     "BlockedSwing",
     "Error",
+    "FlightArc",
+    "FlightStats",
+    "flight_graph",
+    "flight_stats",
+    "plan_flight",
     "GibbonParams",
     "Handhold",
     "InvalidArgument",

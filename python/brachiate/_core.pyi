@@ -6,7 +6,7 @@ import numpy
 import numpy.typing
 import os
 import typing
-__all__: list[str] = ['Animation', 'BlendSolver', 'BlockedSwing', 'BodyMesh', 'Branch', 'ContactEvent', 'ContactPose', 'Error', 'Forest', 'Geometry', 'GeometryReference', 'GibbonParams', 'Handhold', 'InvalidArgument', 'IoError', 'JOINT_NAMES', 'JOINT_PARENTS', 'KeyframeSettings', 'KeyframeSolver', 'MeshClearance', 'MeshClearanceReport', 'MotionQuality', 'NoPath', 'Path', 'PendulumRun', 'PhysicsSettings', 'PhysicsSolver', 'PlanResult', 'ReachGraph', 'RegenerateResult', 'Replanner', 'Rig', 'RigPose', 'Scene', 'SceneError', 'SweepClearance', 'Swing', 'SwingDiagnostics', 'SwingQuality', 'SwingRecord', 'SwingSolver', 'WorldSettings', 'animate', 'body_mesh', 'contact_pose', 'export_bvh', 'export_csv', 'export_gltf', 'export_json', 'generate_forest', 'load_scene_geometry', 'mesh_clearance', 'pendulum_half_period', 'physics_preset', 'plan_graph', 'plan_scene', 'run_pendulum', 'sample_handholds', 'sample_scene', 'sample_until_path', 'skeleton_branches']
+__all__: list[str] = ['Animation', 'BlendSolver', 'BlockedSwing', 'BodyMesh', 'Branch', 'ContactEvent', 'ContactPose', 'Error', 'FlightArc', 'FlightStats', 'Forest', 'Geometry', 'GeometryReference', 'GibbonParams', 'Handhold', 'InvalidArgument', 'IoError', 'JOINT_NAMES', 'JOINT_PARENTS', 'KeyframeSettings', 'KeyframeSolver', 'MeshClearance', 'MeshClearanceReport', 'MotionQuality', 'NoPath', 'Path', 'PendulumRun', 'PhysicsSettings', 'PhysicsSolver', 'PlanResult', 'ReachGraph', 'RegenerateResult', 'Replanner', 'Rig', 'RigPose', 'Scene', 'SceneError', 'SweepClearance', 'Swing', 'SwingDiagnostics', 'SwingQuality', 'SwingRecord', 'SwingSolver', 'WorldSettings', 'animate', 'animate_gaits', 'body_mesh', 'contact_pose', 'export_bvh', 'export_csv', 'export_gltf', 'export_json', 'flight_cost', 'flight_graph', 'flight_stats', 'generate_forest', 'load_scene_geometry', 'mesh_clearance', 'pendulum_half_period', 'physics_preset', 'plan_flight', 'plan_graph', 'plan_scene', 'plan_scene_gait', 'run_pendulum', 'sample_handholds', 'sample_scene', 'sample_until_path', 'skeleton_branches', 'tangent_flight']
 class Error(Exception):
     """Base of brachiate's errors."""
 class SceneError(Error, ValueError):
@@ -75,6 +75,14 @@ class GibbonParams:
         """
     @arm_length.setter
     def arm_length(self, arg0: float) -> None:
+        ...
+    @property
+    def leap_limit(self) -> float:
+        """
+        m: the longest gap a ricochetal flight is planned over (default 3.0; docs/parameters.md)
+        """
+    @leap_limit.setter
+    def leap_limit(self, arg1: float) -> None:
         ...
     @property
     def mass(self) -> float:
@@ -268,6 +276,8 @@ class ReachGraph:
         """
     def has_edge(self, a: int, b: int) -> bool:
         ...
+    def is_flight(self, a: int, b: int) -> bool:
+        ...
     def move(self, id: int, position: tuple[float, float, float]) -> None:
         ...
     def neighbours(self, id: int) -> list[int]:
@@ -288,10 +298,16 @@ class ReachGraph:
     def edge_count(self) -> int:
         ...
     @property
+    def flight_edge_count(self) -> int:
+        ...
+    @property
     def handhold_count(self) -> int:
         ...
     @property
     def handholds(self) -> list[Handhold]:
+        ...
+    @property
+    def has_flights(self) -> bool:
         ...
     @property
     def has_geometry(self) -> bool:
@@ -300,6 +316,9 @@ class ReachGraph:
         """
     @property
     def ids(self) -> numpy.typing.NDArray[numpy.int64]:
+        ...
+    @property
+    def leap_limit(self) -> float:
         ...
     @property
     def max_gap(self) -> float:
@@ -320,6 +339,16 @@ class Path:
         ...
     def __repr__(self) -> str:
         ...
+    @property
+    def flight_count(self) -> int:
+        """
+        swings that fly
+        """
+    @property
+    def gaits(self) -> list[str]:
+        """
+        each swing's gait: 'continuous' or 'ricochetal'
+        """
     @property
     def handholds(self) -> numpy.typing.NDArray[numpy.int64]:
         """
@@ -357,6 +386,22 @@ class NoPath:
         ...
     @property
     def goal(self) -> int:
+        ...
+    @property
+    def leap(self) -> float:
+        """
+        m: the shortest gap between the reachable set and the goal's side
+        """
+    @property
+    def leap_from(self) -> int:
+        ...
+    @property
+    def leap_limit(self) -> float:
+        """
+        m; 0: planned without flights
+        """
+    @property
+    def leap_to(self) -> int:
         ...
     @property
     def max_gap(self) -> float:
@@ -505,6 +550,9 @@ class Swing:
     def from_hold(self) -> int:
         ...
     @property
+    def gait(self) -> str:
+        ...
+    @property
     def index(self) -> int:
         ...
     @property
@@ -532,6 +580,11 @@ class SwingDiagnostics:
     def energy_start(self) -> float:
         ...
     @property
+    def flight_time(self) -> float:
+        """
+        s in the air
+        """
+    @property
     def loop_arounds(self) -> int:
         ...
     @property
@@ -545,6 +598,11 @@ class SwingDiagnostics:
     @property
     def reached(self) -> bool:
         ...
+    @property
+    def release_time(self) -> float:
+        """
+        s into the swing the locked hand let go (ricochetal); -1: none
+        """
     @property
     def retries(self) -> int:
         ...
@@ -1333,9 +1391,88 @@ class GeometryReference:
     @transform.setter
     def transform(self, arg1: typing.Any) -> None:
         ...
+class FlightArc:
+    """
+    A tangent flight (Bertram et al. 1999): release on one swing circle, an exact parabola, the catch on the next hold's circle moving along it.
+    """
+    def __repr__(self) -> str:
+        ...
+    def position(self, t: float) -> tuple[float, float, float]:
+        ...
+    def velocity(self, t: float) -> tuple[float, float, float]:
+        ...
+    @property
+    def catch_phase(self) -> float:
+        """
+        radians from straight below the second (negative: behind)
+        """
+    @property
+    def catch_point(self) -> tuple[float, float, float]:
+        ...
+    @property
+    def catch_velocity(self) -> tuple[float, float, float]:
+        ...
+    @property
+    def duration(self) -> float:
+        """
+        s in the air
+        """
+    @property
+    def release(self) -> tuple[float, float, float]:
+        ...
+    @property
+    def release_phase(self) -> float:
+        """
+        radians ahead of straight below the first hold
+        """
+    @property
+    def release_velocity(self) -> tuple[float, float, float]:
+        ...
+    @property
+    def speed(self) -> float:
+        """
+        release speed, m/s
+        """
+class FlightStats:
+    """
+    How an animation spends its time: in the air, and its speed.
+    """
+    @property
+    def distance(self) -> float:
+        """
+        m along the holds
+        """
+    @property
+    def duration(self) -> float:
+        """
+        s, the swings without the settle
+        """
+    @property
+    def flight_fraction(self) -> float:
+        ...
+    @property
+    def flight_time(self) -> float:
+        """
+        s
+        """
+    @property
+    def flights(self) -> int:
+        ...
+    @property
+    def speed(self) -> float:
+        """
+        m/s
+        """
+    @property
+    def swings(self) -> int:
+        ...
 def animate(scene: Scene, path: list[int], solver: SwingSolver | None = None, fps: float = 60.0, first_leading: str = 'left', weights: list[float] = [], default_weight: float = 0.0, settle: float = 1.5) -> Animation:
     """
     Animates a path (handhold ids) with a solver (default KeyframeSolver).
+    """
+def animate_gaits(scene: Scene, path: list[int], solver: SwingSolver | None = None, fps: float = 60.0, first_leading: str = 'left', weights: list[float] = [], default_weight: float = 0.0, settle: float = 1.5, gaits: list[str] = [], default_gait: str = 'continuous') -> Animation:
+    """
+    Animates with a gait per swing (missing entries take default_gait; auto flies beyond two reaches).
     """
 def body_mesh(rig: typing.Any = None, resolution: float = 0.006) -> BodyMesh:
     """
@@ -1361,6 +1498,16 @@ def export_json(animation: Animation, path: str | os.PathLike[str]) -> None:
     """
     Joint positions per frame (Z up, metres) with joint names and parents, contact events and per-swing diagnostics; brachiate info summarises the file.
     """
+def flight_cost(a: Handhold, b: Handhold, reach: float = 0.75, gravity: float = 9.81) -> float:
+    """
+    The flight edges' default cost, metres.
+    """
+def flight_graph(scene: Scene, max_gap: float | None = None, leap_limit: float | None = None) -> ReachGraph:
+    """
+    A ReachGraph with flight edges up to leap_limit (default scene.gibbon.leap_limit).
+    """
+def flight_stats(animation: Animation) -> FlightStats:
+    ...
 def generate_forest(trees: int = 4, seed: int = 1, spacing: float = 4.0, height_min: float = 5.0, height_max: float = 7.0, crown_radius: float = 3.0, crown_height: float = 2.5, attraction_points: int = 500, segment_length: float = 0.25, influence_radius: float = 1.5, kill_radius: float = 0.4, tip_radius: float = 0.01, sides: int = 8) -> Forest:
     """
     Trees grown by space colonisation into closed tubes; the same arguments give the same forest on every machine.
@@ -1381,12 +1528,20 @@ def physics_preset(name: str) -> PhysicsSettings:
     """
     "lethargic", "normal" or "vigorous".
     """
+def plan_flight(from_hold: tuple[float, float, float], to_hold: tuple[float, float, float], reach: float = 0.75, gravity: tuple[float, float, float] = (0.0, 0.0, -9.81)) -> FlightArc | None:
+    """
+    The flight a ricochetal swing flies between two hold positions, or None.
+    """
 def plan_graph(graph: ReachGraph, start: int, goal: int, algorithm: str = 'astar') -> PlanResult:
     """
     Shortest path through a reach graph; returns a PlanResult.
     """
 def plan_scene(scene: Scene, algorithm: str = 'astar', max_gap: float | None = None) -> PlanResult:
     ...
+def plan_scene_gait(scene: Scene, gait: str = 'auto', algorithm: str = 'astar') -> PlanResult:
+    """
+    Plans with a gait (continuous, ricochetal, auto).
+    """
 def run_pendulum(length: float, gravity: float, amplitude: float, seconds: float, time_step: float = 0.001) -> PendulumRun:
     """
     A passive rigid pendulum integrated with the physics solver's RATTLE step.
@@ -1406,6 +1561,10 @@ def sample_until_path(box_min: tuple[float, float, float] = (0.0, 0.0, 3.0), box
 def skeleton_branches(geometry: Geometry, quality_speed_tradeoff: float = 0.1, medially_centered_speed_tradeoff: float = 0.2, max_triangles_per_part: int = 200000, min_tip_branch_length: float = 0.0) -> list[Branch]:
     """
     Branches of a closed mesh from CGAL's mean curvature flow skeleton, one connected part at a time.
+    """
+def tangent_flight(from_hold: tuple[float, float, float], to_hold: tuple[float, float, float], reach: float, gravity: tuple[float, float, float], release_phase: float) -> FlightArc | None:
+    """
+    The tangent flight released at release_phase (radians), or None.
     """
 JOINT_NAMES: tuple = ('Hips', 'Spine', 'Neck', 'Head', 'LeftShoulder', 'LeftArm', 'LeftForeArm', 'LeftHand', 'RightShoulder', 'RightArm', 'RightForeArm', 'RightHand', 'LeftUpLeg', 'LeftLeg', 'LeftFoot', 'RightUpLeg', 'RightLeg', 'RightFoot')
 JOINT_PARENTS: tuple = (-1, 0, 1, 2, 1, 4, 5, 6, 1, 8, 9, 10, 0, 12, 13, 0, 15, 16)

@@ -133,7 +133,11 @@ def _cmd_plan(args: argparse.Namespace) -> int:
     scene = brachiate.Scene.load(args.scene)
     t1 = time.perf_counter()
     with Busy("building the reach graph"):
-        graph = brachiate.ReachGraph(scene, max_gap=args.max_gap)
+        # --- gait (issue 14): auto and ricochetal add flight edges up to gibbon.leap_limit
+        if args.gait != "continuous":
+            graph = brachiate.flight_graph(scene, max_gap=args.max_gap)
+        else:
+            graph = brachiate.ReachGraph(scene, max_gap=args.max_gap)
     t2 = time.perf_counter()
     with Busy("planning"):
         result = brachiate.plan_result(graph, scene.start, scene.goal, algorithm=args.algorithm)
@@ -150,6 +154,10 @@ def _cmd_plan(args: argparse.Namespace) -> int:
     assert path is not None
     print(f"path       {len(path)} handholds, {path.swing_count} swings, {path.length:.2f} m "
           f"(start {scene.start} -> goal {scene.goal}, {args.algorithm})")
+    if args.gait != "continuous":  # --- gait (issue 14)
+        flights = path.swing_count if args.gait == "ricochetal" else path.flight_count
+        print(f"gait       {args.gait}: {flights} of {path.swing_count} swings fly "
+              f"({graph.flight_edge_count} flight edges up to {graph.leap_limit:.2f} m)")
     print(f"time       load {1e3 * (t1 - t0):.1f} ms, graph {1e3 * (t2 - t1):.1f} ms, "
           f"plan {1e3 * (t3 - t2):.2f} ms")
     if args.out:
@@ -173,7 +181,7 @@ def _path_of(scene: brachiate.Scene, args: argparse.Namespace) -> Tuple[Optional
     if scene.path is not None and not args.replan:
         return list(scene.path), "the scene's stored path"
     with Busy("planning"):
-        result = brachiate.plan_result(scene, algorithm=args.algorithm)
+        result = brachiate.plan_result(scene, algorithm=args.algorithm, gait=getattr(args, "gait", "continuous"))
     if not result.ok:
         return None, result.no_path.message
     assert result.path is not None
@@ -191,12 +199,17 @@ def _animation(args: argparse.Namespace) -> Tuple[Optional[brachiate.Scene], Opt
     solver = _solver(args)
     with Busy(f"animating {len(path) - 1} swings ({solver.name})"):
         anim = brachiate.animate(scene, path, solver, fps=args.fps, first_leading=args.first_hand,
-                                 weights=args.weights or [], default_weight=args.weight)
+                                 weights=args.weights or [], default_weight=args.weight,
+                             default_gait=getattr(args, "gait", "continuous"))  # issue 14
     t1 = time.perf_counter()
     durations = [s.duration for s in anim.swings] or [0.0]
     print(f"animated   {len(anim.swings)} swings ({how}) with the {solver.name} solver: {anim.frame_count} frames "
           f"at {args.fps:g} fps, {anim.end_time:.2f} s (swings {min(durations):.2f}-{max(durations):.2f} s) "
           f"in {1e3 * (t1 - t0):.0f} ms")
+    stats = brachiate.flight_stats(anim)  # --- gait (issue 14)
+    if stats.flights:
+        print(f"flights    {stats.flights} of {stats.swings} swings, {100 * stats.flight_fraction:.0f}% of the time "
+              f"in the air, {stats.speed:.2f} m/s along the holds")
     return scene, anim, 0
 
 
@@ -584,7 +597,8 @@ def _quality_info(args: argparse.Namespace) -> Dict[str, Any]:
     if path is None:
         raise brachiate.InvalidArgument(how)
     anim = brachiate.animate(scene, path, _solver(args), fps=args.fps, first_leading=args.first_hand,
-                             weights=args.weights or [], default_weight=args.weight)
+                             weights=args.weights or [], default_weight=args.weight,
+                             default_gait=getattr(args, "gait", "continuous"))  # issue 14
     q = anim.quality()
     t = q.total
     return {
@@ -638,12 +652,16 @@ def _animation_options() -> _Parser:
     g.add_argument("--replan", action="store_true",
                    help="plan again even when the scene holds a path (from brachiate plan --out)")
     g.add_argument("--algorithm", choices=["astar", "dijkstra"], default="astar")
+    g.add_argument("--gait", choices=["continuous", "ricochetal", "auto"], default="continuous",  # issue 14
+                   help="continuous contact; ricochetal (every swing flies); auto (flies the gaps beyond two "
+                   "reaches, up to gibbon.leap_limit). Default continuous")
     return a
 
 
 EPILOG = """examples:
   brachiate sample --box-min 0,0,3 --box-max 16,5,6 --cell 0.9 --seed 1 --out forest.json
   brachiate plan forest.json --out planned.json
+  brachiate plan gaps.json --gait auto && brachiate animate gaps.json --gait auto --out leaps.glb
   brachiate animate planned.json --fps 30 --out forest.glb --out forest.bvh
   brachiate export planned.json --solver blend --weights 0,0.5,1 --out forest.glb --out forest.csv
   brachiate export planned.json --out anim.json && brachiate info anim.json
@@ -795,7 +813,8 @@ def _cmd_clearance(args: argparse.Namespace) -> int:
     solver = _solver(args)
     with Busy(f"animating {len(path) - 1} swings ({solver.name})"):
         anim = brachiate.animate(scene, path, solver, fps=args.fps, first_leading=args.first_hand,
-                                 weights=args.weights or [], default_weight=args.weight)
+                                 weights=args.weights or [], default_weight=args.weight,
+                             default_gait=getattr(args, "gait", "continuous"))  # issue 14
     r = brachiate.mesh_clearance(anim, mesh, hold_zone=args.hold_zone)
     t = r.total
 
@@ -901,6 +920,9 @@ def build_parser() -> argparse.ArgumentParser:
     q.add_argument("scene")
     q.add_argument("--algorithm", choices=["astar", "dijkstra"], default="astar")
     q.add_argument("--max-gap", type=float, default=None, help="metres (default 2 x arm length)")
+    q.add_argument("--gait", choices=["continuous", "ricochetal", "auto"], default="continuous",  # issue 14
+                   help="auto and ricochetal add flight edges for gaps beyond two reaches, up to "
+                   "gibbon.leap_limit (default continuous)")
     q.add_argument("--out", help="write the scene with its planned path here")
     q.set_defaults(func=_cmd_plan)
 

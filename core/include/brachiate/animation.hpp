@@ -53,6 +53,11 @@ struct AnimateOptions {
   // Seconds the gibbon hangs from the goal hold after the last grasp: the other hand lets go and
   // drops, the body's swing settles (a damped pendulum). 0 ends the clip on the contact pose.
   double settle = 1.5;
+  // ---- flight (issue 14): gait per swing (missing entries take `default_gait`); Auto flies
+  // the swings longer than two reaches. Animating a Path with no gaits here takes the path's.
+  std::vector<Gait> gaits;
+  Gait default_gait = Gait::Continuous;
+  // ---- end flight
 };
 
 // Animates the path with one solver. A swing that fails (a missed grasp, a gap beyond two

@@ -6,6 +6,7 @@
 #include <brachiate/body_mesh.hpp>
 #include <brachiate/error.hpp>
 #include <brachiate/export.hpp>
+#include <brachiate/flight.hpp>
 #include <brachiate/forest.hpp>
 #include <brachiate/geometry.hpp>
 #include <brachiate/keyframe_solver.hpp>

@@ -1,5 +1,6 @@
 #pragma once
 // Shortest brachiation path through the reach graph: Dijkstra (the paper) or A*.
+#include <brachiate/gait.hpp>
 #include <brachiate/reach_graph.hpp>
 #include <brachiate/sampling.hpp>
 #include <brachiate/scene.hpp>
@@ -16,6 +17,11 @@ struct Path {
   std::vector<HandholdId> handholds;  // start first, goal last
   std::vector<Vec3> positions;        // of those handholds
   double length = 0.0;                // total cost (metres with the distance cost)
+  // ---- flight (issue 14): the gait of each swing (swing_count() entries): Ricochetal over a
+  // flight edge, and over every edge with PlanOptions::gait Ricochetal.
+  std::vector<Gait> gaits;
+  std::size_t flight_count() const;
+  // ---- end flight
   std::size_t swing_count() const { return handholds.empty() ? 0 : handholds.size() - 1; }
 };
 
@@ -33,6 +39,14 @@ struct NoPath {
   std::size_t blocked_swings = 0;
   std::optional<BlockedSwing> nearest_blocked;
   std::string mesh;  // the mesh's name (Geometry::source()), for the message
+  // ---- flight (issue 14): the leap the goal needs: the longest hop of the path whose longest
+  // hop is least (scenes up to 3,000 handholds; larger ones: the shortest gap between the
+  // reachable set and the handholds the goal is reachable from), its ends (0, -1: not measured),
+  // and the graph's leap limit (0: planned without flights).
+  double leap = 0.0;
+  HandholdId leap_from = -1, leap_to = -1;
+  double leap_limit = 0.0;
+  // ---- end flight
   std::string message() const;  // "no path: goal 57 is 2.31 m from ..."
 };
 
@@ -45,6 +59,11 @@ struct PlanResult {
 
 struct PlanOptions {
   Algorithm algorithm = Algorithm::AStar;
+  // ---- flight (issue 14): Continuous plans swings only (as before flights). Auto and
+  // Ricochetal add flight edges up to scene.gibbon.leap_limit (plan(Scene)); Ricochetal also
+  // flies every swing within two reaches. With a graph given, its edges decide.
+  Gait gait = Gait::Continuous;
+  // ---- end flight
 };
 
 // Throws InvalidArgument when start or goal is not in the graph.

@@ -27,6 +27,22 @@ struct CostModel {
   bool is_distance() const { return !cost; }
 };
 
+// ---- flights (issue 14) ----------------------------------------------------------------------
+// Flight edges: pairs farther apart than max_gap (two reaches) and at most leap_limit, which a
+// ricochetal swing crosses by letting go and flying (flight.hpp). Their cost is `cost` (empty:
+// flight_cost(), the distance plus the height a fall takes to reach the flight's release speed),
+// weighed by the searches against the swing edges' cost; edits keep them up to date as they keep
+// the swing edges. The geometry's obstacles test swing edges only.
+struct Flights {
+  double leap_limit = 3.0;  // m; GibbonParams::leap_limit
+  double reach = 0.75;      // m, body centre to hand (GibbonParams::arm_length)
+  double gravity = 9.81;    // m/s^2
+  CostModel::Fn cost;       // empty: flight_cost(a, b, reach, gravity)
+};
+// The flight edges of a scene: leap_limit from scene.gibbon, gravity from scene.world.
+Flights scene_flights(const Scene& scene);
+// ---- end flights ------------------------------------------------------------------------------
+
 class ReachGraph {
  public:
   // No max_gap: 2 x scene.gibbon.arm_length. A max_gap that is not a positive finite distance,
@@ -39,6 +55,21 @@ class ReachGraph {
                       std::optional<SwingObstacles> obstacles = std::nullopt);
   ReachGraph(std::vector<Handhold> handholds, double max_gap, CostModel cost = {},
              std::optional<SwingObstacles> obstacles = std::nullopt);
+  // ---- flights (issue 14): with `flights`, the pairs within (max_gap, leap_limit] are edges
+  // too. A leap_limit that is NaN, negative or over kMaxLeapLimit, or a bad reach or gravity, is
+  // refused with InvalidArgument; one at or under max_gap gives no flight edges.
+  ReachGraph(const Scene& scene, std::optional<double> max_gap, CostModel cost,
+             std::optional<SwingObstacles> obstacles, std::optional<Flights> flights);
+  ReachGraph(std::vector<Handhold> handholds, double max_gap, CostModel cost,
+             std::optional<SwingObstacles> obstacles, std::optional<Flights> flights);
+  bool has_flights() const;
+  double leap_limit() const;  // max_gap() without flights
+  const std::optional<Flights>& flights() const;
+  // An edge longer than max_gap(): a flight. Costs read from costs_out()/costs_in() (a graph
+  // with flights always has them), the swing edges' from `cost` as without flights.
+  bool is_flight(HandholdId a, HandholdId b) const;
+  std::size_t flight_edge_count() const;  // undirected flight edges, counted
+  // ---- end flights
   ReachGraph(const ReachGraph&);
   ReachGraph& operator=(const ReachGraph&);
   ReachGraph(ReachGraph&&) noexcept;

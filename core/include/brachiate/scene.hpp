@@ -34,6 +34,11 @@ struct GibbonParams {
   double shoulder_width = 0.16;    // m, shoulder separation (Reda et al. 2022)
   double torso_length = 0.30;      // m, shoulders to hips; head-body 43-63 cm
   double leg_length = 0.415;       // m, hip to ankle; intermembral index (arm / leg) about 130
+  // m, the longest hold-to-hold gap a ricochetal flight is planned over (issue 14): the level gap
+  // whose tangent flight (Bertram et al. 1999) a 0.75 m swing begun 35 degrees above the horizontal
+  // reaches, releasing at 4.3 m/s; Reda et al. 2022's simulated gibbon flies 1.2-2.0 m. Gibbons'
+  // own leaps of 10 m and more (Channon et al. 2011, take-off 8.3 m/s) push off with the legs.
+  double leap_limit = 3.0;
 
   bool operator==(const GibbonParams&) const = default;
 };
@@ -91,6 +96,8 @@ inline constexpr double kMinBodyLength = 0.01;
 inline constexpr double kMaxBodyLength = 5.0;
 inline constexpr double kMinMass = 0.1;
 inline constexpr double kMaxMass = 200.0;
+// The leap limit, m: 0 (no flights) to 50 (five times the longest gibbon leaps reported).
+inline constexpr double kMaxLeapLimit = 50.0;
 
 // Checks every rule of the scene format on an in-memory scene and throws SceneError naming
 // the first broken one ("handholds[3].position[0] is NaN"). `where` prefixes the message.

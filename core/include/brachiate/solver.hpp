@@ -1,6 +1,7 @@
 #pragma once
 // The common solver interface. Both solvers implement SwingSolver; the blend, the editor and the
 // bindings use only this.
+#include <brachiate/gait.hpp>
 #include <brachiate/rig.hpp>
 #include <brachiate/scene.hpp>
 
@@ -18,6 +19,10 @@ struct Swing {
   HandholdId to = 0;
   Hand leading = Hand::Left;
   double weight = 0.0;  // solver blend: 0 key-based, 1 physics
+  // ---- flight (issue 14): Ricochetal lets the locked hand go and flies to `to` (flight.hpp);
+  // Auto is ricochetal beyond two reaches, continuous within them.
+  Gait gait = Gait::Continuous;
+  // ---- end flight
 };
 
 // One swing per consecutive pair of path handholds, hands alternating; the first swing is led
@@ -44,6 +49,10 @@ struct SwingState {
   std::array<HandState, 2> hands{};      // left, right
   Quat chest{1.0, 0.0, 0.0, 0.0};        // the thorax's turn on the pelvis (hips frame) at the end
                                          // of the last swing: the next one turns it on from there
+  // ---- flight (issue 14): the last swing ended on a catch from a flight, the body moving on
+  // round the new hold (the next swing starts with that velocity, whatever its gait).
+  bool caught = false;
+  // ---- end flight
 };
 
 // Hanging still from `hold` by the `locked` hand, one reach below it, the shoulder line along
@@ -69,6 +78,11 @@ struct SwingDiagnostics {
   double energy_start = 0.0;          // body's mechanical energy, joules
   double energy_end = 0.0;
   std::string message;  // why a swing failed; empty when reached
+  // ---- flight (issue 14): a ricochetal swing's release of the locked hand (local time, s; -1:
+  // none) and its time in the air, s.
+  double release_time = -1.0;
+  double flight_time = 0.0;
+  // ---- end flight
 };
 
 struct SwingResult {

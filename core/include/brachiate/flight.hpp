@@ -1,0 +1,76 @@
+#pragma once
+// Ricochetal flight (issue 14): the body lets go of one hold on its swing circle, flies a
+// ballistic parabola, and meets the swing circle of the next hold as the hand there catches it.
+// The parabola leaves the first circle and meets the second tangentially (Bertram, Ruina, Cannon,
+// Chang & Coleman 1999, J Exp Biol 202:2609): the velocity at release is the swing's own, and at
+// the catch it is all along the new circle, so the catch costs no energy and nothing pops.
+#include <brachiate/gait.hpp>
+#include <brachiate/keyframe_solver.hpp>
+#include <brachiate/planner.hpp>
+#include <brachiate/scene.hpp>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace brachiate {
+
+// One tangent flight from hold `from` to hold `to` in the vertical plane through both.
+struct FlightArc {
+  Vec3 from{0.0}, to{0.0};     // the holds
+  Vec3 gravity{0.0, 0.0, -9.81};
+  double reach = 0.75;         // body centre to hand, m
+  Vec3 release{0.0};           // body centre as the hand lets go: one reach from `from`
+  Vec3 release_velocity{0.0};  // perpendicular to the arm (the circle's tangent)
+  Vec3 catch_point{0.0};       // body centre as the other hand takes `to`: one reach from it
+  Vec3 catch_velocity{0.0};    // perpendicular to the arm to `to`
+  double release_phase = 0.0;  // radians from straight below `from`, positive ahead (towards `to`)
+  double catch_phase = 0.0;    // radians from straight below `to`, negative behind it
+  double duration = 0.0;       // s in the air
+  double speed() const;        // release speed, m/s
+  // The exact parabola: release + v t + g t^2 / 2, and its velocity, at t in [0, duration].
+  Vec3 position(double t) const;
+  Vec3 velocity(double t) const;
+};
+
+// The tangent flight that releases at `release_phase` (radians ahead of straight below `from`),
+// or none when no parabola from there meets the circle of `to` tangentially, moving on forward,
+// at a phase within 85 degrees of straight below it. Holds less than 1 mm apart horizontally
+// have no flight plane: none.
+std::optional<FlightArc> tangent_flight(const Vec3& from, const Vec3& to, double reach, const Vec3& gravity,
+                                        double release_phase);
+
+// The flight a ricochetal swing flies: of the tangent flights at least 0.1 s long, the one whose
+// release phase is nearest 45 degrees (on level holds the catch then mirrors it, and a course of
+// even spacing swings from -45 to 45 degrees without gaining or losing energy). None: no tangent
+// flight joins the holds.
+std::optional<FlightArc> plan_flight(const Vec3& from, const Vec3& to, double reach, const Vec3& gravity);
+
+// The flight edges' default cost, metres: the gap plus the height a fall takes to reach the
+// release speed (v^2 / 2 g), with v the least launch speed of a projectile over the gap less two
+// arms held at 45 degrees. A cheap bound of the flight's energy per weight; flights that swinging
+// can replace cost more than the swings.
+double flight_cost(const Handhold& a, const Handhold& b, double reach, double gravity);
+
+// The ricochetal and caught swings of the key-based solver (KeyframeSolver::solve hands them
+// here): a swing with gait Ricochetal, or whose incoming state is a catch from a flight.
+bool flight_swing_applies(const SwingInput& input);
+SwingResult solve_flight_swing(const SwingInput& input, const KeyframeSettings& settings);
+
+// How an animation spends its time: the share in the air, its flights and its speed.
+struct FlightStats {
+  std::size_t swings = 0, flights = 0;
+  double duration = 0.0;     // s, the swings (the settle at the goal left out)
+  double flight_time = 0.0;  // s in the air
+  double distance = 0.0;     // m from the first hold to the last, along the holds
+  double flight_fraction() const { return duration > 0 ? flight_time / duration : 0.0; }
+  double speed() const { return duration > 0 ? distance / duration : 0.0; }  // m/s
+};
+struct Animation;
+FlightStats flight_stats(const Animation& animation);
+
+// The NoPath's leap (planner.cpp calls it when a search runs dry): the shortest gap between the
+// reachable slots and those the goal is reachable from. `reached` is by slot.
+void explain_leap(const ReachGraph& graph, std::uint32_t goal_slot, const std::vector<char>& reached, NoPath& out);
+
+}  // namespace brachiate

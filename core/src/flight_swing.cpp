@@ -1,0 +1,451 @@
+// The key-based ricochetal swing (issue 14). The body swings round the locked hold from where the
+// last swing left it to the release point of the tangent flight (flight.cpp), lets go, flies the
+// exact parabola and is caught one reach from the next hold, moving along that hold's circle. The
+// swing after a catch starts with that velocity and swings on to its own release, or, when it is
+// a continuous swing, to its contact pose, where it comes to rest as a key-based swing does.
+//
+// On the hold the body follows a curve on the sphere about it (a cubic Hermite projected onto
+// the sphere, so its ends leave and arrive along the given velocities) at the speed its energy
+// gives, the energy changing evenly along the way from the incoming to the one the release
+// needs (a gibbon pumps with its legs). Velocity is continuous everywhere: at the release the
+// swing hands its velocity to the parabola, at the catch the parabola hands its own to the
+// next swing, and the free hand arrives on the hold at rest (the arm turns about the hold).
+#include <brachiate/error.hpp>
+#include <brachiate/flight.hpp>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+
+#include "vector_math.hpp"
+
+namespace brachiate {
+
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+using detail::safe_normalize;
+using detail::smoothstep;
+
+// The body's way round a hold: from p0 to p1 on the sphere of radius r about c, timed by energy.
+class HoldPath {
+ public:
+  // v0 and v1: the velocities at each end (their parts along the sphere); zero: at rest there,
+  // the curve then leaving (or arriving) along the great circle.
+  HoldPath(const Vec3& c, double r, const Vec3& p0, const Vec3& v0, const Vec3& p1, const Vec3& v1, const Vec3& up,
+           double g)
+      : c_(c), r_(r), up_(up), g_(g) {
+    p0_ = c + r * safe_normalize(p0 - c, -up);
+    p1_ = c + r * safe_normalize(p1 - c, -up);
+    const Vec3 n0 = glm::normalize(p0_ - c), n1 = glm::normalize(p1_ - c);
+    const Vec3 u0 = v0 - glm::dot(v0, n0) * n0, u1 = v1 - glm::dot(v1, n1) * n1;
+    const double angle = std::acos(std::clamp(glm::dot(n0, n1), -1.0, 1.0));
+    const double len = std::max(angle * r, 1e-6);
+    const Vec3 g0 = safe_normalize(n1 - glm::dot(n1, n0) * n0, detail::any_perpendicular(n0));
+    const Vec3 g1 = safe_normalize(glm::dot(n0, n1) * n1 - n0, detail::any_perpendicular(n1));
+    m0_ = len * safe_normalize(u0, g0);
+    m1_ = len * safe_normalize(u1, g1);
+    // Timing: N pieces of even parameter; in each the speed squared changes linearly with the
+    // distance travelled (uniform acceleration), so time and position are exact in closed form.
+    constexpr int N = 400;
+    u_.resize(N + 1), s_.resize(N + 1), q_.resize(N + 1), t_.resize(N + 1);
+    Vec3 prev = p0_;
+    for (int i = 0; i <= N; ++i) {
+      u_[i] = static_cast<double>(i) / N;
+      const Vec3 x = at(u_[i]);
+      s_[i] = i == 0 ? 0.0 : s_[i - 1] + glm::length(x - prev);
+      prev = x;
+    }
+    const double S = s_[N];
+    const double e0 = 0.5 * glm::dot(u0, u0) + g * glm::dot(p0_, up);
+    const double e1 = 0.5 * glm::dot(u1, u1) + g * glm::dot(p1_, up);
+    for (int i = 0; i <= N; ++i) {
+      const double e = S > 0 ? e0 + (e1 - e0) * s_[i] / S : e0;
+      double q = 2.0 * (e - g * glm::dot(at(u_[i]), up));
+      if (i == 0) q = glm::dot(u0, u0);
+      else if (i == N) q = glm::dot(u1, u1);
+      else q = std::max(q, 0.04);  // at least 0.2 m/s where the path rises above the energy
+      q_[i] = q;
+    }
+    t_[0] = 0.0;
+    for (int i = 0; i < N; ++i) {
+      const double ds = s_[i + 1] - s_[i];
+      const double sum = std::sqrt(q_[i]) + std::sqrt(q_[i + 1]);
+      t_[i + 1] = t_[i] + (ds > 0 ? 2.0 * ds / std::max(sum, 1e-6) : 0.0);
+    }
+  }
+  double duration() const { return t_.back(); }
+  Vec3 start() const { return p0_; }
+  Vec3 end() const { return p1_; }
+  Vec3 position(double t) const {
+    if (t <= 0.0) return p0_;
+    if (t >= duration()) return p1_;
+    const auto it = std::upper_bound(t_.begin(), t_.end(), t);
+    const auto i = static_cast<std::size_t>(std::max<std::ptrdiff_t>(0, (it - t_.begin()) - 1));
+    const double ds = s_[i + 1] - s_[i];
+    if (ds <= 0.0) return at(u_[i]);
+    const double tau = t - t_[i];
+    const double v = std::sqrt(q_[i]), a = (q_[i + 1] - q_[i]) / (2.0 * ds);
+    const double s = std::clamp(v * tau + 0.5 * a * tau * tau, 0.0, ds);
+    return at(u_[i] + (u_[i + 1] - u_[i]) * s / ds);
+  }
+
+ private:
+  Vec3 at(double u) const {
+    const double u2 = u * u, u3 = u2 * u;
+    const Vec3 h = (2 * u3 - 3 * u2 + 1) * p0_ + (u3 - 2 * u2 + u) * m0_ + (-2 * u3 + 3 * u2) * p1_ + (u3 - u2) * m1_;
+    return c_ + r_ * safe_normalize(h - c_, glm::normalize(p0_ - c_));
+  }
+  Vec3 c_;
+  double r_;
+  Vec3 up_;
+  double g_;
+  Vec3 p0_, p1_, m0_, m1_;
+  std::vector<double> u_, s_, q_, t_;
+};
+
+// Unit vectors a to b by the fraction u along the great circle.
+Vec3 arc(const Vec3& a, const Vec3& b, double u) {
+  const double c = std::clamp(glm::dot(a, b), -1.0, 1.0);
+  const double th = std::acos(c);
+  if (th < 1e-9) return a;
+  const double s = std::sin(th);
+  if (s < 1e-9) return safe_normalize(glm::mix(a, b, u), a);
+  return (std::sin((1 - u) * th) / s) * a + (std::sin(u * th) / s) * b;
+}
+
+// A hand in the body frame from l0 to l1 by the fraction u, round the shoulder `sh` through the
+// direction of lm (spherical de Casteljau, as the key-based free hand): the arm swings out and
+// round, never through the shoulder.
+Vec3 round_shoulder(const Vec3& sh, const Vec3& l0, const Vec3& lm, const Vec3& l1, double u) {
+  const Vec3 v0 = l0 - sh, vm = lm - sh, v1 = l1 - sh;
+  const double r0 = glm::length(v0), rm = glm::length(vm), r1 = glm::length(v1);
+  if (r0 < 1e-6 || rm < 1e-6 || r1 < 1e-6) return glm::mix(l0, l1, u);
+  const Vec3 d0 = v0 / r0, dm = vm / rm, d1 = v1 / r1;
+  const Vec3 c = safe_normalize(2.0 * dm - 0.5 * (d0 + d1), dm);
+  const Vec3 d = arc(safe_normalize(arc(d0, c, u), c), safe_normalize(arc(c, d1, u), c), u);
+  const double rq = 2.0 * rm - 0.5 * (r0 + r1);
+  const double r = (1 - u) * (1 - u) * r0 + 2 * u * (1 - u) * rq + u * u * r1;
+  return sh + r * safe_normalize(d, dm);
+}
+
+Vec3 hermite(const Vec3& a, const Vec3& ma, const Vec3& b, const Vec3& mb, double u) {
+  const double u2 = u * u, u3 = u2 * u;
+  return (2 * u3 - 3 * u2 + 1) * a + (u3 - 2 * u2 + u) * ma + (-2 * u3 + 3 * u2) * b + (u3 - u2) * mb;
+}
+
+double yaw_of(const Vec3& right, const Vec3& up, const Vec3& ref) {
+  return std::atan2(glm::dot(right, glm::cross(up, ref)), glm::dot(right, ref));
+}
+
+struct Swing3 {
+  const Scene* scene;
+  const Rig* rig;
+  Hand lead, locked;
+  HandholdId from, to;
+  Vec3 A, B, down, up;
+  double g, reach;
+  bool fly = false;                 // ricochetal: release and flight; else rest at the contact pose
+  std::optional<HoldPath> hold;     // round A
+  std::optional<FlightArc> flight;  // after the hold path
+  double t_release = 0.0, duration = 0.0;
+  bool handover = false;            // continuous end beyond the span both arms hold
+  // Orientation.
+  Vec3 up0, up1, travel;
+  Quat tilt0, tilt1;
+  double psi0 = 0.0, dpsi = 0.0;
+  Vec3 mean_axis, mean_ref;
+  // Hands.
+  Vec3 hand_start, lead_l0, lead_mid, trail_rest;
+  HandState lead_in;
+};
+
+Vec3 body_at(const Swing3& s, double t) {
+  if (t <= s.t_release || !s.flight) return s.hold->position(std::min(t, s.t_release));
+  return s.flight->position(std::min(t - s.t_release, s.flight->duration));
+}
+// The torso's up axis on a hold: halfway between the arm to the hold and the vertical. A torso
+// along the arm pitches with it, 90 degrees between catch and release at 4-6 rad/s, and has to
+// pitch back as far in the air (over 6 degrees a frame); a gibbon's shoulders let it swing less.
+Vec3 hang_up(const Vec3& hold, const Vec3& x, const Vec3& up) {
+  return safe_normalize(safe_normalize(hold - x, up) + up, up);
+}
+// Its rate along a velocity v of the body at x (numerically: the closed form is long).
+Vec3 hang_up_rate(const Vec3& hold, const Vec3& x, const Vec3& v, const Vec3& up) {
+  constexpr double h = 1e-6;
+  return (hang_up(hold, x + h * v, up) - hang_up(hold, x - h * v, up)) / (2 * h);
+}
+
+// The torso's up axis: hang_up on the hold, eased from the incoming torso over the first moments;
+// in flight a Hermite from hang_up of A at the release to hang_up of B at the catch, each end
+// turning as it does on its hold, so the torso's turn carries on through both.
+Vec3 up_at(const Swing3& s, double t) {
+  if (!s.flight || t <= s.t_release) {
+    const Vec3 x = body_at(s, t);
+    const Vec3 n = hang_up(s.A, x, s.up);
+    const double ease0 = 1.0 - smoothstep(t / std::max(1e-6, std::min(0.35, 0.6 * s.t_release)));
+    Quat q = glm::slerp(Quat(1, 0, 0, 0), s.tilt0, ease0);
+    if (!s.fly) {
+      const double tau = std::min(0.35, 0.6 * s.duration);
+      q = glm::slerp(q, s.tilt1 * q, smoothstep((t - (s.duration - tau)) / std::max(tau, 1e-6)));
+    }
+    return safe_normalize(q * n, n);
+  }
+  const FlightArc& f = *s.flight;
+  const Vec3 ur = hang_up(s.A, f.release, s.up), uc = hang_up(s.B, f.catch_point, s.up);
+  const Vec3 dr = hang_up_rate(s.A, f.release, f.release_velocity, s.up),
+             dc = hang_up_rate(s.B, f.catch_point, f.catch_velocity, s.up);
+  const double u = std::clamp((t - s.t_release) / f.duration, 0.0, 1.0);
+  return safe_normalize(hermite(ur, f.duration * dr, uc, f.duration * dc, u), uc);
+}
+
+Quat orientation_at(const Swing3& s, double t) {
+  const Vec3 up = up_at(s, t);
+  const Vec3 ref = detail::carried_reference(s.mean_axis, s.mean_ref, up);
+  const double psi = s.psi0 + s.dpsi * smoothstep(t / s.duration);
+  const Vec3 right = std::cos(psi) * ref + std::sin(psi) * glm::cross(up, ref);
+  return body_orientation(up, right);
+}
+
+// The leading hand's target: from where it started round the shoulder to the reach for B: one
+// reach from the body towards B, or B itself once within reach. At the catch it is on B at rest.
+Vec3 lead_target(const Swing3& s, double t, const Vec3& x, const Quat& o) {
+  if (t <= 0.0) return s.hand_start;
+  const Vec3 toB = s.B - x;
+  const double dist = glm::length(toB);
+  const Vec3 reachB = glm::inverse(o) * (toB * (dist > s.reach ? s.reach / dist : 1.0));
+  const Vec3 sh = s.rig->rest_position[index(shoulder_joint(s.lead))];
+  // Eased at both ends: it leaves its hold at rest and arrives with the body's turn about B.
+  const double u = smoothstep(t / s.duration);
+  if (t >= s.duration) return s.B;
+  return x + o * round_shoulder(sh, s.lead_l0, s.lead_mid, reachB, u);
+}
+
+Vec3 trail_target(const Swing3& s, double t, const Vec3& x, const Quat& o) {
+  if (!s.flight || t <= s.t_release) return s.A;
+  // From the hold, where it let go at rest, to hanging back by the body: the world place and the
+  // body's place mixed, so it leaves the hold at rest whatever the torso's turn.
+  const double u = smoothstep((t - s.t_release) / s.flight->duration);
+  return glm::mix(s.A, x + o * s.trail_rest, u);
+}
+
+RigPose pose_of(const Swing3& s, double t, const SwingInput& in) {
+  const Vec3 x = body_at(s, t);
+  const Quat o = orientation_at(s, t);
+  std::array<Vec3, 2> targets;
+  targets[static_cast<std::size_t>(s.lead)] = lead_target(s, t, x, o);
+  targets[static_cast<std::size_t>(s.locked)] = trail_target(s, t, x, o);
+  double w = 0.0;
+  if (s.flight) {
+    w = t <= s.t_release ? 0.0 : smoothstep((t - s.t_release) / s.flight->duration);
+  } else {
+    w = handover_weight(t, s.duration, s.handover);
+  }
+  RigPose pose = pose_rig(*s.rig, x, o, targets, s.locked, w, free_reach_exact(t, s.duration, s.lead_in.exact));
+  const auto L = static_cast<std::size_t>(s.locked);
+  if (!s.flight || t <= s.t_release) {
+    grip(pose, s.locked, s.from, s.A);
+  } else {
+    pose.contact[L] = false;
+    pose.hold[L] = -1;
+  }
+  if (t <= 0.0 && s.lead_in.on_hold()) grip(pose, s.lead, s.lead_in.hold, s.lead_in.position);
+  else if (t >= s.duration) grip(pose, s.lead, in.swing.to, s.B);
+  return pose;
+}
+
+std::string fmt2(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.2f", v);
+  return b;
+}
+
+// The plan of a flight swing; throws InvalidArgument with the reason when it cannot be flown.
+Swing3 make_swing(const SwingInput& in) {
+  const Scene& scene = *in.scene;
+  Swing3 s;
+  s.scene = &scene;
+  s.rig = in.rig;
+  s.lead = in.swing.leading;
+  s.locked = other(s.lead);
+  s.from = in.swing.from;
+  s.to = in.swing.to;
+  s.A = scene.handhold(s.from).position;
+  s.B = scene.handhold(s.to).position;
+  s.reach = in.rig->params.arm_length;
+  s.g = glm::length(scene.world.gravity);
+  s.down = s.g > 0 ? scene.world.gravity / s.g : Vec3{0, 0, -1};
+  s.up = -s.down;
+  s.fly = in.swing.gait != Gait::Continuous;
+  const double gap = glm::length(s.B - s.A);
+  const Vec3 p0 = in.incoming.body;
+  const Vec3 v0 = in.incoming.caught ? in.incoming.body_velocity : Vec3{0.0};
+  Vec3 p1, v1{0.0};
+  if (s.fly) {
+    s.flight = plan_flight(s.A, s.B, s.reach, scene.world.gravity);
+    if (!s.flight)
+      throw InvalidArgument("swing " + std::to_string(in.swing.index) + ": no tangent flight joins handholds " +
+                            std::to_string(s.from) + " and " + std::to_string(s.to) + " (" + fmt2(gap) +
+                            " m apart, the one above the other); fly it continuously or move a hold");
+    p1 = s.flight->release;
+    v1 = s.flight->release_velocity;
+  } else {
+    if (gap > 2.0 * s.reach * (1.0 + 1e-12))
+      throw InvalidArgument("swing " + std::to_string(in.swing.index) + ": handholds " + std::to_string(s.from) +
+                            " and " + std::to_string(s.to) + " are " + fmt2(gap) + " m apart, more than two reaches (" +
+                            fmt2(2.0 * s.reach) + " m); make the swing ricochetal or re-plan");
+    p1 = contact_pose(s.A, s.B, s.reach, s.down, p0 - s.A).body;
+  }
+  s.hold.emplace(s.A, s.reach, p0, v0, p1, v1, s.up, s.g);
+  s.t_release = s.hold->duration();
+  s.duration = s.t_release + (s.flight ? s.flight->duration : 0.0);
+  if (!std::isfinite(s.duration) || !(s.duration > 0.0))
+    throw InvalidArgument("swing " + std::to_string(in.swing.index) + " has no finite timing");
+
+  // Orientation: from the incoming torso to, at the end, hanging from B by the leading hand
+  // (flight) or between the two arms (continuous), the shoulder line across the holds.
+  s.up0 = safe_normalize(in.incoming.orientation * Vec3{0, 0, 1}, s.up);
+  const Vec3 n0 = hang_up(s.A, s.hold->start(), s.up);
+  s.tilt0 = detail::rotation_between(n0, s.up0);
+  Vec3 end_body = s.flight ? s.flight->catch_point : s.hold->end();
+  if (s.flight) {
+    s.up1 = hang_up(s.B, end_body, s.up);
+  } else {
+    const Vec3 arm1 = safe_normalize(s.A - end_body, s.up);
+    const Vec3 sum = arm1 + safe_normalize(s.B - end_body, s.up);
+    s.up1 = safe_normalize(sum, arm1);
+    s.tilt1 = detail::rotation_between(hang_up(s.A, end_body, s.up), s.up1);
+  }
+  Vec3 travel = s.B - s.A;
+  travel -= glm::dot(travel, s.up) * s.up;
+  s.travel = safe_normalize(travel, detail::any_perpendicular(s.up));
+  const Vec3 w = glm::cross(s.down, s.travel);
+  s.mean_axis = safe_normalize(s.up0 + s.up1, s.up0);
+  s.mean_ref = safe_normalize(w - glm::dot(w, s.mean_axis) * s.mean_axis, detail::any_perpendicular(s.mean_axis));
+  const Vec3 right0 = in.incoming.orientation * Vec3{1, 0, 0};
+  Vec3 across = s.lead == Hand::Left ? s.A - s.B : s.B - s.A;
+  across -= glm::dot(across, s.up1) * s.up1;
+  s.psi0 = yaw_of(right0, s.up0, detail::carried_reference(s.mean_axis, s.mean_ref, s.up0));
+  const double psi1 =
+      glm::length(across) > 1e-6
+          ? yaw_of(glm::normalize(across), s.up1, detail::carried_reference(s.mean_axis, s.mean_ref, s.up1))
+          : s.psi0 + kPi;
+  const double short_way = detail::wrap_angle(psi1 - s.psi0);
+  s.dpsi = short_way;
+  if (std::abs(short_way) > 0.75 * kPi) {
+    // A half turn: the way that has the chest face the travel mid-swing.
+    const double long_way = short_way > 0 ? short_way - 2 * kPi : short_way + 2 * kPi;
+    auto chest_forward = [&](double d) {
+      Swing3 q = s;
+      q.dpsi = d;
+      return glm::dot(orientation_at(q, 0.5 * s.duration) * Vec3{0, 1, 0}, s.travel);
+    };
+    s.dpsi = chest_forward(short_way) >= chest_forward(long_way) ? short_way : long_way;
+  }
+
+  // Hands.
+  s.lead_in = in.incoming.hands[static_cast<std::size_t>(s.lead)];
+  s.hand_start = s.lead_in.position;
+  const Quat o0 = orientation_at(s, 0.0);
+  s.lead_l0 = glm::inverse(o0) * (s.hand_start - s.hold->start());
+  const double side = s.lead == Hand::Left ? -1.0 : 1.0, tside = -side;
+  s.lead_mid = s.reach * Vec3{side * 0.16, 0.47, -0.2};
+  const double arm = in.rig->params.upper_arm_length + in.rig->params.forearm_length;
+  s.trail_rest = in.rig->rest_position[index(shoulder_joint(s.locked))] +
+                 0.85 * arm * glm::normalize(Vec3{tside * 0.25, -0.45, -0.85});
+  if (!s.flight) {
+    std::array<Vec3, 2> holds;
+    holds[static_cast<std::size_t>(s.locked)] = s.A;
+    holds[static_cast<std::size_t>(s.lead)] = s.B;
+    s.handover = !holds_both(*s.rig, s.hold->end(), orientation_at(s, s.duration), holds, s.locked);
+  }
+  return s;
+}
+
+double body_energy(const Scene& sc, double mass, const Vec3& pos, const Vec3& vel) {
+  return 0.5 * mass * glm::dot(vel, vel) - mass * glm::dot(sc.world.gravity, pos);
+}
+
+}  // namespace
+
+bool flight_swing_applies(const SwingInput& in) {
+  return in.scene && in.rig && (in.swing.gait == Gait::Ricochetal || in.incoming.caught);
+}
+
+SwingResult solve_flight_swing(const SwingInput& in, const KeyframeSettings& /*settings*/) {
+  Swing3 s;
+  SwingResult r;
+  try {
+    s = make_swing(in);
+  } catch (const InvalidArgument& e) {
+    std::array<Vec3, 2> targets;
+    const auto L = static_cast<std::size_t>(other(in.swing.leading)), F = static_cast<std::size_t>(in.swing.leading);
+    targets[L] = in.scene->handhold(in.swing.from).position;
+    targets[F] = in.incoming.hands[F].position;
+    r.end_pose = pose_rig(*in.rig, in.incoming.body, in.incoming.orientation, targets, other(in.swing.leading));
+    grip(r.end_pose, other(in.swing.leading), in.swing.from, targets[L]);
+    r.outgoing = in.incoming;
+    r.diagnostics.message = e.what();
+    return r;
+  }
+  r.duration = s.duration;
+  const double dt = 1.0 / in.sample_rate;
+  double err = 0.0;
+  auto track = [&](const RigPose& p, double t) {
+    if (t <= s.t_release && (s.flight || handover_weight(t, s.duration, s.handover) <= 0.0))
+      err = std::max(err, glm::length(p.position[index(hand_joint(s.locked))] - s.A));
+    if (t <= s.t_release) err = std::max(err, std::abs(glm::length(p.body() - s.A) - s.reach));
+  };
+  for (std::size_t i = 0;; ++i) {
+    const double t = in.first_sample + static_cast<double>(i) * dt;
+    if (t >= s.duration - 1e-12) break;
+    r.times.push_back(t);
+    r.poses.push_back(pose_of(s, t, in));
+    track(r.poses.back(), t);
+  }
+  r.end_pose = pose_of(s, s.duration, in);
+  err = std::max(err, glm::length(r.end_pose.position[index(hand_joint(s.lead))] - s.B));
+  err = std::max(err, std::abs(glm::length(r.end_pose.body() - (s.flight ? s.B : s.A)) - s.reach));
+
+  SwingState& out = r.outgoing;
+  out.body = r.end_pose.body();
+  out.orientation = orientation_at(s, s.duration);
+  {
+    const double h = 1e-4;
+    const Quat qa = orientation_at(s, s.duration - h), qb = out.orientation;
+    Quat d = qb * glm::inverse(qa);
+    if (d.w < 0) d = -d;
+    const double angle = 2.0 * std::acos(std::clamp(d.w, -1.0, 1.0));
+    const Vec3 axis = safe_normalize(Vec3{d.x, d.y, d.z}, Vec3{0, 0, 1});
+    out.angular_velocity = angle / h * axis;
+  }
+  const auto L = static_cast<std::size_t>(s.locked), F = static_cast<std::size_t>(s.lead);
+  if (s.flight) {
+    out.body_velocity = s.flight->catch_velocity;
+    out.caught = true;
+    out.hands[L] = HandState{r.end_pose.position[index(hand_joint(s.locked))], -1, 1.0};
+    r.diagnostics.release_time = s.t_release;
+    r.diagnostics.flight_time = s.flight->duration;
+  } else {
+    out.body_velocity = Vec3{0.0};
+    out.caught = false;
+    out.hands[L] = HandState{s.A, s.from, s.handover ? 0.0 : 1.0};
+  }
+  out.hands[F] = HandState{s.B, s.to};
+  SwingDiagnostics& d = r.diagnostics;
+  d.reached = err < 1e-6;
+  d.max_constraint_error = err;
+  const double m = in.rig->params.mass;
+  d.energy_start = body_energy(*in.scene, m, in.incoming.body, in.incoming.caught ? in.incoming.body_velocity : Vec3{0.0});
+  d.energy_end = body_energy(*in.scene, m, out.body, out.body_velocity);
+  if (!d.reached) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "swing %zu (ricochetal): constraint error %.3g m", in.swing.index, err);
+    d.message = buf;
+  }
+  return r;
+}
+
+}  // namespace brachiate

@@ -1,0 +1,271 @@
+// Ricochetal brachiation (issue 14): tangent flights, flight edges, the planner's gaits and the
+// key-based flight swing.
+#include <brachiate/brachiate.hpp>
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <random>
+
+#include "courses.hpp"
+
+using namespace brachiate;
+using brachiate::testing::all_ids;
+using brachiate::testing::course;
+
+namespace {
+
+const Vec3 kG{0, 0, -9.81};
+
+Scene line_course(const std::vector<double>& gaps, const std::vector<double>& rises = {}) {
+  std::vector<Vec3> h{{0, 0, 5}};
+  for (std::size_t i = 0; i < gaps.size(); ++i)
+    h.push_back(h.back() + Vec3{gaps[i], 0, i < rises.size() ? rises[i] : 0.0});
+  return course(h);
+}
+
+// Largest change of any joint's velocity across frame f (the velocity over f-1..f against f..f+1).
+double velocity_change(const Animation& a, std::size_t f) {
+  double worst = 0;
+  for (std::size_t j = 0; j < kJointCount; ++j) {
+    const Vec3 before = (a.frames[f].position[j] - a.frames[f - 1].position[j]) * a.fps;
+    const Vec3 after = (a.frames[f + 1].position[j] - a.frames[f].position[j]) * a.fps;
+    worst = std::max(worst, glm::length(after - before));
+  }
+  return worst;
+}
+
+}  // namespace
+
+TEST_CASE("a tangent flight's parabola is the closed form and meets both circles", "[flight]") {
+  for (double D : {1.6, 2.0, 2.5, 3.0})
+    for (double H : {-0.6, 0.0, 0.4}) {
+      const Vec3 A{0.3, -0.2, 5.0}, B = A + Vec3{D * 0.8, D * 0.6, H};
+      const auto arc = plan_flight(A, B, 0.75, kG);
+      REQUIRE(arc);
+      // The closed form in the flight plane: x = r sin(theta) + v cos(theta) t, z = -r cos(theta) +
+      // v sin(theta) t - g t^2 / 2.
+      const Vec3 e{0.8, 0.6, 0.0};
+      const double th = arc->release_phase, v = arc->speed();
+      for (int i = 0; i <= 10; ++i) {
+        const double t = arc->duration * i / 10;
+        const double x = 0.75 * std::sin(th) + v * std::cos(th) * t;
+        const double z = -0.75 * std::cos(th) + v * std::sin(th) * t - 0.5 * 9.81 * t * t;
+        const Vec3 closed = A + x * e + Vec3{0, 0, z};
+        CHECK(glm::length(arc->position(t) - closed) < 1e-9);
+      }
+      CHECK(glm::length(arc->position(arc->duration) - arc->catch_point) < 1e-9);
+      CHECK(std::abs(glm::length(arc->release - A) - 0.75) < 1e-9);
+      CHECK(std::abs(glm::length(arc->catch_point - B) - 0.75) < 1e-9);
+    }
+}
+
+TEST_CASE("the flight leaves and meets the swing circles tangentially", "[flight]") {
+  for (double D : {1.2, 1.6, 2.2, 3.0})
+    for (double H : {-0.5, 0.0, 0.5}) {
+      const Vec3 A{0, 0, 5}, B{D, 0, 5 + H};
+      const auto arc = plan_flight(A, B, 0.75, kG);
+      REQUIRE(arc);
+      // The velocity's angle to each circle's tangent (perpendicular to the arm): zero.
+      const double at_release = std::asin(std::abs(glm::dot(glm::normalize(arc->release_velocity),
+                                                            glm::normalize(arc->release - A))));
+      const double at_catch = std::asin(std::abs(glm::dot(glm::normalize(arc->catch_velocity),
+                                                          glm::normalize(arc->catch_point - B))));
+      CHECK(at_release < 1e-9);
+      CHECK(at_catch < 1e-9);
+      CHECK(arc->duration >= 0.1);
+      // Moving on forward at the catch, below and behind the new hold.
+      CHECK(arc->catch_velocity.x > 0.0);
+      CHECK(arc->catch_phase < 0.0);
+    }
+}
+
+TEST_CASE("energy in flight is constant", "[flight]") {
+  const auto arc = plan_flight({0, 0, 5}, {2.4, 0, 4.8}, 0.75, kG);
+  REQUIRE(arc);
+  auto energy = [&](double t) { return 0.5 * glm::dot(arc->velocity(t), arc->velocity(t)) + 9.81 * arc->position(t).z; };
+  const double e0 = energy(0);
+  for (int i = 1; i <= 20; ++i) CHECK(std::abs(energy(arc->duration * i / 20) - e0) < 1e-9 * std::abs(e0));
+}
+
+TEST_CASE("a ricochetal course flies the parabola and catches each hold", "[flight]") {
+  const Scene s = line_course({1.6, 2.0, 2.5, 3.0, 1.8}, {0.0, 0.2, -0.3, 0.1, 0.0});
+  AnimateOptions o;
+  o.fps = 120;
+  o.default_gait = Gait::Ricochetal;
+  o.settle = 0.5;
+  const Animation a = animate(s, all_ids(s), KeyframeSolver{}, o);
+  REQUIRE(complete(a));
+  for (const SwingRecord& r : a.swings) {
+    INFO("swing " << r.swing.index);
+    REQUIRE(r.diagnostics.flight_time > 0.0);
+    const auto arc = plan_flight(r.from_position, r.to_position, s.gibbon.arm_length, s.world.gravity);
+    REQUIRE(arc);
+    CHECK(std::abs(r.diagnostics.flight_time - arc->duration) < 1e-12);
+    // Frames in the air: the body centre on the parabola.
+    const double t0 = r.start_time + r.diagnostics.release_time;
+    for (std::size_t f = 0; f < a.frames.size(); ++f) {
+      const double t = a.time(f) - t0;
+      if (t <= 0.0 || t >= arc->duration) continue;
+      CHECK(glm::length(a.frames[f].body() - arc->position(t)) < 1e-9);
+    }
+  }
+  // The catch: the hand on its hold, the body one reach from it.
+  for (const ContactEvent& e : a.events) {
+    if (e.kind != ContactEvent::Kind::Grasp || e.swing == 0 && e.time == 0.0) continue;
+    const RigPose& p = a.frames[e.frame];
+    CHECK(glm::length(p.at(hand_joint(e.hand)) - s.handhold(e.hold).position) < 1e-9);
+    CHECK(p.contact[static_cast<std::size_t>(e.hand)]);
+  }
+}
+
+TEST_CASE("courses with gaps of 1.6-3.0 m are all reached by the key-based solver", "[flight]") {
+  std::mt19937_64 rng(14);
+  std::uniform_real_distribution<double> u(0, 1);
+  for (int c = 0; c < 20; ++c) {
+    std::vector<double> gaps, rises;
+    for (int i = 0; i < 6; ++i) gaps.push_back(1.6 + 1.35 * u(rng)), rises.push_back((u(rng) - 0.5) * 0.6);  // at most 2.97 m
+    const Scene s = line_course(gaps, rises);
+    PlanOptions po;
+    po.gait = Gait::Auto;
+    const PlanResult pr = plan(s, po);
+    REQUIRE(pr.ok());
+    AnimateOptions o;
+    o.settle = 0.3;
+    const Animation a = animate(s, *pr.path, KeyframeSolver{}, o);
+    INFO("course " << c);
+    CHECK(complete(a));
+  }
+}
+
+TEST_CASE("mixed courses (swing, leap, swing) have no pops at release and catch", "[flight]") {
+  const Scene s = line_course({1.2, 1.1, 2.2, 1.2, 2.8, 1.0});
+  PlanOptions po;
+  po.gait = Gait::Auto;
+  const PlanResult pr = plan(s, po);
+  REQUIRE(pr.ok());
+  REQUIRE(pr.path->gaits.size() == 6);
+  CHECK(pr.path->flight_count() == 2);
+  AnimateOptions o;
+  o.fps = 120;
+  const Animation a = animate(s, *pr.path, KeyframeSolver{}, o);
+  REQUIRE(complete(a));
+  const MotionQuality q = quality(a);
+  for (const SwingQuality& sq : q.swings) {
+    INFO("swing " << sq.swing);
+    CHECK(sq.boundary_velocity_jump < q.limits.boundary_velocity_jump);
+    CHECK(sq.grasp_speed < q.limits.grasp_speed);
+    CHECK(sq.max_torso_turn < q.limits.torso_turn);
+    CHECK(sq.bone_length_error < q.limits.bone_length);
+    CHECK(sq.locked_hand_error < q.limits.locked_hand);
+  }
+  // Every joint's velocity changes across a release or a catch by no more than it does across a
+  // continuous swing's handover (about 0.25-0.45 m/s at 120 fps here): no frame-to-frame pop.
+  int releases = 0;
+  for (const ContactEvent& e : a.events) {
+    if (e.frame < 1 || e.frame + 1 >= a.frames.size()) continue;
+    if (e.kind == ContactEvent::Kind::Release && a.swings[e.swing].diagnostics.release_time >= 0 &&
+        e.hand == other(a.swings[e.swing].swing.leading))
+      ++releases;
+    INFO("event at " << e.time << " s");
+    CHECK(velocity_change(a, e.frame) < 1.0);
+  }
+  CHECK(releases == 2);
+}
+
+TEST_CASE("the planner's auto gait swings where it can and flies where it must", "[flight][planner]") {
+  // 0 -> 1 -> 2 is a swing detour (1.2 + 1.2 m) round a 1.9 m leap 0 -> 2; 2 -> 3 is 2.6 m.
+  Scene s = course({{0, 0, 5}, {0.95, 0.75, 5}, {1.9, 0, 5}, {4.5, 0, 5}});
+  PlanOptions po;
+  CHECK_FALSE(plan(s, po).ok());  // continuous: 3 is out of reach
+  po.gait = Gait::Auto;
+  PlanResult r = plan(s, po);
+  REQUIRE(r.ok());
+  CHECK(r.path->handholds == std::vector<HandholdId>{0, 2, 3});
+  // Leaping 1.9 m costs 1.9 + the fall to its release speed; make the leap dear and it swings.
+  const ReachGraph cheap(s, std::nullopt, {}, std::nullopt, scene_flights(s));
+  CHECK(cheap.is_flight(0, 2));
+  CHECK_FALSE(cheap.is_flight(0, 1));
+  Flights dear = scene_flights(s);
+  dear.cost = [](const Handhold& a, const Handhold& b) { return 3.0 * glm::length(a.position - b.position); };
+  const ReachGraph g(s, std::nullopt, {}, std::nullopt, dear);
+  r = plan(g, s.start, s.goal, po);
+  REQUIRE(r.ok());
+  CHECK(r.path->handholds == std::vector<HandholdId>{0, 1, 2, 3});
+  CHECK(r.path->gaits == std::vector<Gait>{Gait::Continuous, Gait::Continuous, Gait::Ricochetal});
+  // Ricochetal flies every swing.
+  po.gait = Gait::Ricochetal;
+  r = plan(g, s.start, s.goal, po);
+  REQUIRE(r.ok());
+  CHECK(r.path->flight_count() == 3);
+}
+
+TEST_CASE("a gap beyond the leap limit is a NoPath that says how far the leap is", "[flight][planner]") {
+  const Scene s = line_course({1.2, 3.5, 1.2});
+  PlanOptions po;
+  PlanResult r = plan(s, po);
+  REQUIRE_FALSE(r.ok());
+  CHECK(r.no_path.leap == Approx(3.5).margin(1e-9));
+  CHECK(r.no_path.leap_from == 1);
+  CHECK(r.no_path.leap_to == 2);
+  CHECK(r.no_path.leap_limit == 0.0);
+  CHECK_THAT(r.no_path.message(), Catch::Contains("the longest 3.50 m from 1 to 2") && Catch::Contains("gait auto"));
+  po.gait = Gait::Auto;
+  r = plan(s, po);
+  REQUIRE_FALSE(r.ok());
+  CHECK(r.no_path.leap_limit == 3.0);
+  CHECK_THAT(r.no_path.message(), Catch::Contains("needs a leap of 3.50 m, from 1 to 2, beyond the leap limit 3.00 m"));
+  Scene far = s;
+  far.gibbon.leap_limit = 4.0;
+  CHECK(plan(far, po).ok());
+  // Two gaps with holds between: the leap is the longer gap, not the way round them.
+  const Scene two = line_course({1.2, 2.2, 1.3, 2.6, 1.2});
+  r = plan(two, PlanOptions{});
+  REQUIRE_FALSE(r.ok());
+  CHECK(r.no_path.leap == Approx(2.6).margin(1e-9));
+  CHECK(r.no_path.leap_from == 3);
+  CHECK(r.no_path.leap_to == 4);
+}
+
+TEST_CASE("the leap limit is validated and names its field", "[flight]") {
+  Scene s = line_course({1.2, 1.2});
+  s.gibbon.leap_limit = -1.0;
+  CHECK_THROWS_WITH(validate(s), Catch::Contains("gibbon.leap_limit is -1 m; it must be at least 0 and at most 50"));
+  Flights f;
+  f.leap_limit = std::nan("");
+  CHECK_THROWS_AS(ReachGraph(s, std::nullopt, {}, std::nullopt, f), InvalidArgument);
+  CHECK_THROWS_WITH(ReachGraph(s, std::nullopt, {}, std::nullopt, f), Catch::Contains("flights.leap_limit"));
+  f.leap_limit = 1.0;  // under two reaches: no flight edges
+  const ReachGraph g(s, std::nullopt, {}, std::nullopt, f);
+  CHECK_FALSE(g.has_flights());
+  CHECK(parse_gait("auto") == Gait::Auto);
+  CHECK_THROWS_WITH(parse_gait("hop"), Catch::Contains("continuous, ricochetal or auto"));
+}
+
+TEST_CASE("flight edges stay up to date through edits, as a rebuilt graph has them", "[flight][reach_graph]") {
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(0, 1);
+  std::vector<Vec3> pts;
+  for (int i = 0; i < 120; ++i) pts.push_back({u(rng) * 12, u(rng) * 6, 4 + u(rng) * 2});
+  Scene s = course(pts);
+  ReachGraph g(s, std::nullopt, {}, std::nullopt, scene_flights(s));
+  CHECK(g.flight_edge_count() > 0);
+  CHECK(g.leap_limit() == 3.0);
+  CHECK(g.max_gap() == 1.5);
+  for (int k = 0; k < 40; ++k) {
+    const HandholdId id = static_cast<HandholdId>(rng() % pts.size());
+    const Vec3 p{u(rng) * 12, u(rng) * 6, 4 + u(rng) * 2};
+    g.move(id, p);
+    s.handholds[static_cast<std::size_t>(id)].position = p;
+  }
+  const ReachGraph fresh(s, std::nullopt, {}, std::nullopt, scene_flights(s));
+  CHECK(g.edges() == fresh.edges());
+  CHECK(g.flight_edge_count() == fresh.flight_edge_count());
+  for (const auto& [a, b] : fresh.edges())
+    CHECK(g.is_flight(a, b) == (glm::length(s.handhold(a).position - s.handhold(b).position) > 1.5));
+  // The Replanner (a custom cost: a full search) agrees with plan().
+  Replanner rp(s.start, s.goal);
+  const PlanResult full = plan(g, s.start, s.goal);
+  const PlanResult again = rp.replan(g, 7);
+  REQUIRE(full.ok() == again.ok());
+  if (full.ok()) CHECK(full.path->length == Approx(again.path->length).epsilon(1e-12));
+}
