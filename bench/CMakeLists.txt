@@ -34,3 +34,9 @@ if(TARGET brachiate_view)
   target_compile_definitions(body_draw_bench PRIVATE BRACHIATE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   set_target_properties(body_draw_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
 endif()
+
+# Ricochetal brachiation (issue 14): a 100-swing mixed course with 30% flights beside the same
+# course all continuous.
+add_executable(flight_bench flight_bench.cpp)
+target_link_libraries(flight_bench PRIVATE brachiate::core brachiate_warnings)
+set_target_properties(flight_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)

@@ -174,7 +174,7 @@ def animate(
     ids = [int(i) for i in (path.handholds if isinstance(path, Path) else path)]
     if gaits is None and isinstance(path, Path):
         gaits = list(path.gaits)
-    if gaits or default_gait != "continuous":
+    if any(g != "continuous" for g in gaits or []) or default_gait != "continuous":
         return _core.animate_gaits(scene, ids, solver, fps, first_leading, list(weights or []), default_weight, settle,
                                    list(gaits or []), default_gait)
     return _core.animate(scene, ids, solver, fps, first_leading, list(weights or []), default_weight, settle)

@@ -31,7 +31,7 @@ std::vector<Gait> gaits_from(const std::vector<std::string>& names) {
 Hand hand_named(const std::string& s) {
   if (s == "left") return Hand::Left;
   if (s == "right") return Hand::Right;
-  throw InvalidArgument("first_leading is \"" + s + "\"; use \"left\" or \"right\"");
+  throw InvalidArgument("hand is \"" + s + "\"; use \"left\" or \"right\"");  // as animate()
 }
 
 }  // namespace

@@ -1,0 +1,120 @@
+// Ricochetal brachiation (issue 14): plan + animate a 100-swing mixed course with 30% flights,
+// beside the same course with its 30 leaps shortened to swings (all continuous), and that course
+// flown ricochetal throughout, in one run. Medians of --repeat runs (default 5).
+#include <brachiate/brachiate.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <random>
+#include <vector>
+
+using namespace brachiate;
+
+namespace {
+
+// 100 gaps: 70 of 0.9-1.4 m and 30 of 1.7-2.8 m in a shuffled order, the heading wandering by up
+// to 0.3 rad a hold and the height by +-0.2 m. `leaps_as_swings` shortens the 30 to 1.4 m.
+Scene mixed_course(bool leaps_as_swings) {
+  std::mt19937_64 rng(2026);
+  std::uniform_real_distribution<double> u(0, 1);
+  std::vector<int> kind(100, 0);
+  for (int i = 0; i < 30; ++i) kind[i] = 1;
+  std::shuffle(kind.begin(), kind.end(), rng);
+  Scene s;
+  Vec3 p{0, 0, 10};
+  double heading = 0;
+  s.handholds.push_back({0, p});
+  for (int i = 0; i < 100; ++i) {
+    const double gap = kind[i] ? 1.7 + 1.1 * u(rng) : 0.9 + 0.5 * u(rng);
+    const double g = kind[i] && leaps_as_swings ? 1.4 : gap;
+    heading += (u(rng) - 0.5) * 0.6;
+    const double dz = (u(rng) - 0.5) * 0.4;
+    const double flat = std::sqrt(g * g - dz * dz);
+    p += Vec3{flat * std::cos(heading), flat * std::sin(heading), dz};
+    s.handholds.push_back({i + 1, p});
+  }
+  s.start = 0;
+  s.goal = 100;
+  return s;
+}
+
+struct Run {
+  double graph = 0, plan = 0, animate = 0;  // s
+  std::size_t swings = 0, flights = 0, frames = 0;
+  double clip = 0, speed = 0, fraction = 0;  // s, m/s, 0-1
+  bool complete = false;
+};
+
+double now() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+Run run(const Scene& s, Gait gait) {
+  Run r;
+  const double t0 = now();
+  const ReachGraph g = gait == Gait::Continuous ? ReachGraph(s)
+                                                : ReachGraph(s, std::nullopt, {}, std::nullopt, scene_flights(s));
+  const double t1 = now();
+  PlanOptions po;
+  po.gait = gait;
+  const PlanResult pr = plan(g, s.start, s.goal, po);
+  const double t2 = now();
+  if (!pr.ok()) {
+    std::fprintf(stderr, "no path: %s\n", pr.no_path.message().c_str());
+    std::exit(1);
+  }
+  AnimateOptions o;
+  o.fps = 60;
+  const Animation a = animate(s, *pr.path, KeyframeSolver{}, o);
+  const double t3 = now();
+  const FlightStats st = flight_stats(a);
+  r.graph = t1 - t0, r.plan = t2 - t1, r.animate = t3 - t2;
+  r.swings = st.swings, r.flights = st.flights, r.frames = a.frame_count();
+  r.clip = st.duration, r.speed = st.speed(), r.fraction = st.flight_fraction();
+  r.complete = complete(a);
+  return r;
+}
+
+Run median(const Scene& s, Gait gait, int repeat) {
+  std::vector<Run> runs;
+  for (int i = 0; i < repeat; ++i) runs.push_back(run(s, gait));
+  auto med = [&](double Run::*f) {
+    std::vector<double> v;
+    for (const Run& r : runs) v.push_back(r.*f);
+    std::sort(v.begin(), v.end());
+    return v[v.size() / 2];
+  };
+  Run m = runs.front();
+  m.graph = med(&Run::graph), m.plan = med(&Run::plan), m.animate = med(&Run::animate);
+  return m;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int repeat = 5;
+  for (int i = 1; i + 1 < argc; ++i)
+    if (!std::strcmp(argv[i], "--repeat")) repeat = std::max(1, std::atoi(argv[i + 1]));
+  const Scene mixed = mixed_course(false), closed = mixed_course(true);
+  const Run a = median(mixed, Gait::Auto, repeat);
+  const Run b = median(closed, Gait::Continuous, repeat);
+  const Run c = median(closed, Gait::Ricochetal, repeat);
+  std::printf("| course (key-based, 60 fps; medians of %d) | swings | flights | graph, ms | plan, ms | animate, ms "
+              "| frames | clip, s | speed, m/s | in the air |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n",
+              repeat);
+  auto row = [](const char* name, const Run& r) {
+    std::printf("| %s | %zu | %zu | %.2f | %.3f | %.1f | %zu | %.1f | %.2f | %.0f%% |%s\n", name, r.swings, r.flights,
+                1e3 * r.graph, 1e3 * r.plan, 1e3 * r.animate, r.frames, r.clip, r.speed, 100 * r.fraction,
+                r.complete ? "" : " (incomplete)");
+  };
+  row("mixed: 30 leaps of 1.7-2.8 m, gait auto", a);
+  row("the same, leaps shortened to 1.4 m swings, continuous (peer)", b);
+  row("that course flown ricochetal throughout", c);
+  std::printf("\nplan + animate, mixed / continuous peer: %.2fx the time for %.2fx the speed along the holds\n",
+              (a.graph + a.plan + a.animate) / (b.graph + b.plan + b.animate), a.speed / b.speed);
+  return a.complete && b.complete && c.complete ? 0 : 1;
+}
