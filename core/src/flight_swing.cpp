@@ -76,12 +76,26 @@ class HoldPath {
       t_[i + 1] = t_[i] + (ds > 0 ? 2.0 * ds / std::max(sum, 1e-6) : 0.0);
     }
   }
+  // A path already timed: positions every `dt` s from the start (the physics solver's steps),
+  // read between by linear interpolation.
+  HoldPath(const Vec3& c, double r, std::vector<Vec3> samples, double dt) : c_(c), r_(r), up_(0.0), g_(0.0) {
+    p0_ = samples.front();
+    p1_ = samples.back();
+    samples_ = std::move(samples);
+    dt_ = dt;
+    t_ = {0.0, dt * static_cast<double>(samples_.size() - 1)};
+  }
   double duration() const { return t_.back(); }
   Vec3 start() const { return p0_; }
   Vec3 end() const { return p1_; }
   Vec3 position(double t) const {
     if (t <= 0.0) return p0_;
     if (t >= duration()) return p1_;
+    if (!samples_.empty()) {
+      const double f = t / dt_;
+      const auto i = std::min(static_cast<std::size_t>(f), samples_.size() - 2);
+      return glm::mix(samples_[i], samples_[i + 1], f - static_cast<double>(i));
+    }
     const auto it = std::upper_bound(t_.begin(), t_.end(), t);
     const auto i = static_cast<std::size_t>(std::max<std::ptrdiff_t>(0, (it - t_.begin()) - 1));
     const double ds = s_[i + 1] - s_[i];
@@ -104,6 +118,8 @@ class HoldPath {
   double g_;
   Vec3 p0_, p1_, m0_, m1_;
   std::vector<double> u_, s_, q_, t_;
+  std::vector<Vec3> samples_;
+  double dt_ = 0.0;
 };
 
 // Unit vectors a to b by the fraction u along the great circle.
@@ -152,8 +168,9 @@ struct Swing3 {
   std::optional<FlightArc> flight;  // after the hold path
   double t_release = 0.0, duration = 0.0;
   bool handover = false;            // continuous end beyond the span both arms hold
+  bool physics = false;             // the way round the hold was simulated (its arm eases to a reach)
   // Orientation.
-  Vec3 up0, up1, travel;
+  Vec3 up0, up1, travel, travel_dir;
   Quat tilt0, tilt1;
   double psi0 = 0.0, dpsi = 0.0;
   Vec3 mean_axis, mean_ref;
@@ -262,8 +279,11 @@ std::string fmt2(double v) {
   return b;
 }
 
+void simulate_leap(Swing3& s, const SwingInput& in, const PhysicsSettings& ps);
+
 // The plan of a flight swing; throws InvalidArgument with the reason when it cannot be flown.
-Swing3 make_swing(const SwingInput& in) {
+// With `physics`, the way round the hold and the release come from simulate_leap.
+Swing3 make_swing(const SwingInput& in, const PhysicsSettings* physics = nullptr) {
   const Scene& scene = *in.scene;
   Swing3 s;
   s.scene = &scene;
@@ -279,9 +299,14 @@ Swing3 make_swing(const SwingInput& in) {
   s.down = s.g > 0 ? scene.world.gravity / s.g : Vec3{0, 0, -1};
   s.up = -s.down;
   s.fly = in.swing.gait != Gait::Continuous;
+  {
+    Vec3 h = s.B - s.A;
+    h -= glm::dot(h, s.up) * s.up;
+    s.travel_dir = safe_normalize(h, detail::any_perpendicular(s.up));
+  }
   const double gap = glm::length(s.B - s.A);
   const Vec3 p0 = in.incoming.body;
-  const Vec3 v0 = in.incoming.caught ? in.incoming.body_velocity : Vec3{0.0};
+  const Vec3 v0 = in.incoming.caught || physics ? in.incoming.body_velocity : Vec3{0.0};
   Vec3 p1, v1{0.0};
   if (s.fly) {
     s.flight = plan_flight(s.A, s.B, s.reach, scene.world.gravity);
@@ -298,7 +323,9 @@ Swing3 make_swing(const SwingInput& in) {
                             fmt2(2.0 * s.reach) + " m); make the swing ricochetal or re-plan");
     p1 = contact_pose(s.A, s.B, s.reach, s.down, p0 - s.A).body;
   }
-  s.hold.emplace(s.A, s.reach, p0, v0, p1, v1, s.up, s.g);
+  s.physics = physics && s.fly;
+  if (s.physics) simulate_leap(s, in, *physics);
+  else s.hold.emplace(s.A, s.reach, p0, v0, p1, v1, s.up, s.g);
   s.t_release = s.hold->duration();
   s.duration = s.t_release + (s.flight ? s.flight->duration : 0.0);
   if (!std::isfinite(s.duration) || !(s.duration > 0.0))
@@ -364,6 +391,126 @@ Swing3 make_swing(const SwingInput& in) {
   return s;
 }
 
+// The physics solver's leap. The body swings on a rod round A at the solver's fixed step, a
+// tangential push (the legs' pumping, at most `bias` g) drawing its energy towards the one the
+// planned tangent flight releases with, and the part of its motion out of the holds' vertical
+// plane damped. At every step the free flight from the body's state is shot forward (the exact
+// parabola of the three masses' centre, the hands light beside the body) and the body lets go
+// at the first step whose flight comes within one reach of B: the flight touches B's circle,
+// the tangent flight found on the simulation itself. The catch is the first moment within reach;
+// the arm takes up any velocity along it. A swing that turns back short of it swings back and
+// forward again (max_retries + 1 backswings, the release no later than 85 degrees ahead); one
+// that runs out of backswings is a failure naming the speed the leap needs and the speed it had.
+void simulate_leap(Swing3& s, const SwingInput& in, const PhysicsSettings& ps) {
+  const double dt = ps.time_step, r = s.reach, g = s.g;
+  const Vec3 gravity = s.g * s.down;
+  const FlightArc& plan = *s.flight;
+  // A little over the tangent flight's energy (5% of its kinetic part): with exactly that much the
+  // flight would touch B's circle at one instant only, between two steps.
+  const double e_target = 0.525 * glm::dot(plan.release_velocity, plan.release_velocity) + g * glm::dot(plan.release, s.up);
+  const Vec3 w = glm::normalize(glm::cross(s.down, s.travel_dir));
+  const double a_max = std::max(ps.bias, 0.05) * g;
+  // The arm eases to one reach over arm_extension_time from where the last grasp left it (a
+  // physics grasp catches the body short of or beyond a reach), as the physics solver's does.
+  Vec3 x = in.incoming.body;
+  const double l0 = glm::length(x - s.A);
+  auto rod = [&](double t) { return r + (l0 - r) * (1.0 - smoothstep(t / ps.arm_extension_time)); };
+  Vec3 v = in.incoming.body_velocity;
+  auto tangential = [&](const Vec3& u) {
+    const Vec3 n = glm::normalize(x - s.A);
+    return u - glm::dot(u, n) * n;
+  };
+  v = tangential(v);
+  auto phase = [&](const Vec3& p) {
+    const Vec3 d = p - s.A;
+    return std::atan2(glm::dot(d, s.travel_dir), glm::dot(d, s.down));
+  };
+  // Closest approach of the flight from (p, u) to B: coarse samples, then refined.
+  auto flight_to = [&](const Vec3& p, const Vec3& u, double& t_at) {
+    auto dist = [&](double t) { return glm::length(p + u * t + 0.5 * t * t * gravity - s.B); };
+    const double t_end = 2.0 * (std::max(glm::dot(u, s.up), 0.0) / g) + 2.0;
+    double best = dist(0.0), bt = 0.0;
+    for (int i = 1; i <= 80; ++i) {
+      const double t = t_end * i / 80;
+      const double d = dist(t);
+      if (d < best) best = d, bt = t;
+    }
+    double lo = std::max(0.0, bt - t_end / 80), hi = bt + t_end / 80;
+    for (int k = 0; k < 60; ++k) {
+      const double m1 = lo + (hi - lo) / 3, m2 = hi - (hi - lo) / 3;
+      if (dist(m1) < dist(m2)) hi = m2;
+      else lo = m1;
+    }
+    t_at = 0.5 * (lo + hi);
+    return dist(t_at);
+  };
+  std::vector<Vec3> path{x};
+  double speed_at_plan = -1.0, best_speed = 0.0;
+  bool was_forward = false;
+  int turns = 0;
+  const double max_time = 12.0;
+  for (double t = 0.0; t < max_time; t += dt) {
+    const double ph = phase(x);
+    const double speed = glm::length(v);
+    if (ph >= plan.release_phase && speed_at_plan < 0.0) speed_at_plan = speed;
+    if (ph > 0.0) best_speed = std::max(best_speed, speed);
+    const double forward = glm::dot(v, s.travel_dir);
+    if (ph > 5.0 * kPi / 180.0 && ph <= 85.0 * kPi / 180.0 && forward > 0.0) {
+      double t_min = 0.0;
+      if (flight_to(x, v, t_min) <= r && t_min > 0.05) {
+        // The catch: the first moment the body is within reach of B.
+        auto dist = [&](double tt) { return glm::length(x + v * tt + 0.5 * tt * tt * gravity - s.B); };
+        double lo = 0.0, hi = t_min;
+        for (int k = 0; k < 200 && hi - lo > 1e-14; ++k) {
+          const double m = 0.5 * (lo + hi);
+          if (dist(m) > r) lo = m;
+          else hi = m;
+        }
+        FlightArc f = plan;
+        f.release = x;
+        f.release_velocity = v;
+        f.release_phase = ph;
+        f.duration = hi;
+        f.catch_point = f.position(hi);
+        f.catch_velocity = f.velocity(hi);
+        const Vec3 dc = f.catch_point - s.B;
+        f.catch_phase = std::atan2(glm::dot(dc, s.travel_dir), glm::dot(dc, s.down));
+        s.flight = f;
+        s.hold.emplace(s.A, r, std::move(path), dt);
+        return;
+      }
+    }
+    // A forward swing that turns back short of the flight: back and forward again, pumping both
+    // ways (a gibbon from rest swings up over a backswing or two), at most max_retries + 1 times.
+    if (forward <= 0.0 && was_forward) {
+      if (++turns > ps.max_retries + 1) break;
+      speed_at_plan = -1.0;
+    }
+    was_forward = forward > 0.0;
+    // One step: gravity and the push along the motion, the motion out of the plane damped.
+    const double e = 0.5 * glm::dot(v, v) + g * glm::dot(x, s.up);
+    Vec3 dir = speed > 0.05 ? v / speed : safe_normalize(tangential(s.travel_dir), s.travel_dir);
+    const double push = std::clamp(8.0 * (e_target - e) / std::max(speed, 0.5), -a_max, a_max);
+    const double off = glm::dot(x - s.A, w), off_v = glm::dot(v, w);
+    Vec3 a = gravity + push * dir - (ps.lateral_damping * off_v + 20.0 * off) * w;
+    v = tangential(v + dt * a);
+    const Vec3 next = s.A + rod(t + dt) * safe_normalize(x + dt * v - s.A, s.down);
+    v = (next - x) / dt;  // the rod's own lengthening included, so the path's velocity is the body's
+    x = next;
+    path.push_back(x);
+  }
+  char buf[400];
+  std::snprintf(buf, sizeof buf,
+                "swing %zu (physics): the leap from handhold %lld to %lld (%.2f m) needs %.2f m/s at release "
+                "(%.0f degrees ahead of the hold); the swing had %.2f m/s there (%.2f m/s at most) with the legs "
+                "pumping at most %.2f g (PhysicsSettings.bias); raise bias, move the holds closer, or use the "
+                "key-based solver",
+                in.swing.index, static_cast<long long>(s.from), static_cast<long long>(s.to),
+                glm::length(s.B - s.A), plan.speed(), plan.release_phase * 180.0 / kPi,
+                std::max(speed_at_plan, 0.0), best_speed, a_max / g);
+  throw InvalidArgument(buf);
+}
+
 double body_energy(const Scene& sc, double mass, const Vec3& pos, const Vec3& vel) {
   return 0.5 * mass * glm::dot(vel, vel) - mass * glm::dot(sc.world.gravity, pos);
 }
@@ -374,11 +521,24 @@ bool flight_swing_applies(const SwingInput& in) {
   return in.scene && in.rig && (in.swing.gait == Gait::Ricochetal || in.incoming.caught);
 }
 
+namespace {
+SwingResult solve_swing(const SwingInput& in, const PhysicsSettings* physics);
+}  // namespace
+
 SwingResult solve_flight_swing(const SwingInput& in, const KeyframeSettings& /*settings*/) {
+  return solve_swing(in, nullptr);
+}
+
+SwingResult solve_flight_physics(const SwingInput& in, const PhysicsSettings& settings) {
+  return solve_swing(in, &settings);
+}
+
+namespace {
+SwingResult solve_swing(const SwingInput& in, const PhysicsSettings* physics) {
   Swing3 s;
   SwingResult r;
   try {
-    s = make_swing(in);
+    s = make_swing(in, physics);
   } catch (const InvalidArgument& e) {
     std::array<Vec3, 2> targets;
     const auto L = static_cast<std::size_t>(other(in.swing.leading)), F = static_cast<std::size_t>(in.swing.leading);
@@ -396,7 +556,7 @@ SwingResult solve_flight_swing(const SwingInput& in, const KeyframeSettings& /*s
   auto track = [&](const RigPose& p, double t) {
     if (t <= s.t_release && (s.flight || handover_weight(t, s.duration, s.handover) <= 0.0))
       err = std::max(err, glm::length(p.position[index(hand_joint(s.locked))] - s.A));
-    if (t <= s.t_release) err = std::max(err, std::abs(glm::length(p.body() - s.A) - s.reach));
+    if (t <= s.t_release && !s.physics) err = std::max(err, std::abs(glm::length(p.body() - s.A) - s.reach));
   };
   for (std::size_t i = 0;; ++i) {
     const double t = in.first_sample + static_cast<double>(i) * dt;
@@ -423,7 +583,9 @@ SwingResult solve_flight_swing(const SwingInput& in, const KeyframeSettings& /*s
   }
   const auto L = static_cast<std::size_t>(s.locked), F = static_cast<std::size_t>(s.lead);
   if (s.flight) {
-    out.body_velocity = s.flight->catch_velocity;
+    // The arm to B takes up the velocity's part along it (none for a tangent catch).
+    const Vec3 n = glm::normalize(out.body - s.B);
+    out.body_velocity = s.flight->catch_velocity - glm::dot(s.flight->catch_velocity, n) * n;
     out.caught = true;
     out.hands[L] = HandState{r.end_pose.position[index(hand_joint(s.locked))], -1, 1.0};
     r.diagnostics.release_time = s.t_release;
@@ -447,5 +609,7 @@ SwingResult solve_flight_swing(const SwingInput& in, const KeyframeSettings& /*s
   }
   return r;
 }
+
+}  // namespace
 
 }  // namespace brachiate

@@ -1,4 +1,5 @@
 #include <brachiate/error.hpp>
+#include <brachiate/flight.hpp>
 #include <brachiate/keyframe_solver.hpp>
 #include <brachiate/physics_solver.hpp>
 
@@ -213,6 +214,10 @@ PendulumRun run_pendulum(double length, double gravity, double amplitude, double
 
 SwingResult PhysicsSolver::solve(const SwingInput& in) const {
   if (!in.scene || !in.rig) throw InvalidArgument("physics solver: the swing input has no scene or rig");
+  // ---- flight (issue 14): ricochetal swings (flight_swing.cpp); a continuous swing after a
+  // catch starts here from the caught velocity.
+  if (in.swing.gait == Gait::Ricochetal) return solve_flight_physics(in, settings_);
+  // ---- end flight
   const PhysicsSettings& ps = settings_;
   const Scene& scene = *in.scene;
   const Rig& rig = *in.rig;

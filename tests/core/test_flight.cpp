@@ -269,3 +269,66 @@ TEST_CASE("flight edges stay up to date through edits, as a rebuilt graph has th
   REQUIRE(full.ok() == again.ok());
   if (full.ok()) CHECK(full.path->length == Approx(again.path->length).epsilon(1e-12));
 }
+
+TEST_CASE("courses with gaps of 1.6-3.0 m are all reached by the physics solver", "[flight][physics]") {
+  std::mt19937_64 rng(41);
+  std::uniform_real_distribution<double> u(0, 1);
+  const PhysicsSolver physics;
+  for (int c = 0; c < 8; ++c) {
+    std::vector<double> gaps, rises;
+    for (int i = 0; i < 5; ++i) gaps.push_back(1.6 + 1.35 * u(rng)), rises.push_back((u(rng) - 0.5) * 0.6);
+    const Scene s = line_course(gaps, rises);
+    AnimateOptions o;
+    o.default_gait = Gait::Auto;
+    o.settle = 0.3;
+    const Animation a = animate(s, all_ids(s), physics, o);
+    INFO("course " << c << ": " << (a.swings.empty() ? "" : a.swings.back().diagnostics.message));
+    REQUIRE(complete(a));
+    for (const SwingRecord& r : a.swings) {
+      CHECK(r.diagnostics.flight_time > 0.1);
+    }
+    // The catch keeps the velocity (the arm takes up little of it: tangent flights found on the
+    // simulation at its 1 ms step) and the hand arrives slowly.
+    const MotionQuality q = quality(a);
+    for (const SwingQuality& sq : q.swings) {
+      CHECK(sq.boundary_velocity_jump < q.limits.boundary_velocity_jump);
+      CHECK(sq.grasp_speed < q.limits.grasp_speed);
+    }
+  }
+}
+
+TEST_CASE("a leap the physics swing cannot make fails with the speed needed and the speed it had", "[flight][physics]") {
+  const Scene s = line_course({2.8});
+  PhysicsSettings weak;
+  weak.bias = 0.05;  // legs that hardly pump
+  weak.max_retries = 0;
+  AnimateOptions o;
+  o.default_gait = Gait::Auto;
+  const Animation a = animate(s, all_ids(s), PhysicsSolver(weak), o);
+  REQUIRE_FALSE(complete(a));
+  const std::string& m = a.swings.back().diagnostics.message;
+  CHECK_THAT(m, Catch::Contains("needs 4.") && Catch::Contains("m/s at release") && Catch::Contains("the swing had") &&
+                    Catch::Contains("PhysicsSettings.bias"));
+  // It fails where it started: no frames of a fall.
+  CHECK(a.swings.back().duration == 0.0);
+}
+
+TEST_CASE("a mixed course (swing, leap, swing) is reached by the physics solver", "[flight][physics]") {
+  const Scene s = line_course({1.2, 1.1, 2.2, 1.2, 2.8, 1.0});
+  PlanOptions po;
+  po.gait = Gait::Auto;
+  const PlanResult pr = plan(s, po);
+  REQUIRE(pr.ok());
+  AnimateOptions o;
+  o.fps = 120;
+  const Animation a = animate(s, *pr.path, PhysicsSolver{}, o);
+  INFO((a.swings.empty() ? "" : a.swings.back().diagnostics.message));
+  REQUIRE(complete(a));
+  CHECK(flight_stats(a).flights == 2);
+  const MotionQuality q = quality(a);
+  for (const SwingQuality& sq : q.swings) {
+    INFO("swing " << sq.swing);
+    CHECK(sq.boundary_velocity_jump < q.limits.boundary_velocity_jump);
+    CHECK(sq.grasp_speed < q.limits.grasp_speed);
+  }
+}

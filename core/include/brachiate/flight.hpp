@@ -6,6 +6,7 @@
 // the catch it is all along the new circle, so the catch costs no energy and nothing pops.
 #include <brachiate/gait.hpp>
 #include <brachiate/keyframe_solver.hpp>
+#include <brachiate/physics_solver.hpp>
 #include <brachiate/planner.hpp>
 #include <brachiate/scene.hpp>
 
@@ -56,6 +57,12 @@ double flight_cost(const Handhold& a, const Handhold& b, double reach, double gr
 // here): a swing with gait Ricochetal, or whose incoming state is a catch from a flight.
 bool flight_swing_applies(const SwingInput& input);
 SwingResult solve_flight_swing(const SwingInput& input, const KeyframeSettings& settings);
+// The physics solver's ricochetal swings (PhysicsSolver::solve hands them here): the swing round
+// the hold simulated at the solver's step, the legs pumping towards the planned flight's energy
+// (at most PhysicsSettings::bias g), the release found by shooting the free flight from every
+// step, the catch where the body first comes within reach of the next hold. A leap the swing
+// cannot make fails with the speed it needs and the speed it had.
+SwingResult solve_flight_physics(const SwingInput& input, const PhysicsSettings& settings);
 
 // How an animation spends its time: the share in the air, its flights and its speed.
 struct FlightStats {
