@@ -63,6 +63,11 @@ SwingResult BlendSolver::solve(const SwingInput& in) const {
   const double w = std::clamp(in.swing.weight, 0.0, 1.0);
   if (w <= 0.0) return keyframe_.solve(in);
   if (w >= 1.0) return physics_.solve(in);
+  // ---- flight (issue 14): a ricochetal swing, or one caught from a flight, is not blended yet
+  // (the two solvers release and catch at different moments): the solver of the larger weight
+  // makes it, key-based below 0.5.
+  if (in.swing.gait == Gait::Ricochetal || in.incoming.caught) return w < 0.5 ? keyframe_.solve(in) : physics_.solve(in);
+  // ---- end flight
 
   SwingInput dense = in;
   dense.sample_rate = std::max(240.0, 2.0 * in.sample_rate);

@@ -332,3 +332,19 @@ TEST_CASE("a mixed course (swing, leap, swing) is reached by the physics solver"
     CHECK(sq.grasp_speed < q.limits.grasp_speed);
   }
 }
+
+TEST_CASE("a mixed course is reached through the blend at any weight", "[flight][blend]") {
+  const Scene s = line_course({1.2, 1.1, 2.2, 1.2, 2.8, 1.0});
+  PlanOptions po;
+  po.gait = Gait::Auto;
+  const PlanResult pr = plan(s, po);
+  REQUIRE(pr.ok());
+  for (double w : {0.25, 0.5, 0.75}) {
+    AnimateOptions o;
+    o.default_weight = w;
+    const Animation a = animate(s, *pr.path, BlendSolver{}, o);
+    INFO("weight " << w << ": " << (a.swings.empty() ? "" : a.swings.back().diagnostics.message));
+    CHECK(complete(a));
+    CHECK(flight_stats(a).flights == 2);
+  }
+}
