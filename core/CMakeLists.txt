@@ -28,6 +28,7 @@ add_library(brachiate_core
   src/branch_handholds.cpp
   src/swing_clearance.cpp
   src/quality_geometry.cpp
+  src/clear_plan.cpp
 )
 add_library(brachiate::core ALIAS brachiate_core)
 target_include_directories(brachiate_core PUBLIC

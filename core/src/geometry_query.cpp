@@ -177,6 +177,65 @@ double Geometry::distance(const Vec3& p) const {
   return std::sqrt(t.tree.squared_distance(detail::P(p)));
 }
 
+namespace detail {
+namespace {
+
+// The winding number along the ray from p in direction d: +1 for each triangle it leaves by the
+// front (its normal, by the corners' order, along d), -1 for each it leaves by the back.
+int ray_winding(const ClearanceTree& t, const Vec3& p, const Vec3& d) {
+  std::vector<TriIt> hits;
+  t.tree.all_intersected_primitives(K::Ray_3(P(p), K::Vector_3(d.x, d.y, d.z)), std::back_inserter(hits));
+  int w = 0;
+  for (const TriIt& tri : hits) {
+    const K::Vector_3 n = CGAL::cross_product(tri->vertex(1) - tri->vertex(0), tri->vertex(2) - tri->vertex(0));
+    const double f = n.x() * d.x + n.y() * d.y + n.z() * d.z;
+    w += f > 0.0 ? 1 : f < 0.0 ? -1 : 0;
+  }
+  return w;
+}
+
+bool inside(const ClearanceTree& t, const Vec3& p) {
+  // Directions off every axis and plane, so that a ray rarely meets an edge or a vertex (a ray
+  // through one counts it twice, and the other two outvote it), and near straight down: a forest's
+  // point has the least mesh below it (no canopy), so the ray meets the fewest boxes of the tree.
+  static const Vec3 dirs[3] = {glm::normalize(Vec3{0.1731, 0.0912, -0.9807}),
+                               glm::normalize(Vec3{-0.1513, 0.1357, -0.9791}),
+                               glm::normalize(Vec3{0.0297, -0.1903, -0.9813})};
+  int votes = 0;
+  for (int k = 0; k < 3; ++k) {
+    votes += ray_winding(t, p, dirs[k]) != 0;
+    if (votes == 2 || votes + (2 - k) < 2) break;  // decided
+  }
+  return votes >= 2;
+}
+
+}  // namespace
+}  // namespace detail
+
+bool Geometry::inside(const Vec3& p) const {
+  if (!impl_->closed) return false;
+  const auto& t = tree_of(*impl_);
+  if (t.triangles.empty()) return false;
+  const CGAL::Bbox_3 b = t.tree.bbox();
+  if (p.x < b.xmin() || p.y < b.ymin() || p.z < b.zmin() || p.x > b.xmax() || p.y > b.ymax() || p.z > b.zmax())
+    return false;
+  return detail::inside(t, p);
+}
+
+double Geometry::signed_distance(const Vec3& p) const {
+  const double d = distance(p);
+  return d > 0.0 && inside(p) ? -d : d;
+}
+
+std::vector<double> Geometry::signed_distances(const std::vector<Vec3>& points) const {
+  std::vector<double> out = distances(points);
+  if (!impl_->closed || out.empty() || !std::isfinite(out[0])) return out;
+  detail::parallel_for(points.size(), [&](std::size_t i) {
+    if (out[i] > 0.0 && inside(points[i])) out[i] = -out[i];
+  });
+  return out;
+}
+
 Vec3 Geometry::closest_point(const Vec3& p) const {
   const auto& t = tree_of(*impl_);
   if (t.triangles.empty()) throw InvalidArgument(source() + ": closest_point on an empty geometry");
@@ -255,6 +314,14 @@ bool polyline_clear(const ClearanceTree& t, const std::vector<Vec3>& p, std::siz
 
 }  // namespace
 }  // namespace detail
+
+double Geometry::segment_distance(const Vec3& a, const Vec3& b, double below) const {
+  const auto& t = tree_of(*impl_);
+  if (!(below < INFINITY)) return detail::segment_query(t, a, b, INFINITY).distance;
+  if (!(below > 0.0) || !detail::any_within(t, a, b, below)) return INFINITY;
+  const auto r = detail::segment_query(t, a, b, below);
+  return r.found ? r.distance : INFINITY;
+}
 
 bool Geometry::polyline_clear(const std::vector<Vec3>& points, double radius) const {
   detail::check_radius(radius, "polyline_clear");

@@ -114,10 +114,16 @@ MeshClearanceReport mesh_clearance(const Animation& anim, const Geometry& geomet
   // Frame f belongs to the swing running at its time (as quality() assigns them); the hang at the
   // goal to the whole clip only.
   std::size_t part = 0;
+  MeshClearance settle;  // the frames after the last swing
   for (std::size_t f = 0; f < n; ++f) {
     const RigPose& pose = anim.frames[f];
+    const double t = anim.time(f);
+    while (part < ns && t >= anim.swings[part].start_time + anim.swings[part].duration - 1e-9) ++part;
+    // Only a gap below the least so far of this frame's swing (or below 0: inside) can change its
+    // figures, so each part's query needs look no farther than that beyond its radius.
+    const MeshClearance& cur = part < ns ? report.swings[part] : settle;
     FrameMeasure m;
-    m.body = geometry.distance(pose.body());
+    m.body = geometry.signed_distance(pose.body());
     for (const Capsule& c : capsules) {
       Vec3 a = posed(rig, pose, c.ja, c.a), b = posed(rig, pose, c.jb, c.b);
       if (c.forearm_of >= 0) {
@@ -125,17 +131,22 @@ MeshClearanceReport mesh_clearance(const Animation& anim, const Geometry& geomet
         if (len <= report.hold_zone) continue;
         b = a + (b - a) * ((len - report.hold_zone) / len);
       }
-      const double gap = geometry.segment_distance(a, b) - c.radius;
+      const double least = c.arm ? cur.arm_gap : cur.rig_gap;
+      double d = geometry.segment_distance(a, b, c.radius + std::max(least, 0.0) + 1e-9);
+      // A segment that does not reach the surface lies wholly inside or wholly outside the mesh;
+      // inside, its distance to the wall is wanted whatever it is.
+      if (d > 0.0 && geometry.inside(a)) d = -geometry.segment_distance(a, b);
+      const double gap = d - c.radius;
       if (c.arm && gap < m.arm) m.arm = gap, m.arm_part = c.name;
       if (!c.arm && gap < m.rig) m.rig = gap, m.rig_part = c.name;
     }
-    const double t = anim.time(f);
-    while (part < ns && t >= anim.swings[part].start_time + anim.swings[part].duration - 1e-9) ++part;
     if (part < ns) {
       MeshClearance& s = report.swings[part];
       s.first_frame = std::min(s.first_frame, f);
       s.end_frame = f + 1;
       add(s, m, f, report.body_radius);
+    } else {
+      add(settle, m, f, report.body_radius);
     }
     add(report.total, m, f, report.body_radius);
   }

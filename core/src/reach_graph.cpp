@@ -487,7 +487,12 @@ struct ReachGraph::Impl {
 
   // ---- swings blocked by the geometry -------------------------------------------------------
 
-  bool has_obstacles() const { return obstacles && !obstacles->geometry.empty(); }
+  bool has_obstacles() const { return obstacles && (!obstacles->geometry.empty() || !obstacles->vetoed.empty()); }
+  // A moved or removed handhold's swings are no longer the ones a solver was seen to block.
+  void forget_vetoes(HandholdId id) {
+    if (!obstacles || obstacles->vetoed.empty()) return;
+    std::erase_if(obstacles->vetoed, [id](const auto& kv) { return kv.first.first == id || kv.first.second == id; });
+  }
 
   void note_blocked(const BlockedSwing& b) {
     blocked[{b.a, b.b}] = b;
@@ -1126,6 +1131,7 @@ double ReachGraph::cost(std::size_t from, std::size_t to) const {
 void ReachGraph::move(HandholdId id, const Vec3& position) {
   Impl& m = *impl_;
   const std::uint32_t i = m.pub(id);
+  m.forget_vetoes(id);
   const std::uint32_t s = m.slot_of_pub[i];
   Handhold moved = m.holds[i];
   moved.position = position;
@@ -1194,6 +1200,7 @@ void ReachGraph::add(const Handhold& h) {
 void ReachGraph::remove(HandholdId id) {
   Impl& m = *impl_;
   const std::uint32_t i = m.pub(id);
+  m.forget_vetoes(id);
   const std::uint32_t s = m.slot_of_pub[i];
   m.unlink(s);
   m.forget_blocked(id);
@@ -1215,6 +1222,30 @@ void ReachGraph::remove(HandholdId id) {
   m.slot_of_pub.pop_back();
   ++m.version;
   m.last_edited = id;
+  m.maybe_compact();
+  bind_views();
+}
+
+void ReachGraph::block(BlockedSwing why) {
+  Impl& m = *impl_;
+  if (why.a > why.b) std::swap(why.a, why.b);
+  const std::uint32_t ia = m.pub(why.a), ib = m.pub(why.b);
+  if (why.a == why.b)
+    throw InvalidArgument("reach graph: block of handhold " + std::to_string(why.a) + " with itself; give two handholds");
+  if (!m.obstacles) m.obstacles.emplace();  // no mesh: the vetoes alone
+  m.obstacles->vetoed[{why.a, why.b}] = why;
+  const std::uint32_t sa = m.slot_of_pub[ia], sb = m.slot_of_pub[ib];
+  bool edge = false;
+  for (std::uint32_t k = 0; k < m.deg[sa]; ++k) edge |= m.nb[sa][k] == sb;
+  if (edge) {
+    m.drop_neighbour(sa, sb);
+    m.drop_neighbour(sb, sa);
+    --m.edges;
+  }
+  if (auto it = m.blocked.find({why.a, why.b}); it != m.blocked.end()) it->second = why;
+  else m.note_blocked(why);
+  ++m.version;
+  m.last_edited = -1;
   m.maybe_compact();
   bind_views();
 }

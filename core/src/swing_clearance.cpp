@@ -53,7 +53,24 @@ Vec3 contact_body(const Vec3& a, const Vec3& b, double reach, const Vec3& down) 
 double body_radius(const GibbonParams& gibbon) { return 0.5 * std::max(gibbon.torso_length, gibbon.shoulder_width); }
 
 std::string BlockedSwing::reason(const std::string& mesh_name) const {
-  char buf[320];
+  char buf[400];
+  if (by_solver()) {
+    std::snprintf(buf, sizeof buf,
+                  "the %s solver's swing between handholds %lld and %lld meets %s: least distance %s (%s) at frame "
+                  "%lld, at (%.2f, %.2f, %.2f) m",
+                  solver.c_str(), static_cast<long long>(a), static_cast<long long>(b), mesh_name.c_str(),
+                  metres(clearance).c_str(), part.c_str(), static_cast<long long>(frame), on_path.x, on_path.y,
+                  on_path.z);
+    return buf;
+  }
+  if (clearance < 0.0) {
+    std::snprintf(buf, sizeof buf,
+                  "the body's path between handholds %lld and %lld runs inside %s, %s from its surface at (%.2f, "
+                  "%.2f, %.2f) m",
+                  static_cast<long long>(a), static_cast<long long>(b), mesh_name.c_str(), metres(-clearance).c_str(),
+                  on_path.x, on_path.y, on_path.z);
+    return buf;
+  }
   std::snprintf(buf, sizeof buf,
                 "the body's path between handholds %lld and %lld comes %s from %s at (%.2f, %.2f, %.2f) m; the "
                 "body's radius is %s",
@@ -107,6 +124,10 @@ void SwingObstacles::check() const {
 }
 
 std::optional<BlockedSwing> SwingObstacles::blocks(const Handhold& ha, const Handhold& hb) const {
+  if (!vetoed.empty()) {
+    auto it = vetoed.find({std::min(ha.id, hb.id), std::max(ha.id, hb.id)});
+    if (it != vetoed.end()) return it->second;
+  }
   if (geometry.empty()) return std::nullopt;
   const Vec3 a = ha.position, b = hb.position;
   const std::vector<Vec3> path = swing_body_path(a, b, reach, down, samples_per_arc);
@@ -122,13 +143,20 @@ std::optional<BlockedSwing> SwingObstacles::blocks(const Handhold& ha, const Han
     sag = std::max(sag, r * (1.0 - std::cos(0.5 * step)));
   }
   const double need = radius + sag;
-  if (geometry.polyline_clear(path, need)) return std::nullopt;  // segment_clear of each segment
-  const SweepClearance s = geometry.sweep_clearance(path, need);
   BlockedSwing out;
   out.a = std::min(ha.id, hb.id);
   out.b = std::max(ha.id, hb.id);
-  out.clearance = s.min_distance;
   out.body_radius = radius;
+  if (geometry.polyline_clear(path, need)) {  // segment_clear of each segment
+    // Clear of the surface, so wholly outside or wholly inside: one point tells.
+    if (!geometry.inside(path.front())) return std::nullopt;
+    out.clearance = -geometry.distance(path.front());
+    out.on_path = path.front();
+    out.on_mesh = geometry.closest_point(path.front());
+    return out;
+  }
+  const SweepClearance s = geometry.sweep_clearance(path, need);
+  out.clearance = s.min_distance;
   out.on_path = s.on_path;
   out.on_mesh = s.on_mesh;
   return out;

@@ -20,6 +20,7 @@ from ._core import (
     BlockedSwing,
     BodyMesh,
     Branch,
+    ClearPlanResult,
     ContactEvent,
     ContactPose,
     Error,
@@ -59,6 +60,7 @@ from ._core import (
     WorldSettings,
     __version__,
     body_mesh,
+    clear_plan,
     contact_pose,
     export_bvh,
     export_csv,
@@ -100,10 +102,27 @@ def plan_result(
     algorithm: str = "astar",
     max_gap: Optional[float] = None,
     gait: str = "continuous",
+    clear_of: Optional[Geometry] = None,
+    solver: Optional[SwingSolver] = None,
+    default_weight: float = 0.0,
 ) -> PlanResult:
-    """Plans without raising on NoPath: returns a PlanResult (``.ok``, ``.path``, ``.no_path``)."""
+    """Plans without raising on NoPath: returns a PlanResult (``.ok``, ``.path``, ``.no_path``).
+
+    With ``clear_of`` (a Geometry) the plan is ``clear_plan``'s: each swing whose body, as
+    ``solver`` (default KeyframeSolver; a BlendSolver at ``default_weight``) animates it, meets the
+    mesh is blocked and the path planned again; the PlanResult is the clear path or why none is.
+    """
     if not isinstance(algorithm, str):
         raise InvalidArgument(f'plan: algorithm is {type(algorithm).__name__} {algorithm!r}; use "astar" or "dijkstra"')
+    if clear_of is not None:
+        if not isinstance(target, Scene):
+            raise InvalidArgument(f"plan: clear_of plans a Scene; the target is {type(target).__name__}")
+        if start is not None or goal is not None or max_gap is not None or gait != "continuous":
+            raise InvalidArgument("plan: clear_of plans from the scene's own start and goal with the default max_gap "
+                                  "and the continuous gait")
+        return clear_plan(target, clear_of, solver, algorithm=algorithm, default_weight=default_weight).result
+    if solver is not None:
+        raise InvalidArgument("plan: solver is for clear_of=geometry (the swings it animates must clear the mesh)")
     if isinstance(target, ReachGraph):
         if start is None or goal is None:
             raise InvalidArgument("plan: a ReachGraph needs start and goal ids")
@@ -130,15 +149,21 @@ def plan(
     algorithm: str = "astar",
     max_gap: Optional[float] = None,
     gait: str = "continuous",
+    clear_of: Optional[Geometry] = None,
+    solver: Optional[SwingSolver] = None,
+    default_weight: float = 0.0,
 ) -> Path:
     """Shortest path from start to goal ("astar" or "dijkstra"; equal lengths).
+
+    With ``clear_of=geometry``, the shortest path whose swings, animated by ``solver``, keep the
+    body outside the mesh at every frame (see ``clear_plan``).
 
     ``gait`` "auto" or "ricochetal" adds flight edges for gaps beyond two reaches, up to
     ``scene.gibbon.leap_limit`` ("ricochetal" also flies every swing); ``path.gaits`` says which
     swings fly. Raises NoPathError, whose message says how close the reachable handholds came to
     the goal and how long a leap would join them.
     """
-    result = plan_result(target, start, goal, algorithm, max_gap, gait)
+    result = plan_result(target, start, goal, algorithm, max_gap, gait, clear_of, solver, default_weight)
     if result.path is None:
         raise NoPathError(result.no_path)
     return result.path
@@ -210,6 +235,8 @@ __all__ = [
     "Animation",
     "BlendSolver",
     "BodyMesh",
+    "ClearPlanResult",
+    "clear_plan",
     "body_mesh",
     "PendulumRun",
     "PhysicsSettings",

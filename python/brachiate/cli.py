@@ -593,14 +593,30 @@ def _info(path: str) -> Dict[str, Any]:
 def _quality_info(args: argparse.Namespace) -> Dict[str, Any]:
     """The motion-quality report of a scene's path, animated with the animation options."""
     scene = brachiate.Scene.load(args.file)
-    path, how = _path_of(scene, args)
-    if path is None:
-        raise brachiate.InvalidArgument(how)
+    mesh = None
+    if args.geometry == "scene":
+        if not scene.geometry:
+            raise brachiate.InvalidArgument(f"{args.file}: --geometry scene, but the scene stands in no mesh")
+        mesh = scene.load_geometry(args.file)
+    elif args.geometry:
+        mesh = brachiate.Geometry.load(args.geometry)
+    if mesh is not None and (scene.path is None or args.replan):
+        found, how = _clear_path(scene, mesh, _solver(args), args)
+        if found is None:
+            raise brachiate.InvalidArgument(how)
+        path: List[int] = found
+    else:
+        got, how = _path_of(scene, args)
+        if got is None:
+            raise brachiate.InvalidArgument(how)
+        path = got
     anim = brachiate.animate(scene, path, _solver(args), fps=args.fps, first_leading=args.first_hand,
                              weights=args.weights or [], default_weight=args.weight,
                              default_gait=getattr(args, "gait", "continuous"))  # issue 14
     q = anim.quality()
     t = q.total
+    clearance = {} if mesh is None else {("mesh_" + k if not k.startswith("mesh") else k): v
+                                         for k, v in _mesh_clearance_info(anim, mesh).items()}
     return {
         "file": args.file, "path": how, "solver": _solver(args).name, "fps": q.fps, "swings": len(q.swings),
         "complete": anim.complete, "quality_ok": q.ok,
@@ -615,10 +631,13 @@ def _quality_info(args: argparse.Namespace) -> Dict[str, Any]:
         "hover_s": round(t.hover_time, 3),
         "swing_durations_s": [round(s.duration, 3) for s in q.swings],
         "broken": list(t.broken),
+        **clearance,
     }
 
 
 def _cmd_info(args: argparse.Namespace) -> int:
+    if args.geometry and not args.quality:
+        raise brachiate.InvalidArgument("info: --geometry measures the animated path's clearance; give --quality too")
     info = _quality_info(args) if getattr(args, "quality", False) else _info(args.file)
     if args.json:
         print(json.dumps(info))
@@ -799,9 +818,10 @@ def _cmd_clearance(args: argparse.Namespace) -> int:
         mesh = scene.load_geometry(args.scene)
     else:
         raise brachiate.InvalidArgument(f"{args.scene}: stands in no mesh; give one with --mesh MESH")
+    solver = _solver(args)
     if scene.path is not None and not args.replan:
         path, how = [int(i) for i in scene.path], "the scene's stored path"
-    else:
+    elif args.model_only:
         with Busy("planning round the mesh"):
             result = brachiate.plan_result(brachiate.ReachGraph(scene, geometry=mesh), scene.start, scene.goal,
                                             algorithm=args.algorithm)
@@ -809,27 +829,20 @@ def _cmd_clearance(args: argparse.Namespace) -> int:
             print(f"brachiate: {result.no_path.message}", file=sys.stderr)
             return EXIT_NO_PATH
         assert result.path is not None
-        path, how = [int(i) for i in result.path.handholds], "planned round the mesh"
-    solver = _solver(args)
+        path, how = [int(i) for i in result.path.handholds], "planned round the mesh's model path"
+    else:
+        found, how = _clear_path(scene, mesh, solver, args)
+        if found is None:
+            print(f"brachiate: {how}", file=sys.stderr)
+            return EXIT_NO_PATH
+        path = found
     with Busy(f"animating {len(path) - 1} swings ({solver.name})"):
         anim = brachiate.animate(scene, path, solver, fps=args.fps, first_leading=args.first_hand,
                                  weights=args.weights or [], default_weight=args.weight,
                              default_gait=getattr(args, "gait", "continuous"))  # issue 14
     r = brachiate.mesh_clearance(anim, mesh, hold_zone=args.hold_zone)
-    t = r.total
-
-    def gap(x: float) -> Optional[float]:
-        return round(x, 5) if math.isfinite(x) else None
-
-    info = {
-        "file": args.scene, "mesh": mesh.source, "path": how, "solver": solver.name, "swings": len(r.swings),
-        "complete": anim.complete, "clear": r.ok, "body_radius_m": round(r.body_radius, 5),
-        "body_distance_m": gap(t.body_distance), "body_frame": t.body_frame, "body_frames_inside": t.body_penetrations,
-        "rig_gap_m": gap(t.rig_gap), "rig_part": t.rig_part, "rig_frame": t.rig_frame,
-        "rig_frames_inside": t.rig_penetrations, "arm_gap_m": gap(t.arm_gap), "arm_part": t.arm_part,
-        "arm_frame": t.arm_frame, "arm_frames_inside": t.arm_penetrations,
-        "swings_inside": [s.swing for s in r.swings if not s.ok],
-    }
+    info = {"file": args.scene, "path": how, "solver": solver.name, "swings": len(r.swings), "complete": anim.complete,
+            **_mesh_clearance_info(anim, mesh, args.hold_zone)}
     if args.json:
         print(json.dumps(info))
     else:
@@ -837,6 +850,40 @@ def _cmd_clearance(args: argparse.Namespace) -> int:
               f"{mesh.source}")
         print(r.summary().rstrip())
     return 0 if r.ok else EXIT_ERROR
+
+
+def _clear_path(scene: brachiate.Scene, mesh: brachiate.Geometry, solver: brachiate.SwingSolver,
+                args: argparse.Namespace) -> Tuple[Optional[List[int]], str]:
+    """The clear plan's path (its swings, as the solver animates them, keep the body outside the
+    mesh), and how it was found; (None, the NoPath message) if none is."""
+    with Busy(f"planning clear of the mesh ({solver.name})"):
+        r = brachiate.clear_plan(scene, mesh, solver, fps=args.fps, first_leading=args.first_hand,
+                                 weights=args.weights or [], default_weight=args.weight, algorithm=args.algorithm,
+                                 arms=not getattr(args, "no_arms", False))
+    if r.path is None:
+        return None, r.no_path.message
+    blocked = len(r.blocked)
+    return ([int(i) for i in r.path.handholds],
+            f"planned clear of the mesh: {r.rounds} plan{'s' if r.rounds != 1 else ''}, {blocked} swing"
+            f"{'s' if blocked != 1 else ''} blocked by the solver")
+
+
+def _mesh_clearance_info(anim: brachiate.Animation, mesh: brachiate.Geometry, hold_zone: float = 0.18) -> Dict[str, Any]:
+    """The clearance report's figures for info --quality --geometry and clearance --json."""
+    r = brachiate.mesh_clearance(anim, mesh, hold_zone=hold_zone)
+    t = r.total
+
+    def gap(x: float) -> Optional[float]:
+        return round(x, 5) if math.isfinite(x) else None
+
+    return {
+        "mesh": mesh.source, "clear": r.ok, "body_radius_m": round(r.body_radius, 5),
+        "body_distance_m": gap(t.body_distance), "body_frame": t.body_frame, "body_frames_inside": t.body_penetrations,
+        "rig_gap_m": gap(t.rig_gap), "rig_part": t.rig_part, "rig_frame": t.rig_frame,
+        "rig_frames_inside": t.rig_penetrations, "arm_gap_m": gap(t.arm_gap), "arm_part": t.arm_part,
+        "arm_frame": t.arm_frame, "arm_frames_inside": t.arm_penetrations,
+        "swings_inside": [s.swing for s in r.swings if not s.ok],
+    }
 
 
 def _add_geometry_parsers(sub: Any, raw: Any) -> None:
@@ -876,11 +923,17 @@ def _add_geometry_parsers(sub: Any, raw: Any) -> None:
                        "frame and the frames inside: the body sphere the planner tests (the body centre, half the "
                        "torso), the rig's trunk, neck, head and legs and, apart, its arms (the hands and the "
                        "forearm beside them close round branches and are left out). Exit status 1 if the body "
-                       "sphere or the rig meets the mesh."))
+                       "sphere or the rig meets the mesh. Unless the scene holds a path, the path is the clear "
+                       "plan's: each swing whose body, as the solver animates it, meets the mesh (the arms too, but "
+                       "for the hands and the forearm beside them) is blocked and the path planned again."))
     c.add_argument("scene", metavar="SCENE.json")
     c.add_argument("--mesh", metavar="MESH", help="the mesh to measure against (default: the scene's meshes)")
     c.add_argument("--hold-zone", type=float, default=0.18, metavar="M",
                    help="m of forearm beside each hand left out, at a 0.75 m reach (default 0.18)")
+    c.add_argument("--model-only", action="store_true",
+                   help="plan round the reach graph's model path only, not clear of the solver's own swings")
+    c.add_argument("--no-arms", action="store_true",
+                   help="the clear plan lets the arms meet the mesh (the body sphere and the rig must clear it)")
     c.add_argument("--json", action="store_true", help="one JSON object on stdout")
     c.set_defaults(func=_cmd_clearance)
 # --- end of geometry --------------------------------------------------------------------------
@@ -980,12 +1033,16 @@ def build_parser() -> argparse.ArgumentParser:
                        epilog="examples:\n"
                        "  brachiate info forest.json        # a scene\n"
                        "  brachiate info forest.json --quality --solver physics   # its motion-quality report\n"
+                       "  brachiate info --quality --geometry forest.obj forest.json   # and its clearance of a mesh\n"
                        "  brachiate info anim.json --json   # an animation from brachiate export --out anim.json\n"
                        "  brachiate info swing.glb")
     i.add_argument("file", metavar="FILE")
     i.add_argument("--json", action="store_true", help="one JSON object on stdout")
     i.add_argument("--quality", action="store_true",
                    help="animate the scene's path (the animation options apply) and report its motion quality")
+    i.add_argument("--geometry", metavar="MESH",
+                   help="with --quality: the body's clearance of this mesh beside the report (\"scene\": the "
+                   "scene's meshes); without a stored path the path is planned clear of it")
     i.set_defaults(func=_cmd_info)
 
     v = sub.add_parser("validate", help="check a scene file", formatter_class=raw,

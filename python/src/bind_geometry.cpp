@@ -208,8 +208,16 @@ void bind_geometry(py::module_& m) {
            "distance() of each row of an (n, 3) array, on all cores.")
       .def("closest_points", on_points("closest_points: points", &Geometry::closest_points, rows3), "points"_a,
            "closest_point() of each row of an (n, 3) array, on all cores.")
-      .def("segment_distance", &Geometry::segment_distance, "a"_a, "b"_a,
-           "Least distance from the segment a-b to the surface (0 if it passes through).")
+      .def("segment_distance",
+           [](const Geometry& g, const Vec3& a, const Vec3& b, double below) { return g.segment_distance(a, b, below); },
+           "a"_a, "b"_a, "below"_a = INFINITY,
+           "Least distance from the segment a-b to the surface (0 if it passes through); inf when not below `below`.")
+      .def("inside", &Geometry::inside, "point"_a,
+           "Whether the point lies inside the closed mesh (winding number along three rays; overlapping closed "
+           "parts are one inside). False for an open or empty mesh.")
+      .def("signed_distance", &Geometry::signed_distance, "point"_a, "distance(), negative inside the mesh, m.")
+      .def("signed_distances", on_points("signed_distances: points", &Geometry::signed_distances, column), "points"_a,
+           "signed_distance() of each row of an (n, 3) array, on all cores.")
       .def("segment_clear", &Geometry::segment_clear, "a"_a, "b"_a, "radius"_a,
            "True when a sphere of radius moved from a to b keeps clear of the surface.")
       .def(

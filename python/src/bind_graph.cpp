@@ -162,6 +162,11 @@ void bind_graph(py::module_& m) {
                              "the body's centre where it comes nearest the mesh")
       .def_property_readonly("on_mesh", [](const BlockedSwing& b) { return b.on_mesh; },
                              "the point of the mesh nearest it")
+      .def_readonly("solver", &BlockedSwing::solver,
+                    "the solver whose animated swing met the mesh (clear_plan), or \"\" for the graph's model path")
+      .def_readonly("part", &BlockedSwing::part, "the body part that met the mesh (solver blocks)")
+      .def_readonly("frame", &BlockedSwing::frame, "the animation frame where it was deepest, or -1")
+      .def_property_readonly("by_solver", &BlockedSwing::by_solver)
       .def("reason", &BlockedSwing::reason, "mesh_name"_a = "the mesh", "What blocks the swing, in a sentence.")
       .def("__repr__", [](const BlockedSwing& b) {
         char buf[160];

@@ -1,4 +1,6 @@
+#include <brachiate/clear_plan.hpp>
 #include <brachiate/error.hpp>
+#include <brachiate/keyframe_solver.hpp>
 #include <brachiate/planner.hpp>
 #include <brachiate/replanner.hpp>
 #include <pybind11/stl.h>
@@ -123,6 +125,61 @@ void bind_planner(py::module_& m) {
       "empty_probability"_a = 0.0, "jitter"_a = 1.0, "seed"_a = 1, "gibbon"_a = py::none(),
       "max_attempts"_a = 10, "algorithm"_a = "astar",
       "Samples with seed, seed + 1, ... until a path exists (at most max_attempts scenes).");
+}
+
+// After bind_animation and bind_geometry: its signatures name their types.
+void bind_clear_plan(py::module_& m) {
+  py::class_<ClearPlanResult>(m, "ClearPlanResult",
+                              "A plan whose swings, as the solver animates them, keep the body outside the mesh "
+                              "(clear_plan): the path, its animation and clearance, and the swings blocked.")
+      .def_readonly("result", &ClearPlanResult::result, "the last PlanResult: the path, or why there is none")
+      .def_property_readonly("path", [](const ClearPlanResult& r) { return r.result.path; }, "the Path, or None")
+      .def_property_readonly("no_path", [](const ClearPlanResult& r) { return r.result.no_path; },
+                             "NoPath diagnostics when path is None")
+      .def_readonly("animation", &ClearPlanResult::animation, "the path animated by the solver (empty without a path)")
+      .def_readonly("clearance", &ClearPlanResult::clearance, "the MeshClearanceReport of that animation")
+      .def_readonly("blocked", &ClearPlanResult::blocked,
+                    "the BlockedSwings the solver's animation met the mesh in, in the order found")
+      .def_readonly("rounds", &ClearPlanResult::rounds, "plans made")
+      .def_readonly("arms", &ClearPlanResult::arms, "whether the arms (but the hands and the forearm beside them) counted")
+      .def_property_readonly("clear", &ClearPlanResult::clear)
+      .def_property_readonly("ok", &ClearPlanResult::ok, "a path whose animation keeps clear")
+      .def("summary", &ClearPlanResult::summary)
+      .def("__repr__", [](const ClearPlanResult& r) {
+        char buf[160];
+        std::snprintf(buf, sizeof buf, "ClearPlanResult(%s, %d rounds, %zu blocked by the solver)",
+                      r.ok() ? "clear" : r.result.ok() ? "NOT clear" : "no path", r.rounds, r.blocked.size());
+        return std::string(buf);
+      });
+  m.def(
+      "clear_plan",
+      [](const Scene& scene, const Geometry& geometry, const SwingSolver* solver, ReachGraph* graph, double fps,
+         const std::string& first_leading, std::vector<double> weights, double default_weight, double settle,
+         const std::string& alg, bool arms, int max_rounds, const NumberArg& body_radius, double hold_zone) {
+        validate(scene);
+        const KeyframeSolver fallback;
+        const SwingSolver& s = solver ? *solver : fallback;
+        if (first_leading != "left" && first_leading != "right")
+          throw InvalidArgument("clear_plan: first_leading is \"" + first_leading + "\"; use \"left\" or \"right\"");
+        ClearPlanOptions o;
+        o.plan.algorithm = algorithm_from(alg);
+        o.animate = AnimateOptions{fps, first_leading == "left" ? Hand::Left : Hand::Right, std::move(weights),
+                                   default_weight, settle};
+        o.arms = arms;
+        o.max_rounds = max_rounds;
+        if (auto r = number_arg(body_radius, "clear_plan", "body_radius")) o.clearance.body_radius = *r;
+        o.clearance.hold_zone = hold_zone;
+        py::gil_scoped_release release;
+        if (graph) return clear_plan(*graph, scene, scene.start, scene.goal, geometry, s, o);
+        return clear_plan(scene, geometry, s, o);
+      },
+      "scene"_a, "geometry"_a, "solver"_a = nullptr, "graph"_a = nullptr, "fps"_a = 60.0, "first_leading"_a = "left",
+      "weights"_a = std::vector<double>{}, "default_weight"_a = 0.0, "settle"_a = 1.5, "algorithm"_a = "astar",
+      "arms"_a = true, "max_rounds"_a = 64, "body_radius"_a = py::none(), "hold_zone"_a = MeshClearanceOptions{}.hold_zone,
+      "Plans from scene.start to scene.goal, animates the path with the solver (default KeyframeSolver), measures "
+      "its clearance of the mesh, blocks each swing whose body meets the mesh and plans again, until the path is "
+      "clear or none remains. graph (a ReachGraph of the scene) keeps the blocks; without it the obstacle-aware "
+      "graph of the scene and geometry is built. arms=False leaves the arms out of the body.");
 }
 
 }  // namespace brachiate::python

@@ -2,6 +2,7 @@
 // and on the bundled forest, both solvers' swings.
 #include <brachiate/blend_solver.hpp>
 #include <brachiate/body_mesh.hpp>
+#include <brachiate/clear_plan.hpp>
 #include <brachiate/error.hpp>
 #include <brachiate/keyframe_solver.hpp>
 #include <brachiate/physics_solver.hpp>
@@ -104,31 +105,159 @@ TEST_CASE("mesh clearance of an empty mesh is infinite and refuses a bad radius 
   CHECK_THROWS_WITH(mesh_clearance(still({0, 0, 0}), Geometry{}, bad), Catch::Contains("body_radius is nan m"));
 }
 
-// Hidden (run it by its tag, [forest-clearance]) until the solvers keep clear: at 75e495d the
-// key-based solver's body sphere comes 0.127 m from the forest (swing 4, frame 242; 5 frames
-// inside), the blend's 0.139 m (3 frames); the rig's head or shoulder meets the mesh in swings 1
-// and 4 of all three (physics -0.022 m, frame 273), 0.4 m from the locked hold.
+// The graph's model path clears the forest, but the solvers' bodies did not: on the plain plan
+// (9 swings) the rig met the mesh in swings 1 and 4 (key-based -0.040 m, physics -0.023 m, blend
+// 0.5 -0.019 m) and the upper arms in 47-54 frames. The clear plan blocks the swings each solver's
+// animation finds meeting the mesh and plans again, the arms included (all but the hands and the
+// 0.18 m of forearm beside each).
 TEST_CASE("on the bundled forest both solvers' swings and their blend keep the body outside the mesh at every frame",
-          "[.][forest-clearance]") {
+          "[forest-clearance]") {
   const std::filesystem::path file = "examples/scenes/forest.json";
   const Scene scene = load_scene(file);
   const Geometry forest = load_scene_geometry(scene, file);
-  const ReachGraph graph(scene, std::nullopt, {}, SwingObstacles::for_scene(scene, forest));
-  const PlanResult planned = plan(graph, scene.start, scene.goal);
-  REQUIRE(planned.ok());
+  REQUIRE(forest.closed());
   const KeyframeSolver keyframe;
   const PhysicsSolver physics;
   const BlendSolver blend;
-  AnimateOptions half;
-  half.default_weight = 0.5;
-  const std::pair<const char*, std::pair<const SwingSolver*, AnimateOptions>> runs[] = {
+  ClearPlanOptions half;
+  half.animate.default_weight = 0.5;
+  const std::pair<const char*, std::pair<const SwingSolver*, ClearPlanOptions>> runs[] = {
       {"key-based", {&keyframe, {}}}, {"physics", {&physics, {}}}, {"blend 0.5", {&blend, half}}};
+  // The graph is built once; each solver plans on its own copy (a copy keeps no solver's blocks).
+  const ReachGraph graph(scene, std::nullopt, {}, SwingObstacles::for_scene(scene, forest));
+  const PlanResult plain = plan(graph, scene.start, scene.goal);
+  REQUIRE(plain.ok());
   for (const auto& [name, run] : runs) {
-    const Animation anim = animate(scene, *planned.path, *run.first, run.second);
-    REQUIRE(complete(anim));
-    const MeshClearanceReport r = mesh_clearance(anim, forest);
+    ReachGraph own = graph;
+    const ClearPlanResult r = clear_plan(own, scene, scene.start, scene.goal, forest, *run.first, run.second);
     INFO(name << ":\n" << r.summary());
-    CHECK(r.total.body_penetrations == 0);
-    CHECK(r.total.rig_penetrations == 0);
+    REQUIRE(r.result.ok());
+    REQUIRE(complete(r.animation));
+    CHECK(r.ok());
+    CHECK(r.arms);
+    const MeshClearance& t = r.clearance.total;
+    CHECK(t.body_penetrations == 0);
+    CHECK(t.rig_penetrations == 0);
+    CHECK(t.arm_penetrations == 0);
+    // Clear by a margin at every frame: the body sphere its radius, the rig and the arms above 0.
+    CHECK(t.body_distance >= r.clearance.body_radius);
+    CHECK(t.rig_gap > 0.0);
+    CHECK(t.arm_gap > 0.0);
+    // The plain plan met the mesh, so the solver blocked swings; each names itself and a gap
+    // inside the mesh, and none is on the clear path.
+    CHECK(!r.blocked.empty());
+    const auto& hs = r.result.path->handholds;
+    for (const BlockedSwing& b : r.blocked) {
+      CHECK(b.by_solver());
+      CHECK(b.clearance < 0.0);
+      CHECK(b.frame >= 0);
+      CHECK(own.blocked(b.a, b.b) != nullptr);
+      CHECK(!own.has_edge(b.a, b.b));
+      CHECK(b.reason("forest.obj").find("solver's swing between handholds") != std::string::npos);
+      for (std::size_t i = 0; i + 1 < hs.size(); ++i)
+        CHECK(!(std::min(hs[i], hs[i + 1]) == b.a && std::max(hs[i], hs[i + 1]) == b.b));
+    }
+    // The path is longer than the plain one by a few swings, not a detour round the forest.
+    CHECK(r.result.path->length >= plain.path->length - 1e-9);
+    CHECK(r.result.path->swing_count() <= plain.path->swing_count() + 5);
   }
+}
+
+namespace {
+
+// Two holds 1.2 m apart at 3 m and a detour hold 1 m to the side; a block whose top is 0.45 m
+// below the span's middle, where the body hangs at the contact pose (0.45 m below it).
+Scene detour_scene() {
+  Scene s;
+  s.handholds = {{0, {0, 0, 3}}, {1, {1.2, 0, 3}}, {2, {0.6, 1.0, 3}}};
+  s.start = 0;
+  s.goal = 1;
+  return s;
+}
+const Geometry& detour_block() {
+  static const Geometry g = mesh_of(box({0.45, -0.2, 1.5}, {0.75, 0.2, 2.5}));
+  return g;
+}
+
+}  // namespace
+
+TEST_CASE("the clear plan blocks the swing the solver's body takes through a block, and goes round it") {
+  const Scene scene = detour_scene();
+  // A graph that does not test the model path: the solver's animation alone finds the block.
+  ReachGraph graph(scene);
+  REQUIRE(plan(graph, 0, 1).path->handholds.size() == 2);
+  const KeyframeSolver keyframe;
+  const ClearPlanResult r = clear_plan(graph, scene, 0, 1, detour_block(), keyframe);
+  INFO(r.summary());
+  REQUIRE(r.ok());
+  CHECK(r.rounds == 2);
+  REQUIRE(r.blocked.size() == 1);
+  const BlockedSwing& b = r.blocked[0];
+  CHECK(b.a == 0);
+  CHECK(b.b == 1);
+  CHECK(b.solver == "keyframe");
+  CHECK(b.clearance < 0.0);
+  CHECK(b.reason("block.obj").find("the keyframe solver's swing between handholds 0 and 1 meets block.obj: least "
+                                   "distance -") == 0);
+  CHECK(std::vector<HandholdId>(r.result.path->handholds.begin(), r.result.path->handholds.end()) ==
+        std::vector<HandholdId>{0, 2, 1});
+  CHECK(!graph.has_edge(0, 1));
+  CHECK(graph.blocked(0, 1) != nullptr);
+  // A later plan on the graph keeps the block; moving a hold forgets it.
+  CHECK(plan(graph, 0, 1).path->handholds.size() == 3);
+  graph.move(1, {1.2, 0, 3.0 + 1e-6});
+  CHECK(graph.has_edge(0, 1));
+  CHECK(graph.blocked(0, 1) == nullptr);
+}
+
+TEST_CASE("the clear plan with every way blocked says the solver's swing meets the mesh") {
+  Scene scene = detour_scene();
+  scene.handholds.pop_back();  // no detour
+  ReachGraph graph(scene);
+  const PhysicsSolver physics;
+  const ClearPlanResult r = clear_plan(graph, scene, 0, 1, detour_block(), physics);
+  INFO(r.summary());
+  CHECK(!r.ok());
+  REQUIRE(!r.result.ok());
+  CHECK(r.rounds == 2);
+  CHECK(r.animation.frames.empty());
+  const std::string m = r.result.no_path.message();
+  CHECK(m.find("The geometry blocks the one swing out of the reachable set") != std::string::npos);
+  CHECK(m.find("the physics solver's swing between handholds 0 and 1 meets test mesh: least distance -") != std::string::npos);
+  CHECK(r.summary().find("no clear path after 2 plans (1 swing blocked by the solver)") == 0);
+  // Refusals.
+  ClearPlanOptions bad;
+  bad.max_rounds = 0;
+  CHECK_THROWS_WITH(clear_plan(graph, scene, 0, 1, detour_block(), physics, bad),
+                    Catch::Contains("max_rounds is 0; it must be 1 to 10000"));
+  CHECK_THROWS_WITH(clear_plan(graph, scene, 0, 7, detour_block(), physics), Catch::Contains("goal 7"));
+}
+
+TEST_CASE("a block of the reach graph drops the edge, survives a copy and goes when a hold moves or goes") {
+  const std::vector<Handhold> holds{{0, {0, 0, 3}}, {1, {1.0, 0, 3}}, {2, {2.0, 0, 3}}};
+  ReachGraph g(holds, 1.5);
+  REQUIRE(g.has_edge(0, 1));
+  const auto v = g.version();
+  BlockedSwing b;
+  b.a = 1, b.b = 0, b.solver = "physics", b.part = "head", b.frame = 12, b.clearance = -0.02;
+  g.block(b);
+  CHECK(g.version() == v + 1);
+  CHECK(g.last_edited() == -1);
+  CHECK(!g.has_edge(0, 1));
+  CHECK(g.edge_count() == 1);
+  REQUIRE(g.blocked(0, 1) != nullptr);
+  CHECK(g.blocked(1, 0)->a == 0);
+  CHECK(g.blocked(0, 1)->part == "head");
+  CHECK(g.obstacles().has_value());
+  const ReachGraph copy = g;
+  CHECK(!copy.has_edge(0, 1));
+  CHECK(copy.blocked_count() == 1);
+  g.remove(0);
+  g.add(Handhold{0, {0, 0, 3}});
+  CHECK(g.has_edge(0, 1));
+  CHECK(g.blocked_count() == 0);
+  b.b = 1;
+  CHECK_THROWS_WITH(g.block(b), Catch::Contains("with itself"));
+  b.b = 9;
+  CHECK_THROWS_WITH(g.block(b), Catch::Contains("no handhold has id 9"));
 }

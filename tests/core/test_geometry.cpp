@@ -423,3 +423,104 @@ TEST_CASE("polyline_clear answers as segment_clear of each segment does, and swe
   CHECK_THROWS_WITH(g.polyline_clear({}, 0.1), Catch::Contains("polyline_clear: no points"));
   CHECK_THROWS_WITH(g.polyline_clear({{0, 0, 0}}, -1.0), Catch::Contains("polyline_clear: radius is"));
 }
+
+TEST_CASE("the inside test signs the distance of points inside a cube and a cylinder") {
+  const Geometry cube = Geometry::from_triangles(box({0, 0, 0}, {1, 1, 1}).v, box({0, 0, 0}, {1, 1, 1}).t, {}, "cube");
+  CHECK(cube.inside({0.5, 0.5, 0.5}));
+  CHECK(cube.signed_distance({0.5, 0.5, 0.5}) == Approx(-0.5).margin(1e-12));
+  CHECK(cube.signed_distance({0.2, 0.5, 0.6}) == Approx(-0.2).margin(1e-12));
+  CHECK(cube.signed_distance({1.3, 0.5, 0.5}) == Approx(0.3).margin(1e-12));
+  CHECK(cube.signed_distance({1.0, 0.5, 0.5}) == 0.0);
+  CHECK(!cube.inside({-3, 0.5, 0.5}));
+  // 3,000 random points round the cube against the analytic signed distance (those within 1e-9
+  // of a face left out: either sign is right there).
+  std::mt19937_64 rng(15);
+  std::uniform_real_distribution<double> u(-0.5, 1.5);
+  std::vector<Vec3> pts;
+  std::vector<double> want;
+  for (int i = 0; i < 3000; ++i) {
+    const Vec3 p{u(rng), u(rng), u(rng)};
+    const Vec3 out = glm::max(Vec3(0.0), glm::max(-p, p - Vec3(1.0)));
+    const double depth = std::min({p.x, p.y, p.z, 1 - p.x, 1 - p.y, 1 - p.z});
+    const double d = depth > 0 ? -depth : glm::length(out);
+    if (std::abs(d) < 1e-9) continue;
+    pts.push_back(p);
+    want.push_back(d);
+  }
+  const std::vector<double> got = cube.signed_distances(pts);
+  int wrong = 0;
+  for (std::size_t i = 0; i < pts.size(); ++i) wrong += std::abs(got[i] - want[i]) > 1e-9;
+  CHECK(wrong == 0);
+
+  // A cylinder of radius 0.3 m (32 sides) from z = 0 to 2: inside within the polygon's inradius,
+  // outside beyond the radius; the distance is the analytic one to within the polygon's sag.
+  const Mesh c = cylinder({0, 0, 0}, {0, 0, 2}, 0.3);
+  const Geometry cyl = Geometry::from_triangles(c.v, c.t, {}, "cylinder");
+  const double inr = 0.3 * std::cos(std::numbers::pi / 32), sag = 0.3 - inr;
+  int checked = 0;
+  wrong = 0;
+  std::uniform_real_distribution<double> ux(-0.6, 0.6), uz(-0.5, 2.5);
+  for (int i = 0; i < 3000; ++i) {
+    const Vec3 p{ux(rng), ux(rng), uz(rng)};
+    const double r = std::hypot(p.x, p.y);
+    if ((r > inr - 1e-9 && r < 0.3 + 1e-9) || std::abs(p.z) < 1e-9 || std::abs(p.z - 2) < 1e-9) continue;
+    const bool in = r < inr && p.z > 0 && p.z < 2;
+    const double depth = std::min({0.3 - r, p.z, 2 - p.z});
+    const double dr = std::max(0.0, r - 0.3), dz = std::max({0.0, -p.z, p.z - 2});
+    const double d = in ? -depth : std::hypot(dr, dz);
+    const double s = cyl.signed_distance(p);
+    wrong += cyl.inside(p) != in || std::signbit(s) != in || std::abs(s - d) > sag + 1e-9;
+    ++checked;
+  }
+  CHECK(checked > 2000);
+  CHECK(wrong == 0);
+}
+
+TEST_CASE("the inside test counts overlapping closed parts as one inside, and an open mesh has none") {
+  // Two boxes overlapping in [1, 2] x [0, 1] x [0, 1], as the forest's side branches begin inside
+  // their parents': a point in the overlap is inside both (a ray leaves twice).
+  Mesh m = box({0, 0, 0}, {2, 1, 1});
+  append(m, box({1, 0, 0}, {3, 1, 1}));
+  const Geometry two = Geometry::from_triangles(m.v, m.t, {}, "two boxes");
+  CHECK(two.inside({1.5, 0.5, 0.5}));
+  CHECK(two.inside({0.5, 0.5, 0.5}));
+  CHECK(two.inside({2.5, 0.5, 0.5}));
+  CHECK(!two.inside({3.5, 0.5, 0.5}));
+  CHECK(two.signed_distance({1.5, 0.5, 0.5}) < 0.0);
+  // The same cube with every face turned inward: the crossings count -1, still inside.
+  Mesh in = box({0, 0, 0}, {1, 1, 1});
+  for (Triangle& t : in.t) std::swap(t[1], t[2]);
+  GeometryOptions keep;
+  const Geometry inward = Geometry::from_triangles(in.v, in.t, keep, "inward cube");
+  CHECK(inward.inside({0.5, 0.5, 0.5}));
+  CHECK(!inward.inside({1.5, 0.5, 0.5}));
+  // A box without its top: open, no inside, the distance unsigned.
+  Mesh open = box({0, 0, 0}, {1, 1, 1});
+  open.t.erase(open.t.begin() + 2, open.t.begin() + 4);
+  GeometryOptions allow;
+  allow.allow_open = true;
+  const Geometry cup = Geometry::from_triangles(open.v, open.t, allow, "cup");
+  REQUIRE(!cup.closed());
+  CHECK(!cup.inside({0.5, 0.5, 0.5}));
+  CHECK(cup.signed_distance({0.5, 0.5, 0.5}) == Approx(0.5).margin(1e-12));
+  CHECK(!Geometry().inside({0, 0, 0}));
+  CHECK(std::isinf(Geometry().signed_distance({0, 0, 0})));
+}
+
+TEST_CASE("a swing whose body path runs wholly inside the mesh is blocked, with a negative clearance") {
+  // Two holds inside a 4 m block: the model path keeps 0.15 m from every face, inside.
+  const Mesh b = box({-2, -2, 0}, {3, 2, 4});
+  SwingObstacles o;
+  o.geometry = Geometry::from_triangles(b.v, b.t, {}, "block");
+  const Handhold h0{0, {0, 0, 3}}, h1{1, {1.0, 0, 3}};
+  REQUIRE(o.geometry.polyline_clear(swing_body_path(h0.position, h1.position, o.reach), o.radius));
+  const auto why = o.blocks(h0, h1);
+  REQUIRE(why.has_value());
+  CHECK(why->clearance < -0.15);
+  CHECK(why->reason("block").find("the body's path between handholds 0 and 1 runs inside block, ") == 0);
+  // The segment distance with a bound: the distance below it, infinity beyond.
+  const Geometry& g = o.geometry;
+  CHECK(g.segment_distance({5, 0, 1}, {5, 0, 3}, 2.5) == Approx(2.0).margin(1e-12));
+  CHECK(std::isinf(g.segment_distance({5, 0, 1}, {5, 0, 3}, 1.5)));
+  CHECK(g.segment_distance({5, 0, 1}, {5, 0, 3}, INFINITY) == Approx(2.0).margin(1e-12));
+}

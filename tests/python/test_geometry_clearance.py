@@ -63,13 +63,22 @@ def run(*args, cwd=None):
 
 def test_cli_clearance_reports_the_forest_in_json_and_refuses_a_scene_without_a_mesh(source_dir, tmp_path):
     forest = source_dir / "examples" / "scenes" / "forest.json"
-    r = run("clearance", forest, "--solver", "physics", "--json")
-    assert r.returncode in (0, 1), r.stderr
+    # The reach graph's model path alone: 9 swings, and the physics body meets the mesh.
+    r = run("clearance", forest, "--solver", "physics", "--json", "--model-only")
+    assert r.returncode == 1, r.stderr
     info = json.loads(r.stdout)
     assert info["solver"] == "physics" and info["swings"] == 9 and info["complete"]
-    assert info["clear"] == (r.returncode == 0)
+    assert not info["clear"] and info["rig_frames_inside"] > 0
     assert info["body_radius_m"] == pytest.approx(0.15)
     assert info["body_distance_m"] > 0.1
+    # The clear plan (the default): a longer path the physics body keeps clear, arms and all.
+    r = run("clearance", forest, "--solver", "physics", "--json")
+    assert r.returncode == 0, r.stderr
+    info = json.loads(r.stdout)
+    assert info["clear"] and info["complete"] and info["swings"] > 9
+    assert info["path"].startswith("planned clear of the mesh: ")
+    assert info["body_frames_inside"] == info["rig_frames_inside"] == info["arm_frames_inside"] == 0
+    assert info["body_distance_m"] >= 0.15 and info["rig_gap_m"] > 0 and info["arm_gap_m"] > 0
     r = run("clearance", source_dir / "examples" / "scenes" / "default.json")
     assert r.returncode == 1
     assert "stands in no mesh; give one with --mesh MESH" in r.stderr

@@ -4,6 +4,7 @@
 #include <brachiate/blend_solver.hpp>
 #include <brachiate/branch_skeleton.hpp>
 #include <brachiate/body_mesh.hpp>
+#include <brachiate/clear_plan.hpp>
 #include <brachiate/error.hpp>
 #include <brachiate/export.hpp>
 #include <brachiate/flight.hpp>

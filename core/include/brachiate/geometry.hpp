@@ -87,6 +87,16 @@ class Geometry {
   // Euclidean distance from `p` to the nearest point of the surface (unsigned: inside a closed
   // mesh it is the distance to the wall, not 0). +infinity when empty.
   double distance(const Vec3& p) const;
+  // Whether `p` lies inside the closed mesh. Three rays from p in fixed, unaligned directions each
+  // sum their crossings, +1 leaving by a triangle's front and -1 by its back (the winding number
+  // along the ray); p is inside when at least two rays sum to nonzero. Overlapping closed parts
+  // (a side branch's tube begun inside its parent's) are one inside, whichever way each part's
+  // triangles face. False for an open or empty mesh, which has no inside.
+  bool inside(const Vec3& p) const;
+  // distance(p), negative when inside(p).
+  double signed_distance(const Vec3& p) const;
+  // signed_distance() of each point; runs on all cores for large batches.
+  std::vector<double> signed_distances(const std::vector<Vec3>& points) const;
   // The nearest point of the surface to `p`. Throws InvalidArgument when empty.
   Vec3 closest_point(const Vec3& p) const;
   // distance() of each point; runs on all cores for large batches.
@@ -97,6 +107,9 @@ class Geometry {
   std::size_t closest_triangle(const Vec3& p) const;
   // Least distance from the segment a-b to the surface (0 when it passes through it).
   double segment_distance(const Vec3& a, const Vec3& b) const;
+  // The same when it is below `below`, else +infinity: a query with nothing that near is one
+  // traversal of the tree's nearby boxes (the clearance report's frames after the first).
+  double segment_distance(const Vec3& a, const Vec3& b, double below) const;
   // True when a sphere of `radius` moved from a to b keeps clear of the surface: the segment's
   // distance is at least `radius` (and above 0: touching is not clear). Throws InvalidArgument for
   // a negative or NaN radius.

@@ -32,13 +32,15 @@ struct MeshClearance {
   std::size_t swing = 0;        // index; for the whole clip the number of swings
   std::size_t first_frame = 0;  // the frames measured: [first_frame, end_frame)
   std::size_t end_frame = 0;
-  // The body sphere: its centre's least distance to the mesh, that frame, and the frames where
-  // it is below the body radius (the sphere meets the mesh).
+  // The body sphere: its centre's least distance to the mesh (signed: negative with the centre
+  // inside a closed mesh), that frame, and the frames where it is below the body radius (the
+  // sphere meets the mesh).
   double body_distance = kNone;
   std::size_t body_frame = 0;
   int body_penetrations = 0;
   // The rig's trunk, neck, head and legs: the least gap between a part's surface and the mesh
-  // (negative: that deep inside it), the part ("torso", "head", "left thigh", ...), its frame, and
+  // (negative: that deep inside it; a part wholly inside a closed mesh, by the inside test, is as
+  // deep as its distance to the wall plus its radius), the part ("torso", "head", "left thigh", ...), its frame, and
   // the frames where any part meets the mesh.
   double rig_gap = kNone;
   std::string rig_part;

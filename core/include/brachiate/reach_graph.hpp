@@ -121,6 +121,13 @@ class ReachGraph {
   std::vector<BlockedSwing> blocked_swings() const;
   std::size_t blocked_count() const;
   const BlockedSwing* blocked(HandholdId a, HandholdId b) const;  // nullptr when the pair is not blocked
+  // Blocks the pair (why.a, why.b) whatever the model path says: its edge goes (if it is one) and
+  // `why` joins blocked_swings(). clear_plan blocks the swings a solver's animation found meeting
+  // the mesh. The block is kept in obstacles()->vetoed (a graph without obstacles gets some, with
+  // no mesh), so copies and rebuilds keep it, until either handhold moves or goes. Counts as an
+  // edit (version()) of no one handhold (last_edited() -1). Throws InvalidArgument for an
+  // unknown handhold or a == b.
+  void block(BlockedSwing why);
 
   // Edits, each touching only the cells and edges near the handhold (and, with a custom cost,
   // calling it for the new edges before anything changes: a bad cost leaves the graph as it was).

@@ -14,6 +14,7 @@
 #include <brachiate/geometry.hpp>
 #include <brachiate/scene.hpp>
 
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -31,9 +32,19 @@ struct BlockedSwing {
   double body_radius = 0.0;  // what the clearance had to reach
   Vec3 on_path{0.0};         // the body's centre where it comes nearest the mesh
   Vec3 on_mesh{0.0};         // the point of the mesh nearest it
+  // Set when a solver's animated swing met the mesh (clear_plan), not the graph's model path:
+  // the solver ("key-based", "physics", "blend 0.5"), the part that met it ("head", "body
+  // sphere"), and the animation frame where it was deepest. `clearance` is then that part's gap
+  // (negative: inside) and on_path its position.
+  std::string solver;
+  std::string part;
+  std::ptrdiff_t frame = -1;
   // "the body's path between handholds 3 and 8 comes 0.04 m from the mesh (oak.obj) at
-  // (1.20, 0.35, 2.10) m; the body's radius is 0.15 m"
+  // (1.20, 0.35, 2.10) m; the body's radius is 0.15 m"; with a solver, "the physics solver's swing
+  // between handholds 3 and 8 meets oak.obj: least distance -0.03 m (head) at frame 242, at
+  // (1.20, 0.35, 2.10) m"
   std::string reason(const std::string& mesh_name = "the mesh") const;
+  bool by_solver() const { return !solver.empty(); }
 
   bool operator==(const BlockedSwing&) const = default;
 };
@@ -51,6 +62,9 @@ struct SwingObstacles {
   double radius = 0.15;              // the body's, metres
   Vec3 down{0.0, 0.0, -1.0};         // unit
   int samples_per_arc = 8;           // the arcs' chords sag a little: the test adds the sag to the radius
+  // Pairs blocked whatever the model path says (keyed (a, b), a < b): the swings a solver's
+  // animation found meeting the mesh (clear_plan, ReachGraph::block). blocks() returns these first.
+  std::map<std::pair<HandholdId, HandholdId>, BlockedSwing> vetoed;
 
   // The scene's gibbon (reach and body_radius()) and gravity, with this mesh. A radius >= 0 in
   // `radius_override` replaces the body's.
@@ -58,7 +72,9 @@ struct SwingObstacles {
 
   // Throws InvalidArgument naming a reach, radius, down or sample count that cannot be used.
   void check() const;
-  // Empty when the swing between a and b keeps clear; else what blocks it.
+  // Empty when the swing between a and b keeps clear; else what blocks it. A path that keeps
+  // clear of the surface but runs inside a closed mesh (Geometry::inside) is blocked too, with a
+  // negative clearance.
   std::optional<BlockedSwing> blocks(const Handhold& a, const Handhold& b) const;
 };
 
