@@ -1253,6 +1253,53 @@ class EditorTest : public QObject {
     QCOMPARE(static_cast<int>(plain.document()->scene().handholds.size()), n);
   }
 
+  void the_replan_after_handholds_from_geometry_runs_off_the_gui_thread_and_its_plan_clears_the_mesh() {
+    MainWindow w;
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    QVERIFY(w.open_file(kForest));
+    // With a mesh the document's plan is a clear plan: the path as its solver animates it keeps
+    // the body sphere, the rig and the arms (but the hands and the forearm beside them) outside.
+    const Geometry& mesh = w.document()->geometry();
+    QVERIFY(w.document()->plan().ok());
+    const MeshClearanceReport opened = mesh_clearance(w.document()->animation(), mesh);
+    QVERIFY2(opened.ok() && opened.total.arm_penetrations == 0, opened.summary().c_str());
+    // Add handholds every 0.25 m of branch beside the scene's: the new scene's obstacle-aware graph
+    // (some 400 holds; 8.3 s on the GUI thread before) and its clear plan are built on the worker.
+    // The GUI thread's longest stall while it runs is what the user sees as a freeze.
+    QElapsedTimer clock;
+    qint64 last = 0, worst = 0;
+    QTimer tick;
+    connect(&tick, &QTimer::timeout, [&] {
+      const qint64 t = clock.elapsed();
+      worst = std::max(worst, t - last);
+      last = t;
+    });
+    editor::BranchHoldsRequest add;
+    add.replace = false;
+    add.sampling.spacing = 0.25;
+    add.sampling.seed = 8;
+    QSignalSpy done(&w, &MainWindow::branch_holds_finished);
+    clock.start();
+    tick.start(10);
+    w.handholds_from_geometry(add);
+    QVERIFY(done.wait(300000));
+    QTest::qWait(50);  // the finish's own work on the GUI thread is measured too
+    tick.stop();
+    const qint64 total = clock.elapsed();
+    QCOMPARE(done.at(0).at(0).toBool(), true);
+    const Scene& s = w.document()->scene();
+    QVERIFY2(s.handholds.size() >= 300, qPrintable(QString("%1 handholds").arg(s.handholds.size())));
+    qInfo("Handholds from Geometry, Add (%zu holds): %lld ms in all, the GUI thread's longest stall %lld ms",
+          s.handholds.size(), static_cast<long long>(total), static_cast<long long>(worst));
+    QVERIFY2(worst < 2000, qPrintable(QString("the GUI thread stalled %1 ms (of %2 ms)").arg(worst).arg(total)));
+    QVERIFY(w.document()->plan().ok());
+    const MeshClearanceReport added = mesh_clearance(w.document()->animation(), mesh);
+    QVERIFY2(added.ok() && added.total.arm_penetrations == 0, added.summary().c_str());
+    // The plan took the worker's graph: its blocks are there.
+    QVERIFY(!w.document()->blocked_swings().empty());
+  }
+
   void cancelled_handholds_from_geometry_leave_the_scene_unchanged() {
     MainWindow w;
     w.show();

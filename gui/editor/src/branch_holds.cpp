@@ -234,7 +234,12 @@ void MainWindow::start_branch_job(std::optional<BranchHoldsRequest> request) {
   }
   connect(job->watcher.get(), &QFutureWatcher<BranchJob::Outcome>::finished, this, [this, job] { finish_branch_job(job); });
   const Scene before = job->before;
-  job->watcher->setFuture(QtConcurrent::run([job, mesh, known, request, before]() {
+  // The new scene's reach graph and clear plan are built here too, as the document would (its
+  // gibbon and gravity are the scene's before): the re-plan after the edit then only takes them.
+  std::optional<SwingObstacles> obstacles = request ? doc_.obstacles_for(before) : std::nullopt;
+  const std::shared_ptr<const BlendSolver> solver = doc_.make_solver();
+  const AnimateOptions animate = doc_.animate_options();
+  job->watcher->setFuture(QtConcurrent::run([job, mesh, known, request, before, obstacles, solver, animate]() {
     BranchJob::Outcome o;
     try {
       auto go_on = [job](double done) {
@@ -246,6 +251,20 @@ void MainWindow::start_branch_job(std::optional<BranchHoldsRequest> request) {
         if (!go_on(1.0)) throw SkeletonCancelled();
         o.holds = place_on_branches(before, mesh, o.branches, *request);
         o.branches = o.holds->branches;
+        if (obstacles && !job->cancel.load()) {
+          const Scene& s = o.holds->scene;
+          auto graph = std::make_shared<ReachGraph>(s, std::nullopt, CostModel{}, *obstacles);
+          if (s.index_of(s.start) >= 0 && s.index_of(s.goal) >= 0) {
+            ClearPlanOptions c;
+            c.animate = animate;
+            try {
+              (void)clear_plan(*graph, s, s.start, s.goal, mesh, *solver, c);
+            } catch (const std::exception&) {
+              // The document's own re-plan says what is wrong with the scene.
+            }
+          }
+          o.graph = std::move(graph);
+        }
       }
     } catch (const SkeletonCancelled&) {
       o.cancelled = true;
@@ -280,6 +299,7 @@ void MainWindow::finish_branch_job(BranchJob* job) {
     } else {
       try {
         const BranchHolds& h = *o.holds;
+        if (o.graph) doc_.offer_graph(h.scene, std::move(o.graph));
         doc_.replace_scene(h.scene, QString("Handholds from geometry (%1 on %2 branches, seed %3)")
                                         .arg(h.added).arg(h.branches.size()).arg(request->sampling.seed));
         viewport_->select(-1);

@@ -214,6 +214,17 @@ void Document::set_branches(std::vector<Branch> branches, const Geometry& of) {
   branches_known_ = true;
 }
 
+std::optional<SwingObstacles> Document::obstacles_for(const Scene& scene) const {
+  if (geometry_.empty()) return std::nullopt;
+  return SwingObstacles::for_scene(scene, geometry_);
+}
+
+void Document::offer_graph(const Scene& scene, std::shared_ptr<ReachGraph> graph) {
+  offered_scene_ = scene;
+  offered_graph_ = std::move(graph);
+  offered_mesh_ = &geometry_.vertices();
+}
+
 void Document::replan() {
   refresh_geometry();
   if (moved_ && graph_ && replanner_) {
@@ -221,13 +232,64 @@ void Document::replan() {
     plan_ = replanner_->replan(*graph_, *moved_);
   } else {
     validate(scene_);
-    std::optional<SwingObstacles> obstacles;
-    if (!geometry_.empty()) obstacles = SwingObstacles::for_scene(scene_, geometry_);
-    graph_ = std::make_unique<ReachGraph>(scene_, std::nullopt, CostModel{}, std::move(obstacles));
+    std::optional<SwingObstacles> obstacles = obstacles_for(scene_);
+    if (offered_graph_ && offered_mesh_ == &geometry_.vertices() && !geometry_.empty() && offered_scene_ == scene_) {
+      graph_ = std::make_unique<ReachGraph>(std::move(*offered_graph_));  // built on the worker
+    } else {
+      // The solver's blocks of the graph before carry over while its settings and both holds stay.
+      if (obstacles && graph_ && graph_->obstacles() && vetoes_for_ == plan_settings_)
+        for (const auto& [pair, why] : graph_->obstacles()->vetoed) {
+          const std::ptrdiff_t ia = scene_.index_of(pair.first), ib = scene_.index_of(pair.second);
+          if (ia < 0 || ib < 0 || graph_->index_of(pair.first) < 0 || graph_->index_of(pair.second) < 0) continue;
+          if (scene_.handholds[static_cast<std::size_t>(ia)].position == graph_->handhold(pair.first).position &&
+              scene_.handholds[static_cast<std::size_t>(ib)].position == graph_->handhold(pair.second).position)
+            obstacles->vetoed.emplace(pair, why);
+        }
+      graph_ = std::make_unique<ReachGraph>(scene_, std::nullopt, CostModel{}, std::move(obstacles));
+    }
+    offered_graph_.reset();
     replanner_ = std::make_unique<Replanner>(scene_.start, scene_.goal);
     plan_ = replanner_->plan(*graph_);
   }
+  vetoes_for_ = plan_settings_;
   moved_.reset();
+}
+
+std::unique_ptr<BlendSolver> Document::make_solver() const {
+  return std::make_unique<BlendSolver>(KeyframeSolver{plan_settings_.keyframe}, PhysicsSolver{plan_settings_.physics});
+}
+
+AnimateOptions Document::animate_options() const {
+  // The key-based and physics solvers are the blend at weight 0 and 1, bit for bit.
+  AnimateOptions o;
+  o.fps = plan_settings_.fps;
+  if (plan_settings_.solver == "blend") {
+    o.weights = plan_settings_.weights;
+    o.default_weight = plan_settings_.default_weight;
+  } else {
+    o.default_weight = plan_settings_.solver == "physics" ? 1.0 : 0.0;
+  }
+  return o;
+}
+
+void Document::clear_path() {
+  const AnimateOptions o = animate_options();
+  for (int round = 1;; ++round) {
+    animation_ = animate(scene_, *plan_.path, *memo_, o);
+    previewed_ = memo_->take_previewed();
+    if (geometry_.empty() || interactive_ || round >= 64) return;
+    const MeshClearanceReport report = mesh_clearance(animation_, geometry_);
+    const std::vector<BlockedSwing> blocks =
+        swings_meeting_mesh(*plan_.path, animation_, report, geometry_, memo_->name());
+    if (blocks.empty()) return;
+    for (const BlockedSwing& b : blocks) graph_->block(b);
+    plan_ = replanner_->plan(*graph_);
+    if (!plan_.ok()) {
+      plan_.no_path.mesh = geometry_.source();
+      animation_ = Animation{};
+      return;
+    }
+  }
 }
 
 void Document::apply_settings(const PlanSettings& p) {
@@ -304,7 +366,13 @@ void Document::ensure_solver() {
 void Document::set_interactive(bool on) {
   interactive_ = on;
   if (memo_) memo_->set_preview(on);
-  if (!on && !previewed_.empty()) recompute();  // the physics the drag put off
+  if (!on && !previewed_.empty()) return recompute();  // the physics the drag put off
+  if (!on && !geometry_.empty() && plan_.ok() && graph_ && replanner_) {
+    // The clear plan's rounds the drag put off (its steps only previewed the path).
+    ensure_solver();
+    clear_path();
+    emit changed();
+  }
 }
 
 bool Document::previewed(std::size_t swing) const {
@@ -324,18 +392,8 @@ void Document::recompute() {
   }
   replan();
   if (plan_.ok()) {
-    // The key-based and physics solvers are the blend at weight 0 and 1, bit for bit.
-    AnimateOptions o;
-    o.fps = plan_settings_.fps;
-    if (plan_settings_.solver == "blend") {
-      o.weights = plan_settings_.weights;
-      o.default_weight = plan_settings_.default_weight;
-    } else {
-      o.default_weight = plan_settings_.solver == "physics" ? 1.0 : 0.0;
-    }
     ensure_solver();
-    animation_ = animate(scene_, *plan_.path, *memo_, o);
-    previewed_ = memo_->take_previewed();
+    clear_path();
   }
   emit changed();
 }

@@ -109,8 +109,22 @@ class Document : public QObject {
   // Empty when there are none or they failed to load (geometry_error() says why).
   const Geometry& geometry() const { return geometry_; }
   const std::string& geometry_error() const { return geometry_error_; }
-  // The swings the geometry blocks in the reach graph of the last plan.
+  // The swings the geometry blocks in the reach graph of the last plan: by the graph's model path,
+  // and (BlockedSwing::by_solver) those the document's solver was seen to take through the mesh.
+  // With a mesh the document's plan is a clear plan (clear_plan.hpp): after each plan that is not
+  // a drag's preview it animates the path, blocks each swing whose body meets the mesh and plans
+  // again, so the path it shows keeps the body clear as its solver animates it. The blocks stay
+  // while the solver's settings and the two holds do.
   std::vector<BlockedSwing> blocked_swings() const;
+  // A reach graph of `scene` built on another thread (Handholds from Geometry builds the new
+  // scene's, and its clear plan, beside the placement): the next re-plan takes it instead of
+  // building its own when the document's scene is then exactly `scene` on the same mesh.
+  void offer_graph(const Scene& scene, std::shared_ptr<ReachGraph> graph);
+  // What that thread needs to build the graph and its clear plan as the document would: the
+  // obstacles of `scene` against geometry() (none without a mesh), the solver and its options.
+  std::optional<SwingObstacles> obstacles_for(const Scene& scene) const;
+  std::unique_ptr<BlendSolver> make_solver() const;
+  AnimateOptions animate_options() const;
   // Adds the mesh in `file` to the scene, undoable: referenced relative to the document's folder
   // when it has a file, else by its absolute path. Throws brachiate::Error (nothing changed) for
   // a mesh that does not load.
@@ -153,6 +167,11 @@ class Document : public QObject {
   std::unique_ptr<ReachGraph> graph_;
   std::unique_ptr<Replanner> replanner_;
   std::optional<HandholdId> moved_;  // the one handhold the last applied scene moved
+  std::shared_ptr<ReachGraph> offered_graph_;
+  Scene offered_scene_;
+  const void* offered_mesh_ = nullptr;
+  PlanSettings vetoes_for_;  // the settings the solver's blocks in graph_ were found with
+  void clear_path();          // the clear plan's rounds on graph_ (see blocked_swings())
   void push_settings(PlanSettings after, const QString& what);
   void push(QUndoCommand* c);
   std::function<void()> before_push_;

@@ -168,6 +168,7 @@ class MainWindow : public QMainWindow {
     struct Outcome {
       std::vector<Branch> branches;
       std::optional<BranchHolds> holds;
+      std::shared_ptr<ReachGraph> graph;  // the new scene's, with its clear plan's blocks (a mesh only)
       QString error;
       bool cancelled = false;
     };
