@@ -6,7 +6,7 @@ import numpy
 import numpy.typing
 import os
 import typing
-__all__: list[str] = ['Animation', 'BlendSolver', 'BlockedSwing', 'BodyMesh', 'Branch', 'ContactEvent', 'ContactPose', 'Error', 'FlightArc', 'FlightStats', 'Forest', 'Geometry', 'GeometryReference', 'GibbonParams', 'Handhold', 'InvalidArgument', 'IoError', 'JOINT_NAMES', 'JOINT_PARENTS', 'KeyframeSettings', 'KeyframeSolver', 'MeshClearance', 'MeshClearanceReport', 'MotionQuality', 'NoPath', 'Path', 'PendulumRun', 'PhysicsSettings', 'PhysicsSolver', 'PlanResult', 'ReachGraph', 'RegenerateResult', 'Replanner', 'Rig', 'RigPose', 'Scene', 'SceneError', 'SweepClearance', 'Swing', 'SwingDiagnostics', 'SwingQuality', 'SwingRecord', 'SwingSolver', 'WorldSettings', 'animate', 'animate_gaits', 'body_mesh', 'contact_pose', 'export_bvh', 'export_csv', 'export_gltf', 'export_json', 'flight_cost', 'flight_graph', 'flight_stats', 'generate_forest', 'load_scene_geometry', 'mesh_clearance', 'pendulum_half_period', 'physics_preset', 'plan_flight', 'plan_graph', 'plan_scene', 'plan_scene_gait', 'run_pendulum', 'sample_handholds', 'sample_scene', 'sample_until_path', 'skeleton_branches', 'tangent_flight']
+__all__: list[str] = ['Animation', 'BlendSolver', 'BlockedSwing', 'BodyMesh', 'Branch', 'ClearPlanResult', 'ContactEvent', 'ContactPose', 'Error', 'FlightArc', 'FlightStats', 'Forest', 'Geometry', 'GeometryReference', 'GibbonParams', 'Handhold', 'InvalidArgument', 'IoError', 'JOINT_NAMES', 'JOINT_PARENTS', 'KeyframeSettings', 'KeyframeSolver', 'MeshClearance', 'MeshClearanceReport', 'MotionQuality', 'NoPath', 'Path', 'PendulumRun', 'PhysicsSettings', 'PhysicsSolver', 'PlanResult', 'ReachGraph', 'RegenerateResult', 'Replanner', 'Rig', 'RigPose', 'Scene', 'SceneError', 'SweepClearance', 'Swing', 'SwingDiagnostics', 'SwingQuality', 'SwingRecord', 'SwingSolver', 'WorldSettings', 'animate', 'animate_gaits', 'body_mesh', 'clear_plan', 'contact_pose', 'export_bvh', 'export_csv', 'export_gltf', 'export_json', 'flight_cost', 'flight_graph', 'flight_stats', 'generate_forest', 'load_scene_geometry', 'mesh_clearance', 'pendulum_half_period', 'physics_preset', 'plan_flight', 'plan_graph', 'plan_scene', 'plan_scene_gait', 'run_pendulum', 'sample_handholds', 'sample_scene', 'sample_until_path', 'skeleton_branches', 'tangent_flight']
 class Error(Exception):
     """Base of brachiate's errors."""
 class SceneError(Error, ValueError):
@@ -238,9 +238,17 @@ class BlockedSwing:
         the clearance the swing needed, metres
         """
     @property
+    def by_solver(self) -> bool:
+        ...
+    @property
     def clearance(self) -> float:
         """
         least distance from the body's centre path to the mesh, metres (0: it cuts the mesh)
+        """
+    @property
+    def frame(self) -> int:
+        """
+        the animation frame where it was deepest, or -1
         """
     @property
     def on_mesh(self) -> tuple[float, float, float]:
@@ -251,6 +259,16 @@ class BlockedSwing:
     def on_path(self) -> tuple[float, float, float]:
         """
         the body's centre where it comes nearest the mesh
+        """
+    @property
+    def part(self) -> str:
+        """
+        the body part that met the mesh (solver blocks)
+        """
+    @property
+    def solver(self) -> str:
+        """
+        the solver whose animated swing met the mesh (clear_plan), or "" for the graph's model path
         """
 class ReachGraph:
     """
@@ -1163,6 +1181,10 @@ class Geometry:
         """
         distance() of each row of an (n, 3) array, on all cores.
         """
+    def inside(self, point: tuple[float, float, float]) -> bool:
+        """
+        Whether the point lies inside the closed mesh (winding number along three rays; overlapping closed parts are one inside). False for an open or empty mesh.
+        """
     def polyline_clear(self, points: typing.Any, radius: float) -> bool:
         """
         segment_clear() of every segment of the polyline (an (n, 3) array), the same answer; parts far from the mesh are cleared by one query each.
@@ -1175,13 +1197,21 @@ class Geometry:
         """
         True when a sphere of radius moved from a to b keeps clear of the surface.
         """
-    def segment_distance(self, a: tuple[float, float, float], b: tuple[float, float, float]) -> float:
+    def segment_distance(self, a: tuple[float, float, float], b: tuple[float, float, float], below: float = ...) -> float:
         """
-        Least distance from the segment a-b to the surface (0 if it passes through).
+        Least distance from the segment a-b to the surface (0 if it passes through); inf when not below `below`.
         """
     def segment_distances(self, starts: typing.Any, ends: typing.Any) -> numpy.typing.NDArray[numpy.float64]:
         """
         segment_distance() of each pair of rows.
+        """
+    def signed_distance(self, point: tuple[float, float, float]) -> float:
+        """
+        distance(), negative inside the mesh, m.
+        """
+    def signed_distances(self, points: typing.Any) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        signed_distance() of each row of an (n, 3) array, on all cores.
         """
     def sweep_clearance(self, points: typing.Any, radius: float) -> SweepClearance:
         """
@@ -1391,6 +1421,62 @@ class GeometryReference:
     @transform.setter
     def transform(self, arg1: typing.Any) -> None:
         ...
+class ClearPlanResult:
+    """
+    A plan whose swings, as the solver animates them, keep the body outside the mesh (clear_plan): the path, its animation and clearance, and the swings blocked.
+    """
+    def __repr__(self) -> str:
+        ...
+    def summary(self) -> str:
+        ...
+    @property
+    def animation(self) -> Animation:
+        """
+        the path animated by the solver (empty without a path)
+        """
+    @property
+    def arms(self) -> bool:
+        """
+        whether the arms (but the hands and the forearm beside them) counted
+        """
+    @property
+    def blocked(self) -> list[BlockedSwing]:
+        """
+        the BlockedSwings the solver's animation met the mesh in, in the order found
+        """
+    @property
+    def clear(self) -> bool:
+        ...
+    @property
+    def clearance(self) -> MeshClearanceReport:
+        """
+        the MeshClearanceReport of that animation
+        """
+    @property
+    def no_path(self) -> NoPath:
+        """
+        NoPath diagnostics when path is None
+        """
+    @property
+    def ok(self) -> bool:
+        """
+        a path whose animation keeps clear
+        """
+    @property
+    def path(self) -> Path | None:
+        """
+        the Path, or None
+        """
+    @property
+    def result(self) -> PlanResult:
+        """
+        the last PlanResult: the path, or why there is none
+        """
+    @property
+    def rounds(self) -> int:
+        """
+        plans made
+        """
 class FlightArc:
     """
     A tangent flight (Bertram et al. 1999): release on one swing circle, an exact parabola, the catch on the next hold's circle moving along it.
@@ -1477,6 +1563,10 @@ def animate_gaits(scene: Scene, path: list[int], solver: SwingSolver | None = No
 def body_mesh(rig: typing.Any = None, resolution: float = 0.006) -> BodyMesh:
     """
     The gibbon's skinned body mesh for a Rig (e.g. animation.rig), GibbonParams or the default gibbon: the same mesh the view draws and glTF export writes. resolution is the meshing grid spacing in metres for a 0.75 m reach.
+    """
+def clear_plan(scene: Scene, geometry: Geometry, solver: SwingSolver | None = None, graph: ReachGraph | None = None, fps: float = 60.0, first_leading: str = 'left', weights: list[float] = [], default_weight: float = 0.0, settle: float = 1.5, algorithm: str = 'astar', arms: bool = True, max_rounds: int = 64, body_radius: float | None = None, hold_zone: float = 0.18) -> ClearPlanResult:
+    """
+    Plans from scene.start to scene.goal, animates the path with the solver (default KeyframeSolver), measures its clearance of the mesh, blocks each swing whose body meets the mesh and plans again, until the path is clear or none remains. graph (a ReachGraph of the scene) keeps the blocks; without it the obstacle-aware graph of the scene and geometry is built. arms=False leaves the arms out of the body.
     """
 def contact_pose(a: tuple[float, float, float], b: tuple[float, float, float], reach: float, down: tuple[float, float, float] = (0.0, 0.0, -1.0), hint: tuple[float, float, float] = (1.0, 0.0, 0.0)) -> ContactPose:
     """
