@@ -594,12 +594,13 @@ def _quality_info(args: argparse.Namespace) -> Dict[str, Any]:
     """The motion-quality report of a scene's path, animated with the animation options."""
     scene = brachiate.Scene.load(args.file)
     mesh = None
-    if args.geometry == "scene":
+    geometry = getattr(args, "geometry", None)
+    if geometry == "scene":
         if not scene.geometry:
             raise brachiate.InvalidArgument(f"{args.file}: --geometry scene, but the scene stands in no mesh")
         mesh = scene.load_geometry(args.file)
-    elif args.geometry:
-        mesh = brachiate.Geometry.load(args.geometry)
+    elif geometry:
+        mesh = brachiate.Geometry.load(geometry)
     if mesh is not None and (scene.path is None or args.replan):
         found, how = _clear_path(scene, mesh, _solver(args), args)
         if found is None:
@@ -636,7 +637,7 @@ def _quality_info(args: argparse.Namespace) -> Dict[str, Any]:
 
 
 def _cmd_info(args: argparse.Namespace) -> int:
-    if args.geometry and not args.quality:
+    if getattr(args, "geometry", None) and not getattr(args, "quality", False):
         raise brachiate.InvalidArgument("info: --geometry measures the animated path's clearance; give --quality too")
     info = _quality_info(args) if getattr(args, "quality", False) else _info(args.file)
     if args.json:
