@@ -194,6 +194,9 @@ Animation animate(const Scene& scene, const std::vector<HandholdId>& path, const
   double start = 0.0;
   std::size_t next_frame = 0;
   RigPose last;
+  RigPose shown_last;  // the last frame of the last swing, and its time
+  double shown_last_t = 0.0;
+  bool have_shown = false;
   for (const Swing& sw : swings) {
     SwingInput in;
     in.scene = &scene;
@@ -202,6 +205,10 @@ Animation animate(const Scene& scene, const std::vector<HandholdId>& path, const
     in.incoming = state;
     in.sample_rate = options.fps;
     in.first_sample = std::max(0.0, static_cast<double>(next_frame) / options.fps - start);
+    if (have_shown) {
+      in.previous_pose = &shown_last;
+      in.previous_time = shown_last_t - start;
+    }
     SwingResult r = solver.solve(in);
     // Every solver's output is checked: a non-finite pose or duration fails the swing, and no
     // such frame reaches an export.
@@ -242,6 +249,11 @@ Animation animate(const Scene& scene, const std::vector<HandholdId>& path, const
     const RigPose& shown = r.poses.empty() ? r.end_pose : r.poses.back();
     state.chest = glm::normalize(glm::inverse(shown.rotation[index(Joint::Hips)]) * shown.rotation[index(Joint::Spine)]);
     last = r.end_pose;
+    if (!r.poses.empty()) {
+      shown_last = r.poses.back();
+      shown_last_t = start + r.times.back();
+      have_shown = true;
+    }
     start = end;
     if (!r.diagnostics.reached) break;  // the rest of the path cannot follow a missed grasp
   }

@@ -237,8 +237,8 @@ SwingResult BlendSolver::solve(const SwingInput& in) const {
   };
   bool handover = false;
   const HandState& lead_in = in.incoming.hands[static_cast<std::size_t>(lead)];  // where the free hand starts
-  const RigPose* previous = nullptr;  // the frame before, for the free elbow's memory
-  double previous_t = 0.0;
+  const RigPose* previous = in.previous_pose;  // the frame before, for the free elbow's memory
+  double previous_t = in.previous_time;
   auto blended = [&](double t, bool end) {
     const double u = phase(t);
     auto [k, p] = sources(t, end);

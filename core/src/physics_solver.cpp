@@ -698,8 +698,8 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
   // Beyond the span both arms can hold at once (about 1.2 m) the thorax hands the body over to the
   // grasping hand over the swing's last moment (see pose_rig); the old hold's hand lets go.
   bool handover = false;
-  const RigPose* previous = nullptr;  // the frame before, for the free elbow's memory
-  double previous_t = 0.0;
+  const RigPose* previous = in.previous_pose;  // the frame before, for the free elbow's memory
+  double previous_t = in.previous_time;
   auto pose_at_sample = [&](const Sample& sm, const Quat& o, bool free_on_hold, HandholdId free_hold, bool end) {
     const Vec3 xh = end && captured ? B : sm.xh;
     std::array<Vec3, 2> targets;

@@ -424,7 +424,31 @@ RigPose pose_with_chest(const Rig& rig, const Vec3& body, const Quat& orientatio
     // shoulder once had its elbow eased towards hanging folded over a band of distances; a hand
     // crossing that band in two or three frames swung the elbow 10 cm a frame, and the memory
     // above, which keeps the elbow's direction through such a pass, does better without it.)
-    const Vec3 hand = t;
+    Vec3 hand = t;
+    // The free arm by `radial`; the locked arm through a handover soon after its hand starts to
+    // let go (by a quarter of the way the elbow is capped in full).
+    const double capped_by = memory.hand == static_cast<int>(h) ? radial : std::min(1.0, 4.0 * (1.0 - ex));
+    if (memory.previous && memory.hand >= 0 && capped_by > 0.0 && memory.dt > 0.0) {
+      // A free elbow moves no faster than kElbowSpeed. Near straight, an arm folding or
+      // straightening swings its elbow sideways 1 / (2 sin phi) times the hand's radial speed, on
+      // top of the shoulder's own motion: a physics hand folding a straight arm at 4.8 m/s moved
+      // the elbow 6.3 m/s (over 5 cm a 1/120 s frame), and a shoulder leaving a just-released
+      // hand at 5 m/s, 6.7. The elbow steps towards where the arm wants it at most that fast, on
+      // the upper arm's sphere round the shoulder, and the forearm points from it to the target:
+      // the free hand lags its target there by a few centimetres (exact again over the grasp's
+      // last kHandoverTime, where `radial` eases to 0).
+      constexpr double kElbowSpeed = 5.4;  // m/s: 4.5 cm a 1/120 s frame, under the 5 cm step limit
+      const Vec3 was = memory.previous->at(elbow_joint(h));
+      const Vec3 step = elbow - was;
+      const double len = glm::length(step), cap = kElbowSpeed * memory.dt;
+      if (len > cap) {
+        const Vec3 slow = shoulder + a * detail::safe_normalize(was + step * (cap / len) - shoulder, elbow - shoulder);
+        const Vec3 e = shoulder + a * detail::safe_normalize(glm::mix(elbow, slow, capped_by) - shoulder, elbow - shoulder);
+        hand = e + b * detail::safe_normalize(t - e, t - elbow);
+        if (glm::length(hand - t) > 1e-12) elbow = e;
+        else hand = t;
+      }
+    }
     pose.position[index(shoulder_joint(h))] = shoulder;
     pose.position[index(elbow_joint(h))] = elbow;
     pose.position[index(hand_joint(h))] = hand;

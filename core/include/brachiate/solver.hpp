@@ -68,6 +68,10 @@ struct SwingInput {
   // Poses are returned at local times first_sample + i / sample_rate that fall before the end.
   double sample_rate = 60.0;
   double first_sample = 0.0;
+  // The last frame shown before this swing (the last swing's last pose) and its local time
+  // (negative), or none: the free elbow's memory carries across the boundary from it.
+  const RigPose* previous_pose = nullptr;
+  double previous_time = 0.0;
 };
 
 struct SwingDiagnostics {
