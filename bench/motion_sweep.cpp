@@ -136,6 +136,9 @@ int main(int argc, char** argv) {
                         std::asin(d.z / glm::length(d)) * 180 / M_PI, b.c_str());
           }
         }
+      for (const std::string& b : q.total.broken)  // the hang at the goal is no swing of q.swings
+        if (!list.empty() && b.rfind("hang", 0) == 0 && b.find(list) != std::string::npos)
+          std::printf("%s seed %llu: %s\n", name.c_str(), static_cast<unsigned long long>(seed + k), b.c_str());
       if (q.total.max_torso_turn > c.worst_torso) {
         c.worst_torso = q.total.max_torso_turn;
         c.worst_torso_seed = seed + static_cast<std::uint64_t>(k);

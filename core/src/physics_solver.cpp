@@ -238,16 +238,26 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
   // nearest the hold (the swing will then fail after its retries).
   Vec3 p0 = in.incoming.body;
   const double d_span = glm::length(B - A);
+  // Within two reaches as contact_pose() reads it: a gap of exactly two reaches that rounds a
+  // hair over (1.5000000000000002 m) swung without the key-based guidance.
+  const bool spannable = d_span <= 2.0 * L * (1.0 + 1e-12);
   // No grasp sooner than the arm's own pendulum allows (three quarters of its small-swing half
   // period, with a margin), except on a reach-over (a gap under 0.5 m at a 0.75 m reach): the
   // springs drew a body pumped from rest to an exact two-reach contact pose in 0.46 s.
   const double min_swing = d_span >= 0.5 * L / 0.75 ? 0.76 * kPi * std::sqrt(L / gmag) : 0.0;
-  const Vec3 p1 = d_span <= 2 * L ? contact_pose(A, B, L, down, p0 - A).body
+  const Vec3 p1 = spannable ? contact_pose(A, B, L, down, p0 - A).body
                                   : A + L * safe_normalize(B - A, down);
   Vec3 e = (p1 - p0) - glm::dot(p1 - p0, down) * down;
   if (glm::length(e) < 1e-6) e = (B - A) - glm::dot(B - A, down) * down;
   if (glm::length(e) < 1e-6) e = any_perpendicular(down);
   e = glm::normalize(e);
+  // The free hand's wedge over the locked hold (see the hand's accelerations), along the holds'
+  // horizontal direction, as the quality report's winding test reads it; none where the next hold
+  // lies under it (a climb steeper than 45 degrees).
+  constexpr double kWedgeTop = 0.1;  // m
+  Vec3 e_flat = (B - A) - glm::dot(B - A, down) * down;
+  e_flat = glm::length(e_flat) > 1e-6 ? glm::normalize(e_flat) : e;
+  const bool keep_low_over_A = glm::dot(B - A, up) < kWedgeTop + std::abs(glm::dot(B - A, e_flat)) - 0.05;
 
   // A new grasp: the arm to the locked hold takes the body where it is, at the speed it has along
   // the arm, and straightens to one reach critically damped, so the body's velocity is
@@ -273,7 +283,7 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
   // The guidance: the key-based body path, sampled at the step, held at its contact pose after.
   // The reference runs at the preset's tempo: its step is dt x tempo of key-based time.
   KeyframeSolver::Path guide_path;
-  if (ps.controls && ps.guidance > 0 && d_span <= 2 * L) {
+  if (ps.controls && ps.guidance > 0 && spannable) {
     try {
       guide_path = KeyframeSolver{}.reference_path(in, dt * kGuideStride * ps.tempo);
     } catch (const InvalidArgument&) {
@@ -317,6 +327,18 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
     guide_at(time, xg, vg);
     xr += on * (st.xb - xg);
     vr += on * (st.vb - vg);
+    if (keep_low_over_A) {
+      // Nor does it pass high over its own locked hold: a hand carried with a body hanging back
+      // on a steep climb went forwards over the top of the hold, then back under it on the
+      // retry's backswing, round the hold (a loop-around by the quality report's winding test,
+      // which counts crossings of the vertical through the hold more than a fifth of a reach from
+      // it). The path keeps under a wedge over the hold, kWedgeTop over it and rising 1:1 either
+      // side along the swing.
+      const Vec3 dh = xr - A;
+      const double he = glm::dot(dh, e_flat), dz = glm::dot(dh, up);
+      const double ceiling = kWedgeTop + std::sqrt(he * he + 1e-4);
+      if (dz > ceiling) xr -= on * (dz - ceiling) * up;
+    }
   };
 
   double since_miss = 1e9;
