@@ -200,6 +200,7 @@ TEST_CASE("the motion sweep: 1,000 random courses through both solvers and blend
     int shoulder_steps = 0, elbow_steps = 0, hand_steps = 0;  // swings whose largest step over the limit is a shoulder's, an elbow's
     int foot_steps = 0, hovering = 0;                         // ... a foot's; swings with the body held up over the hold
     int courses = 0, courses_broken = 0;                      // courses breaking any limit of the report
+    int loops = 0;                                            // loop-arounds by the report's winding test
     double turn = 0, lock = 0, bone = 0, hand_speed = 0, step = 0;
   };
   Tally key, phys, blend;
@@ -230,6 +231,7 @@ TEST_CASE("the motion sweep: 1,000 random courses through both solvers and blend
     t.non_finite += q.total.non_finite_frames;
     ++t.courses;
     t.courses_broken += q.ok() ? 0 : 1;
+    t.loops += q.total.loop_arounds;
     t.turn = std::max(t.turn, q.total.max_torso_turn);
     for (const SwingQuality& sq : q.swings) {
       t.turn_broken += sq.max_torso_turn > q.limits.torso_turn ? 1 : 0;
@@ -279,6 +281,16 @@ TEST_CASE("the motion sweep: 1,000 random courses through both solvers and blend
   // short of it never retried, and its swing timed out at 15 s).
   CHECK(phys.reached == phys.swings);
   CHECK(phys.core_reached == phys.core);
+  // And keeps every limit of the report on every course, the hang at the goal included: no
+  // loop-around, no joint over 5 cm a frame. The last to break (25 of 1,000 courses) were
+  // exact two-reach gaps that rounded a hair over two reaches and swung without the key-based
+  // guidance (loop-arounds on steep climbs after retries, elbows whipping straight), and the hang
+  // at the goal's first frame, which turned the chest round.
+  INFO("physics courses breaking a limit: " << phys.courses_broken << " of " << phys.courses << "; loop-arounds " << phys.loops);
+  CHECK(phys.loops == 0);
+  CHECK(phys.courses_broken == 0);
+  CHECK(key.loops == 0);
+  CHECK(blend.loops == 0);
   CHECK(key.elbow_steps == 0);
   // The key-based free hand goes ahead of the swing and a swing it would still cross too fast
   // is slowed: no hand over 5 cm a frame (it was on 23% of swings, at up to 7.8 m/s).
