@@ -137,22 +137,11 @@ void settle_at_goal(Animation& anim, const Scene& scene, const SwingState& state
     // A hand a handover had already let go starts as softly placed as the last swing left it,
     // easing to exact.
     const double exact = state.hands[ti].exact + (1.0 - state.hands[ti].exact) * detail::smoothstep(tau / kHandoverTime);
-    // The dropping elbow keeps its memory from the frame before, as in a swing, easing onto its
-    // pole over the first second (posed afresh, an elbow passing its pole's singular direction as
-    // the arm dropped flipped round, 8 cm in a frame).
-    ElbowMemory memory;
-    RigPose before;
-    if (!anim.frames.empty()) {
-      before = anim.frames.back();
-      const double since = t - anim.time(f - 1);
-      const double ease = 1.0 - detail::smoothstep(tau / 1.0);
-      memory = ElbowMemory{&before, elbow_keep(since) * ease, -1, since, ease};
-    }
     // As a swing's start does, the thorax eases from the turn the last swing left it with (a
     // grasp that both arms could hold, with no handover, left it turned to the other hand: the
     // first frame of the hang turned the chest round, the shoulder 7 cm in a frame).
     const double release = state.hands[ti].on_hold() ? release_weight(tau) : 0.0;
-    RigPose p = pose_rig(rig, xb, o, targets, lead, 0.0, exact, memory, release, state.chest);
+    RigPose p = pose_rig(rig, xb, o, targets, lead, 0.0, exact, {}, release, state.chest);
     grip(p, lead, sw.to, A);
     grip(p, trailing, tau <= 0.0 ? last.hold[ti] : -1, h0);  // let go once the settle begins
     anim.frames.push_back(p);
