@@ -92,10 +92,18 @@ SwingResult BlendSolver::solve(const SwingInput& in) const {
   double T0 = 0.0;
   if (phys.diagnostics.retries > 0 && phys.poses.size() > 2) {
     const Vec3 e = detail::safe_normalize(B - A - glm::dot(B - A, down) * down, B - A);
+    // Only a turn after a real backswing (the body back by a tenth of a reach from the farthest
+    // it had come): a reach-over's body hardly moves, and a turn found in its jitter restarted
+    // the key-based swing there, its free hand going back to the old hold and forwards again
+    // (round the hold, by the report's winding test).
+    std::vector<double> ahead(phys.poses.size());
+    for (std::size_t i = 0; i < phys.poses.size(); ++i)
+      ahead[i] = std::max(i > 0 ? ahead[i - 1] : -1e300, glm::dot(phys.poses[i].body(), e));
+    const double back = 0.1 * glm::length(scene.handhold(in.swing.from).position - in.incoming.body);
     for (std::size_t i = phys.poses.size() - 1; i >= 2; --i) {
       const double v1 = glm::dot(phys.poses[i].body() - phys.poses[i - 1].body(), e);
       const double v0 = glm::dot(phys.poses[i - 1].body() - phys.poses[i - 2].body(), e);
-      if (v0 <= 0.0 && v1 > 0.0) {
+      if (v0 <= 0.0 && v1 > 0.0 && ahead[i - 1] - glm::dot(phys.poses[i - 1].body(), e) >= back) {
         T0 = phys.times[i - 1];
         break;
       }
