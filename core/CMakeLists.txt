@@ -29,6 +29,7 @@ add_library(brachiate_core
   src/swing_clearance.cpp
   src/quality_geometry.cpp
   src/clear_plan.cpp
+  src/compliance.cpp
 )
 add_library(brachiate::core ALIAS brachiate_core)
 target_include_directories(brachiate_core PUBLIC

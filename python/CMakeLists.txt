@@ -13,6 +13,7 @@ pybind11_add_module(brachiate_python NO_EXTRAS
   src/bind_body_mesh.cpp
   src/bind_geometry.cpp
   src/bind_flight.cpp
+  src/bind_compliance.cpp
 )
 set_target_properties(brachiate_python PROPERTIES OUTPUT_NAME _core
                       LIBRARY_OUTPUT_DIRECTORY ${BRACHIATE_PY_OUT})

@@ -1,3 +1,4 @@
+#include <brachiate/compliance.hpp>
 #include <brachiate/error.hpp>
 #include <brachiate/export.hpp>
 
@@ -78,12 +79,14 @@ void channel_order(std::size_t j, std::vector<std::size_t>& order) {
     if (joint_parent(static_cast<Joint>(c)) == static_cast<int>(j)) channel_order(c, order);
 }
 
-}  // namespace
-
-void export_bvh(const Animation& a, const std::filesystem::path& file) {
+void write_bvh(const Animation& a, const std::filesystem::path& file, const std::vector<HoldTrack>& holds) {
   if (a.frames.empty()) throw InvalidArgument("export_bvh: the animation has no frames");
   std::string out = "HIERARCHY\n";
   write_joint(out, a, 0, 0);
+  for (const HoldTrack& h : holds) {  // compliant holds: a root each, moved by its position channels
+    append(out, "ROOT Handhold_%lld\n{\n  OFFSET 0.000000 0.000000 0.000000\n", static_cast<long long>(h.hold));
+    out += "  CHANNELS 3 Xposition Yposition Zposition\n  End Site\n  {\n    OFFSET 0.000000 3.000000 0.000000\n  }\n}\n";
+  }
   std::vector<std::size_t> order;
   channel_order(0, order);
   out += "MOTION\n";
@@ -102,9 +105,21 @@ void export_bvh(const Animation& a, const std::filesystem::path& file) {
       const Vec3 d = e * (180.0 / kPi);
       append(out, " %.6f %.6f %.6f", d.x, d.y, d.z);
     }
+    for (const HoldTrack& h : holds) {
+      const Vec3 p = kCm * to_y_up(h.position[f]);
+      append(out, " %.6f %.6f %.6f", p.x, p.y, p.z);
+    }
     out += "\n";
   }
   detail::write_file_atomically(file, out);
+}
+
+}  // namespace
+
+void export_bvh(const Animation& a, const std::filesystem::path& file) { write_bvh(a, file, {}); }
+
+void export_bvh_with_holds(const Animation& a, const Scene& scene, const std::filesystem::path& file) {
+  write_bvh(a, file, hold_tracks(scene, a));
 }
 
 }  // namespace brachiate

@@ -6,6 +6,7 @@
 #include <tiny_gltf.h>
 
 #include <brachiate/body_mesh.hpp>
+#include <brachiate/compliance.hpp>
 #include <brachiate/error.hpp>
 #include <brachiate/export.hpp>
 
@@ -271,17 +272,44 @@ void export_gltf(const Animation& anim, const std::filesystem::path& file, const
   sc.name = "brachiation";
   sc.nodes = top_nodes;
 
+  // Compliant holds (issue 16): each its own node, animated by a translation channel below.
+  std::vector<HoldTrack> tracks;
+  std::vector<int> track_nodes;
+  if (options.handholds && scene) tracks = hold_tracks(*scene, anim);
   if (options.handholds && scene) {
     std::set<HandholdId> visited;
     for (const SwingRecord& s : anim.swings) visited.insert({s.swing.from, s.swing.to});
+    std::set<HandholdId> moving;
+    {
+      std::vector<HoldTrack> kept;
+      for (HoldTrack& t : tracks) {
+        moving.insert(t.hold);
+        if (!options.path_only || visited.count(t.hold)) kept.push_back(std::move(t));
+      }
+      tracks = std::move(kept);
+    }
+    int wood_moving = -1;
+    for (const HoldTrack& t : tracks) {
+      if (wood_moving < 0) wood_moving = b.material("handhold", 0.30, 0.45, 0.18, 0.8);
+      Mesh m;
+      add_ellipsoid(m, Vec3{0.0}, Vec3{0.0}, std::max(scene->handhold(t.hold).radius, 0.01), 0, 6, 8);
+      tinygltf::Node hn;
+      hn.name = "Handhold_" + std::to_string(t.hold);
+      hn.mesh = b.mesh(hn.name.c_str(), m, wood_moving, false);
+      hn.translation = vec(to_y_up(t.rest));
+      b.model.nodes.push_back(hn);
+      track_nodes.push_back(static_cast<int>(b.model.nodes.size() - 1));
+      sc.nodes.push_back(track_nodes.back());
+    }
     Mesh holds;
     for (const Handhold& h : scene->handholds) {
       if (options.path_only && !visited.count(h.id)) continue;
+      if (moving.count(h.id)) continue;
       const Vec3 c = to_y_up(h.position);
       add_ellipsoid(holds, c, c, std::max(h.radius, 0.01), 0, 6, 8);
     }
     if (!holds.positions.empty()) {
-      const int wood = b.material("handhold", 0.30, 0.45, 0.18, 0.8);
+      const int wood = wood_moving >= 0 ? wood_moving : b.material("handhold", 0.30, 0.45, 0.18, 0.8);
       tinygltf::Node hn;
       hn.name = "Handholds";
       hn.mesh = b.mesh("handholds", holds, wood, false);
@@ -331,6 +359,14 @@ void export_gltf(const Animation& anim, const std::filesystem::path& file, const
   channel(0, "translation", b.accessor(root, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, 3));
   for (std::size_t j = 0; j < kJointCount; ++j)
     channel(static_cast<int>(j), "rotation", b.accessor(rot[j], TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC4, 4));
+  for (std::size_t i = 0; i < tracks.size(); ++i) {
+    std::vector<float> pos(n * 3);
+    for (std::size_t f = 0; f < n; ++f) {
+      const Vec3 t = to_y_up(tracks[i].position[f]);
+      for (int c = 0; c < 3; ++c) pos[f * 3 + static_cast<std::size_t>(c)] = static_cast<float>(t[c]);
+    }
+    channel(track_nodes[i], "translation", b.accessor(pos, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, 3));
+  }
   b.model.animations.push_back(ta);
 
   if (!binary) {

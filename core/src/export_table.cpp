@@ -1,3 +1,4 @@
+#include <brachiate/compliance.hpp>
 #include <brachiate/error.hpp>
 #include <brachiate/export.hpp>
 
@@ -9,11 +10,16 @@
 
 namespace brachiate {
 
-void export_csv(const Animation& a, const std::filesystem::path& file) {
+namespace {
+
+void write_csv(const Animation& a, const std::filesystem::path& file, const std::vector<HoldTrack>& holds) {
   std::string out = "frame,time";
   for (std::size_t j = 0; j < kJointCount; ++j)
     for (const char* axis : {".x", ".y", ".z"}) out += std::string(",") + joint_name(static_cast<Joint>(j)) + axis;
-  out += ",left_contact,right_contact\n";
+  out += ",left_contact,right_contact";
+  for (const HoldTrack& h : holds)
+    for (const char* axis : {".x", ".y", ".z"}) out += ",hold_" + std::to_string(h.hold) + axis;
+  out += "\n";
   char buf[96];
   for (std::size_t f = 0; f < a.frames.size(); ++f) {
     std::snprintf(buf, sizeof buf, "%zu,%.9g", f, a.time(f));
@@ -23,12 +29,18 @@ void export_csv(const Animation& a, const std::filesystem::path& file) {
       out += buf;
     }
     out += a.frames[f].contact[0] ? ",1" : ",0";
-    out += a.frames[f].contact[1] ? ",1\n" : ",0\n";
+    out += a.frames[f].contact[1] ? ",1" : ",0";
+    for (const HoldTrack& h : holds) {
+      const Vec3& p = h.position[f];
+      std::snprintf(buf, sizeof buf, ",%.17g,%.17g,%.17g", p.x, p.y, p.z);
+      out += buf;
+    }
+    out += "\n";
   }
   detail::write_file_atomically(file, out);
 }
 
-void export_json(const Animation& a, const std::filesystem::path& file) {
+void write_json(const Animation& a, const std::filesystem::path& file, const std::vector<HoldTrack>& holds) {
   using json = nlohmann::ordered_json;
   json doc;
   doc["format"] = "brachiate-animation";
@@ -65,7 +77,27 @@ void export_json(const Animation& a, const std::filesystem::path& file) {
                       {"reached", s.diagnostics.reached}, {"retries", s.diagnostics.retries},
                       {"max_constraint_error", s.diagnostics.max_constraint_error}});
   doc["swings"] = swings;
+  if (!holds.empty()) {  // compliant holds (issue 16)
+    json list = json::array();
+    for (const HoldTrack& h : holds) {
+      json pos = json::array();
+      for (const Vec3& p : h.position) pos.push_back({p.x, p.y, p.z});
+      list.push_back({{"id", h.hold}, {"rest", {h.rest.x, h.rest.y, h.rest.z}}, {"positions", pos}});
+    }
+    doc["holds"] = list;
+  }
   detail::write_file_atomically(file, doc.dump() + "\n");
+}
+
+}  // namespace
+
+void export_csv(const Animation& a, const std::filesystem::path& file) { write_csv(a, file, {}); }
+void export_json(const Animation& a, const std::filesystem::path& file) { write_json(a, file, {}); }
+void export_csv_with_holds(const Animation& a, const Scene& scene, const std::filesystem::path& file) {
+  write_csv(a, file, hold_tracks(scene, a));
+}
+void export_json_with_holds(const Animation& a, const Scene& scene, const std::filesystem::path& file) {
+  write_json(a, file, hold_tracks(scene, a));
 }
 
 }  // namespace brachiate

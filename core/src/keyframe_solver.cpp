@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <numbers>
 
+#include "compliance_swing.hpp"
 #include "vector_math.hpp"
 
 namespace brachiate {
@@ -40,7 +41,40 @@ struct Plan {
   Vec3 hand_start;    // free hand's world position at the start
   double lateral_gain;
   bool handover = false;  // the rig cannot hold both holds at the end: hand over before the catch
+  detail::LockedHold hold;  // a compliant locked hold moves (compliance hook below); `a` is where
+  double hold_x_end = 0.0;  // it is at the swing's end, hold_x_end its displacement there
 };
+
+// --- BEGIN compliance hook (issue 16): a compliant locked hold moves under the gibbon --------
+// The swing is planned about where the locked hold is at its end (the contact pose there reaches
+// the target); every frame is carried with the hold's offset from that place, so the body stays
+// one reach from the moving hold and the locked hand on it. The end depends on the duration,
+// which depends on the end: a few rounds of the plan settle it (the hold is loaded in well under
+// a swing on most branches, and then the first round is already exact). Rigid holds take none of
+// this: their plan is today's, bit for bit.
+Vec3 hold_offset(const Plan& p, double t) { return (p.hold.x(t) - p.hold_x_end) * p.hold.down; }
+Vec3 locked_at(const Plan& p, double t) { return p.hold.moving() ? p.a + hold_offset(p, t) : p.a; }
+Plan make_plan_about(const SwingInput& in, const KeyframeSettings& settings, const detail::LockedHold& hold,
+                     double x_end);
+// moving = false plans about the hold's rest place whatever it is (the physics solver's reference).
+Plan make_plan(const SwingInput& in, const KeyframeSettings& settings, bool moving = true) {
+  if (!in.scene || !in.rig) throw InvalidArgument("keyframe solver: the swing input has no scene or rig");
+  detail::LockedHold hold = detail::locked_hold(in);
+  if (!moving || !hold.moving()) {
+    hold.compliance = nullptr;
+    return make_plan_about(in, settings, hold, 0.0);
+  }
+  double x_end = hold.x(INFINITY);
+  Plan p = make_plan_about(in, settings, hold, x_end);
+  for (int round = 0; round < 8; ++round) {
+    const double x = hold.x(p.duration);
+    if (std::abs(x - x_end) < 1e-12) break;
+    x_end = x;
+    p = make_plan_about(in, settings, hold, x_end);
+  }
+  return p;
+}
+// --- END compliance hook ----------------------------------------------------------------------
 
 // The torso's up axis between two arms (unit vectors from the body to each hand). Holds exactly
 // two reaches apart stretch the arms into one line; the axis is then the limit of the general
@@ -160,13 +194,15 @@ Frame evaluate(const Plan& p, double t) {
     up = up_at(p, f.body, u);
     f.orientation = orientation_at(p, up, p.psi0 + p.dpsi * u);
   }
+  if (p.hold.moving()) f.body += hold_offset(p, t);  // compliance hook: carried with the hold
   f.free_hand = f.body + f.orientation * local;
   if (u <= 0.0) f.free_hand = p.hand_start;
   if (u >= 1.0) f.free_hand = p.b;
   return f;
 }
 
-Plan make_plan(const SwingInput& in, const KeyframeSettings& settings) {
+Plan make_plan_about(const SwingInput& in, const KeyframeSettings& settings, const detail::LockedHold& hold,
+                     double x_end) {
   if (!in.scene || !in.rig) throw InvalidArgument("keyframe solver: the swing input has no scene or rig");
   const Scene& scene = *in.scene;
   Plan p;
@@ -174,6 +210,9 @@ Plan make_plan(const SwingInput& in, const KeyframeSettings& settings) {
   p.lead = in.swing.leading;
   p.locked = other(p.lead);
   p.a = scene.handhold(in.swing.from).position;
+  p.hold = hold;  // compliance hook: the hold where the swing ends
+  p.hold_x_end = x_end;
+  if (hold.moving()) p.a += x_end * hold.down;
   p.b = scene.handhold(in.swing.to).position;
   p.reach = in.rig->params.arm_length;
   p.g = glm::length(scene.world.gravity);
@@ -181,7 +220,7 @@ Plan make_plan(const SwingInput& in, const KeyframeSettings& settings) {
   if (p.g <= 0) p.g = 9.81;  // timing still needs a clock in zero gravity
   p.lateral_gain = settings.lateral_corrective * settings.arm_mass_fraction;
 
-  Vec3 d0 = in.incoming.body - p.a;
+  Vec3 d0 = in.incoming.body - locked_at(p, 0.0);
   d0 = glm::length(d0) < 1e-9 ? p.down : glm::normalize(d0);
   const Vec3 p0 = p.a + p.reach * d0;
   const ContactPose end = contact_pose(p.a, p.b, p.reach, p.down, p0 - p.a);
@@ -247,7 +286,7 @@ Plan make_plan(const SwingInput& in, const KeyframeSettings& settings) {
 
   const Quat o0 = orientation_at(p, up0, p.psi0);
   const Quat o1 = orientation_at(p, up1, p.psi0 + p.dpsi);
-  p.l0 = glm::inverse(o0) * (p.hand_start - p0);
+  p.l0 = glm::inverse(o0) * (p.hold.moving() ? p.hand_start - (p0 + hold_offset(p, 0.0)) : p.hand_start - p0);
   p.l1 = glm::inverse(o1) * (p.b - p1);
   const double side = p.lead == Hand::Left ? -1.0 : 1.0;
   p.lm = p.reach * Vec3{side * 0.16, 0.47, -0.2};
@@ -277,7 +316,8 @@ Plan make_plan(const SwingInput& in, const KeyframeSettings& settings) {
 
 RigPose make_pose(const Plan& p, const Frame& f, const SwingInput& in, double t) {
   std::array<Vec3, 2> targets;
-  targets[static_cast<std::size_t>(p.locked)] = p.a;
+  const Vec3 a = locked_at(p, t);
+  targets[static_cast<std::size_t>(p.locked)] = a;
   targets[static_cast<std::size_t>(p.lead)] = f.free_hand;
   // Beyond the span both arms can hold at once (about 1.2 m) the thorax hands the body over to the
   // grasping hand over the swing's last moment; the old hold's hand lets go and is left short.
@@ -285,7 +325,7 @@ RigPose make_pose(const Plan& p, const Frame& f, const SwingInput& in, double t)
   RigPose pose = pose_rig(*p.rig, f.body, f.orientation, targets, p.locked, w,
                           free_reach_exact(t, p.duration, in.incoming.hands[static_cast<std::size_t>(p.lead)].exact));
   const auto F = static_cast<std::size_t>(p.lead);
-  grip(pose, p.locked, in.swing.from, p.a);
+  grip(pose, p.locked, in.swing.from, a);
   const HandState& free_in = in.incoming.hands[F];
   if (t <= 0.0 && free_in.on_hold())
     grip(pose, p.lead, free_in.hold, free_in.position);
@@ -376,7 +416,7 @@ KeyframeSolver::KeyframeSolver(KeyframeSettings settings) : settings_(settings) 
 double KeyframeSolver::duration(const SwingInput& input) const { return make_plan(input, settings_).duration; }
 
 KeyframeSolver::Path KeyframeSolver::reference_path(const SwingInput& input, double step) const {
-  const Plan p = make_plan(input, settings_);
+  const Plan p = make_plan(input, settings_, false);  // compliance hook: physics follows the rigid plan for now
   Path out;
   const auto n = static_cast<std::size_t>(std::ceil(p.duration / step));
   out.body.reserve(n + 1);
@@ -432,8 +472,8 @@ SwingResult KeyframeSolver::solve(const SwingInput& in) const {
   auto track = [&](const RigPose& pose, double t) {
     // The locked hand is held exactly until a handover (if any) begins.
     if (handover_weight(t, p.duration, p.handover) <= 0.0)
-      max_err = std::max(max_err, glm::length(pose.position[index(hand_joint(p.locked))] - p.a));
-    max_err = std::max(max_err, std::abs(glm::length(pose.body() - p.a) - p.reach));
+      max_err = std::max(max_err, glm::length(pose.position[index(hand_joint(p.locked))] - locked_at(p, t)));
+    max_err = std::max(max_err, std::abs(glm::length(pose.body() - locked_at(p, t)) - p.reach));
   };
   for (std::size_t i = 0;; ++i) {
     const double t = in.first_sample + static_cast<double>(i) * dt;
@@ -444,14 +484,14 @@ SwingResult KeyframeSolver::solve(const SwingInput& in) const {
   }
   const Frame end = evaluate(p, p.duration);
   r.end_pose = make_pose(p, end, in, p.duration);
-  max_err = std::max(max_err, std::abs(glm::length(r.end_pose.body() - p.a) - p.reach));
+  max_err = std::max(max_err, std::abs(glm::length(r.end_pose.body() - locked_at(p, p.duration)) - p.reach));
   max_err = std::max(max_err, glm::length(r.end_pose.position[index(hand_joint(p.lead))] - p.b));
 
   SwingState& out = r.outgoing;
   out.body = end.body;
   out.body_velocity = Vec3{0.0};  // the swing ends at its turning point
   out.orientation = end.orientation;
-  out.hands[static_cast<std::size_t>(p.locked)] = HandState{p.a, in.swing.from, p.handover ? 0.0 : 1.0};
+  out.hands[static_cast<std::size_t>(p.locked)] = HandState{locked_at(p, p.duration), in.swing.from, p.handover ? 0.0 : 1.0};
   out.hands[static_cast<std::size_t>(p.lead)] = HandState{p.b, in.swing.to};
 
   SwingDiagnostics& d = r.diagnostics;

@@ -177,7 +177,10 @@ void validate(const Scene& scene, const std::string& where) {
     // A handhold that passes every check below builds no message (animate() validates the scene
     // on every edit of a drag: at 10,000 handholds, formatting field names was most of the work).
     bool fine = h.id >= 0 && std::isfinite(h.radius) && h.radius > 0.0 && h.radius <= 1.0 && !(h.branch && *h.branch < 0) &&
-                (!h.direction || std::abs(glm::length(*h.direction) - 1.0) <= 1e-6);
+                (!h.direction || std::abs(glm::length(*h.direction) - 1.0) <= 1e-6) &&
+                (!h.compliance || (h.compliance->stiffness >= kMinStiffness && h.compliance->stiffness <= kMaxStiffness &&
+                                   h.compliance->damping_ratio >= 0.0 && h.compliance->damping_ratio <= kMaxDampingRatio &&
+                                   h.compliance->mass >= kMinHoldMass && h.compliance->mass <= kMaxHoldMass));
     for (int k = 0; k < 3; ++k) fine = fine && std::isfinite(h.position[k]) && std::abs(h.position[k]) <= kMaxCoordinate;
     if (fine && insert(h.id, i).second) continue;
     const std::string f = "handholds[" + std::to_string(i) + "]";
@@ -195,6 +198,12 @@ void validate(const Scene& scene, const std::string& where) {
       const double len = glm::length(*h.direction);
       if (std::abs(len - 1.0) > 1e-6)
         fail(where, f + ".direction has length " + fmt(len) + "; it must be a unit vector (the branch's direction)");
+    }
+    if (h.compliance) {
+      const Compliance& c = *h.compliance;
+      check_between(where, f + ".compliance.stiffness", c.stiffness, kMinStiffness, kMaxStiffness, "N/m");
+      check_between(where, f + ".compliance.damping_ratio", c.damping_ratio, 0.0, kMaxDampingRatio, "(of critical)");
+      check_between(where, f + ".compliance.mass", c.mass, kMinHoldMass, kMaxHoldMass, "kg");
     }
   }
   if (!seen(scene.start))

@@ -142,7 +142,8 @@ Scene read_scene(const json& doc, const Reader& r) {
   for (std::size_t i = 0; i < hs.size(); ++i) {
     const std::string f = "handholds[" + std::to_string(i) + "]";
     const json& h = hs[i];
-    if (v >= 3) r.expect_object(h, f, {"id", "position", "radius", "branch", "direction"});
+    if (v >= 4) r.expect_object(h, f, {"id", "position", "radius", "branch", "direction", "compliance"});
+    else if (v >= 3) r.expect_object(h, f, {"id", "position", "radius", "branch", "direction"});
     else r.expect_object(h, f, {"id", "position", "radius", "branch"});
     Handhold hh;
     hh.id = r.integer(r.require(h, "id", f), f + ".id");
@@ -152,6 +153,18 @@ Scene read_scene(const json& doc, const Reader& r) {
       hh.branch = r.integer(*it, f + ".branch");
     if (auto it = h.find("direction"); it != h.end() && !it->is_null())
       hh.direction = r.vec3(*it, f + ".direction");
+    // --- version 4 (compliant branches, issue 16): "compliance": {"stiffness" N/m, and optional
+    // "damping_ratio", "mass" kg}; absent or null is a rigid hold.
+    if (auto it = h.find("compliance"); it != h.end() && !it->is_null()) {
+      const std::string fc = f + ".compliance";
+      r.expect_object(*it, fc, {"stiffness", "damping_ratio", "mass"});
+      Compliance c;
+      c.stiffness = r.number(r.require(*it, "stiffness", fc), fc + ".stiffness");
+      c.damping_ratio = r.optional_number(*it, "damping_ratio", fc, c.damping_ratio);
+      c.mass = r.optional_number(*it, "mass", fc, c.mass);
+      hh.compliance = c;
+    }
+    // --- end of the version 4 part
     s.handholds.push_back(hh);
   }
   s.start = r.integer(r.require(doc, "start", "the top level"), "start");
@@ -173,7 +186,12 @@ Scene read_scene(const json& doc, const Reader& r) {
   }
   if (auto it = doc.find("world"); it != doc.end()) {
     const json& w = *it;
-    r.expect_object(w, "world", {"gravity", "bounds"});
+    if (v >= 4) r.expect_object(w, "world", {"gravity", "bounds", "branches"});  // version 4: issue 16
+    else r.expect_object(w, "world", {"gravity", "bounds"});
+    if (auto b = w.find("branches"); b != w.end()) {
+      if (!b->is_boolean()) r.fail("world.branches", std::string("must be true or false, not ") + Reader::type_name(*b));
+      s.world.branches = b->get<bool>();
+    }
     if (auto g = w.find("gravity"); g != w.end()) s.world.gravity = r.vec3(*g, "world.gravity");
     if (auto b = w.find("bounds"); b != w.end() && !b->is_null()) {
       r.expect_object(*b, "world.bounds", {"min", "max"});
@@ -441,7 +459,11 @@ std::string scene_to_json(const Scene& scene, int indent) {
   // Handholds go one per line, so a scene of many holds stays readable and diffable.
   ojson head;
   head["format"] = "brachiate-scene";
-  head["version"] = kSceneFormatVersion;
+  // The lowest version that holds the scene: a scene with no compliant hold stays readable by a
+  // brachiate that reads version 3.
+  bool v4 = !scene.world.branches;
+  for (const Handhold& h : scene.handholds) v4 = v4 || h.compliance.has_value();
+  head["version"] = v4 ? kSceneFormatVersion : 3;
   head["start"] = scene.start;
   head["goal"] = scene.goal;
   const GibbonParams& g = scene.gibbon;
@@ -456,6 +478,7 @@ std::string scene_to_json(const Scene& scene, int indent) {
   if (g.leap_limit != GibbonParams{}.leap_limit) head["gibbon"]["leap_limit"] = g.leap_limit;
   ojson world;
   world["gravity"] = vec_json(scene.world.gravity);
+  if (!scene.world.branches) world["branches"] = false;  // version 4
   if (scene.world.bounds)
     world["bounds"] = {{"min", vec_json(scene.world.bounds->min)},
                        {"max", vec_json(scene.world.bounds->max)}};
@@ -492,6 +515,10 @@ std::string scene_to_json(const Scene& scene, int indent) {
     o["radius"] = h.radius;
     if (h.branch) o["branch"] = *h.branch;
     if (h.direction) o["direction"] = vec_json(*h.direction);
+    if (h.compliance)  // version 4
+      o["compliance"] = {{"stiffness", h.compliance->stiffness},
+                         {"damping_ratio", h.compliance->damping_ratio},
+                         {"mass", h.compliance->mass}};
     out += (i ? ",\n" : "\n") + pad + pad + o.dump();
   }
   out += "\n" + pad + "]\n}\n";

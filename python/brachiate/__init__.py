@@ -82,6 +82,14 @@ from ._core import (
     sample_until_path,
     skeleton_branches,
 )
+from ._core import (  # compliant branches (issue 16)
+    Compliance,
+    WoodParams,
+    branch_compliance,
+    cantilever_compliance,
+    derive_compliance,
+    hold_tracks,
+)
 
 
 class NoPathError(Error):
@@ -219,11 +227,11 @@ def export(animation: Animation, file: str, scene: Optional[Scene] = None) -> No
     elif ext in ("glb", "gltf"):
         export_gltf(animation, file, scene)
     elif ext == "bvh":
-        export_bvh(animation, file)
+        export_bvh(animation, file) if scene is None else export_bvh(animation, scene, file)
     elif ext == "csv":
-        export_csv(animation, file)
+        export_csv(animation, file) if scene is None else export_csv(animation, scene, file)
     elif ext == "json":
-        export_json(animation, file)
+        export_json(animation, file) if scene is None else export_json(animation, scene, file)
     else:
         raise InvalidArgument(f"export: {file} has no known extension; use .glb, .gltf, .bvh, .csv, .json, "
                               f".usda, .usdc or .usdz")
@@ -291,6 +299,13 @@ __all__ = [
     "plan_result",
     "sample_scene",
     "sample_until_path",
+    # compliant branches (issue 16)
+    "Compliance",
+    "WoodParams",
+    "branch_compliance",
+    "cantilever_compliance",
+    "derive_compliance",
+    "hold_tracks",
     # geometry (issue 15)
     "Branch",
     "Forest",

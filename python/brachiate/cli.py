@@ -237,12 +237,12 @@ def _write(anim: brachiate.Animation, scene: brachiate.Scene, outs: Sequence[str
             for layer in written[1:]:
                 print(f"wrote      {layer} (the animation layer {out} references, "
                       f"{os.path.getsize(layer) / 1024:.0f} KiB)")
-        elif fmt == "bvh":
-            brachiate.export_bvh(anim, out)
+        elif fmt == "bvh":  # with the scene: its compliant holds' tracks too (none: the same file)
+            brachiate.export_bvh(anim, scene, out)
         elif fmt == "csv":
-            brachiate.export_csv(anim, out)
+            brachiate.export_csv(anim, scene, out)
         else:
-            brachiate.export_json(anim, out)
+            brachiate.export_json(anim, scene, out)
         bar(i + 1, len(outs))
         print(f"wrote      {out} ({fmt}, {os.path.getsize(out) / 1024:.0f} KiB)")
 
@@ -940,6 +940,87 @@ def _add_geometry_parsers(sub: Any, raw: Any) -> None:
 # --- end of geometry --------------------------------------------------------------------------
 
 
+# --- branches (issue 16): brachiate branches SCENE ----------------------------------------------
+BRANCHES_EPILOG = """examples:
+  brachiate branches planned.json --stiffness 1500 --out springy.json      # every hold, 1500 N/m
+  brachiate branches planned.json --ids 3,4 --stiffness 400 --damping 0.05 --out s.json
+  brachiate branches forest.json --length 1.2 --out springy.json           # cantilevers of each hold's radius
+  brachiate branches springy.json --off --out still.json                   # keep them, animate rigid
+  brachiate branches springy.json --rigid --out rigid.json                 # remove compliance
+  brachiate branches springy.json                                          # list the compliant holds"""
+
+
+def _cmd_branches(args: argparse.Namespace) -> int:
+    scene = brachiate.Scene.load(args.scene)
+    chosen = set(args.ids) if args.ids else None
+    holds = scene.handholds
+    if chosen is not None:
+        missing = sorted(chosen - {h.id for h in holds})
+        if missing:
+            raise brachiate.InvalidArgument(f"branches: --ids {missing} are not handholds of {args.scene}")
+    if sum(x is not None for x in (args.stiffness, args.length)) + args.rigid > 1:
+        raise brachiate.InvalidArgument("branches: give one of --stiffness, --length and --rigid")
+    changed = 0
+    for h in holds:
+        if chosen is not None and h.id not in chosen:
+            continue
+        if args.rigid:
+            h.compliance = None
+        elif args.stiffness is not None:
+            h.compliance = brachiate.Compliance(args.stiffness, args.damping, args.mass)
+        elif args.length is not None:
+            h.compliance = brachiate.cantilever_compliance(h.radius, args.length,
+                                                           brachiate.WoodParams(damping_ratio=args.damping))
+        else:
+            continue
+        changed += 1
+    scene.handholds = holds
+    if args.off or args.on:
+        scene.world.branches = bool(args.on)
+    g = scene.gibbon.mass * 9.81
+    springy = [(h.id, h.compliance) for h in scene.handholds if h.compliance is not None]
+    state = "on" if scene.world.branches else "off (animated rigid)"
+    print(f"{len(springy)} of {len(scene)} handholds compliant, branches {state}" +
+          (f"; changed {changed}" if changed else ""))
+    for hid, c in springy[: args.list]:
+        print(f"  hold {hid}: {c.stiffness:.1f} N/m, damping {c.damping_ratio:g}, {c.mass:.3g} kg; "
+              f"sags {100 * g / c.stiffness:.2f} cm under the gibbon, sways at {1 / c.damped_period:.2f} Hz")
+    if len(springy) > args.list:
+        print(f"  ... and {len(springy) - args.list} more")
+    if args.out:
+        _check_writable(args.out)
+        _parent_dir(args.out)
+        scene.save(args.out)
+        print(f"wrote {args.out}")
+    elif changed or args.off or args.on:
+        print("(nothing written: give --out FILE)")
+    return 0
+
+
+def _add_branches_parser(sub: Any, raw: Any) -> None:
+    b = sub.add_parser("branches", help="make handholds compliant (springy branches that sag and sway)",
+                       formatter_class=raw, epilog=BRANCHES_EPILOG,
+                       description=_wrap("Sets or derives each hold's compliance (a damped spring-mass about its "
+                       "rest position, docs/compliance.md) and the scene's branches switch; lists the compliant "
+                       "holds with their sag under the gibbon and sway frequency."))
+    b.add_argument("scene", metavar="SCENE.json")
+    b.add_argument("--out", metavar="FILE", help="write the scene here")
+    b.add_argument("--ids", type=lambda t: [int(x) for x in t.split(",") if x], metavar="ID,ID",
+                   help="only these holds (default: all)")
+    b.add_argument("--stiffness", type=float, metavar="N/m", help="set this stiffness")
+    b.add_argument("--length", type=float, metavar="M",
+                   help="derive a cantilever from each hold's radius, clamped this far from the hold (green wood)")
+    b.add_argument("--damping", type=float, default=0.1, help="damping ratio (default 0.1)")
+    b.add_argument("--mass", type=float, default=0.5, help="kg moving with the hold, with --stiffness (default 0.5)")
+    b.add_argument("--rigid", action="store_true", help="make the holds rigid again")
+    onoff = b.add_mutually_exclusive_group()
+    onoff.add_argument("--on", action="store_true", help="animate compliant holds (the default)")
+    onoff.add_argument("--off", action="store_true", help="keep the compliance but animate every hold rigid")
+    b.add_argument("--list", type=int, default=10, metavar="N", help="list at most N holds (default 10)")
+    b.set_defaults(func=_cmd_branches)
+# --- end of branches ---------------------------------------------------------------------------
+
+
 def build_parser() -> argparse.ArgumentParser:
     raw = argparse.RawDescriptionHelpFormatter
     p = _Parser(prog="brachiate", description=_wrap("Plan and animate gibbon brachiation through a forest of handholds."),
@@ -1052,6 +1133,7 @@ def build_parser() -> argparse.ArgumentParser:
     v.set_defaults(func=_cmd_validate)
     _add_batch_parser(sub, raw)
     _add_geometry_parsers(sub, raw)  # geometry (issue 15)
+    _add_branches_parser(sub, raw)  # compliant branches (issue 16)
     return p
 
 

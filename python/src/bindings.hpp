@@ -70,5 +70,6 @@ void bind_animation(pybind11::module_& m);
 void bind_body_mesh(pybind11::module_& m);
 void bind_geometry(pybind11::module_& m);  // after bind_scene: it adds to Scene and Handhold
 void bind_clear_plan(pybind11::module_& m);  // after bind_animation and bind_geometry
+void bind_compliance(pybind11::module_& m);  // after bind_scene and bind_geometry: adds to Handhold, WorldSettings
 void bind_flight(pybind11::module_& m);    // last: it adds to GibbonParams, Path, NoPath, Swing, ReachGraph
 }  // namespace brachiate::python

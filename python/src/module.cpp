@@ -11,5 +11,6 @@ PYBIND11_MODULE(_core, m) {
   brachiate::python::bind_body_mesh(m);
   brachiate::python::bind_geometry(m);
   brachiate::python::bind_clear_plan(m);
+  brachiate::python::bind_compliance(m);
   brachiate::python::bind_flight(m);
 }

@@ -35,7 +35,7 @@ def test_saved_scenes_validate_against_the_schema(tmp_path, validator):
     "mutate",
     [
         lambda d: d.pop("start"),
-        lambda d: d.update(version=4),
+        lambda d: d.update(version=5),
         lambda d: d.update(geometry=[{"path": "tree.obj"}]),  # a version 1 file has no geometry
         lambda d: d.update(plan={"fps": 30}),  # a version 1 file has no plan section
         lambda d: d["handholds"][0].update(colour="red"),

@@ -3,6 +3,7 @@
 #include <brachiate/animation.hpp>
 #include <brachiate/blend_solver.hpp>
 #include <brachiate/branch_skeleton.hpp>
+#include <brachiate/compliance.hpp>
 #include <brachiate/body_mesh.hpp>
 #include <brachiate/clear_plan.hpp>
 #include <brachiate/error.hpp>

@@ -28,6 +28,15 @@ void export_csv(const Animation& animation, const std::filesystem::path& file);
 // The same as JSON, with joint names and parents, contact events and per-swing diagnostics.
 void export_json(const Animation& animation, const std::filesystem::path& file);
 
+// --- compliant holds (issue 16): the same files with the scene's compliant holds animated too
+// (hold_tracks, compliance.hpp). BVH: one extra ROOT "Handhold_<id>" per compliant hold, with
+// position channels only (absolute, Y up, cm); CSV: columns hold_<id>.x/.y/.z after the contacts;
+// JSON: a "holds" list of {id, rest, positions}. A scene without compliant holds writes exactly the
+// file the functions above write. export_gltf gives each compliant hold its own animated node.
+void export_bvh_with_holds(const Animation& animation, const Scene& scene, const std::filesystem::path& file);
+void export_csv_with_holds(const Animation& animation, const Scene& scene, const std::filesystem::path& file);
+void export_json_with_holds(const Animation& animation, const Scene& scene, const std::filesystem::path& file);
+
 // Local joint rotations of a frame in the exporters' Y-up frame: parent^-1 x joint; for the root
 // its world rotation. Exposed for readers that check exports.
 std::array<Quat, kJointCount> local_rotations_y_up(const RigPose& pose);

@@ -14,12 +14,26 @@ namespace brachiate {
 using Vec3 = glm::dvec3;
 using HandholdId = std::int64_t;
 
+// A compliant handhold (issue 16): the hold is a damped spring-mass about its rest position that
+// moves along gravity, sagging under the gibbon and swaying after release. Set by hand, or derived
+// from the branch (compliance.hpp: a cantilever of wood). Defaults and their sources: docs/compliance.md.
+struct Compliance {
+  double stiffness = 2000.0;   // N/m, k: the hold sags m g / k under a hanging mass m
+  double damping_ratio = 0.1;  // of critical; trees sway at a few percent to about 0.2 (Moore &
+                               // Maguire 2004, Trees 18:195-203, a review of measured sway)
+  double mass = 0.5;           // kg, effective mass moving with the hold: 33/140 of a 1 m branch of
+                               // 2.5 cm radius in green wood (900 kg/m^3), Rayleigh's cantilever
+
+  bool operator==(const Compliance&) const = default;
+};
+
 struct Handhold {
   HandholdId id = 0;
   Vec3 position{0.0};
   double radius = 0.03;                 // branch radius at the hold, metres
   std::optional<std::int64_t> branch;   // which branch the hold is on, if known
   std::optional<Vec3> direction;        // the branch's direction at the hold (unit), if known
+  std::optional<Compliance> compliance; // absent: a rigid hold (the default)
 
   bool operator==(const Handhold&) const = default;
 };
@@ -52,6 +66,7 @@ struct Bounds {
 struct WorldSettings {
   Vec3 gravity{0.0, 0.0, -9.81};   // m/s^2, Z up
   std::optional<Bounds> bounds;    // the volume the handholds were sampled in, if any
+  bool branches = true;            // compliant holds move; false animates every hold as rigid
 
   bool operator==(const WorldSettings&) const = default;
 };
@@ -98,6 +113,16 @@ inline constexpr double kMinMass = 0.1;
 inline constexpr double kMaxMass = 200.0;
 // The leap limit, m: 0 (no flights) to 50 (five times the longest gibbon leaps reported).
 inline constexpr double kMaxLeapLimit = 50.0;
+
+// Compliant hold limits (issue 16). Stiffness, N/m: under 10 N/m a 5.5 kg gibbon sags more than 5 m
+// (the linear spring is meaningless there); 1e9 N/m sags it by 5e-8 m (rigid in all but name).
+inline constexpr double kMinStiffness = 10.0;
+inline constexpr double kMaxStiffness = 1e9;
+// Damping ratio of critical: 0 (undamped, swaying for ever) to 10 (creeping back).
+inline constexpr double kMaxDampingRatio = 10.0;
+// Effective mass, kg: a twig's few grams to a bough's tonne.
+inline constexpr double kMinHoldMass = 1e-3;
+inline constexpr double kMaxHoldMass = 1e3;
 
 // Checks every rule of the scene format on an in-memory scene and throws SceneError naming
 // the first broken one ("handholds[3].position[0] is NaN"). `where` prefixes the message.

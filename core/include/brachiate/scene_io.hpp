@@ -1,7 +1,8 @@
 #pragma once
 // Scene files: JSON, {"format": "brachiate-scene", "version": 3, ...}; versions 1 and 2 still load.
 // Version 3 adds "geometry" (meshes by a path relative to the scene file) and handholds' "direction".
-// The plan and editor sections of version 2 are read by scene_document.hpp. Schema: docs/scene.schema.json.
+// Version 4 adds handholds' "compliance" (a swaying branch) and world.branches; a scene without
+// them is still written as version 3. The plan and editor sections of version 2 are read by scene_document.hpp. Schema: docs/scene.schema.json.
 #include <brachiate/scene.hpp>
 
 #include <cstddef>
@@ -11,7 +12,7 @@
 
 namespace brachiate {
 
-inline constexpr int kSceneFormatVersion = 3;
+inline constexpr int kSceneFormatVersion = 4;  // 4: compliant handholds (issue 16)
 // Larger files are refused before parsing: a 10^6-handhold scene is about 90 MB.
 inline constexpr std::size_t kMaxSceneFileBytes = std::size_t{512} << 20;
 // Deeper JSON nesting is refused while parsing: a scene nests at most 4 levels, and the limit

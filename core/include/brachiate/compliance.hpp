@@ -1,0 +1,88 @@
+#pragma once
+// Compliant handholds (issue 16): a hold on a springy branch is a damped spring-mass about its rest
+// position, moving along gravity. This header has the branch's stiffness from wood and geometry,
+// the oscillator's closed forms, the key-based load model, and the holds' tracks over an animation
+// (what the exporters and the view animate). Defaults and their sources: docs/compliance.md.
+#include <brachiate/animation.hpp>
+#include <brachiate/forest.hpp>
+#include <brachiate/scene.hpp>
+
+#include <optional>
+#include <vector>
+
+namespace brachiate {
+
+// Green wood, as a living branch is. Each default's source is in docs/compliance.md.
+struct WoodParams {
+  double youngs_modulus = 8e9;  // Pa; green hardwoods' modulus of elasticity is about 6-14 GPa
+                                // (USDA Wood Handbook, FPL-GTR-190, 2010, ch. 5); branches lie low
+  double density = 900.0;       // kg/m^3, green: basic specific gravity about 0.5 at 80% moisture
+  double damping_ratio = 0.1;   // of critical; trees: a few percent to about 0.2 (Moore & Maguire 2004)
+
+  bool operator==(const WoodParams&) const = default;
+};
+
+// A uniform solid round cantilever of `radius` clamped `length` from the hold (towards the trunk),
+// loaded at the hold: k = 3 E I / L^3 with I = pi r^4 / 4, effective mass 33/140 of the beam's
+// (Rayleigh, the static deflection shape). Throws InvalidArgument naming the argument and its
+// range (radius in (0, 1] m, length in (0, 100] m, wood fields positive and finite), or when the
+// stiffness falls outside [kMinStiffness, kMaxStiffness].
+Compliance cantilever_compliance(double radius, double length, const WoodParams& wood = {});
+
+// The same beam theory along a branch's centre line (tapered: the radius at each point), clamped at
+// the branch's base and loaded at `hold` (its closest point on the centre line): the deflection per
+// newton is the integral of (s_h - s)^2 / (E I(s)) from base to hold, the effective mass the
+// integral of rho A(s) y(s)^2 / y(s_h)^2 (y the static deflection shape; the branch beyond the hold
+// carried straight on its slope). Equals cantilever_compliance for a straight uniform branch held
+// at its tip. Stiffness and mass are kept within the scene's limits.
+Compliance branch_compliance(const Branch& branch, const Vec3& hold, const WoodParams& wood = {});
+
+// Makes the scene's holds compliant: each hold with a branch id found in `branches` from that
+// branch; each other hold from its own radius and `point_length` (the distance to the trunk to
+// assume), or left rigid when point_length is empty. Returns how many holds it made compliant.
+std::size_t derive_compliance(Scene& scene, const std::vector<Branch>& branches, const WoodParams& wood = {},
+                              std::optional<double> point_length = std::nullopt);
+
+// --- the oscillator: x is the hold's displacement along gravity (m, positive down) -------------
+
+struct HoldState {
+  double x = 0.0;  // m from rest, along gravity
+  double v = 0.0;  // m/s
+  bool operator==(const HoldState&) const = default;
+};
+
+double static_sag(const Compliance& c, double load_mass, double gravity);  // m g / k
+double natural_frequency(const Compliance& c);                              // sqrt(k / m), rad/s
+// 2 pi / (omega sqrt(1 - zeta^2)), the time between upward zero crossings; infinite from zeta = 1.
+double damped_period(const Compliance& c);
+// The unloaded hold released at `start`, t seconds later: the closed form of the damped
+// oscillator (under-, critically or over-damped).
+HoldState free_sway(const Compliance& c, const HoldState& start, double t);
+
+// The key-based load model. A hold grasped in state `at_grasp` takes the gibbon's weight over
+// load_time() seconds: x = (1 - s) free_sway + s sag with s a smoothstep, so position and velocity
+// are continuous and, once loaded, it rests at the static sag m g / k. load_time is half the loaded
+// hold's natural period, pi sqrt((m_hold + m_gibbon) / k): when a step load first brings it to rest.
+double load_time(const Compliance& c, double load_mass);
+HoldState loaded(const Compliance& c, double load_mass, double gravity, const HoldState& at_grasp, double t);
+
+// The compliance the solvers use for a hold: none for a rigid hold or with world.branches off.
+const Compliance* active_compliance(const Scene& scene, const Handhold& hold);
+
+// --- the holds over an animation ---------------------------------------------------------------
+
+// One compliant hold's position at every frame of an animation.
+struct HoldTrack {
+  HandholdId hold = -1;
+  Vec3 rest{0.0};
+  std::vector<double> displacement;  // m along gravity, one per frame
+  std::vector<Vec3> position;        // rest + displacement * down, one per frame
+};
+
+// Every compliant hold's track (scene order), empty for a scene without one. While a hand holds
+// it the hold is where the solver put that hand (its offset from rest along gravity); before its
+// first grasp it rests; after a release it sways freely (free_sway from the last held frame, its
+// velocity read from the last two held frames).
+std::vector<HoldTrack> hold_tracks(const Scene& scene, const Animation& animation);
+
+}  // namespace brachiate

@@ -1,0 +1,257 @@
+// Compliant handholds: branch stiffness from beam theory, the damped oscillator's closed forms, the
+// key-based load model and the holds' tracks over an animation.
+#include <brachiate/compliance.hpp>
+#include <brachiate/error.hpp>
+
+#include "compliance_swing.hpp"
+#include "vector_math.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <unordered_map>
+
+namespace brachiate {
+
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+void require(bool ok, const char* what, double value, const char* range) {
+  if (ok) return;
+  char buf[200];
+  std::snprintf(buf, sizeof buf, "%s is %g; it must be %s", what, value, range);
+  throw InvalidArgument(buf);
+}
+
+void check_wood(const WoodParams& w) {
+  require(std::isfinite(w.youngs_modulus) && w.youngs_modulus > 0 && w.youngs_modulus <= 1e12,
+          "WoodParams.youngs_modulus", w.youngs_modulus, "in (0, 1e12] Pa (green wood: about 8e9)");
+  require(std::isfinite(w.density) && w.density > 0 && w.density <= 1e4, "WoodParams.density", w.density,
+          "in (0, 1e4] kg/m^3 (green wood: about 900)");
+  require(w.damping_ratio >= 0 && w.damping_ratio <= kMaxDampingRatio, "WoodParams.damping_ratio", w.damping_ratio,
+          "in [0, 10] (of critical)");
+}
+
+// A derived hold is always a valid scene value: its stiffness kept in the scene's range.
+Compliance bounded(double k, double m, double zeta) {
+  Compliance c;
+  c.stiffness = std::clamp(k, kMinStiffness, kMaxStiffness);
+  c.mass = std::clamp(m, kMinHoldMass, kMaxHoldMass);
+  c.damping_ratio = zeta;
+  return c;
+}
+
+double second_moment(double r) { return kPi * r * r * r * r / 4.0; }
+
+}  // namespace
+
+Compliance cantilever_compliance(double radius, double length, const WoodParams& wood) {
+  require(std::isfinite(radius) && radius > 0 && radius <= 1.0, "cantilever_compliance: radius", radius, "in (0, 1] m");
+  require(std::isfinite(length) && length > 0 && length <= 100.0, "cantilever_compliance: length", length,
+          "in (0, 100] m (the hold's distance from the trunk)");
+  check_wood(wood);
+  const double k = 3.0 * wood.youngs_modulus * second_moment(radius) / (length * length * length);
+  const double beam = wood.density * kPi * radius * radius * length;
+  return bounded(k, 33.0 / 140.0 * beam, wood.damping_ratio);
+}
+
+Compliance branch_compliance(const Branch& branch, const Vec3& hold, const WoodParams& wood) {
+  check_wood(wood);
+  const auto& pts = branch.points;
+  if (pts.size() < 2 || branch.radii.size() != pts.size())
+    throw InvalidArgument("branch_compliance: branch " + std::to_string(branch.id) + " has " +
+                          std::to_string(pts.size()) + " points and " + std::to_string(branch.radii.size()) +
+                          " radii; it needs two or more points, a radius for each");
+  // Arc length at each point, and the hold's closest point on the centre line.
+  std::vector<double> arc(pts.size(), 0.0);
+  for (std::size_t i = 1; i < pts.size(); ++i) arc[i] = arc[i - 1] + glm::length(pts[i] - pts[i - 1]);
+  double s_hold = 0.0, best = INFINITY;
+  for (std::size_t i = 0; i + 1 < pts.size(); ++i) {
+    const Vec3 d = pts[i + 1] - pts[i];
+    const double len2 = glm::dot(d, d);
+    const double u = len2 > 0 ? std::clamp(glm::dot(hold - pts[i], d) / len2, 0.0, 1.0) : 0.0;
+    const double dist = glm::length(pts[i] + u * d - hold);
+    if (dist < best) best = dist, s_hold = arc[i] + u * (arc[i + 1] - arc[i]);
+  }
+  auto radius_at = [&](double s) {
+    const auto it = std::upper_bound(arc.begin(), arc.end(), s);
+    if (it == arc.begin()) return branch.radii.front();
+    if (it == arc.end()) return branch.radii.back();
+    const std::size_t j = static_cast<std::size_t>(it - arc.begin());
+    const double span = arc[j] - arc[j - 1];
+    const double u = span > 0 ? (s - arc[j - 1]) / span : 0.0;
+    return std::max(1e-6, branch.radii[j - 1] + u * (branch.radii[j] - branch.radii[j - 1]));
+  };
+  if (s_hold < 1e-9) return bounded(kMaxStiffness, kMinHoldMass, wood.damping_ratio);  // held at the clamp
+  // Euler-Bernoulli beam clamped at the base, a unit load at s_hold: curvature y'' = (s_hold - s) / (E I),
+  // integrated twice (trapezoid on a fine grid); past the load the beam carries no moment and
+  // follows the slope straight.
+  const int n = 2000;
+  const double h = s_hold / n;
+  std::vector<double> y(n + 1, 0.0), curvature(n + 1);
+  for (int i = 0; i <= n; ++i) curvature[i] = (s_hold - i * h) / (wood.youngs_modulus * second_moment(radius_at(i * h)));
+  double slope = 0.0;
+  for (int i = 1; i <= n; ++i) {
+    const double slope_next = slope + 0.5 * h * (curvature[i - 1] + curvature[i]);
+    y[i] = y[i - 1] + 0.5 * h * (slope + slope_next);
+    slope = slope_next;
+  }
+  const double tip = y[n];  // m per newton at the hold
+  double m_eff = 0.0;
+  auto area = [&](double s) { const double r = radius_at(s); return kPi * r * r; };
+  for (int i = 0; i <= n; ++i) {
+    const double wgt = (i == 0 || i == n) ? 0.5 : 1.0;
+    const double shape = y[i] / tip;
+    m_eff += wgt * h * wood.density * area(i * h) * shape * shape;
+  }
+  const double outer = arc.back() - s_hold;  // the branch beyond the hold, carried on the slope
+  if (outer > 1e-9) {
+    const int m = 200;
+    const double ho = outer / m;
+    for (int i = 0; i <= m; ++i) {
+      const double wgt = (i == 0 || i == m) ? 0.5 : 1.0;
+      const double shape = (tip + slope * i * ho) / tip;
+      m_eff += wgt * ho * wood.density * area(s_hold + i * ho) * shape * shape;
+    }
+  }
+  return bounded(1.0 / tip, m_eff, wood.damping_ratio);
+}
+
+std::size_t derive_compliance(Scene& scene, const std::vector<Branch>& branches, const WoodParams& wood,
+                              std::optional<double> point_length) {
+  check_wood(wood);
+  if (point_length)
+    require(std::isfinite(*point_length) && *point_length > 0 && *point_length <= 100.0,
+            "derive_compliance: point_length", *point_length, "in (0, 100] m");
+  std::unordered_map<std::int64_t, const Branch*> by_id;
+  for (const Branch& b : branches) by_id.emplace(b.id, &b);
+  std::vector<Handhold> out = scene.handholds;  // all or nothing: a throw leaves the scene as it was
+  std::size_t made = 0;
+  for (Handhold& h : out) {
+    const Branch* b = nullptr;
+    if (h.branch)
+      if (auto it = by_id.find(*h.branch); it != by_id.end()) b = it->second;
+    if (b) h.compliance = branch_compliance(*b, h.position, wood);
+    else if (point_length) h.compliance = cantilever_compliance(h.radius, *point_length, wood);
+    else continue;
+    ++made;
+  }
+  scene.handholds = std::move(out);
+  return made;
+}
+
+double static_sag(const Compliance& c, double load_mass, double gravity) { return load_mass * gravity / c.stiffness; }
+
+double natural_frequency(const Compliance& c) { return std::sqrt(c.stiffness / c.mass); }
+
+double damped_period(const Compliance& c) {
+  if (c.damping_ratio >= 1.0) return INFINITY;
+  return 2.0 * kPi / (natural_frequency(c) * std::sqrt(1.0 - c.damping_ratio * c.damping_ratio));
+}
+
+HoldState free_sway(const Compliance& c, const HoldState& s0, double t) {
+  const double w = natural_frequency(c), z = c.damping_ratio;
+  const double x0 = s0.x, v0 = s0.v;
+  if (std::abs(z - 1.0) < 1e-6) {  // critical (and within rounding of it)
+    const double e = std::exp(-w * t), b = v0 + w * x0;
+    return {e * (x0 + b * t), e * (v0 - w * b * t)};
+  }
+  if (z < 1.0) {
+    const double wd = w * std::sqrt(1.0 - z * z);
+    const double e = std::exp(-z * w * t), cs = std::cos(wd * t), sn = std::sin(wd * t);
+    return {e * (x0 * cs + (v0 + z * w * x0) / wd * sn), e * (v0 * cs - (w * w * x0 + z * w * v0) / wd * sn)};
+  }
+  const double q = std::sqrt(z * z - 1.0);
+  const double r1 = -w * (z - q), r2 = -w * (z + q);
+  const double a = (v0 - r2 * x0) / (r1 - r2), b = x0 - a;
+  const double e1 = std::exp(r1 * t), e2 = std::exp(r2 * t);
+  return {a * e1 + b * e2, a * r1 * e1 + b * r2 * e2};
+}
+
+double load_time(const Compliance& c, double load_mass) { return kPi * std::sqrt((c.mass + load_mass) / c.stiffness); }
+
+HoldState loaded(const Compliance& c, double load_mass, double gravity, const HoldState& at_grasp, double t) {
+  t = std::max(0.0, t);
+  const double tau = load_time(c, load_mass);
+  const double sag = static_sag(c, load_mass, gravity);
+  const double u = std::clamp(t / tau, 0.0, 1.0);
+  if (u >= 1.0) return {sag, 0.0};
+  const double s = detail::smoothstep(u), ds = 6.0 * u * (1.0 - u) / tau;
+  const HoldState f = free_sway(c, at_grasp, t);
+  return {(1.0 - s) * f.x + s * sag, (1.0 - s) * f.v + ds * (sag - f.x)};
+}
+
+const Compliance* active_compliance(const Scene& scene, const Handhold& hold) {
+  return scene.world.branches && hold.compliance ? &*hold.compliance : nullptr;
+}
+
+namespace detail {
+
+double LockedHold::x(double t) const {
+  if (!compliance) return 0.0;
+  if (preloaded) return static_sag(*compliance, load_mass, gravity);
+  return loaded(*compliance, load_mass, gravity, at_grasp, t).x;
+}
+
+LockedHold locked_hold(const SwingInput& in) {
+  LockedHold h;
+  const Handhold& from = in.scene->handhold(in.swing.from);
+  h.rest = from.position;
+  const double g = glm::length(in.scene->world.gravity);
+  h.down = g > 0 ? in.scene->world.gravity / g : Vec3{0, 0, -1};
+  h.compliance = active_compliance(*in.scene, from);
+  if (!h.compliance) return h;
+  h.gravity = g;
+  h.load_mass = in.rig->params.mass;
+  // The first swing starts hanging still from its hold: loaded since before the clip. Every later
+  // locked hold was grasped as the last swing ended, where its hand left it.
+  h.preloaded = in.swing.index == 0;
+  const HandState& hand = in.incoming.hands[static_cast<std::size_t>(other(in.swing.leading))];
+  h.at_grasp = HoldState{glm::dot(hand.position - h.rest, h.down), 0.0};
+  return h;
+}
+
+}  // namespace detail
+
+std::vector<HoldTrack> hold_tracks(const Scene& scene, const Animation& anim) {
+  std::vector<HoldTrack> out;
+  const double g = glm::length(scene.world.gravity);
+  const Vec3 down = g > 0 ? scene.world.gravity / g : Vec3{0, 0, -1};
+  const std::size_t n = anim.frames.size();
+  for (const Handhold& h : scene.handholds) {
+    const Compliance* c = active_compliance(scene, h);
+    if (!c) continue;
+    HoldTrack tr;
+    tr.hold = h.id;
+    tr.rest = h.position;
+    tr.displacement.assign(n, 0.0);
+    tr.position.assign(n, h.position);
+    std::ptrdiff_t last = -1;   // the last frame a hand held it
+    bool held_before = false;   // the frame before `last` was held too
+    HoldState release;
+    for (std::size_t f = 0; f < n; ++f) {
+      const RigPose& p = anim.frames[f];
+      int hand = -1;
+      for (int k = 0; k < 2; ++k)
+        if (p.contact[static_cast<std::size_t>(k)] && p.hold[static_cast<std::size_t>(k)] == h.id) hand = k;
+      double x = 0.0;
+      if (hand >= 0) {
+        x = glm::dot(p.at(hand_joint(static_cast<Hand>(hand))) - h.position, down);
+        held_before = last >= 0 && static_cast<std::size_t>(last) + 1 == f;
+        const double prev = f > 0 ? tr.displacement[f - 1] : x;
+        release = HoldState{x, held_before ? (x - prev) * anim.fps : 0.0};
+        last = static_cast<std::ptrdiff_t>(f);
+      } else if (last >= 0) {
+        x = free_sway(*c, release, anim.time(f) - anim.time(static_cast<std::size_t>(last))).x;
+      }
+      tr.displacement[f] = x;
+      tr.position[f] = h.position + x * down;
+    }
+    out.push_back(std::move(tr));
+  }
+  return out;
+}
+
+}  // namespace brachiate

@@ -1,0 +1,393 @@
+// Compliant handholds (issue 16): the branch model, the oscillator's closed forms, the key-based
+// swing about a moving hold, the scene file's fields, and rigid holds left exactly as they were.
+#include <brachiate/brachiate.hpp>
+#include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <numbers>
+
+#include "courses.hpp"
+
+using namespace brachiate;
+using Approx = Catch::Detail::Approx;
+
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+// Four holds 1.1 m apart, level: an ordinary course.
+Scene level_course() {
+  return testing::course({{0, 0, 5}, {1.1, 0, 5}, {2.2, 0.1, 5}, {3.3, 0, 5.05}, {4.4, 0.05, 5}});
+}
+
+Scene compliant(Scene s, double k, double zeta = 0.1, double mass = 0.5) {
+  for (Handhold& h : s.handholds) h.compliance = Compliance{k, zeta, mass};
+  return s;
+}
+
+bool same_frames(const Animation& a, const Animation& b) {
+  if (a.frames.size() != b.frames.size()) return false;
+  for (std::size_t f = 0; f < a.frames.size(); ++f)
+    for (std::size_t j = 0; j < kJointCount; ++j) {
+      if (std::memcmp(&a.frames[f].position[j], &b.frames[f].position[j], sizeof(Vec3)) != 0) return false;
+      if (std::memcmp(&a.frames[f].rotation[j], &b.frames[f].rotation[j], sizeof(Quat)) != 0) return false;
+    }
+  return true;
+}
+
+// m x'' + c x' + k x = 0 by classical Runge-Kutta: the reference for the closed form.
+HoldState rk4(const Compliance& c, HoldState s, double t, double dt) {
+  const double w = natural_frequency(c), z = c.damping_ratio;
+  auto acc = [&](double x, double v) { return -w * w * x - 2 * z * w * v; };
+  const int n = static_cast<int>(std::round(t / dt));
+  for (int i = 0; i < n; ++i) {
+    const double k1x = s.v, k1v = acc(s.x, s.v);
+    const double k2x = s.v + 0.5 * dt * k1v, k2v = acc(s.x + 0.5 * dt * k1x, s.v + 0.5 * dt * k1v);
+    const double k3x = s.v + 0.5 * dt * k2v, k3v = acc(s.x + 0.5 * dt * k2x, s.v + 0.5 * dt * k2v);
+    const double k4x = s.v + dt * k3v, k4v = acc(s.x + dt * k3x, s.v + dt * k3v);
+    s.x += dt / 6 * (k1x + 2 * k2x + 2 * k3x + k4x);
+    s.v += dt / 6 * (k1v + 2 * k2v + 2 * k3v + k4v);
+  }
+  return s;
+}
+
+}  // namespace
+
+TEST_CASE("a cantilever branch: k = 3 E I / L^3, the tapered integral agrees on a uniform one", "[compliance]") {
+  const WoodParams wood;
+  const Compliance c = cantilever_compliance(0.02, 1.0, wood);
+  const double I = kPi * std::pow(0.02, 4) / 4;
+  CHECK(c.stiffness == Approx(3 * 8e9 * I).epsilon(1e-12));  // 3,016 N/m: a 5.5 kg gibbon sags it 1.8 cm
+  CHECK(c.mass == Approx(33.0 / 140.0 * 900 * kPi * 0.02 * 0.02 * 1.0).epsilon(1e-12));
+  CHECK(c.damping_ratio == wood.damping_ratio);
+  // Twice as long: an eighth as stiff.
+  CHECK(cantilever_compliance(0.02, 2.0).stiffness == Approx(c.stiffness / 8).epsilon(1e-12));
+
+  Branch b;
+  b.id = 3;
+  for (int i = 0; i <= 10; ++i) {
+    b.points.push_back({0.1 * i, 0, 5});
+    b.radii.push_back(0.02);
+  }
+  const Compliance t = branch_compliance(b, {1.0, 0, 5.02}, wood);  // held on top of its tip
+  CHECK(t.stiffness == Approx(c.stiffness).epsilon(1e-5));
+  CHECK(t.mass == Approx(c.mass).epsilon(1e-5));
+  // Held half way out it is 8 times stiffer; the outer half adds its mass.
+  const Compliance half = branch_compliance(b, {0.5, 0, 5.02}, wood);
+  CHECK(half.stiffness == Approx(8 * c.stiffness).epsilon(1e-5));
+  // A branch tapering from 4 cm to 1 cm is stiffer than a uniform 1 cm one and softer than 4 cm.
+  Branch tapered = b;
+  for (int i = 0; i <= 10; ++i) tapered.radii[static_cast<std::size_t>(i)] = 0.04 - 0.003 * i;
+  const double kt = branch_compliance(tapered, {1.0, 0, 5}, wood).stiffness;
+  CHECK(kt > cantilever_compliance(0.01, 1.0).stiffness);
+  CHECK(kt < cantilever_compliance(0.04, 1.0).stiffness);
+
+  CHECK_THROWS_WITH(cantilever_compliance(0.0, 1.0), Catch::Contains("radius is 0; it must be in (0, 1] m"));
+  CHECK_THROWS_WITH(cantilever_compliance(0.02, NAN), Catch::Contains("length is nan"));
+  WoodParams bad;
+  bad.youngs_modulus = -1;
+  CHECK_THROWS_AS(cantilever_compliance(0.02, 1.0, bad), InvalidArgument);
+}
+
+TEST_CASE("derive_compliance: holds on known branches from the branch, point holds from their radius", "[compliance]") {
+  Scene s = level_course();
+  Branch b;
+  b.id = 7;
+  b.points = {{-1, 0, 5}, {0, 0, 5}};
+  b.radii = {0.03, 0.02};
+  s.handholds[0].branch = 7;
+  const Scene before = s;
+  CHECK(derive_compliance(s, {b}) == 1);  // only the hold on a known branch
+  REQUIRE(s.handholds[0].compliance);
+  CHECK(s.handholds[0].compliance->stiffness == Approx(branch_compliance(b, s.handholds[0].position).stiffness));
+  CHECK_FALSE(s.handholds[1].compliance);
+  CHECK(derive_compliance(s, {b}, {}, 1.5) == s.handholds.size());
+  CHECK(s.handholds[2].compliance->stiffness == Approx(cantilever_compliance(0.03, 1.5).stiffness));
+  Scene t = before;
+  CHECK_THROWS_WITH(derive_compliance(t, {b}, {}, -1.0), Catch::Contains("point_length is -1"));
+  CHECK(t == before);
+}
+
+TEST_CASE("the free sway is the damped oscillator's: RK4 to 1e-9 m, its period to 1e-9 s", "[compliance]") {
+  for (double zeta : {0.0, 0.05, 0.3, 1.0, 2.5}) {
+    const Compliance c{400.0, zeta, 1.2};
+    const HoldState s0{0.1, -0.4};
+    for (double t : {0.013, 0.21, 0.8, 2.0}) {
+      const HoldState a = free_sway(c, s0, t), b = rk4(c, s0, t, 1e-5);
+      CHECK(a.x == Approx(b.x).margin(1e-9));
+      CHECK(a.v == Approx(b.v).margin(1e-8));
+    }
+  }
+  // Successive upward zero crossings of the closed form (found by bisection) are one damped period apart.
+  const Compliance c{400.0, 0.08, 1.2};
+  const double T = damped_period(c);
+  CHECK(T == Approx(2 * kPi / (std::sqrt(400 / 1.2) * std::sqrt(1 - 0.08 * 0.08))).epsilon(1e-15));
+  auto crossing = [&](double lo, double hi) {  // x goes from - to + in [lo, hi]
+    for (int i = 0; i < 200; ++i) {
+      const double mid = 0.5 * (lo + hi);
+      (free_sway(c, {0.05, 0}, mid).x < 0 ? lo : hi) = mid;
+    }
+    return 0.5 * (lo + hi);
+  };
+  // x0 > 0, v0 = 0: the first upward crossing is after the trough, at about 3/4 of a period.
+  const double t1 = crossing(0.5 * T, T), t2 = crossing(1.5 * T, 2 * T), t3 = crossing(2.5 * T, 3 * T);
+  CHECK(t2 - t1 == Approx(T).margin(1e-9));
+  CHECK(t3 - t2 == Approx(T).margin(1e-9));
+  // Each period the amplitude falls by exp(-2 pi zeta / sqrt(1 - zeta^2)).
+  const double ratio = free_sway(c, {0.05, 0}, 2 * T).x / free_sway(c, {0.05, 0}, T).x;
+  CHECK(ratio == Approx(std::exp(-2 * kPi * 0.08 / std::sqrt(1 - 0.08 * 0.08))).epsilon(1e-12));
+  CHECK(std::isinf(damped_period(Compliance{400.0, 1.0, 1.2})));
+}
+
+TEST_CASE("held, a compliant hold sags m g / k under the gibbon: the key-based hand on it to 1e-6 m", "[compliance]") {
+  const double k = 1500.0;
+  const Scene s = compliant(level_course(), k);
+  const KeyframeSolver solver;
+  const Animation anim = animate(s, testing::all_ids(s), solver);
+  REQUIRE(complete(anim));
+  const double m = s.gibbon.mass, g = 9.81;
+  const double sag = m * g / k;  // 3.6 cm
+  CHECK(sag == Approx(static_sag(*s.handholds[0].compliance, m, g)).epsilon(1e-15));
+  const Compliance& c = *s.handholds[1].compliance;
+  const double tau = load_time(c, m);
+  REQUIRE(tau < 0.5 * anim.swings[1].duration);
+  int loaded_frames = 0;
+  double worst_model = 0.0, worst_reach = 0.0;
+  for (std::size_t i = 0; i < anim.swings.size(); ++i) {
+    const SwingRecord& sw = anim.swings[i];
+    const Hand locked = other(sw.swing.leading);
+    for (std::size_t f = 0; f < anim.frames.size(); ++f) {
+      const double t = anim.time(f) - sw.start_time;
+      if (t < 0 || t >= sw.duration) continue;
+      const RigPose& p = anim.frames[f];
+      const Vec3 hand = p.at(hand_joint(locked));
+      // The model: hanging from the first hold since before the clip, each later one grasped at rest.
+      const double x = i == 0 ? sag : loaded(c, m, g, {}, t).x;
+      worst_model = std::max(worst_model, glm::length(hand - (sw.from_position + Vec3{0, 0, -x})));
+      worst_reach = std::max(worst_reach, std::abs(glm::length(p.body() - hand) - s.gibbon.arm_length));
+      if (i == 0 || t > tau) {
+        CHECK(hand.z == Approx(sw.from_position.z - sag).margin(1e-6));
+        ++loaded_frames;
+      }
+    }
+    CHECK(sw.diagnostics.max_constraint_error < 1e-6);
+  }
+  CHECK(loaded_frames > 100);
+  CHECK(worst_model < 1e-9);
+  CHECK(worst_reach < 1e-6);  // the body stays one reach from the moving hold
+
+  // The exported tracks agree with the hands, and a hold sags only while held.
+  const std::vector<HoldTrack> tracks = hold_tracks(s, anim);
+  REQUIRE(tracks.size() == s.handholds.size());
+  const double mid = anim.swings[2].start_time + 0.5 * anim.swings[2].duration;
+  const auto fm = static_cast<std::size_t>(std::round(mid * anim.fps));
+  CHECK(tracks[2].displacement[fm] == Approx(sag).margin(1e-6));  // held by swing 2
+  CHECK(tracks[4].displacement[fm] == 0.0);                      // not reached yet
+  CHECK(std::abs(tracks[0].displacement[fm]) < sag);             // swaying back up after release
+}
+
+TEST_CASE("released, a hold sways freely: its track's period is the damped oscillator's", "[compliance]") {
+  // A springy branch (k 300 N/m, 0.8 kg: 3 Hz) at 120 fps, swaying while the gibbon swings on.
+  const Scene s = compliant(level_course(), 300.0, 0.05, 0.8);
+  AnimateOptions opt;
+  opt.fps = 120;
+  const Animation anim = animate(s, testing::all_ids(s), KeyframeSolver{}, opt);
+  REQUIRE(complete(anim));
+  const std::vector<HoldTrack> tracks = hold_tracks(s, anim);
+  const Compliance& c = *s.handholds[1].compliance;
+  // Hold 1 is let go as swing 2 begins: from then on its track is the closed form, crossing zero
+  // upwards (x falling through 0: it rises above rest) once a damped period.
+  const double release = anim.swings[2].start_time;
+  std::vector<double> crossings;
+  const std::vector<double>& x = tracks[1].displacement;
+  for (std::size_t f = 1; f < x.size(); ++f) {
+    if (anim.time(f - 1) <= release + 1e-9) continue;
+    if (x[f - 1] > 0 && x[f] <= 0) {  // linear interpolation between frames
+      crossings.push_back(anim.time(f - 1) + x[f - 1] / (x[f - 1] - x[f]) / anim.fps);
+    }
+  }
+  REQUIRE(crossings.size() >= 3);
+  const double T = damped_period(c);  // 0.326 s
+  for (std::size_t i = 1; i < crossings.size(); ++i) CHECK(crossings[i] - crossings[i - 1] == Approx(T).margin(1e-5));
+  // At release it was at rest under the load (x = m g / k, no velocity); after that the closed form exactly.
+  const auto f0 = static_cast<std::size_t>(std::ceil(release * anim.fps - 1e-9)) - 1;
+  const double sag = static_sag(c, s.gibbon.mass, 9.81);
+  CHECK(x[f0] == Approx(sag).margin(1e-9));
+  for (std::size_t f = f0 + 1; f < x.size(); f += 7)
+    CHECK(x[f] == Approx(free_sway(c, {sag, 0.0}, anim.time(f) - anim.time(f0)).x).margin(1e-9));
+}
+
+TEST_CASE("a compliant course is reached by the key-based solver without pops", "[compliance]") {
+  // Stiff to springy: 20 kN/m (3 mm of sag) to 400 N/m (13 cm), at 30, 60 and 120 fps.
+  for (double k : {20000.0, 2000.0, 400.0}) {
+    for (double fps : {30.0, 60.0, 120.0}) {
+      CAPTURE(k, fps);
+      const Scene s = compliant(level_course(), k);
+      AnimateOptions opt;
+      opt.fps = fps;
+      const Animation anim = animate(s, testing::all_ids(s), KeyframeSolver{}, opt);
+      REQUIRE(complete(anim));
+      // The report holds hands to the holds' rest places; the moving hold is checked against the
+      // tracks instead (the report reads no tracks yet).
+      QualityLimits lim;
+      lim.locked_hand = 1.0;
+      const MotionQuality q = quality(anim, lim);
+      INFO(q.summary());
+      CHECK(q.ok());
+      CHECK(q.total.boundary_velocity_jump < 0.5);
+      const std::vector<HoldTrack> tracks = hold_tracks(s, anim);
+      double worst = 0.0;
+      for (std::size_t f = 0; f < anim.frames.size(); ++f)
+        for (int h = 0; h < 2; ++h) {
+          const RigPose& p = anim.frames[f];
+          if (!p.contact[static_cast<std::size_t>(h)]) continue;
+          for (const HoldTrack& t : tracks)
+            if (t.hold == p.hold[static_cast<std::size_t>(h)])
+              worst = std::max(worst, glm::length(p.at(hand_joint(static_cast<Hand>(h))) - t.position[f]));
+        }
+      CHECK(worst < 1e-3);
+    }
+  }
+}
+
+TEST_CASE("rigid holds give exactly the animation they gave before compliance", "[compliance]") {
+  // The same course rigid, compliant with the scene's branches switched off, and compliant only on
+  // holds off the path: frame for frame, bit for bit, for both solvers.
+  const Scene rigid = level_course();
+  Scene off = compliant(rigid, 800.0);
+  off.world.branches = false;
+  Scene elsewhere = rigid;
+  elsewhere.handholds.push_back({99, {0, 5, 5}, 0.03, std::nullopt, std::nullopt, Compliance{800.0, 0.1, 0.5}});
+  const std::vector<HandholdId> path = testing::all_ids(rigid);
+  const KeyframeSolver key;
+  const PhysicsSolver physics;
+  for (const SwingSolver* solver : std::initializer_list<const SwingSolver*>{&key, &physics}) {
+    CAPTURE(solver->name());
+    const Animation a = animate(rigid, path, *solver);
+    CHECK(same_frames(a, animate(off, path, *solver)));
+    CHECK(same_frames(a, animate(elsewhere, path, *solver)));
+    CHECK(hold_tracks(off, a).empty());
+  }
+  // And a compliant scene does move (the comparison can fail).
+  CHECK_FALSE(same_frames(animate(rigid, path, key), animate(compliant(rigid, 800.0), path, key)));
+}
+
+TEST_CASE("scene files carry compliance: version 4, older files still load, bad values named", "[compliance][scene]") {
+  Scene s = compliant(level_course(), 1234.5, 0.2, 0.75);
+  s.handholds[3].compliance.reset();
+  const std::string text = scene_to_json(s);
+  CHECK(text.find("\"version\": 4") != std::string::npos);
+  CHECK(parse_scene(text) == s);
+  Scene off = s;
+  off.world.branches = false;
+  CHECK(parse_scene(scene_to_json(off)) == off);
+  // Without a compliant hold the file stays version 3, which older brachiates read.
+  CHECK(scene_to_json(level_course()).find("\"version\": 3") != std::string::npos);
+
+  nlohmann::json doc = nlohmann::json::parse(text);
+  doc["handholds"][0]["compliance"] = {{"stiffness", 500}};
+  const Scene partial = parse_scene(doc.dump());
+  CHECK(partial.handholds[0].compliance == Compliance{500.0, 0.1, 0.5});  // the documented defaults
+
+  auto refusal = [](const nlohmann::json& d) {
+    try {
+      parse_scene(d.dump(), "s.json");
+    } catch (const SceneError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  nlohmann::json v3 = doc;
+  v3["version"] = 3;
+  CHECK_THAT(refusal(v3), Catch::Contains("handholds[0] has an unknown field \"compliance\""));
+  nlohmann::json bad = doc;
+  bad["handholds"][1]["compliance"]["stiffness"] = 2;
+  CHECK_THAT(refusal(bad), Catch::Contains("handholds[1].compliance.stiffness is 2 N/m; it must be at least 10 and at most 1e+09"));
+  bad = doc;
+  bad["handholds"][1]["compliance"]["damping_ratio"] = -0.1;
+  CHECK_THAT(refusal(bad), Catch::Contains("handholds[1].compliance.damping_ratio is -0.1"));
+  bad = doc;
+  bad["handholds"][1]["compliance"]["mass"] = 0;
+  CHECK_THAT(refusal(bad), Catch::Contains("handholds[1].compliance.mass is 0 kg"));
+  bad = doc;
+  bad["handholds"][1]["compliance"] = {{"mass", 1}};
+  CHECK_THAT(refusal(bad), Catch::Contains("handholds[1].compliance is missing the required field \"stiffness\""));
+  bad = doc;
+  bad["handholds"][1]["compliance"]["spring"] = 1;
+  CHECK_THAT(refusal(bad), Catch::Contains("unknown field \"spring\""));
+  bad = doc;
+  bad["world"]["branches"] = 1;
+  CHECK_THAT(refusal(bad), Catch::Contains("world.branches must be true or false"));
+  // In memory too: validate() names the field.
+  Scene mem = s;
+  mem.handholds[2].compliance->stiffness = NAN;
+  CHECK_THROWS_WITH(validate(mem), Catch::Contains("handholds[2].compliance.stiffness is NaN"));
+}
+
+TEST_CASE("exports animate the compliant holds: a glTF node, BVH roots, CSV and JSON tracks", "[compliance][export]") {
+  const Scene rigid = level_course();
+  const Scene s = compliant(rigid, 1500.0);
+  const Animation anim = animate(s, testing::all_ids(s), KeyframeSolver{});
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "brachiate_compliance_export";
+  std::filesystem::create_directories(dir);
+  auto read = [](const std::filesystem::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  };
+  // Without compliant holds the files are the scene-less exporters' byte for byte.
+  const Animation plain = animate(rigid, testing::all_ids(rigid), KeyframeSolver{});
+  export_bvh(plain, dir / "a.bvh");
+  export_bvh_with_holds(plain, rigid, dir / "b.bvh");
+  CHECK(read(dir / "a.bvh") == read(dir / "b.bvh"));
+  export_csv(plain, dir / "a.csv");
+  export_csv_with_holds(plain, rigid, dir / "b.csv");
+  CHECK(read(dir / "a.csv") == read(dir / "b.csv"));
+
+  export_bvh_with_holds(anim, s, dir / "h.bvh");
+  const std::string bvh = read(dir / "h.bvh");
+  for (int id = 0; id < 5; ++id) CHECK(bvh.find("ROOT Handhold_" + std::to_string(id) + "\n") != std::string::npos);
+  // The last frame's last three values: hold 4 (the goal) in Y-up centimetres, at rest.
+  const std::string last = bvh.substr(bvh.rfind('\n', bvh.size() - 2) + 1);
+  std::istringstream row(last);
+  std::vector<double> values;
+  for (double v; row >> v;) values.push_back(v);
+  REQUIRE(values.size() == 3 + 3 * kJointCount + 3 * 5);  // root position, every rotation, the holds
+  const Vec3 goal = 100.0 * to_y_up(s.handholds[4].position);
+  CHECK(values[values.size() - 3] == Approx(goal.x).margin(1e-6));
+  CHECK(values[values.size() - 2] == Approx(goal.y).margin(1e-6));
+  CHECK(values[values.size() - 1] == Approx(goal.z).margin(1e-6));
+
+  export_csv_with_holds(anim, s, dir / "h.csv");
+  const std::string csv = read(dir / "h.csv");
+  CHECK(csv.substr(0, csv.find('\n')).find(",right_contact,hold_0.x,hold_0.y,hold_0.z,hold_1.x") != std::string::npos);
+  export_json_with_holds(anim, s, dir / "h.json");
+  const nlohmann::json doc = nlohmann::json::parse(read(dir / "h.json"));
+  REQUIRE(doc["holds"].size() == 5);
+  const std::vector<HoldTrack> tracks = hold_tracks(s, anim);
+  const std::size_t mid = anim.frames.size() / 2;
+  CHECK(doc["holds"][2]["positions"][mid][2].get<double>() == tracks[2].position[mid].z);
+
+  export_gltf(anim, dir / "h.gltf", &s);
+  const nlohmann::json g = nlohmann::json::parse(read(dir / "h.gltf"));
+  int hold_nodes = 0, hold_channels = 0;
+  for (std::size_t i = 0; i < g["nodes"].size(); ++i) {
+    if (g["nodes"][i].value("name", "").rfind("Handhold_", 0) != 0) continue;
+    ++hold_nodes;
+    for (const auto& c : g["animations"][0]["channels"])
+      if (c["target"]["node"] == i && c["target"]["path"] == "translation") ++hold_channels;
+  }
+  CHECK(hold_nodes == 5);
+  CHECK(hold_channels == 5);
+  GltfOptions only_path;
+  only_path.path_only = true;
+  Scene extra = s;
+  extra.handholds.push_back({99, {0, 5, 5}, 0.03, std::nullopt, std::nullopt, Compliance{}});
+  export_gltf(anim, dir / "p.gltf", &extra, only_path);
+  CHECK(read(dir / "p.gltf").find("Handhold_99") == std::string::npos);
+  std::filesystem::remove_all(dir);
+}

@@ -1,0 +1,122 @@
+"""Compliant handholds from Python and the CLI: set, derive, save, animate, read the holds' tracks."""
+
+import json
+import math
+
+import numpy as np
+import pytest
+
+import brachiate
+from brachiate import cli
+
+
+def course(k=None):
+    xs = [(0, 0, 5), (1.1, 0, 5), (2.2, 0.1, 5), (3.3, 0, 5.05), (4.4, 0.05, 5)]
+    s = brachiate.Scene()
+    s.handholds = [brachiate.Handhold(i, p) for i, p in enumerate(xs)]
+    s.start, s.goal = 0, len(xs) - 1
+    if k is not None:
+        holds = s.handholds
+        for h in holds:
+            h.compliance = brachiate.Compliance(k)
+        s.handholds = holds
+    return s
+
+
+def test_compliance_values_and_closed_forms():
+    c = brachiate.Compliance(1500.0, damping_ratio=0.05, mass=0.8)
+    assert c.static_sag(5.5) == pytest.approx(5.5 * 9.81 / 1500, abs=1e-12)
+    w = math.sqrt(1500 / 0.8)
+    assert c.natural_frequency == pytest.approx(w)
+    assert c.damped_period == pytest.approx(2 * math.pi / (w * math.sqrt(1 - 0.05**2)))
+    t = np.linspace(0, 1, 50)
+    x = c.free_sway(0.02, 0.0, t)
+    wd = w * math.sqrt(1 - 0.05**2)
+    expect = 0.02 * np.exp(-0.05 * w * t) * (np.cos(wd * t) + 0.05 * w / wd * np.sin(wd * t))
+    assert np.allclose(x, expect, atol=1e-12)
+    assert brachiate.Compliance(900.0) == brachiate.Compliance(900.0, 0.1, 0.5)
+
+
+def test_cantilever_from_radius_and_length():
+    c = brachiate.cantilever_compliance(0.02, 1.0)
+    assert c.stiffness == pytest.approx(3 * 8e9 * math.pi * 0.02**4 / 4)
+    soft = brachiate.cantilever_compliance(0.02, 1.0, brachiate.WoodParams(youngs_modulus=4e9))
+    assert soft.stiffness == pytest.approx(c.stiffness / 2)
+    with pytest.raises(brachiate.InvalidArgument, match="radius is -1"):
+        brachiate.cantilever_compliance(-1.0, 1.0)
+    s = course()
+    assert brachiate.derive_compliance(s, point_length=1.5) == 5
+    assert s.handholds[0].compliance.stiffness == pytest.approx(brachiate.cantilever_compliance(0.03, 1.5).stiffness)
+
+
+def test_a_compliant_scene_saves_and_animates_with_moving_holds(tmp_path):
+    s = course(1500.0)
+    s.save(tmp_path / "s.json")
+    doc = json.loads((tmp_path / "s.json").read_text())
+    assert doc["version"] == 4
+    assert doc["handholds"][0]["compliance"] == {"stiffness": 1500.0, "damping_ratio": 0.1, "mass": 0.5}
+    back = brachiate.Scene.load(tmp_path / "s.json")
+    assert back.handholds[2].compliance == brachiate.Compliance(1500.0)
+
+    anim = brachiate.animate(back, [0, 1, 2, 3, 4], brachiate.KeyframeSolver())
+    tracks = brachiate.hold_tracks(back, anim)
+    assert sorted(tracks) == [0, 1, 2, 3, 4]
+    sag = back.gibbon.mass * 9.81 / 1500
+    z = tracks[2][:, 2]
+    assert z.shape == (len(anim),)
+    assert z.min() == pytest.approx(5 - sag, abs=1e-6)  # held: the static sag
+    assert z.max() <= 5 + sag  # released: it sways back up, no higher than it sagged
+
+    back.world.branches = False
+    assert brachiate.hold_tracks(back, anim) == {}
+
+
+def test_bad_compliance_is_refused_by_name():
+    s = course()
+    holds = s.handholds
+    holds[1].compliance = brachiate.Compliance(1.0)
+    s.handholds = holds
+    with pytest.raises(brachiate.SceneError, match=r"handholds\[1\].compliance.stiffness is 1 N/m; it must be at least 10"):
+        s.save("/tmp/never-written.json")
+
+
+def test_cli_branches_sets_lists_and_switches(tmp_path, capsys):
+    src = tmp_path / "s.json"
+    course().save(src)
+    out = tmp_path / "springy.json"
+    assert cli.main(["branches", str(src), "--ids", "1,2", "--stiffness", "800", "--out", str(out)]) == 0
+    text = capsys.readouterr().out
+    assert "2 of 5 handholds compliant, branches on; changed 2" in text
+    assert "hold 1: 800.0 N/m" in text and "sags 6.74 cm" in text
+    s = brachiate.Scene.load(out)
+    assert s.handholds[1].compliance.stiffness == 800 and s.handholds[0].compliance is None
+
+    assert cli.main(["branches", str(out), "--off", "--out", str(out)]) == 0
+    assert brachiate.Scene.load(out).world.branches is False
+    assert cli.main(["branches", str(out), "--length", "1.2", "--on", "--out", str(out)]) == 0
+    s = brachiate.Scene.load(out)
+    assert s.world.branches and all(h.compliance is not None for h in s.handholds)
+    assert cli.main(["branches", str(out), "--rigid", "--out", str(out)]) == 0
+    assert all(h.compliance is None for h in brachiate.Scene.load(out).handholds)
+    capsys.readouterr()
+    assert cli.main(["branches", str(out), "--ids", "9", "--stiffness", "800"]) == 1
+    assert "--ids [9] are not handholds" in capsys.readouterr().err
+
+
+def test_exports_with_the_scene_animate_the_holds(tmp_path):
+    from bvh_reader import read_bvh
+
+    s = course(1500.0)
+    anim = brachiate.animate(s, [0, 1, 2, 3, 4], brachiate.KeyframeSolver())
+    brachiate.export(anim, str(tmp_path / "a.bvh"), s)
+    joints, _, motion = read_bvh((tmp_path / "a.bvh").read_text())
+    roots = [j.name for j in joints if j.parent == -1]
+    assert roots == ["Hips"] + [f"Handhold_{i}" for i in range(5)]
+    tracks = brachiate.hold_tracks(s, anim)
+    # Hold 2's Y-up height in cm (the last 15 channels are the five holds' positions).
+    assert np.allclose(motion[:, -9 + 1], 100 * tracks[2][:, 2], atol=1e-5)
+    brachiate.export(anim, str(tmp_path / "a.csv"), s)
+    header = (tmp_path / "a.csv").read_text().split("\n", 1)[0]
+    assert header.endswith("hold_4.x,hold_4.y,hold_4.z")
+    brachiate.export(anim, str(tmp_path / "plain.csv"))
+    assert "hold_" not in (tmp_path / "plain.csv").read_text().split("\n", 1)[0]
