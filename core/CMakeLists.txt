@@ -30,6 +30,7 @@ add_library(brachiate_core
   src/quality_geometry.cpp
   src/clear_plan.cpp
   src/compliance.cpp
+  src/compliance_physics.cpp
 )
 add_library(brachiate::core ALIAS brachiate_core)
 target_include_directories(brachiate_core PUBLIC

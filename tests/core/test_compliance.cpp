@@ -391,3 +391,43 @@ TEST_CASE("exports animate the compliant holds: a glTF node, BVH roots, CSV and 
   CHECK(read(dir / "p.gltf").find("Handhold_99") == std::string::npos);
   std::filesystem::remove_all(dir);
 }
+
+TEST_CASE("the passive coupled system: hangs at m g / k, keeps its energy, trades it with the hold", "[compliance][physics]") {
+  CoupledSystem sys;
+  sys.compliance = Compliance{800.0, 0.0, 0.6};  // undamped: nothing may leave the system
+  sys.rest = {0, 0, 5};
+  const double M = sys.body_mass, g = 9.81;
+  // Hanging still it stays still, the hold at the static sag.
+  const CoupledState hang = coupled_hang(sys);
+  CHECK(hang.hold.x == Approx(M * g / 800.0).epsilon(1e-15));
+  const CoupledRun still = simulate_coupled(sys, hang, 5.0);
+  CHECK(std::abs(still.states.back().hold.x - M * g / 800.0) < 1e-6);
+  CHECK(glm::length(still.states.back().body - hang.body) < 1e-6);
+  // Swinging from 40 degrees with the hold at rest (not yet loaded): the hold bounces and the
+  // swing trades energy with it; the total stays.
+  CoupledState s;
+  const double a = 40.0 * kPi / 180;
+  s.body = sys.rest + sys.length * Vec3{std::sin(a), 0, -std::cos(a)};
+  const CoupledRun run = simulate_coupled(sys, s, 20.0);
+  const double e0 = run.energy.front();
+  double worst = 0.0, hold_peak = 0.0, spring_peak = 0.0;
+  for (std::size_t i = 0; i < run.states.size(); ++i) {
+    worst = std::max(worst, std::abs(run.energy[i] - e0));
+    hold_peak = std::max(hold_peak, run.states[i].hold.x);
+    spring_peak = std::max(spring_peak, 0.5 * 800.0 * run.states[i].hold.x * run.states[i].hold.x);
+    const Vec3 pivot = sys.rest + Vec3{0, 0, -run.states[i].hold.x};
+    REQUIRE(std::abs(glm::length(run.states[i].body - pivot) - sys.length) < 1e-9);  // the rod holds
+  }
+  const double swing = M * g * sys.length * (1 - std::cos(a));  // the swing's energy, 8.0 J
+  CHECK(worst < 1e-4 * swing);
+  CHECK(hold_peak > M * g / 800.0);  // it sags beyond the static sag (the swing's pull adds)
+  CHECK(spring_peak > 0.05 * swing);  // and stores a part of the swing's energy
+  // Deterministic: the same run twice, bit for bit.
+  const CoupledRun again = simulate_coupled(sys, s, 20.0);
+  CHECK(std::memcmp(&again.states.back(), &run.states.back(), sizeof(CoupledState)) == 0);
+  // Damped, the hold's motion takes energy out and the energy never rises.
+  sys.compliance.damping_ratio = 0.1;
+  const CoupledRun damped = simulate_coupled(sys, s, 20.0);
+  CHECK(damped.energy.back() < e0 - 0.01 * swing);
+  CHECK_THROWS_WITH(simulate_coupled(sys, s, 1.0, 0.5), Catch::Contains("dt is 0.5; it must be in (0, 0.01] s"));
+}

@@ -61,7 +61,7 @@ TEST_CASE("a version 2 document keeps every plan setting and camera bookmark thr
   // The same text again: a second save changes nothing.
   CHECK(scene_document_to_json(back) == scene_document_to_json(d));
   const json j = json::parse(scene_document_to_json(d));
-  CHECK(j["version"] == kSceneFormatVersion);
+  CHECK(j["version"] == 3);  // the lowest version that holds it: 4 only with compliant holds
   CHECK(j["plan"]["physics"]["bias"] == 0.8125);
 }
 

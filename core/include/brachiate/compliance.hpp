@@ -69,6 +69,37 @@ HoldState loaded(const Compliance& c, double load_mass, double gravity, const Ho
 // The compliance the solvers use for a hold: none for a rigid hold or with world.branches off.
 const Compliance* active_compliance(const Scene& scene, const Handhold& hold);
 
+// --- the passive coupled system (compliance_physics.cpp) --------------------------------------
+// The gibbon's body as a point mass on a rod of `length` hanging from a compliant hold, no controls:
+// the rod couples body and hold, so the body's pull sags the hold and the hold's give stores energy
+// and returns it. The physics solver's coupling is to be built on this step.
+struct CoupledSystem {
+  Compliance compliance;
+  Vec3 rest{0.0};                        // the hold's rest position
+  Vec3 gravity{0.0, 0.0, -9.81};
+  double body_mass = GibbonParams{}.mass;
+  double length = GibbonParams{}.arm_length;  // hold to body centre
+};
+struct CoupledState {
+  Vec3 body{0.0}, body_velocity{0.0};
+  HoldState hold;  // displacement along gravity from rest
+};
+struct CoupledRun {
+  std::vector<double> time;
+  std::vector<CoupledState> states;
+  std::vector<double> energy;  // J: kinetic of both, the spring's, the body's potential
+};
+// Kinetic energy of body and hold, the spring's, the body's potential (the hold's own weight is in
+// its rest position).
+double coupled_energy(const CoupledSystem& system, const CoupledState& state);
+// Hanging still: the hold at its static sag m g / k, the body one length below it.
+CoupledState coupled_hang(const CoupledSystem& system);
+// RATTLE on a fixed step (deterministic), one exact scalar constraint solve a step. The start is
+// put on the constraint first (the body one length from the hold, no relative velocity along the
+// rod). With no damping the energy is kept to O(dt^2), without drift. Throws InvalidArgument for a
+// bad system or step.
+CoupledRun simulate_coupled(const CoupledSystem& system, const CoupledState& start, double seconds, double dt = 1e-3);
+
 // --- the holds over an animation ---------------------------------------------------------------
 
 // One compliant hold's position at every frame of an animation.

@@ -1,9 +1,11 @@
 #pragma once
 // The Handhold dock: the selected handhold's id and position (metres), editable, and buttons
-// that make it the start or the goal.
+// that make it the start or the goal; its compliance (a springy branch: stiffness, damping ratio,
+// effective mass, and the sag under the gibbon) and the scene's "branches" switch.
 #include <QDockWidget>
 #include <brachiate/scene.hpp>
 
+class QCheckBox;
 class QDoubleSpinBox;
 class QLabel;
 class QPushButton;
@@ -18,6 +20,9 @@ class HandholdDock : public QDockWidget {
  public:
   HandholdDock(Document* doc, MainWindow* window);
   QDoubleSpinBox* coordinate(int axis) { return coord_[axis]; }
+  QCheckBox* compliant() { return compliant_; }
+  QDoubleSpinBox* stiffness() { return stiffness_; }
+  QCheckBox* branches() { return branches_; }
   void show_handhold(HandholdId id);  // none when it is not in the scene
 
  private:
@@ -27,6 +32,15 @@ class HandholdDock : public QDockWidget {
   QDoubleSpinBox* coord_[3];
   QPushButton* as_start_;
   QPushButton* as_goal_;
+  // Compliance (issue 16): each edit is one undo step.
+  QCheckBox* compliant_;
+  QWidget* compliance_box_;
+  QDoubleSpinBox* stiffness_;
+  QDoubleSpinBox* damping_;
+  QDoubleSpinBox* hold_mass_;
+  QLabel* sag_;
+  QCheckBox* branches_;
+  void apply_compliance();
   bool refreshing_ = false;
 };
 

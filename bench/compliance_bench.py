@@ -1,0 +1,103 @@
+"""Compliant holds against rigid ones on the same 100-swing course (issue 16): the cost of swinging
+about a moving hold, of the holds' tracks and of exporting them, measured in one run. Medians.
+
+The key-based solver plans each swing about where its compliant hold ends up (a few rounds when
+the hold is still taking the load at the swing's end); the physics solver does not simulate the
+holds yet, so its row is the same course (its holds rigid) as a control.
+
+    PYTHONPATH=build/bench/python .venv/bin/python bench/compliance_bench.py [--json out.json]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import tempfile
+import time
+from pathlib import Path
+from statistics import median
+
+HERE = Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE))
+
+import brachiate  # noqa: E402
+from animation_bench import course  # noqa: E402  (the same 100-swing course)
+from machine import machine_info  # noqa: E402
+
+SWINGS = 100
+FPS = 60.0
+REPEATS = 5
+STIFFNESSES = (20000.0, 2000.0, 400.0)  # N/m: 3 mm, 2.7 cm and 13 cm of sag under 5.5 kg
+
+
+def timed(fn, repeats=REPEATS):
+    out, value = [], None
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        value = fn()
+        out.append(time.perf_counter() - t0)
+    return median(out), value
+
+
+def compliant(scene: brachiate.Scene, k: float) -> brachiate.Scene:
+    s = brachiate.Scene.from_json(scene.to_json())
+    holds = s.handholds
+    for h in holds:
+        h.compliance = brachiate.Compliance(k)
+    s.handholds = holds
+    return s
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--json", type=Path, help="write the results here")
+    args = ap.parse_args()
+    rigid = course(SWINGS)
+    path = list(range(SWINGS + 1))
+    rows = []
+    for solver_name, solver in (("keyframe", brachiate.KeyframeSolver()), ("physics", brachiate.PhysicsSolver())):
+        t_rigid, a_rigid = timed(lambda: brachiate.animate(rigid, path, solver, fps=FPS))
+        rows.append({"solver": solver_name, "stiffness": None, "animate_s": t_rigid, "frames": len(a_rigid),
+                     "complete": a_rigid.complete, "tracks_s": 0.0, "hold_travel_m": 0.0,
+                     "quality_ok": a_rigid.quality().ok})
+        for k in STIFFNESSES if solver_name == "keyframe" else STIFFNESSES[1:2]:
+            s = compliant(rigid, k)
+            t, a = timed(lambda: brachiate.animate(s, path, solver, fps=FPS))
+            t_tracks, tracks = timed(lambda: brachiate.hold_tracks(s, a))
+            travel = max(float(tr[:, 2].max() - tr[:, 2].min()) for tr in tracks.values())
+            lim_q = a.quality()
+            rows.append({"solver": solver_name, "stiffness": k, "animate_s": t, "frames": len(a),
+                         "complete": a.complete, "tracks_s": t_tracks, "hold_travel_m": travel,
+                         "ratio": t / t_rigid, "quality_broken": [b for b in lim_q.total.broken
+                                                                   if "locked hand" not in b]})
+    with tempfile.TemporaryDirectory() as d:
+        s = compliant(rigid, 2000.0)
+        a = brachiate.animate(s, path, brachiate.KeyframeSolver(), fps=FPS)
+        exports = {}
+        for ext in ("glb", "bvh", "csv"):
+            f = str(Path(d) / f"x.{ext}")
+            t_plain, _ = timed(lambda: brachiate.export(a, f))
+            t_holds, _ = timed(lambda: brachiate.export(a, f, s))
+            exports[ext] = {"without_holds_s": t_plain, "with_holds_s": t_holds, "bytes": Path(f).stat().st_size}
+
+    print(f"compliant holds on a {SWINGS}-swing course at {FPS:g} fps (medians of {REPEATS})")
+    print(f"{'solver':9} {'k N/m':>8} {'animate s':>10} {'x rigid':>8} {'tracks ms':>10} {'hold travel m':>14} reached")
+    for r in rows:
+        k = "rigid" if r["stiffness"] is None else f"{r['stiffness']:.0f}"
+        ratio = "" if r["stiffness"] is None else f"{r['ratio']:.2f}"
+        print(f"{r['solver']:9} {k:>8} {r['animate_s']:10.3f} {ratio:>8} {1e3 * r['tracks_s']:10.1f} "
+              f"{r['hold_travel_m']:14.4f} {r['complete']}")
+    print(f"{'export':9} {'plain s':>10} {'with holds s':>13}")
+    for ext, e in exports.items():
+        print(f"{ext:9} {e['without_holds_s']:10.4f} {e['with_holds_s']:13.4f}")
+    result = {"machine": machine_info(), "swings": SWINGS, "fps": FPS, "rows": rows, "exports": exports}
+    if args.json:
+        args.json.parent.mkdir(parents=True, exist_ok=True)
+        args.json.write_text(json.dumps(result, indent=1))
+    print(json.dumps(result))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,120 @@
+// The passive coupled system of a compliant hold (issue 16): the gibbon's body, a point mass on a
+// rod of one reach, hanging from a hold that is a spring-mass along gravity. The rod couples them:
+// the body's pull sags the hold, the hold's give stores energy and returns it. RATTLE with the hold
+// as a second body, one scalar constraint |x_body - x_hold| = L, solved exactly each step (it is
+// quadratic in the multiplier), so the passive system keeps its energy to O(dt^2) with no drift.
+#include <brachiate/compliance.hpp>
+#include <brachiate/error.hpp>
+
+#include <cmath>
+#include <cstdio>
+
+namespace brachiate {
+
+namespace {
+
+// Smallest-magnitude lambda with |r + lambda w| = len, or 0 if none.
+double sphere_root(const Vec3& r, const Vec3& w, double len) {
+  const double a = glm::dot(w, w), b = 2 * glm::dot(r, w), c = glm::dot(r, r) - len * len;
+  const double disc = b * b - 4 * a * c;
+  if (a < 1e-300 || disc < 0) return 0.0;
+  const double s = std::sqrt(disc);
+  const double l1 = (-b + s) / (2 * a), l2 = (-b - s) / (2 * a);
+  return std::abs(l1) < std::abs(l2) ? l1 : l2;
+}
+
+}  // namespace
+
+double coupled_energy(const CoupledSystem& sys, const CoupledState& s) {
+  const Compliance& c = sys.compliance;
+  return 0.5 * sys.body_mass * glm::dot(s.body_velocity, s.body_velocity) + 0.5 * c.mass * s.hold.v * s.hold.v +
+         0.5 * c.stiffness * s.hold.x * s.hold.x - sys.body_mass * glm::dot(sys.gravity, s.body);
+}
+
+CoupledState coupled_hang(const CoupledSystem& sys) {
+  const double g = glm::length(sys.gravity);
+  const Vec3 down = sys.gravity / g;
+  CoupledState s;
+  s.hold.x = static_sag(sys.compliance, sys.body_mass, g);
+  s.body = sys.rest + (s.hold.x + sys.length) * down;
+  return s;
+}
+
+CoupledRun simulate_coupled(const CoupledSystem& sys, const CoupledState& start, double seconds, double dt) {
+  const double g = glm::length(sys.gravity);
+  auto fail = [](const char* what, double v, const char* range) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "simulate_coupled: %s is %g; it must be %s", what, v, range);
+    throw InvalidArgument(buf);
+  };
+  if (!(g > 0) || !std::isfinite(g)) fail("|gravity|", g, "positive and finite");
+  if (!(sys.body_mass > 0) || !std::isfinite(sys.body_mass)) fail("body_mass", sys.body_mass, "positive (kg)");
+  if (!(sys.length > 0) || !std::isfinite(sys.length)) fail("length", sys.length, "positive (m)");
+  if (!(dt > 0 && dt <= 0.01)) fail("dt", dt, "in (0, 0.01] s");
+  if (!(seconds >= 0 && seconds <= 3600)) fail("seconds", seconds, "in [0, 3600]");
+  const Compliance& c = sys.compliance;
+  if (!(c.stiffness > 0 && c.mass > 0 && c.damping_ratio >= 0)) fail("compliance.stiffness", c.stiffness, "positive, with a positive mass");
+  const Vec3 d = sys.gravity / g;  // the hold moves along gravity
+  const double M = sys.body_mass, m = c.mass, k = c.stiffness;
+  const double damping = 2.0 * c.damping_ratio * std::sqrt(k * m);
+  const Vec3 fb = M * sys.gravity;  // on the body; the hold's own weight is in its rest position
+  auto hold_force = [&](double x, double v) { return -k * x - damping * v; };
+  auto pivot = [&](double x) { return sys.rest + x * d; };
+
+  CoupledRun run;
+  const auto n = static_cast<std::size_t>(std::llround(seconds / dt));
+  run.time.reserve(n + 1);
+  run.states.reserve(n + 1);
+  run.energy.reserve(n + 1);
+  CoupledState s = start;
+  // Start on the constraint: the body put one length from the hold along its direction, its
+  // velocity relative to the hold's along the rod removed.
+  {
+    const Vec3 r0 = s.body - pivot(s.hold.x);
+    const double len = glm::length(r0);
+    const Vec3 u = len > 1e-12 ? r0 / len : d;
+    s.body = pivot(s.hold.x) + sys.length * u;
+    const Vec3 rel = s.body_velocity - s.hold.v * d;
+    s.body_velocity -= glm::dot(rel, u) * u;
+  }
+  auto record = [&](double t) {
+    run.time.push_back(t);
+    run.states.push_back(s);
+    run.energy.push_back(coupled_energy(sys, s));
+  };
+  record(0.0);
+  for (std::size_t i = 1; i <= n; ++i) {
+    const Vec3 r0 = s.body - pivot(s.hold.x);
+    // Half kick with the forces at the start, drift, then the rod's impulse: along the constraint's
+    // gradient (2 r0 on the body, -2 r0.d on the hold), by the inverse masses.
+    Vec3 vb = s.body_velocity + (0.5 * dt / M) * fb;
+    double vh = s.hold.v + (0.5 * dt / m) * hold_force(s.hold.x, s.hold.v);
+    Vec3 xb = s.body + dt * vb;
+    double xh = s.hold.x + dt * vh;
+    const Vec3 w = r0 / M + (glm::dot(r0, d) / m) * d;  // how r moves per unit multiplier
+    const double lambda = sphere_root(xb - pivot(xh), w, sys.length);
+    xb += (lambda / M) * r0;
+    xh -= (lambda / m) * glm::dot(r0, d);
+    vb += (lambda / (M * dt)) * r0;
+    vh -= (lambda / (m * dt)) * glm::dot(r0, d);
+    // Second half kick at the new positions, then the velocity projection: no relative velocity
+    // along the rod.
+    vb += (0.5 * dt / M) * fb;
+    vh += (0.5 * dt / m) * hold_force(xh, vh);
+    const Vec3 r1 = xb - pivot(xh);
+    const Vec3 w1 = r1 / M + (glm::dot(r1, d) / m) * d;
+    const double denom = glm::dot(r1, w1);
+    if (denom > 1e-300) {
+      const double mu = -glm::dot(r1, vb - vh * d) / denom;
+      vb += (mu / M) * r1;
+      vh -= (mu / m) * glm::dot(r1, d);
+    }
+    s.body = xb;
+    s.body_velocity = vb;
+    s.hold = {xh, vh};
+    record(static_cast<double>(i) * dt);
+  }
+  return run;
+}
+
+}  // namespace brachiate
