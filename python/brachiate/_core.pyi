@@ -6,7 +6,7 @@ import numpy
 import numpy.typing
 import os
 import typing
-__all__: list[str] = ['Animation', 'BlendSolver', 'BlockedSwing', 'BodyMesh', 'Branch', 'ClearPlanResult', 'ContactEvent', 'ContactPose', 'Error', 'FlightArc', 'FlightStats', 'Forest', 'Geometry', 'GeometryReference', 'GibbonParams', 'Handhold', 'InvalidArgument', 'IoError', 'JOINT_NAMES', 'JOINT_PARENTS', 'KeyframeSettings', 'KeyframeSolver', 'MeshClearance', 'MeshClearanceReport', 'MotionQuality', 'NoPath', 'Path', 'PendulumRun', 'PhysicsSettings', 'PhysicsSolver', 'PlanResult', 'ReachGraph', 'RegenerateResult', 'Replanner', 'Rig', 'RigPose', 'Scene', 'SceneError', 'SweepClearance', 'Swing', 'SwingDiagnostics', 'SwingQuality', 'SwingRecord', 'SwingSolver', 'WorldSettings', 'animate', 'animate_gaits', 'body_mesh', 'clear_plan', 'contact_pose', 'export_bvh', 'export_csv', 'export_gltf', 'export_json', 'flight_cost', 'flight_graph', 'flight_stats', 'generate_forest', 'load_scene_geometry', 'mesh_clearance', 'pendulum_half_period', 'physics_preset', 'plan_flight', 'plan_graph', 'plan_scene', 'plan_scene_gait', 'run_pendulum', 'sample_handholds', 'sample_scene', 'sample_until_path', 'skeleton_branches', 'tangent_flight']
+__all__: list[str] = ['Animation', 'BlendSolver', 'BlockedSwing', 'BodyMesh', 'Branch', 'ClearPlanResult', 'Compliance', 'ContactEvent', 'ContactPose', 'Error', 'FlightArc', 'FlightStats', 'Forest', 'Geometry', 'GeometryReference', 'GibbonParams', 'Handhold', 'InvalidArgument', 'IoError', 'JOINT_NAMES', 'JOINT_PARENTS', 'KeyframeSettings', 'KeyframeSolver', 'MeshClearance', 'MeshClearanceReport', 'MotionQuality', 'NoPath', 'Path', 'PendulumRun', 'PhysicsSettings', 'PhysicsSolver', 'PlanResult', 'ReachGraph', 'RegenerateResult', 'Replanner', 'Rig', 'RigPose', 'Scene', 'SceneError', 'SweepClearance', 'Swing', 'SwingDiagnostics', 'SwingQuality', 'SwingRecord', 'SwingSolver', 'WoodParams', 'WorldSettings', 'animate', 'animate_gaits', 'body_mesh', 'branch_compliance', 'cantilever_compliance', 'clear_plan', 'contact_pose', 'derive_compliance', 'export_bvh', 'export_csv', 'export_gltf', 'export_json', 'flight_cost', 'flight_graph', 'flight_stats', 'generate_forest', 'hold_tracks', 'load_scene_geometry', 'mesh_clearance', 'pendulum_half_period', 'physics_preset', 'plan_flight', 'plan_graph', 'plan_scene', 'plan_scene_gait', 'run_pendulum', 'sample_handholds', 'sample_scene', 'sample_until_path', 'skeleton_branches', 'tangent_flight']
 class Error(Exception):
     """Base of brachiate's errors."""
 class SceneError(Error, ValueError):
@@ -27,6 +27,14 @@ class Handhold:
     def __init__(self, id: int, position: tuple[float, float, float], radius: float = 0.03, branch: int | None = None) -> None:
         ...
     def __repr__(self) -> str:
+        ...
+    @property
+    def compliance(self) -> Compliance | None:
+        """
+        a Compliance (a swaying branch), or None: rigid
+        """
+    @compliance.setter
+    def compliance(self, arg0: Compliance | None) -> None:
         ...
     @property
     def direction(self) -> tuple[float, float, float] | None:
@@ -105,6 +113,14 @@ class WorldSettings:
         """
     @bounds.setter
     def bounds(self, arg1: tuple[tuple[float, float, float], tuple[float, float, float]] | None) -> None:
+        ...
+    @property
+    def branches(self) -> bool:
+        """
+        compliant holds move (sag and sway); False animates every hold as rigid
+        """
+    @branches.setter
+    def branches(self, arg0: bool) -> None:
         ...
     @property
     def gravity(self) -> tuple[float, float, float]:
@@ -1477,6 +1493,85 @@ class ClearPlanResult:
         """
         plans made
         """
+class Compliance:
+    """
+    A compliant hold: a damped spring-mass about its rest position, moving along gravity (docs/compliance.md).
+    """
+    __hash__: typing.ClassVar[None]  # type: ignore[assignment]
+    def __eq__(self, other: object) -> bool:
+        ...
+    def __init__(self, stiffness: float, damping_ratio: float = 0.1, mass: float = 0.5) -> None:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def free_sway(self, x: float, v: float, t: numpy.typing.NDArray[numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        Displacement (m along gravity) of the unloaded hold released at x (m) and v (m/s), t seconds later.
+        """
+    def static_sag(self, load_mass: float, gravity: float = 9.81) -> float:
+        """
+        m g / k, metres
+        """
+    @property
+    def damped_period(self) -> float:
+        """
+        s between upward zero crossings of the free sway
+        """
+    @property
+    def damping_ratio(self) -> float:
+        """
+        of critical
+        """
+    @damping_ratio.setter
+    def damping_ratio(self, arg0: float) -> None:
+        ...
+    @property
+    def mass(self) -> float:
+        """
+        kg, the branch's effective mass moving with the hold
+        """
+    @mass.setter
+    def mass(self, arg0: float) -> None:
+        ...
+    @property
+    def natural_frequency(self) -> float:
+        """
+        sqrt(k / m), rad/s
+        """
+    @property
+    def stiffness(self) -> float:
+        """
+        N/m; a hanging mass m sags the hold m g / k
+        """
+    @stiffness.setter
+    def stiffness(self, arg0: float) -> None:
+        ...
+class WoodParams:
+    """
+    Green wood for branch_compliance (docs/compliance.md for each source).
+    """
+    __hash__: typing.ClassVar[None]  # type: ignore[assignment]
+    damping_ratio: float
+    def __eq__(self, other: object) -> bool:
+        ...
+    def __init__(self, youngs_modulus: float = 8000000000.0, density: float = 900.0, damping_ratio: float = 0.1) -> None:
+        ...
+    @property
+    def density(self) -> float:
+        """
+        kg/m^3
+        """
+    @density.setter
+    def density(self, arg0: float) -> None:
+        ...
+    @property
+    def youngs_modulus(self) -> float:
+        """
+        Pa
+        """
+    @youngs_modulus.setter
+    def youngs_modulus(self, arg0: float) -> None:
+        ...
 class FlightArc:
     """
     A tangent flight (Bertram et al. 1999): release on one swing circle, an exact parabola, the catch on the next hold's circle moving along it.
@@ -1564,6 +1659,14 @@ def body_mesh(rig: typing.Any = None, resolution: float = 0.006) -> BodyMesh:
     """
     The gibbon's skinned body mesh for a Rig (e.g. animation.rig), GibbonParams or the default gibbon: the same mesh the view draws and glTF export writes. resolution is the meshing grid spacing in metres for a 0.75 m reach.
     """
+def branch_compliance(branch: Branch, hold: tuple[float, float, float], wood: WoodParams = ...) -> Compliance:
+    """
+    The beam along a Branch's centre line (tapered), clamped at its base, loaded at the hold.
+    """
+def cantilever_compliance(radius: float, length: float, wood: WoodParams = ...) -> Compliance:
+    """
+    A uniform round cantilever of `radius` clamped `length` from the hold: k = 3 E I / L^3.
+    """
 def clear_plan(scene: Scene, geometry: Geometry, solver: SwingSolver | None = None, graph: ReachGraph | None = None, fps: float = 60.0, first_leading: str = 'left', weights: list[float] = [], default_weight: float = 0.0, settle: float = 1.5, algorithm: str = 'astar', arms: bool = True, max_rounds: int = 64, body_radius: float | None = None, hold_zone: float = 0.18) -> ClearPlanResult:
     """
     Plans from scene.start to scene.goal, animates the path with the solver (default KeyframeSolver), measures its clearance of the mesh, blocks each swing whose body meets the mesh and plans again, until the path is clear or none remains. graph (a ReachGraph of the scene) keeps the blocks; without it the obstacle-aware graph of the scene and geometry is built. arms=False leaves the arms out of the body.
@@ -1572,21 +1675,43 @@ def contact_pose(a: tuple[float, float, float], b: tuple[float, float, float], r
     """
     Body position with both arms one reach long and the span a-b as base (the paper's figure 2).
     """
+def derive_compliance(scene: Scene, branches: list[Branch] = [], wood: WoodParams = ..., point_length: float | None = None) -> int:
+    """
+    Makes holds compliant in place: those on a known branch from it, the others from their radius and point_length (m to the trunk), or rigid without it. Returns how many.
+    """
+@typing.overload
 def export_bvh(animation: Animation, path: str | os.PathLike[str]) -> None:
     """
     BVH: Y up, centimetres, ZXY rotations.
     """
+@typing.overload
+def export_bvh(animation: Animation, scene: Scene, path: str | os.PathLike[str]) -> None:
+    """
+    BVH with an extra ROOT per compliant hold of the scene (position channels).
+    """
+@typing.overload
 def export_csv(animation: Animation, path: str | os.PathLike[str]) -> None:
     """
     Joint world positions per frame (Z up, metres).
+    """
+@typing.overload
+def export_csv(animation: Animation, scene: Scene, path: str | os.PathLike[str]) -> None:
+    """
+    CSV with hold_<id>.x/.y/.z columns for each compliant hold of the scene.
     """
 def export_gltf(animation: Animation, path: str | os.PathLike[str], scene: Scene | None = None, handholds: bool = True, path_only: bool = False, skinned: bool = True) -> None:
     """
     glTF 2.0: .glb (binary) or .gltf (embedded buffer), Y up; handholds from `scene` if given; skinned=False gives rigid part meshes under the joints, for viewers without skinning.
     """
+@typing.overload
 def export_json(animation: Animation, path: str | os.PathLike[str]) -> None:
     """
     Joint positions per frame (Z up, metres) with joint names and parents, contact events and per-swing diagnostics; brachiate info summarises the file.
+    """
+@typing.overload
+def export_json(animation: Animation, scene: Scene, path: str | os.PathLike[str]) -> None:
+    """
+    JSON with a "holds" list (id, rest, positions) of the scene's compliant holds.
     """
 def flight_cost(a: Handhold, b: Handhold, reach: float = 0.75, gravity: float = 9.81) -> float:
     """
@@ -1601,6 +1726,10 @@ def flight_stats(animation: Animation) -> FlightStats:
 def generate_forest(trees: int = 4, seed: int = 1, spacing: float = 4.0, height_min: float = 5.0, height_max: float = 7.0, crown_radius: float = 3.0, crown_height: float = 2.5, attraction_points: int = 500, segment_length: float = 0.25, influence_radius: float = 1.5, kill_radius: float = 0.4, tip_radius: float = 0.01, sides: int = 8) -> Forest:
     """
     Trees grown by space colonisation into closed tubes; the same arguments give the same forest on every machine.
+    """
+def hold_tracks(scene: Scene, animation: Animation) -> dict:
+    """
+    Every compliant hold's position at every frame: {hold id: (frames, 3) array}; empty with no compliant hold.
     """
 def load_scene_geometry(scene: Scene, scene_file: str | os.PathLike[str]) -> Geometry:
     """
