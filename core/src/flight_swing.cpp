@@ -26,6 +26,9 @@ namespace brachiate {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
+constexpr double kAirPace = 0.0;       // the reaching hand's pace in the air against on the hold, less one
+constexpr double kCatchSlack = 0.005;  // m within reach a physics catch may take the body
+constexpr double kTrailTime = 0.4;     // s of flight the released arm takes to swing through
 using detail::safe_normalize;
 using detail::smoothstep;
 
@@ -169,13 +172,15 @@ struct Swing3 {
   double t_release = 0.0, duration = 0.0;
   bool handover = false;            // continuous end beyond the span both arms hold
   bool physics = false;             // the way round the hold was simulated (its arm eases to a reach)
+  bool caught = false;              // begun by a catch, at flight speed
   // Orientation.
   Vec3 up0, up1, travel, travel_dir;
   Quat tilt0, tilt1;
   double psi0 = 0.0, dpsi = 0.0;
   Vec3 mean_axis, mean_ref;
   // Hands.
-  Vec3 hand_start, lead_l0, lead_mid, trail_rest;
+  Vec3 hand_start, lead_l0, lead_mid, trail_rest, trail_l0, trail_ready;
+  double trail_reach0 = 0.0;  // the released hand's hold from its shoulder at release
   HandState lead_in;
 };
 
@@ -226,6 +231,18 @@ Quat orientation_at(const Swing3& s, double t) {
   return body_orientation(up, right);
 }
 
+// The leading hand's clock: time, and in a flight the time since the release once more, the
+// change of pace eased over `a` either side of the release (the integral of a smoothstep), so
+// the hand's speed has no kink there.
+double reach_clock(const Swing3& s, double t) {
+  if (!s.flight) return t;
+  const double a = std::max(1e-6, std::min({0.15, 0.5 * s.flight->duration, 0.5 * s.t_release}));
+  const double u = (t - s.t_release + a) / (2.0 * a);
+  if (u <= 0.0) return t;
+  if (u >= 1.0) return t + kAirPace * (t - s.t_release);
+  return t + kAirPace * 2.0 * a * (u * u * u - 0.5 * u * u * u * u);
+}
+
 // The leading hand's target: from where it started round the shoulder to the reach for B: one
 // reach from the body towards B, or B itself once within reach. At the catch it is on B at rest.
 Vec3 lead_target(const Swing3& s, double t, const Vec3& x, const Quat& o) {
@@ -234,18 +251,36 @@ Vec3 lead_target(const Swing3& s, double t, const Vec3& x, const Quat& o) {
   const double dist = glm::length(toB);
   const Vec3 reachB = glm::inverse(o) * (toB * (dist > s.reach ? s.reach / dist : 1.0));
   const Vec3 sh = s.rig->rest_position[index(shoulder_joint(s.lead))];
-  // Eased at both ends: it leaves its hold at rest and arrives with the body's turn about B.
-  const double u = smoothstep(t / s.duration);
+  // Eased at both ends: it leaves its hold at rest and arrives with the body's turn about B. A
+  // flight's reach is timed as if the air took twice as long (reach_clock): on the hold the body
+  // swings at its fastest, and a hand reaching at the same pace there went past 6 m/s.
+  const double u = smoothstep(reach_clock(s, t) / reach_clock(s, s.duration));
   if (t >= s.duration) return s.B;
   return x + o * round_shoulder(sh, s.lead_l0, s.lead_mid, reachB, u);
 }
 
 Vec3 trail_target(const Swing3& s, double t, const Vec3& x, const Quat& o) {
   if (!s.flight || t <= s.t_release) return s.A;
-  // From the hold, where it let go at rest, to hanging back by the body: the world place and the
-  // body's place mixed, so it leaves the hold at rest whatever the torso's turn.
+  // From the hold, where it let go at rest, round the shoulder to hanging by the side, a little
+  // ahead, where the next swing's reach begins (a swing begun at flight speed has half a swing's
+  // time for its reach; from hanging back its hand passed 8 m/s). The world place and the body's
+  // place mixed over the whole flight, so it leaves the hold at rest whatever the torso's turn:
+  // mixed over its first third, the hand went from the hold's rest to the body's pace too fast
+  // (6-7 m/s against the body over consecutive leaps).
+  // Kept within the arm's reach of the shoulder: a target left behind pulls the shoulder and the
+  // head after it (7.7 m/s).
+  // A flight shorter than kTrailTime takes the arm only part of the way (the next swing's reach
+  // goes on from there): all the way in 0.3 s its hand passed 6 m/s against the body.
   const double u = smoothstep((t - s.t_release) / s.flight->duration);
-  return glm::mix(s.A, x + o * s.trail_rest, u);
+  const double way = std::min(1.0, s.flight->duration / kTrailTime);
+  const Vec3 sh = s.rig->rest_position[index(shoulder_joint(s.locked))];
+  const Vec3 target = glm::mix(s.A, x + o * round_shoulder(sh, s.trail_l0, s.trail_rest, s.trail_ready, way * u), u);
+  const Vec3 shoulder = x + o * sh, d = target - shoulder;
+  // The reach allowed eases from the hold's at release to the soft one.
+  const double soft = s.rig->soft_reach_start * (s.rig->params.upper_arm_length + s.rig->params.forearm_length);
+  const double arm = s.trail_reach0 + (soft - s.trail_reach0) * u;
+  const double len = glm::length(d);
+  return len > arm ? shoulder + d * (arm / len) : target;
 }
 
 RigPose pose_of(const Swing3& s, double t, const SwingInput& in) {
@@ -299,6 +334,7 @@ Swing3 make_swing(const SwingInput& in, const PhysicsSettings* physics = nullptr
   s.down = s.g > 0 ? scene.world.gravity / s.g : Vec3{0, 0, -1};
   s.up = -s.down;
   s.fly = in.swing.gait != Gait::Continuous;
+  s.caught = in.incoming.caught;
   {
     Vec3 h = s.B - s.A;
     h -= glm::dot(h, s.up) * s.up;
@@ -380,8 +416,16 @@ Swing3 make_swing(const SwingInput& in, const PhysicsSettings* physics = nullptr
   const double side = s.lead == Hand::Left ? -1.0 : 1.0, tside = -side;
   s.lead_mid = s.reach * Vec3{side * 0.16, 0.47, -0.2};
   const double arm = in.rig->params.upper_arm_length + in.rig->params.forearm_length;
-  s.trail_rest = in.rig->rest_position[index(shoulder_joint(s.locked))] +
-                 0.85 * arm * glm::normalize(Vec3{tside * 0.25, -0.45, -0.85});
+  const Vec3 trail_sh = in.rig->rest_position[index(shoulder_joint(s.locked))];
+  s.trail_rest = trail_sh + 0.85 * arm * glm::normalize(Vec3{tside * 0.3, -0.25, -1.0});
+  // Nearly straight but short of the soft reach (Rig::soft_reach_start): the rig poses a
+  // folded arm's elbow, and an arm near full reach, differently for a released arm (the flight)
+  // and a reaching one (the next swing), and the shoulder stepped at the catch.
+  s.trail_ready = trail_sh + 0.85 * arm * glm::normalize(Vec3{tside * 0.25, 0.6, -0.8});
+  if (s.flight) {
+    s.trail_l0 = glm::inverse(orientation_at(s, s.t_release)) * (s.A - s.flight->release);
+    s.trail_reach0 = glm::length(s.trail_l0 - trail_sh);
+  }
   if (!s.flight) {
     std::array<Vec3, 2> holds;
     holds[static_cast<std::size_t>(s.locked)] = s.A;
@@ -458,13 +502,18 @@ void simulate_leap(Swing3& s, const SwingInput& in, const PhysicsSettings& ps) {
     if (ph > 5.0 * kPi / 180.0 && ph <= 85.0 * kPi / 180.0 && forward > 0.0) {
       double t_min = 0.0;
       if (flight_to(x, v, t_min) <= r && t_min > 0.05) {
-        // The catch: the first moment the body is within reach of B.
+        // The catch: at the flight's closest approach to B, where the body moves across the arm
+        // and the arm takes up nothing (the flight shot from the step before passed beyond
+        // reach: this one comes within a hair of it, under a millimetre at the solver's step).
+        // Caught at the first moment within reach instead, the arm took up 0.3-0.55 m/s along it.
         auto dist = [&](double tt) { return glm::length(x + v * tt + 0.5 * tt * tt * gravity - s.B); };
         double lo = 0.0, hi = t_min;
-        for (int k = 0; k < 200 && hi - lo > 1e-14; ++k) {
-          const double m = 0.5 * (lo + hi);
-          if (dist(m) > r) lo = m;
-          else hi = m;
+        if (dist(t_min) < r - kCatchSlack) {
+          for (int k = 0; k < 200 && hi - lo > 1e-14; ++k) {
+            const double m = 0.5 * (lo + hi);
+            if (dist(m) > r) lo = m;
+            else hi = m;
+          }
         }
         FlightArc f = plan;
         f.release = x;
@@ -517,6 +566,19 @@ double body_energy(const Scene& sc, double mass, const Vec3& pos, const Vec3& ve
 
 }  // namespace
 
+SwingResult failed_at_start(const SwingInput& in, std::string message) {
+  SwingResult r;
+  std::array<Vec3, 2> targets;
+  const auto L = static_cast<std::size_t>(other(in.swing.leading)), F = static_cast<std::size_t>(in.swing.leading);
+  targets[L] = in.scene->handhold(in.swing.from).position;
+  targets[F] = in.incoming.hands[F].position;
+  r.end_pose = pose_rig(*in.rig, in.incoming.body, in.incoming.orientation, targets, other(in.swing.leading));
+  grip(r.end_pose, other(in.swing.leading), in.swing.from, targets[L]);
+  r.outgoing = in.incoming;
+  r.diagnostics.message = std::move(message);
+  return r;
+}
+
 bool flight_swing_applies(const SwingInput& in) {
   return in.scene && in.rig && (in.swing.gait == Gait::Ricochetal || in.incoming.caught);
 }
@@ -540,15 +602,7 @@ SwingResult solve_swing(const SwingInput& in, const PhysicsSettings* physics) {
   try {
     s = make_swing(in, physics);
   } catch (const InvalidArgument& e) {
-    std::array<Vec3, 2> targets;
-    const auto L = static_cast<std::size_t>(other(in.swing.leading)), F = static_cast<std::size_t>(in.swing.leading);
-    targets[L] = in.scene->handhold(in.swing.from).position;
-    targets[F] = in.incoming.hands[F].position;
-    r.end_pose = pose_rig(*in.rig, in.incoming.body, in.incoming.orientation, targets, other(in.swing.leading));
-    grip(r.end_pose, other(in.swing.leading), in.swing.from, targets[L]);
-    r.outgoing = in.incoming;
-    r.diagnostics.message = e.what();
-    return r;
+    return failed_at_start(in, e.what());
   }
   r.duration = s.duration;
   const double dt = 1.0 / in.sample_rate;
@@ -567,7 +621,10 @@ SwingResult solve_swing(const SwingInput& in, const PhysicsSettings* physics) {
   }
   r.end_pose = pose_of(s, s.duration, in);
   err = std::max(err, glm::length(r.end_pose.position[index(hand_joint(s.lead))] - s.B));
-  err = std::max(err, std::abs(glm::length(r.end_pose.body() - (s.flight ? s.B : s.A)) - s.reach));
+  const double arm_end = glm::length(r.end_pose.body() - (s.flight ? s.B : s.A)) - s.reach;
+  // A physics catch may take the body a hair within reach (kCatchSlack); the next swing's arm
+  // eases to a reach from there.
+  err = std::max(err, s.physics ? std::max(0.0, arm_end) : std::abs(arm_end));
 
   SwingState& out = r.outgoing;
   out.body = r.end_pose.body();

@@ -443,27 +443,15 @@ SwingResult KeyframeSolver::solve(const SwingInput& in) const {
     p = make_plan(in, settings_);
   } catch (const InvalidArgument& error) {
     // A span no contact pose can bridge: the swing fails where it starts.
-    SwingResult r;
-    std::array<Vec3, 2> targets;
-    const auto L = static_cast<std::size_t>(other(in.swing.leading)), F = static_cast<std::size_t>(in.swing.leading);
-    targets[L] = in.scene->handhold(in.swing.from).position;
-    targets[F] = in.incoming.hands[F].position;
-    r.end_pose = pose_rig(*in.rig, in.incoming.body, in.incoming.orientation, targets, other(in.swing.leading));
-    grip(r.end_pose, other(in.swing.leading), in.swing.from, targets[L]);
-    r.outgoing = in.incoming;
-    const double gap = glm::length(in.scene->handhold(in.swing.to).position - targets[L]);
-    if (!(gap > 2 * in.rig->params.arm_length * (1.0 + 1e-12))) {
-      r.diagnostics.message = error.what();
-      return r;
-    }
+    const double gap = glm::length(in.scene->handhold(in.swing.to).position - in.scene->handhold(in.swing.from).position);
+    if (!(gap > 2 * in.rig->params.arm_length * (1.0 + 1e-12))) return failed_at_start(in, error.what());
     char buf[200];
     std::snprintf(buf, sizeof buf,
                   "swing %zu: handholds %lld and %lld are %.2f m apart, more than two reaches (%.2f m); "
                   "move them closer or re-plan",
                   in.swing.index, static_cast<long long>(in.swing.from), static_cast<long long>(in.swing.to), gap,
                   2 * in.rig->params.arm_length);
-    r.diagnostics.message = buf;
-    return r;
+    return failed_at_start(in, buf);
   }
   SwingResult r;
   r.duration = p.duration;

@@ -318,6 +318,108 @@ MotionQuality quality(const Animation& anim, const QualityLimits& lim) {
     }
   }
 
+  // ---- flight (issue 14): a ricochetal swing lets its locked hand go on purpose at the release
+  // (SwingDiagnostics::release_time) and flies to the catch at the swing's end; the swing the
+  // catch begins comes in at flight speed. Their measures are read again here:
+  // - early release counts from the planned release, not from the catch;
+  // - the body's centre and head are judged as they move, against the head/hips limit (a leap's
+  //   take-off, 8.3 m/s in Channon et al. 2011, is its bound); every other joint by the slower
+  //   of its motion in the world and against the body's centre, as the arm swings round the
+  //   shoulder and the legs tuck: over a gap beyond two reaches the reaching hand carried at 3-4
+  //   m/s passes 6 m/s in the world, smoothly, and the hand on its hold moves against the body
+  //   at the body's speed (in the torso's frame, the arms' swing against its turn read larger);
+  // - the pops at the release and the catch: the body's velocity on each side of the moment
+  //   (a velocity jump shows whole; the turn from the circle onto the parabola, a change of
+  //   acceleration, does not: frame differences read it as 0.7 m/s at 30 fps); the steps of the
+  //   frames across them against the body's, and the torso's turns, as in the air;
+  // - a swing begun by a catch is not a pendulum from rest: no least duration.
+  {
+    auto flies = [&](std::size_t i) {
+      return i < ns && anim.swings[i].diagnostics.release_time >= 0.0 && anim.swings[i].diagnostics.flight_time > 0.0;
+    };
+    // The body's velocity at time t from the frames at or before it (side -1) or after (side +1):
+    // the derivative at t of the cubic through the four nearest frames on that side (a quadratic
+    // read the swing's own curvature as 0.3-0.45 m/s at 30 fps; the cubic 0.1).
+    constexpr int kNodes = 4;
+    auto one_sided_velocity = [&](double t, int side, Vec3& out) {
+      const double ft = t * fps;
+      const long k = side < 0 ? static_cast<long>(std::floor(ft + 1e-9)) : static_cast<long>(std::ceil(ft - 1e-9));
+      const long k0 = side < 0 ? k - (kNodes - 1) : k;
+      if (k0 < 0 || k0 + kNodes - 1 >= static_cast<long>(n)) return false;
+      std::array<double, kNodes> ts;
+      std::array<Vec3, kNodes> xs;
+      for (int m = 0; m < kNodes; ++m) {
+        const auto f = static_cast<std::size_t>(k0 + m);
+        if (!finite(anim.frames[f])) return false;
+        ts[m] = anim.time(f);
+        xs[m] = anim.frames[f].body();
+      }
+      out = Vec3{0.0};
+      for (int a = 0; a < kNodes; ++a) {  // d/dt of node a's Lagrange basis at t
+        double den = 1.0, num = 0.0;
+        for (int b = 0; b < kNodes; ++b) {
+          if (b == a) continue;
+          den *= ts[a] - ts[b];
+          double prod = 1.0;
+          for (int c = 0; c < kNodes; ++c)
+            if (c != a && c != b) prod *= t - ts[c];
+          num += prod;
+        }
+        out += xs[a] * (num / den);
+      }
+      return true;
+    };
+    for (std::size_t i = 0; i < ns; ++i) {
+      const bool caught = i > 0 && flies(i - 1);
+      if (!flies(i) && !caught) continue;
+      const SwingRecord& s = anim.swings[i];
+      SwingQuality& q = parts[i];
+      if (caught) q.min_duration = 0.0;
+      const double t_release = flies(i) ? s.start_time + s.diagnostics.release_time : -1.0;
+      const auto lk = static_cast<std::size_t>(other(s.swing.leading));
+      if (flies(i)) q.early_release = 0.0;
+      q.max_hand_foot_speed = q.max_head_hips_speed = q.max_other_speed = q.max_joint_step = 0.0;
+      q.max_step_joint.clear();
+      q.max_step_frame = 0;
+      const auto first = static_cast<std::size_t>(std::max(0.0, std::floor(s.start_time * fps) - 1.0));
+      const auto last = std::min(n, static_cast<std::size_t>(std::ceil((s.start_time + s.duration) * fps)) + 2);
+      for (std::size_t f = first; f < last; ++f) {
+        if (part_of(f) != i) continue;
+        const RigPose& p = anim.frames[f];
+        if (!finite(p)) continue;
+        if (flies(i) && !(p.contact[lk] && p.hold[lk] == s.swing.from))
+          q.early_release = std::max(q.early_release, t_release - anim.time(f));
+        if (f == 0 || !finite(anim.frames[f - 1])) continue;
+        const RigPose& a = anim.frames[f - 1];
+        const Vec3 carried = p.body() - a.body();
+        for (std::size_t j = 0; j < kJointCount; ++j) {
+          const double world = glm::length(p.position[j] - a.position[j]);
+          const double step =
+              kind_of(j) == Kind::HeadHips ? world : std::min(world, glm::length(p.position[j] - a.position[j] - carried));
+          if (kind_of(j) != Kind::HeadHips && step * to120 > q.max_joint_step) {
+            q.max_joint_step = step * to120;
+            q.max_step_joint = joint_name(static_cast<Joint>(j));
+            q.max_step_frame = f;
+          }
+          switch (kind_of(j)) {
+            case Kind::HandFoot: q.max_hand_foot_speed = std::max(q.max_hand_foot_speed, step * fps); break;
+            case Kind::HeadHips: q.max_head_hips_speed = std::max(q.max_head_hips_speed, step * fps); break;
+            case Kind::Other: q.max_other_speed = std::max(q.max_other_speed, step * fps); break;
+          }
+        }
+      }
+      if (!flies(i)) continue;
+      q.boundary_velocity_jump = 0.0;
+      const double t_catch = t_release + s.diagnostics.flight_time;
+      for (const double t : {t_release, t_catch}) {
+        Vec3 before, after;
+        if (one_sided_velocity(t, -1, before) && one_sided_velocity(t, +1, after))
+          q.boundary_velocity_jump = std::max(q.boundary_velocity_jump, glm::length(after - before));
+      }
+    }
+  }
+  // ---- end flight
+
   mq.total.swing = ns;
   mq.total.duration = n > 0 ? anim.time(n - 1) : 0.0;
   for (std::size_t i = 0; i <= ns; ++i) {

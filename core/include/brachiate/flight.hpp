@@ -57,6 +57,10 @@ double flight_cost(const Handhold& a, const Handhold& b, double reach, double gr
 // here): a swing with gait Ricochetal, or whose incoming state is a catch from a flight.
 bool flight_swing_applies(const SwingInput& input);
 SwingResult solve_flight_swing(const SwingInput& input, const KeyframeSettings& settings);
+// A swing that cannot begin (no flight or no contact pose joins its holds): the pose it starts
+// in, the locked hand on its hold and the free one where the last swing left it, the incoming
+// state handed on unchanged and `message` saying why. The key-based and flight swings fail so.
+SwingResult failed_at_start(const SwingInput& input, std::string message);
 // The physics solver's ricochetal swings (PhysicsSolver::solve hands them here): the swing round
 // the hold simulated at the solver's step, the legs pumping towards the planned flight's energy
 // (at most PhysicsSettings::bias g), the release found by shooting the free flight from every
