@@ -89,30 +89,18 @@ void settle_at_goal(Animation& anim, const Scene& scene, const SwingState& state
     vs -= glm::dot(vs, r) * r;
     xs = A + L * detail::safe_normalize(xs + dt * vs - A, r);
   };
-  Vec3 x_next = x, v_next = v;
-  step(x_next, v_next);
-  Quat hang = o0;     // the torso hanging from the hold (see below)
-  Vec3 hang_up = up0;
-  double grid = 0.0;  // time of x (x_next is one step later)
-  for (std::size_t f = anim.frames.size();; ++f) {
-    const double t = anim.time(f);
-    if (t > end + 1e-9) break;
-    const double tau = std::max(0.0, t - anim.end_time);
-    while (grid + dt < tau) {
-      x = x_next;
-      v = v_next;
-      step(x_next, v_next);
-      grid += dt;
-    }
-    const double frac = std::clamp((tau - grid) / dt, 0.0, 1.0);
-    const Vec3 xb = A + L * detail::safe_normalize(glm::mix(x, x_next, frac) - A, r0);
+  // The time-step part of a frame at tau: the body there, the hanging torso carried from
+  // `hang` (at hang_up), and the dropping elbow's memory of the pose before.
+  auto pose_at = [&](double tau, const Vec3& xb, const Quat& hang_in, const Vec3& hang_up_in, const ElbowMemory& memory,
+                     Quat* hang_out, Vec3* hang_up_out) {
     const Vec3 to_hold = detail::safe_normalize(A - xb, up0);
     const double e = detail::smoothstep(tau / 0.6);
-    // The hanging torso, its up axis towards the hold, carried from frame to frame by the least
-    // turn (one turn from the last swing's torso flipped by a half turn when the hold's direction
-    // passed opposite that torso's up: 47 degrees in a frame after a blended course).
-    hang = glm::normalize(detail::rotation_between(hang_up, to_hold) * hang);
-    hang_up = to_hold;
+    // The hanging torso, its up axis towards the hold, carried by the least turn (one turn from
+    // the last swing's torso flipped by a half turn when the hold's direction passed opposite
+    // that torso's up: 47 degrees in a frame after a blended course).
+    const Quat hang = glm::normalize(detail::rotation_between(hang_up_in, to_hold) * hang_in);
+    if (hang_out) *hang_out = hang;
+    if (hang_up_out) *hang_up_out = to_hold;
     const Quat o = glm::normalize(glm::slerp(o0, hang, e));
     std::array<Vec3, 2> targets;
     targets[static_cast<std::size_t>(lead)] = A;
@@ -141,7 +129,40 @@ void settle_at_goal(Animation& anim, const Scene& scene, const SwingState& state
     // grasp that both arms could hold, with no handover, left it turned to the other hand: the
     // first frame of the hang turned the chest round, the shoulder 7 cm in a frame).
     const double release = state.hands[ti].on_hold() ? release_weight(tau) : 0.0;
-    RigPose p = pose_rig(rig, xb, o, targets, lead, 0.0, exact, {}, release, state.chest);
+    return pose_rig(rig, xb, o, targets, lead, 0.0, exact, memory, release, state.chest);
+  };
+  // The dropping elbow keeps its direction from the pose before (ElbowMemory), as in a swing:
+  // its pole's field has a singular direction that a dropping hand can pass (the elbow spun
+  // round, 0.19 m in a frame). The memory runs on the body's 1 ms grid and a frame takes it from
+  // the grid pose just before it, so the hang is the same at every frame rate.
+  auto memory_from = [](const RigPose& previous, double since) {
+    ElbowMemory m{&previous, elbow_keep(since)};
+    m.dt = since;
+    m.radial = 1.0;
+    return m;
+  };
+  Vec3 x_next = x, v_next = v;
+  step(x_next, v_next);
+  Quat hang = o0;     // the torso hanging from the hold, at the grid's time
+  Vec3 hang_up = up0;
+  RigPose grid_pose = pose_at(0.0, A + L * r0, o0, up0, {}, &hang, &hang_up);
+  double grid = 0.0;  // time of x and grid_pose (x_next is one step later)
+  for (std::size_t f = anim.frames.size();; ++f) {
+    const double t = anim.time(f);
+    if (t > end + 1e-9) break;
+    const double tau = std::max(0.0, t - anim.end_time);
+    while (grid + dt < tau) {
+      x = x_next;
+      v = v_next;
+      step(x_next, v_next);
+      const RigPose next = pose_at(grid + dt, A + L * detail::safe_normalize(x - A, r0), hang, hang_up,
+                                   memory_from(grid_pose, dt), &hang, &hang_up);
+      grid_pose = next;
+      grid += dt;
+    }
+    const double frac = std::clamp((tau - grid) / dt, 0.0, 1.0);
+    const Vec3 xb = A + L * detail::safe_normalize(glm::mix(x, x_next, frac) - A, r0);
+    RigPose p = tau > grid ? pose_at(tau, xb, hang, hang_up, memory_from(grid_pose, tau - grid), nullptr, nullptr) : grid_pose;
     grip(p, lead, sw.to, A);
     grip(p, trailing, tau <= 0.0 ? last.hold[ti] : -1, h0);  // let go once the settle begins
     anim.frames.push_back(p);
