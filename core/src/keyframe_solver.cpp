@@ -345,7 +345,7 @@ ContactPose contact_pose(const Vec3& a, const Vec3& b, double reach, const Vec3&
   const Vec3 down = glm::normalize(down_in);
   const Vec3 span = b - a;
   const double d = glm::length(span);
-  if (d > 2.0 * reach * (1.0 + 1e-12))
+  if (!within_two_reaches(d, reach))
     throw InvalidArgument("contact pose: the holds are " + std::to_string(d) +
                           " m apart, more than two reaches (" + std::to_string(2 * reach) + " m)");
   ContactPose c;
@@ -444,7 +444,7 @@ SwingResult KeyframeSolver::solve(const SwingInput& in) const {
   } catch (const InvalidArgument& error) {
     // A span no contact pose can bridge: the swing fails where it starts.
     const double gap = glm::length(in.scene->handhold(in.swing.to).position - in.scene->handhold(in.swing.from).position);
-    if (!(gap > 2 * in.rig->params.arm_length * (1.0 + 1e-12))) return failed_at_start(in, error.what());
+    if (within_two_reaches(gap, in.rig->params.arm_length)) return failed_at_start(in, error.what());
     char buf[200];
     std::snprintf(buf, sizeof buf,
                   "swing %zu: handholds %lld and %lld are %.2f m apart, more than two reaches (%.2f m); "

@@ -240,7 +240,7 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
   const double d_span = glm::length(B - A);
   // Within two reaches as contact_pose() reads it: a gap of exactly two reaches that rounds a
   // hair over (1.5000000000000002 m) swung without the key-based guidance.
-  const bool spannable = d_span <= 2.0 * L * (1.0 + 1e-12);
+  const bool spannable = within_two_reaches(d_span, L);
   // No grasp sooner than the arm's own pendulum allows (three quarters of its small-swing half
   // period, with a margin), except on a reach-over (a gap under 0.5 m at a 0.75 m reach): the
   // springs drew a body pumped from rest to an exact two-reach contact pose in 0.46 s.
@@ -255,8 +255,7 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
   // horizontal direction, as the quality report's winding test reads it; none where the next hold
   // lies under it (a climb steeper than 45 degrees).
   constexpr double kWedgeTop = 0.1;  // m
-  Vec3 e_flat = (B - A) - glm::dot(B - A, down) * down;
-  e_flat = glm::length(e_flat) > 1e-6 ? glm::normalize(e_flat) : e;
+  const Vec3 e_flat = detail::swing_heading(A, B, down, e);
   const bool keep_low_over_A = glm::dot(B - A, up) < kWedgeTop + std::abs(glm::dot(B - A, e_flat)) - 0.05;
 
   // A new grasp: the arm to the locked hold takes the body where it is, at the speed it has along

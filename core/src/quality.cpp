@@ -221,10 +221,8 @@ MotionQuality quality(const Animation& anim, const QualityLimits& lim) {
     if (pi < ns) {
       const SwingRecord& s = anim.swings[pi];
       const Vec3 A = s.from_position, B = s.to_position;
-      Vec3 e = B - A;
-      e.z = 0;
-      e = detail::safe_normalize(e, Vec3{1, 0, 0});
       const Vec3 down{0, 0, -1};
+      const Vec3 e = detail::swing_heading(A, B, down, Vec3{1, 0, 0});
       Watch& w = watch[pi];
       // The free hand's winding round the hold, by ray crossings (a winding number): a half turn
       // each time the hand crosses the vertical through the hold, above it or below, farther than

@@ -444,9 +444,11 @@ RigPose pose_with_chest(const Rig& rig, const Vec3& body, const Quat& orientatio
       if (len > cap) {
         const Vec3 slow = shoulder + a * detail::safe_normalize(was + step * (cap / len) - shoulder, elbow - shoulder);
         const Vec3 e = shoulder + a * detail::safe_normalize(glm::mix(elbow, slow, capped_by) - shoulder, elbow - shoulder);
+        // The forearm from the slowed elbow points at the target; where that elbow still lies
+        // one forearm from it, the hand lands on it exactly.
         hand = e + b * detail::safe_normalize(t - e, t - elbow);
-        if (glm::length(hand - t) > 1e-12) elbow = e;
-        else hand = t;
+        if (glm::length(hand - t) <= 1e-12) hand = t;
+        elbow = e;
       }
     }
     pose.position[index(shoulder_joint(h))] = shoulder;

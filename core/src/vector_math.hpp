@@ -25,6 +25,15 @@ inline Vec3 safe_normalize(const Vec3& v, const Vec3& fallback) {
   return n > 1e-12 ? v / n : fallback;
 }
 
+// The horizontal heading of a swing from hold a to hold b: the span without its part along
+// `down`, normalised, or `fallback` for a span within a micrometre of vertical. The physics free
+// hand's wedge over its locked hold and the quality report's winding test read this one axis.
+inline Vec3 swing_heading(const Vec3& a, const Vec3& b, const Vec3& down, const Vec3& fallback) {
+  const Vec3 s = (b - a) - glm::dot(b - a, down) * down;
+  const double n = glm::length(s);
+  return n > 1e-6 ? s / n : fallback;
+}
+
 // An angle to (-pi, pi].
 inline double wrap_angle(double a) {
   constexpr double pi = std::numbers::pi;

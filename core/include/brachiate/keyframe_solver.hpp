@@ -13,6 +13,12 @@ struct ContactPose {
   bool vertical = false;  // the span was vertical and `hint` chose the side
 };
 
+// Whether two holds `d` apart can both be held by arms `reach` long: d <= 2 reach, with a relative
+// 1e-12 for rounding (a gap of exactly two reaches often comes out 1.5000000000000002 m). The one
+// test contact_pose() and the solvers share: the physics solver once tested d <= 2 reach alone,
+// so such gaps swung without the key-based guidance.
+inline bool within_two_reaches(double d, double reach) { return d <= 2.0 * reach * (1.0 + 1e-12); }
+
 // Both arms one reach long, the span a -> b as base, the body below it. A vertical span puts
 // the body on the side of `hint` (any vector; its part across the span is used). Throws
 // InvalidArgument when the holds are more than two reaches apart.
