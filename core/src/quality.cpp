@@ -164,6 +164,7 @@ MotionQuality quality(const Animation& anim, const QualityLimits& lim) {
   std::vector<Watch> watch(ns);
 
   const Vec3 up{0, 0, 1};
+  constexpr double kThrough = 0.1;  // m: beside the locked hand on the hold (see the winding below)
   for (std::size_t f = 0; f < n; ++f) {
     const RigPose& p = anim.frames[f];
     const std::size_t pi = part_of(f);
@@ -226,9 +227,11 @@ MotionQuality quality(const Animation& anim, const QualityLimits& lim) {
       Watch& w = watch[pi];
       // The free hand's winding round the hold, by ray crossings (a winding number): a half turn
       // each time the hand crosses the vertical through the hold, above it or below, farther than
-      // a fifth of a reach from it; a loop-around is a full turn one way. A hand passing close by
-      // its hold crosses neither ray (its angle about the hold is then ill-defined: unwrapping it
-      // counted passes by the hold as half turns, one way or the other at random).
+      // kThrough from it; a loop-around is a full turn one way. A hand at its hold (beside the
+      // locked hand, within 10 cm) crosses neither ray: its angle about the hold means nothing
+      // there (unwrapping it counted passes by the hold as half turns at random). The band was
+      // once a fifth of a reach: a reach-over's hand that passed under the hold forwards, back
+      // 13 cm under it (not counted) and forwards again 15 cm under it counted a full turn.
       const Vec3 dh = p.at(hand_joint(s.swing.leading)) - A;
       const double he = glm::dot(dh, e), hd = glm::dot(dh, down);
       if (!w.started) {
@@ -237,7 +240,7 @@ MotionQuality quality(const Animation& anim, const QualityLimits& lim) {
         const Vec3 db = p.body() - A;
         w.body_prev = std::atan2(glm::dot(db, e), glm::dot(db, down));
       }
-      if ((w.prev < 0.0) != (he < 0.0) && std::abs(hd) > 0.2 * L) {
+      if ((w.prev < 0.0) != (he < 0.0) && std::abs(hd) > kThrough) {
         // Crossing the ray below the hold (hd > 0) forwards (he rising) turns one way; the ray
         // above it forwards, the other way.
         const double sense = (he > w.prev ? 1.0 : -1.0) * (hd > 0.0 ? 1.0 : -1.0);
