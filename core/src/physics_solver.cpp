@@ -459,7 +459,11 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
       const Vec3 dir = safe_normalize(to_goal, e);
       const Vec3 vt = st.vb - glm::dot(st.vb, r) * r;
       const Vec3 across = vt - glm::dot(vt, dir) * dir;
-      ab += ps.bias * gmag * pump * dir - brake_of(ps.bias * gmag * brake, vt) - ps.lateral_damping * across;
+      // The velocity's part across the way is damped only where the brake may act too: a body
+      // falling from above its hold towards a goal below on the other side has a way (the goal's
+      // direction across the rod) that is short and mostly sideways, so its whole fall read as
+      // "across" and was damped, held up there in slow motion (0.28 s over the hold).
+      ab += ps.bias * gmag * pump * dir - brake_of(ps.bias * gmag * brake, vt) - rising * ps.lateral_damping * across;
       // Near the contact pose the body spring, critically damped, holds it there for the grasp.
       const double dist = glm::length(p1 - st.xb);
       if (dist < ps.near_radius) {
