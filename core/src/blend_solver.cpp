@@ -99,11 +99,15 @@ SwingResult BlendSolver::solve(const SwingInput& in) const {
     std::vector<double> ahead(phys.poses.size());
     for (std::size_t i = 0; i < phys.poses.size(); ++i)
       ahead[i] = std::max(i > 0 ? ahead[i - 1] : -1e300, glm::dot(phys.poses[i].body(), e));
+    // And only after the body had come forwards that far from its start: a body that starts
+    // over its hold (a steep climb's contact pose) first falls back, and that fall's turn at the
+    // bottom restarted the key-based swing from its start pose, the blend easing back up to it.
     const double back = 0.1 * glm::length(scene.handhold(in.swing.from).position - in.incoming.body);
+    const double start = glm::dot(phys.poses.front().body(), e);
     for (std::size_t i = phys.poses.size() - 1; i >= 2; --i) {
       const double v1 = glm::dot(phys.poses[i].body() - phys.poses[i - 1].body(), e);
       const double v0 = glm::dot(phys.poses[i - 1].body() - phys.poses[i - 2].body(), e);
-      if (v0 <= 0.0 && v1 > 0.0 && ahead[i - 1] - glm::dot(phys.poses[i - 1].body(), e) >= back) {
+      if (v0 <= 0.0 && v1 > 0.0 && ahead[i - 1] - glm::dot(phys.poses[i - 1].body(), e) >= back && ahead[i - 1] - start >= back) {
         T0 = phys.times[i - 1];
         break;
       }
@@ -117,10 +121,22 @@ SwingResult BlendSolver::solve(const SwingInput& in) const {
     const double span = out.duration - T0;
     return t <= T0 ? 0.0 : span > 0 ? std::clamp((t - T0) / span, 0.0, 1.0) : 1.0;
   };
+  // While the physics pumps (before T0) the key-based side is the physics motion itself, easing
+  // over the last ramp before T0 to the key-based start pose: a pumping body blended with a pose
+  // standing still moved at the weight's share of its speed (at 0.5 a body falling from over its
+  // hold after a steep climb fell at half speed, 0.36 s held up there).
+  const double pump_ramp = std::min(0.4, T0);
   auto sources = [&](double t, bool end) {
     const double u = phase(t);
-    return std::make_pair(end ? key_of(key.end_pose, lead) : physics_at(key, u * Tk, lead),
-                          end ? key_of(phys.end_pose, lead) : physics_at(phys, t <= T0 ? t : T0 + u * (Tp - T0), lead));
+    Key k = end ? key_of(key.end_pose, lead) : physics_at(key, u * Tk, lead);
+    const Key p = end ? key_of(phys.end_pose, lead) : physics_at(phys, t <= T0 ? t : T0 + u * (Tp - T0), lead);
+    if (!end && t < T0) {
+      const double r = pump_ramp > 0.0 ? detail::smoothstep((t - (T0 - pump_ramp)) / pump_ramp) : 1.0;
+      Quat kq = k.orientation;
+      if (glm::dot(kq, p.orientation) < 0) kq = -kq;
+      k = {glm::mix(p.body, k.body, r), glm::normalize(glm::slerp(p.orientation, kq, r)), glm::mix(p.free_hand, k.free_hand, r)};
+    }
+    return std::make_pair(k, p);
   };
   Quat prev_k = key.poses.empty() ? key.end_pose.rotation[index(Joint::Hips)] : key.poses.front().rotation[index(Joint::Hips)];
   Quat prev_p = phys.poses.empty() ? phys.end_pose.rotation[index(Joint::Hips)] : phys.poses.front().rotation[index(Joint::Hips)];
