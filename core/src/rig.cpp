@@ -427,7 +427,10 @@ RigPose pose_with_chest(const Rig& rig, const Vec3& body, const Quat& orientatio
     Vec3 hand = t;
     // The free arm by `radial`; the locked arm through a handover soon after its hand starts to
     // let go (by a quarter of the way the elbow is capped in full).
-    const double capped_by = memory.hand == static_cast<int>(h) ? radial : std::min(1.0, 4.0 * (1.0 - ex));
+    // The free elbow is capped in full until its hand is halfway into landing (radial 1/2), then
+    // less and less: eased from the first moment, a quarter in let a sixth of an elbow's turn
+    // onto its pole through uncapped (6 m/s in a blend at 0.75).
+    const double capped_by = memory.hand == static_cast<int>(h) ? std::min(1.0, 2.0 * radial) : std::min(1.0, 4.0 * (1.0 - ex));
     if (memory.previous && memory.hand >= 0 && capped_by > 0.0 && memory.dt > 0.0) {
       // A free elbow moves no faster than kElbowSpeed. Near straight, an arm folding or
       // straightening swings its elbow sideways 1 / (2 sin phi) times the hand's radial speed, on
