@@ -101,6 +101,15 @@ TEST_CASE("a loop-around is a free hand winding a full turn round its hold, not 
   CHECK(with_path([&](double u) { return 0.4 * Vec3{std::sin(4 * pi * u), 0, -std::cos(4 * pi * u)}; }) == 2);
   CHECK(with_path([&](double u) { return Vec3{0.3 * std::sin(40 * pi * u), 0, 0.04 * std::cos(40 * pi * u)}; }) == 0);
   CHECK(with_path([&](double u) { const double a = 0.9 * pi * std::sin(6 * pi * u); return 0.4 * Vec3{std::sin(a), 0, -std::cos(a)}; }) == 0);
+  // A reach-over's hand (course 572 at weight 0.75): under the hold forwards 0.5 m down, back
+  // 13 cm under it and forwards again 16 cm under it is no turn round the hold (with a band of a
+  // fifth of a reach the middle pass went uncounted and the two forward ones made a full turn).
+  CHECK(with_path([&](double u) {
+          const Vec3 p[4] = {{-0.3, 0, -0.5}, {0.3, 0, -0.5}, {-0.1, 0, -0.13}, {0.2, 0, -0.16}};
+          const double f = std::min(u * 3.0, 2.999999);
+          const int i = static_cast<int>(f);
+          return glm::mix(p[i], p[i + 1], f - i);
+        }) == 0);
 }
 
 TEST_CASE("hovering is a body held up over its hold, not one falling from up there", "[quality]") {
@@ -315,6 +324,40 @@ TEST_CASE("the motion sweep: 1,000 random courses through both solvers and blend
   CHECK(blend.turn_broken == 0);
   CHECK(phys.turn <= 6.0);
   CHECK(blend.turn <= 6.0);
+}
+
+TEST_CASE("the courses that broke the 10,000-course sweep keep every limit", "[quality]") {
+  // Seeds of the sweep generator (bench/motion_sweep, docs/benchmarks.md section 9) that broke a
+  // limit in the run before these fixes, each with the solver weight it broke at:
+  // - physics 6956, 3363, 5439, 8014: the hang at the goal's dropping elbow spun round its pole's
+  //   singular direction (0.07-0.19 m in a frame); it now keeps its direction from the pose before;
+  // - physics 9975 (swing 13): a body falling from over its hold was damped as "across" its way,
+  //   held up 0.28 s;
+  // - blend 0.5, 67 (swing 13): the same fall blended with the key-based start pose standing still;
+  // - blend 0.75, 317 (swing 1): an elbow turning onto its pole as the hand began to land, 5.15 cm
+  //   in a frame;
+  // - blend 0.75, 572 (swing 11): a reach-over's hand counted a loop-around (see the winding test).
+  const BlendSolver blender;
+  const std::pair<std::uint64_t, double> cases[] = {{6956, 1.0}, {3363, 1.0}, {5439, 1.0}, {8014, 1.0}, {9975, 1.0},
+                                                    {67, 0.5},   {317, 0.75}, {572, 0.75}};
+  for (const auto& [seed, weight] : cases) {
+    const auto c = testing::sweep_course(seed);
+    AnimateOptions opt;
+    opt.fps = 120;
+    opt.default_weight = weight;
+    const Animation a = animate(c.scene, testing::all_ids(c.scene), blender, opt);
+    const MotionQuality q = quality(a);
+    INFO("course " << seed << " at weight " << weight << ": worst step " << q.total.max_joint_step << " m ("
+                   << q.total.max_step_joint << "), loop-arounds " << q.total.loop_arounds << ", torso "
+                   << q.total.max_torso_turn << " deg/frame");
+    for (const SwingRecord& r : a.swings) CHECK(r.diagnostics.reached);
+    double hover = 0.0;
+    for (const SwingQuality& sq : q.swings) hover = std::max(hover, sq.hover_time);
+    CHECK(hover <= 0.25);  // s: the report's hover limit
+    CHECK(q.total.max_joint_step <= q.limits.joint_step);
+    CHECK(q.total.loop_arounds == 0);
+    CHECK(q.ok());
+  }
 }
 
 TEST_CASE("physics settings out of range are refused by name, and the pendulum's too", "[quality]") {
