@@ -138,6 +138,12 @@ SwingResult BlendSolver::solve(const SwingInput& in) const {
     }
     return std::make_pair(k, p);
   };
+  // The blended body: the two bodies mixed by weight w, put back at the mixed distance from the
+  // locked hold (a straight mix cuts the chord between two points on the swing's sphere).
+  auto body_blend = [&](const Key& k, const Key& p, double weight) {
+    const double reach = (1 - weight) * glm::length(k.body - A) + weight * glm::length(p.body - A);
+    return std::make_pair(A + reach * detail::safe_normalize(glm::mix(k.body, p.body, weight) - A, down), reach);
+  };
   Quat prev_k = key.poses.empty() ? key.end_pose.rotation[index(Joint::Hips)] : key.poses.front().rotation[index(Joint::Hips)];
   Quat prev_p = phys.poses.empty() ? phys.end_pose.rotation[index(Joint::Hips)] : phys.poses.front().rotation[index(Joint::Hips)];
   if (glm::dot(prev_k, prev_p) < 0) prev_p = -prev_p;
@@ -170,8 +176,7 @@ SwingResult BlendSolver::solve(const SwingInput& in) const {
       // The free hands mixed where each solver keeps its own clear of its shoulders can pass
       // through the blended ones (within 2 cm: the folded elbow swung 19 cm in a frame). Near
       // the blended top of the thorax (8-18 cm) the weight moves too.
-      const double reach = (1 - w) * glm::length(k.body - A) + w * glm::length(p.body - A);
-      const Vec3 body = A + reach * detail::safe_normalize(glm::mix(k.body, p.body, w) - A, down);
+      const Vec3 body = body_blend(k, p, w).first;
       const Vec3 neck = body + in.rig->shoulder_height * (arc_blend(pk, pp, w) * Vec3{0, 0, 1});
       const double hand = glm::length(glm::mix(k.free_hand, p.free_hand, w) - neck);
       // And near its own shoulder (within 12-22 cm: an arm folded that tight turns its elbow
@@ -226,8 +231,7 @@ SwingResult BlendSolver::solve(const SwingInput& in) const {
       const double wa = weight_at(at);
       Quat o = arc_blend(k.orientation, p.orientation, wa);
       Vec3 h = glm::mix(k.free_hand, p.free_hand, wa);
-      const double reach = (1 - wa) * glm::length(k.body - A) + wa * glm::length(p.body - A);
-      const Vec3 body = A + reach * detail::safe_normalize(glm::mix(k.body, p.body, wa) - A, down);
+      const Vec3 body = body_blend(k, p, wa).first;
       if (!grid_o.empty()) {
         const double h_t = at - grid_t.back();
         // Slower with the body fast: the tucked feet add the torso's turn to the body's speed.
@@ -268,9 +272,7 @@ SwingResult BlendSolver::solve(const SwingInput& in) const {
     auto [k, p] = sources(t, end);
     // Blend, then put the body back at the blended distance from the locked hold.
     const double wt = weight_at(end ? out.duration : t);  // this moment's weight
-    const double reach = (1 - wt) * glm::length(k.body - A) + wt * glm::length(p.body - A);
-    Vec3 body = glm::mix(k.body, p.body, wt);
-    body = A + reach * glm::normalize(body - A);
+    auto [body, reach] = body_blend(k, p, wt);
     // Over the last fifth the body eases onto a point one reach from the target, where the next
     // swing (of either solver) starts: nearer, it started by jumping out to a reach from its hold
     // (velocity jumps of up to 4 m/s at the grasp). Alternating projections onto the two spheres.
