@@ -121,10 +121,12 @@ SwingResult BlendSolver::solve(const SwingInput& in) const {
     const double span = out.duration - T0;
     return t <= T0 ? 0.0 : span > 0 ? std::clamp((t - T0) / span, 0.0, 1.0) : 1.0;
   };
-  // While the physics pumps (before T0) the key-based side is the physics motion itself, easing
-  // over the last ramp before T0 to the key-based start pose: a pumping body blended with a pose
-  // standing still moved at the weight's share of its speed (at 0.5 a body falling from over its
-  // hold after a steep climb fell at half speed, 0.36 s held up there).
+  // While the physics pumps (before T0) the key-based side's body and torso are the physics
+  // ones, easing over the last ramp before T0 to the key-based start pose: a pumping body blended
+  // with a pose standing still moved at the weight's share of its speed (at 0.5 a body falling
+  // from over its hold after a steep climb fell at half speed, 0.36 s held up there). The free
+  // hand stays blended with the key-based start's, as before: eased back to it, a hand that had
+  // reached out with the physics went back under the hold to the old one and out again.
   const double pump_ramp = std::min(0.4, T0);
   auto sources = [&](double t, bool end) {
     const double u = phase(t);
@@ -134,7 +136,7 @@ SwingResult BlendSolver::solve(const SwingInput& in) const {
       const double r = pump_ramp > 0.0 ? detail::smoothstep((t - (T0 - pump_ramp)) / pump_ramp) : 1.0;
       Quat kq = k.orientation;
       if (glm::dot(kq, p.orientation) < 0) kq = -kq;
-      k = {glm::mix(p.body, k.body, r), glm::normalize(glm::slerp(p.orientation, kq, r)), glm::mix(p.free_hand, k.free_hand, r)};
+      k = {glm::mix(p.body, k.body, r), glm::normalize(glm::slerp(p.orientation, kq, r)), k.free_hand};
     }
     return std::make_pair(k, p);
   };
