@@ -336,10 +336,12 @@ TEST_CASE("the courses that broke the 10,000-course sweep keep every limit", "[q
   // - blend 0.5, 67 (swing 13): the same fall blended with the key-based start pose standing still;
   // - blend 0.75, 317 (swing 1): an elbow turning onto its pole as the hand began to land, 5.15 cm
   //   in a frame;
-  // - blend 0.75, 572 (swing 11): a reach-over's hand counted a loop-around (see the winding test).
+  // - blend 0.75, 572 (swing 11): a reach-over's hand counted a loop-around (see the winding test);
+  // - blend 0.25, 52 (swing 4): the free hand eased back to the key-based start's old hold before
+  //   a retried physics swing's last attempt, back under the hold and out again (a first fix).
   const BlendSolver blender;
   const std::pair<std::uint64_t, double> cases[] = {{6956, 1.0}, {3363, 1.0}, {5439, 1.0}, {8014, 1.0}, {9975, 1.0},
-                                                    {67, 0.5},   {317, 0.75}, {572, 0.75}};
+                                                    {67, 0.5},   {317, 0.75}, {572, 0.75}, {52, 0.25}};
   for (const auto& [seed, weight] : cases) {
     const auto c = testing::sweep_course(seed);
     AnimateOptions opt;
