@@ -156,7 +156,6 @@ MotionQuality quality(const Animation& anim, const QualityLimits& lim) {
   struct Watch {
     bool started = false;
     double prev = 0, acc = 0, lo = 0, hi = 0;  // prev: the hand's offset along the swing (m)
-    double body_prev = 0, body_acc = 0;
     bool over = false;
     bool above = false;  // the body above its hold (hover watch), since at most `high`
     double high = 0;
@@ -234,13 +233,22 @@ MotionQuality quality(const Animation& anim, const QualityLimits& lim) {
       // 13 cm under it (not counted) and forwards again 15 cm under it counted a full turn.
       const Vec3 dh = p.at(hand_joint(s.swing.leading)) - A;
       const double he = glm::dot(dh, e), hd = glm::dot(dh, down);
+      // The hand's offset across the swing plane: a hand farther out of the plane than over or
+      // under the hold (within 45 degrees of the plane, seen from the hold) passes beside it.
+      // A zig-zag's free hand leaves an old hold a metre to the side, and its shadow on the
+      // plane crossed over the hold 13 cm above it: counted as a half turn over the top.
+      const double across = glm::length(dh - he * e - hd * down);
+      // The body over its hold: within 18 degrees of straight above it (read in the plane, a
+      // body starting beside its hold, 34 degrees over the level and off the plane after a
+      // steep zig-zag descent, counted as over the top).
+      const Vec3 db = p.body() - A;
+      const bool over = glm::dot(detail::safe_normalize(db, down), down) < std::cos(0.9 * kPi);
       if (!w.started) {
         w.started = true;
         w.prev = he;
-        const Vec3 db = p.body() - A;
-        w.body_prev = std::atan2(glm::dot(db, e), glm::dot(db, down));
+        w.over = over;  // a body that starts over its hold has not gone round it
       }
-      if ((w.prev < 0.0) != (he < 0.0) && std::abs(hd) > kThrough) {
+      if ((w.prev < 0.0) != (he < 0.0) && std::abs(hd) > kThrough && std::abs(hd) >= across) {
         // Crossing the ray below the hold (hd > 0) forwards (he rising) turns one way; the ray
         // above it forwards, the other way.
         const double sense = (he > w.prev ? 1.0 : -1.0) * (hd > 0.0 ? 1.0 : -1.0);
@@ -253,14 +261,6 @@ MotionQuality quality(const Animation& anim, const QualityLimits& lim) {
         }
       }
       w.prev = he;
-      // The body over the top of its hold: more than 0.9 pi from hanging, round either way.
-      const Vec3 db = p.body() - A;
-      const double bang = std::atan2(glm::dot(db, e), glm::dot(db, down));
-      if (w.started) {
-        w.body_acc += detail::wrap_angle(bang - w.body_prev);
-        w.body_prev = bang;
-      }
-      const bool over = std::abs(std::atan2(std::sin(bang), std::cos(bang))) > 0.9 * kPi;
       if (over && !w.over) ++q.loop_arounds;
       w.over = over;
       // Hovering: the body held up above both its hold and the midpoint of the two holds by a

@@ -110,6 +110,15 @@ TEST_CASE("a loop-around is a free hand winding a full turn round its hold, not 
           const int i = static_cast<int>(f);
           return glm::mix(p[i], p[i + 1], f - i);
         }) == 0);
+  // A zig-zag's hand a metre to the side of the swing plane, 0.2 m over the hold's height, passes
+  // beside the hold, not over it: going on to pass back under it is no turn round it (read in the
+  // plane alone, its shadow crossed over the hold and the two made a full turn).
+  CHECK(with_path([&](double u) {
+          const Vec3 p[4] = {{-0.3, 1.0, 0.2}, {0.3, 1.0, 0.2}, {0.3, 0, -0.4}, {-0.3, 0, -0.4}};
+          const double f = std::min(u * 3.0, 2.999999);
+          const int i = static_cast<int>(f);
+          return glm::mix(p[i], p[i + 1], f - i);
+        }) == 0);
 }
 
 TEST_CASE("hovering is a body held up over its hold, not one falling from up there", "[quality]") {
@@ -338,10 +347,14 @@ TEST_CASE("the courses that broke the 10,000-course sweep keep every limit", "[q
   //   in a frame;
   // - blend 0.75, 572 (swing 11): a reach-over's hand counted a loop-around (see the winding test);
   // - blend 0.25, 52 (swing 4): the free hand eased back to the key-based start's old hold before
-  //   a retried physics swing's last attempt, back under the hold and out again (a first fix).
+  //   a retried physics swing's last attempt, back under the hold and out again (a first fix);
+  // - physics 2707, 5101 (a zig-zag's free hand far out of the swing plane read as passing over
+  //   the hold) and 6189, 7403 (a body starting beside its hold, high after a steep zig-zag
+  //   descent, read in the plane as over the top): loop-arounds by the report, none in 3D.
   const BlendSolver blender;
   const std::pair<std::uint64_t, double> cases[] = {{6956, 1.0}, {3363, 1.0}, {5439, 1.0}, {8014, 1.0}, {9975, 1.0},
-                                                    {67, 0.5},   {317, 0.75}, {572, 0.75}, {52, 0.25}};
+                                                    {67, 0.5},   {317, 0.75}, {572, 0.75}, {52, 0.25},
+                                                    {2707, 1.0}, {5101, 1.0}, {6189, 1.0}, {7403, 1.0}};
   for (const auto& [seed, weight] : cases) {
     const auto c = testing::sweep_course(seed);
     AnimateOptions opt;
