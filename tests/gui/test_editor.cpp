@@ -1615,6 +1615,12 @@ class EditorTest : public QObject {
     QVERIFY(QFile::copy(kDefault, fixed));
     QVERIFY(w.open_file(fixed));
     w.set_time(3.2);
+    // The swings and their quality come from the animation worker: on a loaded machine 0.5 s was
+    // not enough and the Swings table was still empty in the shot.
+    QTableWidget* table = w.swings()->table();
+    QTRY_VERIFY_WITH_TIMEOUT(table->rowCount() > 0 && table->item(0, editor::SwingsDock::Quality) &&
+                                 !table->item(0, editor::SwingsDock::Quality)->text().isEmpty(),
+                             60000);
     QTest::qWait(500);
     const QImage shot = w.screen()->grabWindow(w.winId()).toImage().convertToFormat(QImage::Format_RGB888);
     view::Image img;
