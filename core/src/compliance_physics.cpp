@@ -6,6 +6,9 @@
 #include <brachiate/compliance.hpp>
 #include <brachiate/error.hpp>
 
+#include "compliance_lock.hpp"
+#include "compliance_swing.hpp"
+
 #include <cmath>
 #include <cstdio>
 
@@ -116,5 +119,35 @@ CoupledRun simulate_coupled(const CoupledSystem& sys, const CoupledState& start,
   }
   return run;
 }
+
+namespace detail {
+
+Vec3 CompliantLock::at_step(double fk) const {
+  if (track.empty()) return at();
+  if (track.size() < 2 || fk >= static_cast<double>(track.size() - 1)) return pivot(track.back());
+  const double f = std::max(0.0, fk);
+  const auto k = static_cast<std::size_t>(f);
+  const double u = f - static_cast<double>(k);
+  return pivot(track[k] + (track[k + 1] - track[k]) * u);
+}
+
+CompliantLock compliant_lock(const SwingInput& in, double hand_mass) {
+  const LockedHold held = locked_hold(in);  // the key-based solver's reading of the same hold
+  CompliantLock h;
+  h.rest = held.rest;
+  h.down = held.down;
+  if (!held.moving()) return h;
+  h.compliance = held.compliance;
+  const Compliance& c = *held.compliance;
+  h.inv_mass = 1.0 / (c.mass + hand_mass);
+  h.stiffness = c.stiffness;
+  h.damping = 2.0 * c.damping_ratio * std::sqrt(c.stiffness * c.mass);  // the branch's, as free_sway()'s
+  h.load = hand_mass * held.gravity;
+  h.state = HoldState{held.preloaded ? static_sag(c, held.load_mass, held.gravity) : held.at_grasp.x, 0.0};
+  h.track.push_back(h.state.x);
+  return h;
+}
+
+}  // namespace detail
 
 }  // namespace brachiate

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <numbers>
 
+#include "compliance_lock.hpp"
 #include "vector_math.hpp"
 
 namespace brachiate {
@@ -223,7 +224,7 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
   const Rig& rig = *in.rig;
   const Hand lead = in.swing.leading, locked = other(lead);
   const auto F = static_cast<std::size_t>(lead), Lk = static_cast<std::size_t>(locked);
-  const Vec3 A = scene.handhold(in.swing.from).position;
+  Vec3 A = scene.handhold(in.swing.from).position;  // the locked hold where it is now (it may move)
   const Vec3 B = scene.handhold(in.swing.to).position;
   const double L = rig.params.arm_length;
   const double gmag = glm::length(scene.world.gravity);
@@ -233,6 +234,17 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
   const double M = rig.params.mass;
   const double mh = ps.hand_mass_fraction * M;
   const double mb = M - 2 * mh;
+  // --- BEGIN compliance block (issue 16): a compliant locked hold moves with the swing --------
+  // The hold is a spring-mass along gravity coupled to the body through the locked arm
+  // (compliance_lock.hpp): each step moves both, A follows it, and the contact pose the controls
+  // aim for and the capture tests is the one about where the hold is now. Rigid holds take none of
+  // this: today's step, bit for bit.
+  detail::CompliantLock lock = detail::compliant_lock(in, mh);
+  if (lock.moving()) A = lock.at();
+  auto contact_about_hold = [&](bool spannable_span, const Vec3& hint) {
+    return spannable_span ? contact_pose(A, B, L, down, hint).body : A + L * safe_normalize(B - A, down);
+  };
+  // --- END compliance block ---------------------------------------------------------------------
 
   // The body's goal: the contact pose, or for an impossible span the point of the rod's sphere
   // nearest the hold (the swing will then fail after its retries).
@@ -245,8 +257,9 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
   // period, with a margin), except on a reach-over (a gap under 0.5 m at a 0.75 m reach): the
   // springs drew a body pumped from rest to an exact two-reach contact pose in 0.46 s.
   const double min_swing = d_span >= 0.5 * L / 0.75 ? 0.76 * kPi * std::sqrt(L / gmag) : 0.0;
-  const Vec3 p1 = spannable ? contact_pose(A, B, L, down, p0 - A).body
-                                  : A + L * safe_normalize(B - A, down);
+  Vec3 p1 = spannable ? contact_pose(A, B, L, down, p0 - A).body
+                            : A + L * safe_normalize(B - A, down);
+  const Vec3 p1_hint = p0 - A;  // compliance: p1 follows a moving hold (contact_about_hold)
   Vec3 e = (p1 - p0) - glm::dot(p1 - p0, down) * down;
   if (glm::length(e) < 1e-6) e = (B - A) - glm::dot(B - A, down) * down;
   if (glm::length(e) < 1e-6) e = any_perpendicular(down);
@@ -523,7 +536,14 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
     const Constraints c{A, len, rate, L + kReachSlack, 1.0 / mb, mh > 0 ? 1.0 / mh : 0.0};
     const Constraints cn{A, len_next, rate_next, L, c.inv_mb, c.inv_mh};
     st_time = t;
-    rattle_step(s, dt, c, cn, accel);
+    if (lock.moving()) {  // compliance: the hold moves with the body, the contact pose with it
+      detail::coupled_rattle_step(s, lock, dt, c, cn, accel);
+      A = lock.at();
+      p1 = contact_about_hold(spannable, p1_hint);
+      lock.track.push_back(lock.state.x);
+    } else {
+      rattle_step(s, dt, c, cn, accel);
+    }
     t += dt;
     since_miss += dt;
     len = len_next;
@@ -752,6 +772,7 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
     const double fk = ts / dt;
     const auto k = std::min(static_cast<std::size_t>(fk), samples.size() - 2);
     const double u = fk - static_cast<double>(k);
+    if (lock.moving()) A = lock.at_step(fk);  // compliance: the hold at this frame
     Sample sm{ts, glm::mix(samples[k].xb, samples[k + 1].xb, u), glm::mix(samples[k].xh, samples[k + 1].xh, u),
               samples[k].len + (samples[k + 1].len - samples[k].len) * u,
               samples[k].lean + (samples[k + 1].lean - samples[k].lean) * u};
@@ -765,6 +786,7 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
       max_err = std::max(max_err, glm::length(out.poses.back().at(hand_joint(locked)) - A));
     max_err = std::max(max_err, std::abs(glm::length(sm.xb - A) - sm.len));
   }
+  if (lock.moving()) A = lock.at();  // compliance: the hold at the swing's end
   out.end_pose = pose_at_sample(samples.back(), turns.back(), captured, in.swing.to, true);
   if (!handover) max_err = std::max(max_err, glm::length(out.end_pose.at(hand_joint(locked)) - A));
 

@@ -222,15 +222,18 @@ TEST_CASE("released, a hold sways freely: its track's period is the damped oscil
     CHECK(x[f] == Approx(free_sway(c, {sag, 0.0}, anim.time(f) - anim.time(f0)).x).margin(1e-9));
 }
 
-TEST_CASE("a compliant course is reached by the key-based solver without pops", "[compliance]") {
+TEST_CASE("a compliant course is reached by both solvers without pops", "[compliance]") {
   // Stiff to springy: 20 kN/m (3 mm of sag) to 400 N/m (13 cm), at 30, 60 and 120 fps.
+  const KeyframeSolver key;
+  const PhysicsSolver physics;
+  for (const SwingSolver* solver : std::initializer_list<const SwingSolver*>{&key, &physics})
   for (double k : {20000.0, 2000.0, 400.0}) {
     for (double fps : {30.0, 60.0, 120.0}) {
-      CAPTURE(k, fps);
+      CAPTURE(solver->name(), k, fps);
       const Scene s = compliant(level_course(), k);
       AnimateOptions opt;
       opt.fps = fps;
-      const Animation anim = animate(s, testing::all_ids(s), KeyframeSolver{}, opt);
+      const Animation anim = animate(s, testing::all_ids(s), *solver, opt);
       REQUIRE(complete(anim));
       // The report holds hands to the holds' rest places; the moving hold is checked against the
       // tracks instead (the report reads no tracks yet).
@@ -273,8 +276,9 @@ TEST_CASE("rigid holds give exactly the animation they gave before compliance", 
     CHECK(same_frames(a, animate(elsewhere, path, *solver)));
     CHECK(hold_tracks(off, a).empty());
   }
-  // And a compliant scene does move (the comparison can fail).
+  // And a compliant scene does move, in both solvers (the comparison can fail).
   CHECK_FALSE(same_frames(animate(rigid, path, key), animate(compliant(rigid, 800.0), path, key)));
+  CHECK_FALSE(same_frames(animate(rigid, path, physics), animate(compliant(rigid, 800.0), path, physics)));
 }
 
 TEST_CASE("scene files carry compliance: version 4, older files still load, bad values named", "[compliance][scene]") {
@@ -430,4 +434,77 @@ TEST_CASE("the passive coupled system: hangs at m g / k, keeps its energy, trade
   const CoupledRun damped = simulate_coupled(sys, s, 20.0);
   CHECK(damped.energy.back() < e0 - 0.01 * swing);
   CHECK_THROWS_WITH(simulate_coupled(sys, s, 1.0, 0.5), Catch::Contains("dt is 0.5; it must be in (0, 0.01] s"));
+}
+
+namespace {
+
+// One physics swing from hanging still below a compliant hold, swung out by `angle` in the plane
+// of the two holds: the body exactly one reach from the hold at its static sag.
+SwingInput passive_swing(const Scene& s, const Rig& rig, double angle) {
+  SwingInput in;
+  in.scene = &s;
+  in.rig = &rig;
+  in.swing = plan_swings({s.handholds[0].id, s.handholds[1].id})[0];
+  const Vec3 A = s.handholds[0].position;
+  in.incoming = hanging_state(s, rig, s.handholds[0].id, other(in.swing.leading), s.handholds[1].position - A);
+  const double sag = static_sag(*s.handholds[0].compliance, s.gibbon.mass, 9.81);
+  in.incoming.body = A + Vec3{0, 0, -sag} + s.gibbon.arm_length * Vec3{std::sin(angle), 0, -std::cos(angle)};
+  in.incoming.body_velocity = Vec3{0.0};
+  in.sample_rate = 1000.0;
+  return in;
+}
+
+}  // namespace
+
+TEST_CASE("physics: a passive swing on a compliant hold is the coupled system's, body and hold to 1e-6 m", "[compliance][physics]") {
+  // No controls and massless hands: the physics solver's body on its locked arm and the hold on
+  // its spring are the passive coupled system, whose energy keeps (the test above).
+  const Scene s = compliant(testing::course({{0, 0, 5}, {1.1, 0, 5}}), 800.0, 0.0, 0.6);
+  const Rig rig = make_rig(s.gibbon);
+  PhysicsSettings ps;
+  ps.controls = false;
+  ps.hand_mass_fraction = 0.0;
+  ps.max_retries = 0;  // runs to its 6 s limit: no capture without controls
+  const double angle = 40.0 * kPi / 180;
+  const SwingInput in = passive_swing(s, rig, angle);
+  const SwingResult r = PhysicsSolver(ps).solve(in);
+  REQUIRE(r.poses.size() > 5000);
+  CoupledSystem sys;
+  sys.compliance = *s.handholds[0].compliance;
+  sys.rest = s.handholds[0].position;
+  sys.body_mass = s.gibbon.mass;
+  sys.length = s.gibbon.arm_length;
+  CoupledState start;
+  start.body = in.incoming.body;
+  start.hold.x = static_sag(sys.compliance, sys.body_mass, 9.81);
+  const CoupledRun run = simulate_coupled(sys, start, 6.0, ps.time_step);
+  const Hand locked = other(in.swing.leading);
+  double worst_body = 0.0, worst_hold = 0.0, hold_lo = 1e9, hold_hi = -1e9;
+  for (std::size_t i = 0; i < r.poses.size(); ++i) {
+    const std::size_t j = static_cast<std::size_t>(std::llround(r.times[i] / ps.time_step));
+    REQUIRE(j < run.states.size());
+    const Vec3 hold = sys.rest + Vec3{0, 0, -run.states[j].hold.x};
+    worst_body = std::max(worst_body, glm::length(r.poses[i].body() - run.states[j].body));
+    worst_hold = std::max(worst_hold, glm::length(r.poses[i].at(hand_joint(locked)) - hold));
+    hold_lo = std::min(hold_lo, run.states[j].hold.x);
+    hold_hi = std::max(hold_hi, run.states[j].hold.x);
+  }
+  INFO("body " << worst_body << " m, hold " << worst_hold << " m; the hold moved " << hold_lo << " to " << hold_hi);
+  CHECK(worst_body < 1e-9);  // the same integrator: rounding apart
+  CHECK(worst_hold < 1e-9);
+  CHECK(hold_hi - hold_lo > 0.02);  // the hold really moved (bounced by centimetres)
+
+  // Hanging still it stays still: the hold at the static sag m g / k (6.7 cm), the body one reach
+  // below it.
+  const SwingResult still = PhysicsSolver(ps).solve(passive_swing(s, rig, 0.0));
+  const double sag = s.gibbon.mass * 9.81 / 800.0;
+  double worst_sag = 0.0;
+  for (const RigPose& p : still.poses)
+    worst_sag = std::max(worst_sag, std::abs(sys.rest.z - p.at(hand_joint(locked)).z - sag));
+  CHECK(worst_sag < 1e-6);
+  CHECK(still.outgoing.hands[static_cast<std::size_t>(locked)].position.z == Approx(sys.rest.z - sag).margin(1e-6));
+  // Deterministic: the same swing twice, bit for bit.
+  const SwingResult again = PhysicsSolver(ps).solve(in);
+  REQUIRE(again.poses.size() == r.poses.size());
+  CHECK(std::memcmp(&again.poses.back().position, &r.poses.back().position, sizeof(r.poses.back().position)) == 0);
 }

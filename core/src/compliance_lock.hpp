@@ -1,0 +1,128 @@
+#pragma once
+// The physics solver's compliant locked hold (issue 16): the hold is a spring-mass along gravity
+// and a second body of the solver's RATTLE step. The locked arm (the rod) moves body and hold by
+// their inverse masses, so the body's pull sags the hold, the spring stores energy and gives it
+// back, and the hold sways on after the hand lets go. The locked hand rides on the hold: its mass
+// moves with the hold's and its weight loads it. Internal to the physics solver; the passive
+// system alone is simulate_coupled() (compliance_physics.cpp), the same step without the controls
+// or the free hand.
+#include <brachiate/compliance.hpp>
+#include <brachiate/solver.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+namespace brachiate::detail {
+
+struct CompliantLock {
+  const Compliance* compliance = nullptr;  // null: a rigid hold, which never moves
+  Vec3 rest{0.0};
+  Vec3 down{0.0, 0.0, -1.0};
+  double inv_mass = 0.0;   // 1 / (the hold's effective mass + the locked hand's), 1/kg
+  double stiffness = 0.0;  // N/m
+  double damping = 0.0;    // N s/m
+  double load = 0.0;       // N along `down`: the locked hand's weight
+  HoldState state;         // now
+  std::vector<double> track;  // the displacement at every step (track[0] at the swing's start)
+
+  bool moving() const { return compliance != nullptr; }
+  Vec3 pivot(double x) const { return rest + x * down; }
+  Vec3 at() const { return pivot(state.x); }
+  // Where the hold was at fractional step fk (linear between the recorded steps).
+  Vec3 at_step(double fk) const;
+  double force(double x, double v) const { return load - stiffness * x - damping * v; }
+};
+
+// The swing's locked hold: rigid, or at the start the first swing hangs still from its hold (at
+// its static sag under the whole gibbon, at rest) and every later one has just grasped it where
+// its hand is (at rest: a planned path visits no hold twice). `hand_mass` is the locked hand's.
+CompliantLock compliant_lock(const SwingInput& in, double hand_mass);
+
+// Smallest-magnitude lambda with |r + lambda w| = len, or 0 if none.
+inline double rod_root(const Vec3& r, const Vec3& w, double len) {
+  const double a = glm::dot(w, w), b = 2 * glm::dot(r, w), c = glm::dot(r, r) - len * len;
+  const double disc = b * b - 4 * a * c;
+  if (a < 1e-300 || disc < 0) return 0.0;
+  const double s = std::sqrt(disc);
+  const double l1 = (-b + s) / (2 * a), l2 = (-b - s) / (2 * a);
+  return std::abs(l1) < std::abs(l2) ? l1 : l2;
+}
+
+// The physics solver's RATTLE step (rattle_step in physics_solver.cpp) with the rod's pivot on the
+// compliant hold: the same kicks, drift, rod and tether solve and velocity projection, the rod's
+// impulse shared between body and hold. State: xb, vb, xh, vh (body, free hand); Constraints: len,
+// len_rate, tether, inv_mb, inv_mh (the pivot is the hold's). With an infinitely heavy hold it is
+// rattle_step exactly.
+template <class State, class Constraints, class Accel>
+void coupled_rattle_step(State& s, CompliantLock& h, double dt, const Constraints& c, const Constraints& c_next,
+                         const Accel& accel) {
+  Vec3 ab, ah;
+  accel(s, ab, ah);
+  Vec3 vb = s.vb + 0.5 * dt * ab, vh = s.vh + 0.5 * dt * ah;
+  double v_hold = h.state.v + 0.5 * dt * h.inv_mass * h.force(h.state.x, h.state.v);
+  Vec3 xb = s.xb + dt * vb, xh = s.xh + dt * vh;
+  double x_hold = h.state.x + dt * v_hold;
+  // The rod's gradient at the step's start; a multiplier l moving the body by l g1 moves the hold
+  // by -l (m_body / m_hold) (g1 . down) along `down`.
+  const Vec3 g1 = s.xb - h.pivot(h.state.x);
+  const double share = h.inv_mass / c.inv_mb * glm::dot(g1, h.down);
+  const Vec3 w = g1 + share * h.down;
+  const Vec3 g2 = s.xh - s.xb;
+  const bool hand = c.inv_mh > 0;
+  for (int it = 0; it < 50; ++it) {
+    const double l1 = rod_root(xb - h.pivot(x_hold), w, c_next.len);
+    xb += l1 * g1;
+    vb += (l1 / dt) * g1;
+    x_hold -= l1 * share;
+    v_hold -= (l1 / dt) * share;
+    double err = std::abs(glm::length(xb - h.pivot(x_hold)) - c_next.len);
+    if (hand) {
+      const Vec3 q = xh - xb;
+      const double ql = glm::length(q);
+      if (ql > c.tether) {
+        const double wsum = c.inv_mb + c.inv_mh;
+        const double denom = glm::dot(q / ql, g2) * wsum;
+        if (std::abs(denom) > 1e-12) {
+          const double mu = (c.tether - ql) / denom;
+          xh += mu * c.inv_mh * g2;
+          xb -= mu * c.inv_mb * g2;
+          vh += (mu * c.inv_mh / dt) * g2;
+          vb -= (mu * c.inv_mb / dt) * g2;
+        }
+        err = std::max(err, ql - c.tether);
+      }
+    }
+    if (err < 1e-13) break;
+  }
+  State n{xb, vb, xh, vh};
+  accel(n, ab, ah);
+  vb += 0.5 * dt * ab;
+  vh += 0.5 * dt * ah;
+  v_hold += 0.5 * dt * h.inv_mass * h.force(x_hold, v_hold);
+  for (int it = 0; it < 4; ++it) {
+    // No velocity of the body relative to the hold along the rod but the rod's own rate.
+    const Vec3 r = glm::normalize(xb - h.pivot(x_hold));
+    const double rd = glm::dot(r, h.down);
+    const double mu = -(glm::dot(vb - v_hold * h.down, r) - c_next.len_rate) / (c.inv_mb + h.inv_mass * rd * rd);
+    vb += (mu * c.inv_mb) * r;
+    v_hold -= mu * h.inv_mass * rd;
+    if (hand) {
+      const Vec3 q = xh - xb;
+      const double ql = glm::length(q);
+      if (ql >= c.tether - 1e-9 && ql > 0) {
+        const Vec3 qn = q / ql;
+        const double sep = glm::dot(vh - vb, qn);
+        if (sep > 0) {
+          const double wsum = c.inv_mb + c.inv_mh;
+          vh -= sep * (c.inv_mh / wsum) * qn;
+          vb += sep * (c.inv_mb / wsum) * qn;
+        }
+      }
+    }
+  }
+  s = State{xb, vb, xh, vh};
+  h.state = HoldState{x_hold, v_hold};
+}
+
+}  // namespace brachiate::detail
