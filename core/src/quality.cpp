@@ -1,3 +1,5 @@
+#include <brachiate/compliance.hpp>
+#include <brachiate/error.hpp>
 #include <brachiate/quality.hpp>
 
 #include <algorithm>
@@ -106,9 +108,45 @@ void fold(SwingQuality& t, const SwingQuality& s) {
   t.non_finite_frames += s.non_finite_frames;
 }
 
+// --- BEGIN compliance block (issue 16): hands on moving holds --------------------------------
+// With the holds' tracks (hold_tracks) a hand in contact is measured against where its hold is at
+// that frame, not its rest place: the hand on its moving hold to QualityLimits::locked_hand. While
+// held, a track moves only along gravity, so the check is the hand's drift across it; along it the
+// track is the hand's, whose pops the report's joint step and grasp checks catch as for any joint.
+struct HoldPlaces {
+  std::map<HandholdId, const HoldTrack*> tracks;
+  Vec3 at(HandholdId id, std::size_t frame, const Vec3& rest) const {
+    const auto it = tracks.find(id);
+    if (it == tracks.end() || frame >= it->second->position.size()) return rest;
+    return it->second->position[frame];
+  }
+};
+MotionQuality quality_of(const Animation& anim, const QualityLimits& lim, const HoldPlaces& places);
+
 }  // namespace
 
-MotionQuality quality(const Animation& anim, const QualityLimits& lim) {
+MotionQuality quality(const Animation& anim, const std::vector<HoldTrack>& tracks, const QualityLimits& lim) {
+  HoldPlaces places;
+  for (const HoldTrack& t : tracks) {
+    if (t.position.size() != anim.frames.size())
+      throw InvalidArgument("quality: the track of hold " + std::to_string(t.hold) + " has " +
+                            std::to_string(t.position.size()) + " positions for " + std::to_string(anim.frames.size()) +
+                            " frames; take the tracks from hold_tracks(scene, animation) of this animation");
+    places.tracks[t.hold] = &t;
+  }
+  return quality_of(anim, lim, places);
+}
+
+MotionQuality quality(const Scene& scene, const Animation& anim, const QualityLimits& lim) {
+  return quality(anim, hold_tracks(scene, anim), lim);
+}
+// --- END compliance block ---------------------------------------------------------------------
+
+MotionQuality quality(const Animation& anim, const QualityLimits& lim) { return quality_of(anim, lim, {}); }
+
+namespace {
+
+MotionQuality quality_of(const Animation& anim, const QualityLimits& lim, const HoldPlaces& places) {
   MotionQuality mq;
   mq.fps = anim.fps;
   mq.limits = lim;
@@ -182,7 +220,7 @@ MotionQuality quality(const Animation& anim, const QualityLimits& lim) {
       if (!p.contact[static_cast<std::size_t>(h)]) continue;
       const auto it = holds.find(p.hold[static_cast<std::size_t>(h)]);
       if (it == holds.end()) continue;
-      const double err = glm::length(p.at(hand_joint(static_cast<Hand>(h))) - it->second);
+      const double err = glm::length(p.at(hand_joint(static_cast<Hand>(h))) - places.at(it->first, f, it->second));
       q.locked_hand_error = std::max(q.locked_hand_error, err);
     }
     if (pi < ns) {
@@ -438,6 +476,8 @@ MotionQuality quality(const Animation& anim, const QualityLimits& lim) {
   mq.swings = std::move(parts);
   return mq;
 }
+
+}  // namespace
 
 std::string MotionQuality::summary() const {
   char buf[1024];

@@ -1025,9 +1025,15 @@ class Animation:
         """
         The least distance from the body to the mesh, per swing and in all, with the frame and the frames inside: the body sphere (the reach graph's: the body centre, body_radius, default the gibbon's), the rig's trunk, neck, head and legs (capsules of the body mesh's thickness) and, apart, the arms; the hands and hold_zone m of forearm beside each hand (at a 0.75 m reach) are left out, since they close round branches.
         """
+    @typing.overload
     def quality(self) -> MotionQuality:
         """
         The motion-quality report: speeds, torso turn and joint steps per frame, bone lengths, hands on holds, velocity jumps and hand speed at grasps, loop-arounds, swing durations, each against its limit.
+        """
+    @typing.overload
+    def quality(self, scene: Scene) -> MotionQuality:
+        """
+        The motion-quality report with the scene's compliant holds moving: each hand in contact measured against its hold's track at that frame (hold_tracks), not the hold's rest place.
         """
     def sample(self, time: float) -> RigPose:
         """

@@ -3,6 +3,7 @@
 #include <brachiate/compliance.hpp>
 #include <brachiate/error.hpp>
 #include <brachiate/export.hpp>
+#include <brachiate/quality.hpp>
 #include <pybind11/stl/filesystem.h>
 #include <pybind11/numpy.h>
 #include <pybind11/operators.h>
@@ -93,6 +94,12 @@ void bind_compliance(py::module_& m) {
       },
       "scene"_a, "animation"_a,
       "Every compliant hold's position at every frame: {hold id: (frames, 3) array}; empty with no compliant hold.");
+
+  auto animation = py::reinterpret_borrow<py::class_<Animation>>(m.attr("Animation"));
+  animation.def(
+      "quality", [](const Animation& a, const Scene& s) { return quality(s, a); }, "scene"_a,
+      "The motion-quality report with the scene's compliant holds moving: each hand in contact measured against "
+      "its hold's track at that frame (hold_tracks), not the hold's rest place.");
 
   // The exporters with a scene: its compliant holds animated too (overloads of the scene-less ones).
   m.def("export_bvh", &export_bvh_with_holds, "animation"_a, "scene"_a, "path"_a,

@@ -235,27 +235,34 @@ TEST_CASE("a compliant course is reached by both solvers without pops", "[compli
       opt.fps = fps;
       const Animation anim = animate(s, testing::all_ids(s), *solver, opt);
       REQUIRE(complete(anim));
-      // The report holds hands to the holds' rest places; the moving hold is checked against the
-      // tracks instead (the report reads no tracks yet).
-      QualityLimits lim;
-      lim.locked_hand = 1.0;
-      const MotionQuality q = quality(anim, lim);
+      // The report against the holds' tracks, at its default limits: every hand in contact on its
+      // moving hold to 1 mm, no speed, step or grasp limit broken.
+      const std::vector<HoldTrack> tracks = hold_tracks(s, anim);
+      const MotionQuality q = quality(anim, tracks);
       INFO(q.summary());
       CHECK(q.ok());
+      CHECK(q.total.locked_hand_error < 1e-3);
       CHECK(q.total.boundary_velocity_jump < 0.5);
-      const std::vector<HoldTrack> tracks = hold_tracks(s, anim);
-      double worst = 0.0;
-      for (std::size_t f = 0; f < anim.frames.size(); ++f)
-        for (int h = 0; h < 2; ++h) {
-          const RigPose& p = anim.frames[f];
-          if (!p.contact[static_cast<std::size_t>(h)]) continue;
-          for (const HoldTrack& t : tracks)
-            if (t.hold == p.hold[static_cast<std::size_t>(h)])
-              worst = std::max(worst, glm::length(p.at(hand_joint(static_cast<Hand>(h))) - t.position[f]));
-        }
-      CHECK(worst < 1e-3);
+      CHECK(q.total.max_joint_step < 0.05);
+      // The same report against the holds' rest places sees the sag (the test can fail).
+      const MotionQuality at_rest = quality(anim);
+      CHECK(at_rest.total.locked_hand_error > 0.9 * s.gibbon.mass * 9.81 / k);
+      CHECK_FALSE(at_rest.ok());
+      // No hold pops either: a hold moves at most a few centimetres a 1/120 s frame.
+      double hold_step = 0.0;
+      for (const HoldTrack& t : tracks)
+        for (std::size_t f = 1; f < t.position.size(); ++f)
+          hold_step = std::max(hold_step, glm::length(t.position[f] - t.position[f - 1]) * fps / 120.0);
+      CHECK(hold_step < 0.05);
     }
   }
+  // The tracks must be this animation's.
+  const Scene s = compliant(level_course(), 2000.0);
+  const Animation anim = animate(s, testing::all_ids(s), key);
+  std::vector<HoldTrack> tracks = hold_tracks(s, anim);
+  CHECK(quality(s, anim).total.locked_hand_error == quality(anim, tracks).total.locked_hand_error);
+  tracks[1].position.pop_back();
+  CHECK_THROWS_WITH(quality(anim, tracks), Catch::Contains("the track of hold 1 has") && Catch::Contains("frames; take the tracks"));
 }
 
 TEST_CASE("rigid holds give exactly the animation they gave before compliance", "[compliance]") {

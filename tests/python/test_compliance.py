@@ -120,3 +120,16 @@ def test_exports_with_the_scene_animate_the_holds(tmp_path):
     assert header.endswith("hold_4.x,hold_4.y,hold_4.z")
     brachiate.export(anim, str(tmp_path / "plain.csv"))
     assert "hold_" not in (tmp_path / "plain.csv").read_text().split("\n", 1)[0]
+
+
+@pytest.mark.parametrize("solver", [brachiate.KeyframeSolver(), brachiate.PhysicsSolver()], ids=["keyframe", "physics"])
+def test_both_solvers_keep_the_hand_on_its_moving_hold(solver):
+    s = course(2000.0)
+    anim = brachiate.animate(s, [0, 1, 2, 3, 4], solver)
+    assert anim.complete
+    q = anim.quality(s)  # against the holds' tracks
+    assert q.ok, q.summary()
+    assert q.total.locked_hand_error < 1e-3
+    rest = anim.quality()  # against the holds' rest places: the sag shows
+    assert rest.total.locked_hand_error > 0.9 * s.gibbon.mass * 9.81 / 2000
+    assert not rest.ok

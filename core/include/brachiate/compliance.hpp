@@ -5,6 +5,7 @@
 // (what the exporters and the view animate). Defaults and their sources: docs/compliance.md.
 #include <brachiate/animation.hpp>
 #include <brachiate/forest.hpp>
+#include <brachiate/quality.hpp>
 #include <brachiate/scene.hpp>
 
 #include <optional>
@@ -115,5 +116,13 @@ struct HoldTrack {
 // first grasp it rests; after a release it sways freely (free_sway from the last held frame, its
 // velocity read from the last two held frames).
 std::vector<HoldTrack> hold_tracks(const Scene& scene, const Animation& animation);
+
+// The motion-quality report with compliant holds (quality.cpp): a hand in contact is measured
+// against its hold's track at that frame, not the hold's rest place, so locked_hand is the hand on
+// its moving hold. Holds without a track are measured at rest, as quality(animation) does. Throws
+// InvalidArgument for a track whose length is not the animation's frame count.
+MotionQuality quality(const Animation& animation, const std::vector<HoldTrack>& tracks, const QualityLimits& limits = {});
+// The same with the tracks of the scene's compliant holds (hold_tracks(scene, animation)).
+MotionQuality quality(const Scene& scene, const Animation& animation, const QualityLimits& limits = {});
 
 }  // namespace brachiate
