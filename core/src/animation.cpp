@@ -1,4 +1,5 @@
 #include <brachiate/animation.hpp>
+#include <brachiate/compliance.hpp>
 #include <brachiate/error.hpp>
 
 #include "vector_math.hpp"
@@ -50,6 +51,34 @@ RigPose hold_pose(const Scene& scene, const Rig& rig, const SwingState& state, c
   return p;
 }
 
+// --- BEGIN compliance block (issue 16): the hang at the goal from a compliant hold -------------
+// The goal hold takes the gibbon's weight as a key-based swing's locked hold does (loaded(): from
+// where the grasp left it to the static sag m g / k, continuous in place and speed), and the
+// hanging body is carried with it, so the hand stays on the moving hold. Zero for a rigid hold.
+struct GoalSway {
+  const Compliance* compliance = nullptr;
+  Vec3 down{0.0, 0.0, -1.0};
+  double mass = 0.0, gravity = 0.0;
+  HoldState at_grasp;
+  Vec3 offset(double tau) const {  // the hold's move since the grasp
+    if (!compliance) return Vec3{0.0};
+    return (loaded(*compliance, mass, gravity, at_grasp, tau).x - at_grasp.x) * down;
+  }
+};
+GoalSway goal_sway(const Scene& scene, const Rig& rig, const SwingState& state, const Swing& sw) {
+  GoalSway s;
+  const Handhold& goal = scene.handhold(sw.to);
+  s.compliance = active_compliance(scene, goal);
+  if (!s.compliance) return s;
+  s.gravity = glm::length(scene.world.gravity);
+  s.down = s.gravity > 0 ? scene.world.gravity / s.gravity : Vec3{0, 0, -1};
+  s.mass = rig.params.mass;
+  // Grasped where the last swing's hand took it, at rest (a planned path reaches it only once).
+  s.at_grasp = {glm::dot(state.hands[static_cast<std::size_t>(sw.leading)].position - goal.position, s.down), 0.0};
+  return s;
+}
+// --- END compliance block ---------------------------------------------------------------------
+
 // After the last grasp the gibbon hangs from the goal hold: the body swings on as a damped
 // pendulum from where and how fast the grasp left it (so there is no velocity jump), the torso
 // turns from its two-armed lean to hang below the hold over 0.6 s, and the other hand lets go
@@ -91,9 +120,13 @@ void settle_at_goal(Animation& anim, const Scene& scene, const SwingState& state
   };
   // The time-step part of a frame at tau: the body there, the hanging torso carried from
   // `hang` (at hang_up), and the dropping elbow's memory of the pose before.
+  // (xb already carried with a compliant goal hold: lift_at(tau), zero for a rigid one.)
+  const GoalSway sway = goal_sway(scene, rig, state, sw);  // compliance: the goal hold may move
+  auto lift_at = [&](double tau) { return sway.offset(tau); };
   auto pose_at = [&](double tau, const Vec3& xb, const Quat& hang_in, const Vec3& hang_up_in, const ElbowMemory& memory,
                      Quat* hang_out, Vec3* hang_up_out) {
-    const Vec3 to_hold = detail::safe_normalize(A - xb, up0);
+    const Vec3 lift = lift_at(tau);
+    const Vec3 to_hold = detail::safe_normalize(A + lift - xb, up0);
     const double e = detail::smoothstep(tau / 0.6);
     // The hanging torso, its up axis towards the hold, carried by the least turn (one turn from
     // the last swing's torso flipped by a half turn when the hold's direction passed opposite
@@ -103,7 +136,7 @@ void settle_at_goal(Animation& anim, const Scene& scene, const SwingState& state
     if (hang_up_out) *hang_up_out = to_hold;
     const Quat o = glm::normalize(glm::slerp(o0, hang, e));
     std::array<Vec3, 2> targets;
-    targets[static_cast<std::size_t>(lead)] = A;
+    targets[static_cast<std::size_t>(lead)] = A + lift;
     // The dropping hand goes round its shoulder, not straight: its direction from the shoulder's
     // rest place turns (in the torso's frame) and its distance changes evenly, from where the
     // grasp left it to the hang. Straight, from an old hold behind the body it passed through the
@@ -145,7 +178,7 @@ void settle_at_goal(Animation& anim, const Scene& scene, const SwingState& state
   step(x_next, v_next);
   Quat hang = o0;     // the torso hanging from the hold, at the grid's time
   Vec3 hang_up = up0;
-  RigPose grid_pose = pose_at(0.0, A + L * r0, o0, up0, {}, &hang, &hang_up);
+  RigPose grid_pose = pose_at(0.0, lift_at(0.0) + A + L * r0, o0, up0, {}, &hang, &hang_up);
   double grid = 0.0;  // time of x and grid_pose (x_next is one step later)
   for (std::size_t f = anim.frames.size();; ++f) {
     const double t = anim.time(f);
@@ -155,15 +188,15 @@ void settle_at_goal(Animation& anim, const Scene& scene, const SwingState& state
       x = x_next;
       v = v_next;
       step(x_next, v_next);
-      const RigPose next = pose_at(grid + dt, A + L * detail::safe_normalize(x - A, r0), hang, hang_up,
+      const RigPose next = pose_at(grid + dt, lift_at(grid + dt) + A + L * detail::safe_normalize(x - A, r0), hang, hang_up,
                                    memory_from(grid_pose, dt), &hang, &hang_up);
       grid_pose = next;
       grid += dt;
     }
     const double frac = std::clamp((tau - grid) / dt, 0.0, 1.0);
-    const Vec3 xb = A + L * detail::safe_normalize(glm::mix(x, x_next, frac) - A, r0);
+    const Vec3 xb = lift_at(tau) + A + L * detail::safe_normalize(glm::mix(x, x_next, frac) - A, r0);
     RigPose p = tau > grid ? pose_at(tau, xb, hang, hang_up, memory_from(grid_pose, tau - grid), nullptr, nullptr) : grid_pose;
-    grip(p, lead, sw.to, A);
+    grip(p, lead, sw.to, A + lift_at(tau));
     grip(p, trailing, tau <= 0.0 ? last.hold[ti] : -1, h0);  // let go once the settle begins
     anim.frames.push_back(p);
   }

@@ -1,4 +1,5 @@
 #include <brachiate/blend_solver.hpp>
+#include <brachiate/compliance.hpp>
 
 #include "vector_math.hpp"
 
@@ -56,6 +57,66 @@ void keep_side(Quat& q, Quat& prev) {
   if (glm::dot(q, prev) < 0) q = -q;
   prev = q;
 }
+
+// --- BEGIN compliance block (issue 16): a compliant locked hold in the blend ------------------
+// The two solvers move a compliant locked hold differently (the key-based load model, the
+// physics' coupled spring); each has it where its locked hand holds it. The blend mixes the two
+// places by the weight and puts its locked hand and body on that place. A rigid hold is its rest
+// place throughout: the blend is today's, bit for bit.
+class MovingHold {
+ public:
+  MovingHold(const SwingInput& in, const SwingResult& key, const SwingResult& phys)
+      : rest_(in.scene->handhold(in.swing.from).position),
+        down_(detail::safe_normalize(in.scene->world.gravity, Vec3{0, 0, -1})),
+        moving_(active_compliance(*in.scene, in.scene->handhold(in.swing.from)) != nullptr) {
+    if (!moving_) return;
+    const Hand locked = other(in.swing.leading);
+    const double start = glm::dot(in.incoming.hands[static_cast<std::size_t>(locked)].position - rest_, down_);
+    key_ = path(key, locked, in.swing.from, start);
+    phys_ = path(phys, locked, in.swing.from, start);
+  }
+  bool moving() const { return moving_; }
+  // The blended hold at key-based time tk and physics time tp (or the swings' ends), weight w.
+  Vec3 at(const SwingResult& key, double tk, const SwingResult& phys, double tp, double w) const {
+    if (!moving_) return rest_;
+    return rest_ + ((1 - w) * x_at(key, key_, tk) + w * x_at(phys, phys_, tp)) * down_;
+  }
+
+ private:
+  // The hold's displacement at each pose and at the end pose: the locked hand's along gravity
+  // while it holds, else where it last held (a handover's hand has let go).
+  std::vector<double> path(const SwingResult& r, Hand locked, HandholdId from, double start) const {
+    std::vector<double> x;
+    x.reserve(r.poses.size() + 1);
+    double last = start;
+    const auto h = static_cast<std::size_t>(locked);
+    auto add = [&](const RigPose& p) {
+      if (p.contact[h] && p.hold[h] == from) last = glm::dot(p.at(hand_joint(locked)) - rest_, down_);
+      x.push_back(last);
+    };
+    for (const RigPose& p : r.poses) add(p);
+    add(r.end_pose);
+    return x;
+  }
+  // Read at time t as physics_at reads the poses.
+  static double x_at(const SwingResult& r, const std::vector<double>& x, double t) {
+    const std::size_t n = r.poses.size();
+    if (n == 0 || t >= r.duration) return x.back();
+    if (t >= r.times.back()) {
+      const double span = r.duration - r.times.back();
+      const double u = span > 1e-12 ? std::clamp((t - r.times.back()) / span, 0.0, 1.0) : 1.0;
+      return x[n - 1] + (x[n] - x[n - 1]) * u;
+    }
+    const double step = r.times.size() > 1 ? r.times[1] - r.times[0] : r.duration;
+    const double f = std::clamp(t / step, 0.0, static_cast<double>(n - 1));
+    const auto i = static_cast<std::size_t>(f);
+    return x[i] + (x[i + 1] - x[i]) * (f - static_cast<double>(i));
+  }
+  Vec3 rest_, down_;
+  bool moving_;
+  std::vector<double> key_, phys_;
+};
+// --- END compliance block ---------------------------------------------------------------------
 
 }  // namespace
 
@@ -269,29 +330,41 @@ SwingResult BlendSolver::solve(const SwingInput& in) const {
   const HandState& lead_in = in.incoming.hands[static_cast<std::size_t>(lead)];  // where the free hand starts
   const RigPose* previous = in.previous_pose;  // the frame before, for the free elbow's memory
   double previous_t = in.previous_time;
+  const MovingHold hold(in, key, phys);  // compliance: where the locked hold is (A if rigid),
+  auto hold_at = [&](double t, bool end, double wt) {  // in each solver and blended by wt
+    const double u = phase(t);
+    const double tk = end ? Tk : u * Tk, tp = end ? Tp : t <= T0 ? t : T0 + u * (Tp - T0);
+    return hold.at(key, tk, phys, tp, wt);
+  };
   auto blended = [&](double t, bool end) {
     const double u = phase(t);
     auto [k, p] = sources(t, end);
     // Blend, then put the body back at the blended distance from the locked hold.
     const double wt = weight_at(end ? out.duration : t);  // this moment's weight
     auto [body, reach] = body_blend(k, p, wt);
+    const Vec3 Ah = hold_at(t, end, wt);  // compliance: the blended hold (A if rigid)
+    if (hold.moving()) {  // each solver's reach from its own hold, the body put back about the blended one
+      const Vec3 Ak = hold_at(t, end, 0.0), Ap = hold_at(t, end, 1.0);
+      reach = (1 - wt) * glm::length(k.body - Ak) + wt * glm::length(p.body - Ap);
+      body = Ah + reach * detail::safe_normalize(glm::mix(k.body, p.body, wt) - Ah, down);
+    }
     // Over the last fifth the body eases onto a point one reach from the target, where the next
     // swing (of either solver) starts: nearer, it started by jumping out to a reach from its hold
     // (velocity jumps of up to 4 m/s at the grasp). Alternating projections onto the two spheres.
     const double ramp = std::clamp((u - 0.8) / 0.2, 0.0, 1.0);
     if (ramp > 0) {
       const double L = in.rig->params.arm_length;
-      const bool meet = reach + L >= glm::length(B - A) && std::abs(reach - L) <= glm::length(B - A);
+      const bool meet = reach + L >= glm::length(B - Ah) && std::abs(reach - L) <= glm::length(B - Ah);
       Vec3 fixed = body;
       for (int it = 0; it < 50; ++it) {
         if (meet || glm::length(fixed - B) > L) fixed = B + L * detail::safe_normalize(fixed - B, down);
-        fixed = A + reach * detail::safe_normalize(fixed - A, down);
+        fixed = Ah + reach * detail::safe_normalize(fixed - Ah, down);
       }
-      body = A + reach * glm::normalize(glm::mix(body, fixed, detail::smoothstep(ramp)) - A);
+      body = Ah + reach * glm::normalize(glm::mix(body, fixed, detail::smoothstep(ramp)) - Ah);
     }
     const Quat o = torso_at(end ? out.duration : t);
     std::array<Vec3, 2> targets;
-    targets[static_cast<std::size_t>(locked)] = A;
+    targets[static_cast<std::size_t>(locked)] = Ah;
     targets[static_cast<std::size_t>(lead)] = end ? B : hand_at(t);
     const double hw = handover_weight(end ? out.duration : t, out.duration, handover);
     const ElbowMemory memory = end ? ElbowMemory{} : swing_elbow_memory(previous, previous_t, t, out.duration);
@@ -299,7 +372,7 @@ SwingResult BlendSolver::solve(const SwingInput& in) const {
     RigPose pose = pose_rig(*in.rig, body, o, targets, locked, hw, end ? 1.0 : free_reach_exact(t, out.duration, lead_in.exact), memory, release, in.incoming.chest);
     pose.contact = {false, false};
     pose.hold = {-1, -1};
-    grip(pose, locked, in.swing.from, A);
+    grip(pose, locked, in.swing.from, Ah);
     if (end)
       grip(pose, lead, in.swing.to, B);
     else if (t <= 0 && lead_in.on_hold())
@@ -322,7 +395,7 @@ SwingResult BlendSolver::solve(const SwingInput& in) const {
     previous = &out.poses.back();  // stable until the next push_back, which reads it first
     previous_t = t;
     if (handover_weight(t, out.duration, handover) <= 0.0)  // held exactly until a handover begins
-      max_err = std::max(max_err, glm::length(out.poses.back().at(hand_joint(locked)) - A));
+      max_err = std::max(max_err, glm::length(out.poses.back().at(hand_joint(locked)) - hold_at(t, false, weight_at(t))));
   }
   out.end_pose = blended(out.duration, true);
   max_err = std::max(max_err, glm::length(out.end_pose.at(hand_joint(lead)) - B));
@@ -333,6 +406,7 @@ SwingResult BlendSolver::solve(const SwingInput& in) const {
   o.body_velocity = (1 - w_end) * key.outgoing.body_velocity + w_end * phys.outgoing.body_velocity;
   o.orientation = out.end_pose.rotation[index(Joint::Hips)];
   o.hands = key.outgoing.hands;
+  o.hands[static_cast<std::size_t>(locked)].position = hold_at(out.duration, true, w_end);  // compliance: the blended hold
   o.hands[static_cast<std::size_t>(locked)].exact = handover ? 0.0 : 1.0;
   o.torso_lean = (1 - w_end) * key.outgoing.torso_lean + w_end * phys.outgoing.torso_lean;
   o.angular_velocity = w_end * phys.outgoing.angular_velocity;

@@ -515,3 +515,64 @@ TEST_CASE("physics: a passive swing on a compliant hold is the coupled system's,
   REQUIRE(again.poses.size() == r.poses.size());
   CHECK(std::memcmp(&again.poses.back().position, &r.poses.back().position, sizeof(r.poses.back().position)) == 0);
 }
+
+TEST_CASE("blends on compliant holds keep the hand on its moving hold, without pops", "[compliance][blend]") {
+  // The two solvers move a held hold differently (the key-based load model, the physics' spring):
+  // the blend's hold is between them, and the report against the tracks holds at its defaults.
+  for (double k : {20000.0, 2000.0, 400.0}) {
+    for (double w : {0.25, 0.5, 0.75}) {
+      CAPTURE(k, w);
+      const Scene s = compliant(level_course(), k);
+      AnimateOptions opt;
+      opt.fps = 120;
+      opt.default_weight = w;
+      const Animation anim = animate(s, testing::all_ids(s), BlendSolver{}, opt);
+      REQUIRE(complete(anim));
+      const MotionQuality q = quality(s, anim);
+      INFO(q.summary());
+      CHECK(q.ok());
+      CHECK(q.total.locked_hand_error < 1e-3);
+      CHECK(q.total.boundary_velocity_jump < 0.5);
+      // The held hold is where the two solvers' holds are, mixed: deeper than the key-based
+      // model's static sag alone would put it only with the physics' bounce in it.
+      const std::vector<HoldTrack> tracks = hold_tracks(s, anim);
+      double deepest = 0.0;
+      for (const HoldTrack& t : tracks)
+        for (double x : t.displacement) deepest = std::max(deepest, x);
+      const double sag = s.gibbon.mass * 9.81 / k;
+      CHECK(deepest > sag);
+      CHECK(deepest < 2.5 * sag);
+    }
+  }
+}
+
+TEST_CASE("the hang at the goal hangs from the moving goal hold: it sags to m g / k, the hand on it", "[compliance]") {
+  const double k = 1500.0;
+  const Scene s = compliant(level_course(), k);
+  const double sag = s.gibbon.mass * 9.81 / k;  // 3.6 cm
+  const KeyframeSolver key;
+  const PhysicsSolver physics;
+  const BlendSolver blend;
+  for (const SwingSolver* solver : std::initializer_list<const SwingSolver*>{&key, &physics, &blend}) {
+    CAPTURE(solver->name());
+    AnimateOptions opt;
+    opt.default_weight = 0.5;
+    opt.settle = 1.5;
+    const Animation anim = animate(s, testing::all_ids(s), *solver, opt);
+    REQUIRE(complete(anim));
+    const Hand lead = anim.swings.back().swing.leading;
+    const RigPose& last = anim.frames.back();
+    REQUIRE(last.contact[static_cast<std::size_t>(lead)]);
+    CHECK(last.hold[static_cast<std::size_t>(lead)] == s.goal);
+    const Vec3 goal = s.handhold(s.goal).position;
+    // Loaded within a fifth of a second, it rests at the static sag with the hand on it.
+    CHECK(goal.z - last.at(hand_joint(lead)).z == Approx(sag).margin(1e-6));
+    CHECK(std::abs(glm::length(last.body() - last.at(hand_joint(lead))) - s.gibbon.arm_length) < 0.05);
+    const std::vector<HoldTrack> tracks = hold_tracks(s, anim);
+    CHECK(tracks.back().hold == s.goal);
+    CHECK(tracks.back().displacement.back() == Approx(sag).margin(1e-6));
+    const MotionQuality q = quality(s, anim);
+    INFO(q.summary());
+    CHECK(q.ok());
+  }
+}
