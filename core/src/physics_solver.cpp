@@ -241,8 +241,12 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
   // this: today's step, bit for bit.
   detail::CompliantLock lock = detail::compliant_lock(in, mh);
   if (lock.moving()) A = lock.at();
-  auto contact_about_hold = [&](bool spannable_span, const Vec3& hint) {
-    return spannable_span ? contact_pose(A, B, L, down, hint).body : A + L * safe_normalize(B - A, down);
+  // (A hold sagging or bouncing away from the next one can leave it beyond two reaches for a
+  // while: the body then aims at the point of its sphere nearest the next hold, as for a gap
+  // beyond reach.)
+  auto contact_about_hold = [&](const Vec3& hint) {
+    return glm::length(B - A) <= 2.0 * L * (1.0 + 1e-12) ? contact_pose(A, B, L, down, hint).body
+                                                         : A + L * safe_normalize(B - A, down);
   };
   // --- END compliance block ---------------------------------------------------------------------
 
@@ -539,7 +543,7 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
     if (lock.moving()) {  // compliance: the hold moves with the body, the contact pose with it
       detail::coupled_rattle_step(s, lock, dt, c, cn, accel);
       A = lock.at();
-      p1 = contact_about_hold(spannable, p1_hint);
+      p1 = contact_about_hold(p1_hint);
       lock.track.push_back(lock.state.x);
     } else {
       rattle_step(s, dt, c, cn, accel);

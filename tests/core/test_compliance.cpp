@@ -362,7 +362,8 @@ TEST_CASE("exports animate the compliant holds: a glTF node, BVH roots, CSV and 
   export_bvh_with_holds(anim, s, dir / "h.bvh");
   const std::string bvh = read(dir / "h.bvh");
   for (int id = 0; id < 5; ++id) CHECK(bvh.find("ROOT Handhold_" + std::to_string(id) + "\n") != std::string::npos);
-  // The last frame's last three values: hold 4 (the goal) in Y-up centimetres, at rest.
+  // The last frame's last three values: hold 4 (the goal) in Y-up centimetres, hung from: at its
+  // static sag below its rest place.
   const std::string last = bvh.substr(bvh.rfind('\n', bvh.size() - 2) + 1);
   std::istringstream row(last);
   std::vector<double> values;
@@ -370,7 +371,7 @@ TEST_CASE("exports animate the compliant holds: a glTF node, BVH roots, CSV and 
   REQUIRE(values.size() == 3 + 3 * kJointCount + 3 * 5);  // root position, every rotation, the holds
   const Vec3 goal = 100.0 * to_y_up(s.handholds[4].position);
   CHECK(values[values.size() - 3] == Approx(goal.x).margin(1e-6));
-  CHECK(values[values.size() - 2] == Approx(goal.y).margin(1e-6));
+  CHECK(values[values.size() - 2] == Approx(goal.y - 100.0 * s.gibbon.mass * 9.81 / 1500.0).margin(1e-6));
   CHECK(values[values.size() - 1] == Approx(goal.z).margin(1e-6));
 
   export_csv_with_holds(anim, s, dir / "h.csv");
@@ -575,4 +576,14 @@ TEST_CASE("the hang at the goal hangs from the moving goal hold: it sags to m g 
     INFO(q.summary());
     CHECK(q.ok());
   }
+}
+
+TEST_CASE("physics: a hold bouncing the next one beyond two reaches fails the swing, never throws", "[compliance][physics]") {
+  // 1.49 m apart at rest (two reaches 1.5 m); at 400 N/m the locked hold sags 13 cm and bounces
+  // deeper, the next hold then out of reach for a while. The swing goes on (or fails by name).
+  const Scene s = compliant(testing::course({{0, 0, 5}, {1.49, 0, 5}, {2.5, 0, 5}}), 400.0);
+  Animation anim;
+  REQUIRE_NOTHROW(anim = animate(s, testing::all_ids(s), PhysicsSolver{}));
+  REQUIRE_FALSE(anim.swings.empty());
+  if (!complete(anim)) CHECK_THAT(anim.swings.back().diagnostics.message, Catch::Contains("missed handhold"));
 }
