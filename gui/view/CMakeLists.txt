@@ -5,6 +5,7 @@ find_package(VTK 9.1 REQUIRED COMPONENTS
   RenderingCore RenderingOpenGL2 RenderingFreeType RenderingAnnotation IOImage InteractionStyle)
 
 add_library(brachiate_view
+  src/hold_sway.cpp
   src/image.cpp
   src/scene_view.cpp
   src/video.cpp

@@ -1,7 +1,7 @@
 # The view's tests read the camera (project a joint onto the image) through view_vtk.hpp.
 find_package(MPI QUIET)
 find_package(VTK 9.1 REQUIRED COMPONENTS RenderingCore)
-add_executable(brachiate_view_tests ../core/main.cpp test_view.cpp test_view_geometry.cpp)
+add_executable(brachiate_view_tests ../core/main.cpp test_view.cpp test_view_geometry.cpp test_view_sway.cpp)
 target_link_libraries(brachiate_view_tests PRIVATE brachiate::view brachiate::core VTK::RenderingCore Catch2::Catch2
                       brachiate_warnings)
 target_compile_definitions(brachiate_view_tests PRIVATE _GLIBCXX_ASSERTIONS BRACHIATE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -43,6 +43,7 @@
 #include <tuple>
 #include <vector>
 
+#include "hold_sway.hpp"
 #include "vtk_image.hpp"
 
 namespace brachiate::view {
@@ -176,6 +177,7 @@ struct SceneView::Impl {
   vtkNew<vtkLineSource> gap_line;
   const Scene* scene = nullptr;
   Vec3 body{0.0};
+  std::unique_ptr<detail::HoldSway> sway;  // compliant holds where their tracks have them (issue 16)
 };
 
 SceneView::SceneView(const Scene& scene, std::optional<Path> path, const Animation* animation, ViewOptions options)
@@ -399,6 +401,8 @@ SceneView::SceneView(const Scene& scene, std::optional<Path> path, const Animati
     m.gap->VisibilityOff();
     m.renderer->AddActor(m.gap);
   }
+  m.sway = std::make_unique<detail::HoldSway>(m.renderer);
+  m.sway->set(scene, animation);
   if (animation && !animation->frames.empty()) set_pose(animation->frames.front());
   else set_pose(pose_rig(m.rig, scene.handhold(scene.start).position - Vec3{0, 0, scene.gibbon.arm_length},
                          Quat(1, 0, 0, 0), {scene.handhold(scene.start).position, scene.handhold(scene.start).position - Vec3{0.1, 0, 0.6}}));
@@ -562,6 +566,7 @@ bool SceneView::update(const Scene& scene, const std::optional<Path>& path, cons
   }
   m.set_markers(scene, path);
   m.gap->VisibilityOff();
+  m.sway->set(scene, animation);
   return true;
 }
 
@@ -683,6 +688,7 @@ const ViewOptions& SceneView::options() const { return impl_->options; }
 
 void SceneView::set_time(double t) {
   if (impl_->animation && !impl_->animation->frames.empty()) set_pose(impl_->animation->sample(t));
+  impl_->sway->set_time(t);
 }
 
 void SceneView::Impl::Figure::build(Impl& m, const double rgb[3], double opacity) {
