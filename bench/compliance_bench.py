@@ -2,8 +2,9 @@
 about a moving hold, of the holds' tracks and of exporting them, measured in one run. Medians.
 
 The key-based solver plans each swing about where its compliant hold ends up (a few rounds when
-the hold is still taking the load at the swing's end); the physics solver does not simulate the
-holds yet, so its row is the same course (its holds rigid) as a control.
+the hold is still taking the load at the swing's end); the physics solver simulates each locked
+hold as a second body of its RATTLE step, coupled through the locked arm; a 0.5 blend runs both.
+The quality report is read against the holds' tracks (Animation.quality(scene)).
 
     PYTHONPATH=build/bench/python .venv/bin/python bench/compliance_bench.py [--json out.json]
 """
@@ -56,21 +57,26 @@ def main() -> int:
     rigid = course(SWINGS)
     path = list(range(SWINGS + 1))
     rows = []
-    for solver_name, solver in (("keyframe", brachiate.KeyframeSolver()), ("physics", brachiate.PhysicsSolver())):
-        t_rigid, a_rigid = timed(lambda: brachiate.animate(rigid, path, solver, fps=FPS))
+    solvers = (("keyframe", brachiate.KeyframeSolver(), 0.0), ("physics", brachiate.PhysicsSolver(), 1.0),
+               ("blend 0.5", brachiate.BlendSolver(), 0.5))
+    for solver_name, solver, weight in solvers:
+        def run(scene):
+            return brachiate.animate(scene, path, solver, fps=FPS, default_weight=weight)
+
+        t_rigid, a_rigid = timed(lambda: run(rigid))
         rows.append({"solver": solver_name, "stiffness": None, "animate_s": t_rigid, "frames": len(a_rigid),
                      "complete": a_rigid.complete, "tracks_s": 0.0, "hold_travel_m": 0.0,
                      "quality_ok": a_rigid.quality().ok})
-        for k in STIFFNESSES if solver_name == "keyframe" else STIFFNESSES[1:2]:
+        for k in STIFFNESSES:
             s = compliant(rigid, k)
-            t, a = timed(lambda: brachiate.animate(s, path, solver, fps=FPS))
+            t, a = timed(lambda: run(s))
             t_tracks, tracks = timed(lambda: brachiate.hold_tracks(s, a))
             travel = max(float(tr[:, 2].max() - tr[:, 2].min()) for tr in tracks.values())
-            lim_q = a.quality()
+            q = a.quality(s)  # hands against the holds' tracks
             rows.append({"solver": solver_name, "stiffness": k, "animate_s": t, "frames": len(a),
-                         "complete": a.complete, "tracks_s": t_tracks, "hold_travel_m": travel,
-                         "ratio": t / t_rigid, "quality_broken": [b for b in lim_q.total.broken
-                                                                   if "locked hand" not in b]})
+                         "complete": a.complete, "swings_reached": sum(r.diagnostics.reached for r in a.swings),
+                         "tracks_s": t_tracks, "hold_travel_m": travel, "ratio": t / t_rigid,
+                         "locked_hand_error_m": q.total.locked_hand_error, "quality_broken": q.total.broken})
     with tempfile.TemporaryDirectory() as d:
         s = compliant(rigid, 2000.0)
         a = brachiate.animate(s, path, brachiate.KeyframeSolver(), fps=FPS)
@@ -82,12 +88,16 @@ def main() -> int:
             exports[ext] = {"without_holds_s": t_plain, "with_holds_s": t_holds, "bytes": Path(f).stat().st_size}
 
     print(f"compliant holds on a {SWINGS}-swing course at {FPS:g} fps (medians of {REPEATS})")
-    print(f"{'solver':9} {'k N/m':>8} {'animate s':>10} {'x rigid':>8} {'tracks ms':>10} {'hold travel m':>14} reached")
+    print(f"{'solver':9} {'k N/m':>8} {'animate s':>10} {'x rigid':>8} {'tracks ms':>10} {'hold travel m':>14} "
+          f"{'hand mm':>8} reached  broken")
     for r in rows:
         k = "rigid" if r["stiffness"] is None else f"{r['stiffness']:.0f}"
         ratio = "" if r["stiffness"] is None else f"{r['ratio']:.2f}"
+        hand = "" if r["stiffness"] is None else f"{1e3 * r['locked_hand_error_m']:.2f}"
+        reached = r.get("swings_reached", SWINGS if r["complete"] else "?")
+        broken = "" if r["stiffness"] is None else str(len(r["quality_broken"]))
         print(f"{r['solver']:9} {k:>8} {r['animate_s']:10.3f} {ratio:>8} {1e3 * r['tracks_s']:10.1f} "
-              f"{r['hold_travel_m']:14.4f} {r['complete']}")
+              f"{r['hold_travel_m']:14.4f} {hand:>8} {reached!s:>7}  {broken}")
     print(f"{'export':9} {'plain s':>10} {'with holds s':>13}")
     for ext, e in exports.items():
         print(f"{ext:9} {e['without_holds_s']:10.4f} {e['with_holds_s']:13.4f}")
