@@ -334,7 +334,10 @@ SwingResult BlendSolver::solve(const SwingInput& in) const {
   auto hold_at = [&](double t, bool end, double wt) {  // in each solver and blended by wt
     const double u = phase(t);
     const double tk = end ? Tk : u * Tk, tp = end ? Tp : t <= T0 ? t : T0 + u * (Tp - T0);
-    return hold.at(key, tk, phys, tp, wt);
+    // While the physics pumps the key-based side is the physics body easing to the key-based
+    // start (sources()): its hold likewise.
+    const double r = !end && t < T0 ? (pump_ramp > 0.0 ? detail::smoothstep((t - (T0 - pump_ramp)) / pump_ramp) : 1.0) : 1.0;
+    return hold.at(key, tk, phys, tp, 1.0 - (1.0 - wt) * r);
   };
   auto blended = [&](double t, bool end) {
     const double u = phase(t);
