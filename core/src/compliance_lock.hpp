@@ -9,6 +9,8 @@
 #include <brachiate/compliance.hpp>
 #include <brachiate/solver.hpp>
 
+#include "vector_math.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <vector>
@@ -39,15 +41,6 @@ struct CompliantLock {
 // its hand is (at rest: a planned path visits no hold twice). `hand_mass` is the locked hand's.
 CompliantLock compliant_lock(const SwingInput& in, double hand_mass);
 
-// Smallest-magnitude lambda with |r + lambda w| = len, or 0 if none.
-inline double rod_root(const Vec3& r, const Vec3& w, double len) {
-  const double a = glm::dot(w, w), b = 2 * glm::dot(r, w), c = glm::dot(r, r) - len * len;
-  const double disc = b * b - 4 * a * c;
-  if (a < 1e-300 || disc < 0) return 0.0;
-  const double s = std::sqrt(disc);
-  const double l1 = (-b + s) / (2 * a), l2 = (-b - s) / (2 * a);
-  return std::abs(l1) < std::abs(l2) ? l1 : l2;
-}
 
 // The physics solver's RATTLE step (rattle_step in physics_solver.cpp) with the rod's pivot on the
 // compliant hold: the same kicks, drift, rod and tether solve and velocity projection, the rod's
@@ -71,7 +64,7 @@ void coupled_rattle_step(State& s, CompliantLock& h, double dt, const Constraint
   const Vec3 g2 = s.xh - s.xb;
   const bool hand = c.inv_mh > 0;
   for (int it = 0; it < 50; ++it) {
-    const double l1 = rod_root(xb - h.pivot(x_hold), w, c_next.len);
+    const double l1 = detail::sphere_root(xb - h.pivot(x_hold), w, c_next.len);
     xb += l1 * g1;
     vb += (l1 / dt) * g1;
     x_hold -= l1 * share;

@@ -14,20 +14,6 @@
 
 namespace brachiate {
 
-namespace {
-
-// Smallest-magnitude lambda with |r + lambda w| = len, or 0 if none.
-double sphere_root(const Vec3& r, const Vec3& w, double len) {
-  const double a = glm::dot(w, w), b = 2 * glm::dot(r, w), c = glm::dot(r, r) - len * len;
-  const double disc = b * b - 4 * a * c;
-  if (a < 1e-300 || disc < 0) return 0.0;
-  const double s = std::sqrt(disc);
-  const double l1 = (-b + s) / (2 * a), l2 = (-b - s) / (2 * a);
-  return std::abs(l1) < std::abs(l2) ? l1 : l2;
-}
-
-}  // namespace
-
 double coupled_energy(const CoupledSystem& sys, const CoupledState& s) {
   const Compliance& c = sys.compliance;
   return 0.5 * sys.body_mass * glm::dot(s.body_velocity, s.body_velocity) + 0.5 * c.mass * s.hold.v * s.hold.v +
@@ -95,7 +81,7 @@ CoupledRun simulate_coupled(const CoupledSystem& sys, const CoupledState& start,
     Vec3 xb = s.body + dt * vb;
     double xh = s.hold.x + dt * vh;
     const Vec3 w = r0 / M + (glm::dot(r0, d) / m) * d;  // how r moves per unit multiplier
-    const double lambda = sphere_root(xb - pivot(xh), w, sys.length);
+    const double lambda = detail::sphere_root(xb - pivot(xh), w, sys.length);
     xb += (lambda / M) * r0;
     xh -= (lambda / m) * glm::dot(r0, d);
     vb += (lambda / (M * dt)) * r0;

@@ -28,16 +28,6 @@ using detail::safe_normalize;
 using detail::smoothstep;
 constexpr auto wrap = detail::wrap_angle;
 
-// Smallest-magnitude lambda with |d + lambda g| = len, or 0 if none (g nearly tangent).
-double sphere_lambda(const Vec3& d, const Vec3& g, double len) {
-  const double a = glm::dot(g, g), b = 2 * glm::dot(d, g), c = glm::dot(d, d) - len * len;
-  const double disc = b * b - 4 * a * c;
-  if (a < 1e-300 || disc < 0) return 0.0;
-  const double s = std::sqrt(disc);
-  const double l1 = (-b + s) / (2 * a), l2 = (-b - s) / (2 * a);
-  return std::abs(l1) < std::abs(l2) ? l1 : l2;
-}
-
 struct State {
   Vec3 xb, vb, xh, vh;
 };
@@ -63,7 +53,7 @@ void rattle_step(State& s, double dt, const Constraints& c, const Constraints& c
   const Vec3 g2 = s.xh - s.xb;
   const bool hand = c.inv_mh > 0;
   for (int it = 0; it < 50; ++it) {
-    const double l1 = sphere_lambda(xb - c_next.pivot, g1, c_next.len);
+    const double l1 = detail::sphere_root(xb - c_next.pivot, g1, c_next.len);
     xb += l1 * g1;
     vb += (l1 / dt) * g1;
     double err = std::abs(glm::length(xb - c_next.pivot) - c_next.len);

@@ -78,4 +78,15 @@ inline Vec3 torso_up(const Vec3& a, const Vec3& b, double lean, const Vec3& up) 
   return safe_normalize(v, a);
 }
 
+// Smallest-magnitude lambda with |r + lambda w| = len, or 0 if none (w nearly tangent): the
+// multiplier of one SHAKE/RATTLE iteration of a distance constraint, moving along the gradient w.
+inline double sphere_root(const Vec3& r, const Vec3& w, double len) {
+  const double a = glm::dot(w, w), b = 2 * glm::dot(r, w), c = glm::dot(r, r) - len * len;
+  const double disc = b * b - 4 * a * c;
+  if (a < 1e-300 || disc < 0) return 0.0;
+  const double s = std::sqrt(disc);
+  const double l1 = (-b + s) / (2 * a), l2 = (-b - s) / (2 * a);
+  return std::abs(l1) < std::abs(l2) ? l1 : l2;
+}
+
 }  // namespace brachiate::detail
