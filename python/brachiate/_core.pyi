@@ -966,12 +966,24 @@ class SwingQuality:
     def max_other_speed(self) -> float:
         ...
     @property
+    def max_step_frame(self) -> int:
+        """
+        the frame of the largest joint step (Animation frame index: at time frame / fps)
+        """
+    @property
     def max_step_joint(self) -> str:
-        ...
+        """
+        the joint of the largest step
+        """
     @property
     def max_torso_turn(self) -> float:
         """
         degrees per 1/120 s
+        """
+    @property
+    def max_turn_frame(self) -> int:
+        """
+        the frame of the largest torso turn (Animation frame index)
         """
     @property
     def min_duration(self) -> float:

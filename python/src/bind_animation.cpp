@@ -227,7 +227,11 @@ void bind_animation(py::module_& m) {
       .def_readonly("max_other_speed", &SwingQuality::max_other_speed)
       .def_readonly("max_torso_turn", &SwingQuality::max_torso_turn, "degrees per 1/120 s")
       .def_readonly("max_joint_step", &SwingQuality::max_joint_step, "metres per 1/120 s")
-      .def_readonly("max_step_joint", &SwingQuality::max_step_joint)
+      .def_readonly("max_step_joint", &SwingQuality::max_step_joint, "the joint of the largest step")
+      .def_readonly("max_step_frame", &SwingQuality::max_step_frame,
+                    "the frame of the largest joint step (Animation frame index: at time frame / fps)")
+      .def_readonly("max_turn_frame", &SwingQuality::max_turn_frame,
+                    "the frame of the largest torso turn (Animation frame index)")
       .def_readonly("bone_length_error", &SwingQuality::bone_length_error)
       .def_readonly("locked_hand_error", &SwingQuality::locked_hand_error)
       .def_readonly("limb_detachment", &SwingQuality::limb_detachment)

@@ -594,6 +594,40 @@ class EditorTest : public QObject {
              qPrintable(QString("curve pixels: %1 blue, %2 orange, %3 green").arg(blue).arg(orange).arg(green)));
   }
 
+  void an_edit_of_what_a_swing_reads_solves_it_again_and_matches_a_fresh_animation() {
+    // The document's swing memo answers a swing whose inputs are the same bytes. Making a hold
+    // of the path compliant changes what its swings read (the hold's spring) without moving it:
+    // the animation must follow, as a fresh animate() of the edited scene has it.
+    MainWindow w;
+    QVERIFY(w.open_file(kDefault));
+    editor::Document* doc = w.document();
+    doc->set_solver("physics");
+    QVERIFY(doc->plan().ok());
+    const Animation before = doc->animation();
+    const std::vector<HandholdId>& path = doc->plan().path->handholds;
+    QVERIFY(path.size() >= 4);
+    Handhold h = doc->scene().handhold(path[1]);
+    QVERIFY(!h.compliance);
+    h.compliance = Compliance{400.0, 0.1, 0.5};
+    doc->set_handhold(h);
+    QVERIFY(doc->plan().ok());
+    QVERIFY(doc->plan().path->handholds == path);  // the same path, now over a springy hold
+    AnimateOptions o;
+    o.fps = doc->fps();
+    o.default_weight = 1.0;
+    const BlendSolver fresh{KeyframeSolver{doc->settings().keyframe}, PhysicsSolver{doc->settings().physics}};
+    const Animation direct = animate(doc->scene(), *doc->plan().path, fresh, o);
+    const Animation& after = doc->animation();
+    QCOMPARE(after.frame_count(), direct.frame_count());
+    double moved = 0.0;
+    for (std::size_t f = 0; f < direct.frame_count(); ++f) {
+      for (std::size_t j = 0; j < kJointCount; ++j)
+        QVERIFY(glm::length(after.frames[f].position[j] - direct.frames[f].position[j]) < 1e-12);
+      if (f < before.frame_count()) moved = std::max(moved, glm::length(after.frames[f].body() - before.frames[f].body()));
+    }
+    QVERIFY2(moved > 0.01, qPrintable(QString("the body moved %1 m from the rigid hold's animation").arg(moved)));
+  }
+
   void ghosts_show_each_solvers_pose_for_the_selected_swings() {
     using G = view::SceneView::Ghost;
     MainWindow w;
@@ -1280,6 +1314,7 @@ class EditorTest : public QObject {
     add.sampling.spacing = 0.25;
     add.sampling.seed = 8;
     QSignalSpy done(&w, &MainWindow::branch_holds_finished);
+    const std::size_t hits_before = w.document()->memo_hits();
     clock.start();
     tick.start(10);
     w.handholds_from_geometry(add);
@@ -1292,8 +1327,15 @@ class EditorTest : public QObject {
     QVERIFY2(s.handholds.size() >= 300, qPrintable(QString("%1 handholds").arg(s.handholds.size())));
     qInfo("Handholds from Geometry, Add (%zu holds): %lld ms in all, the GUI thread's longest stall %lld ms",
           s.handholds.size(), static_cast<long long>(total), static_cast<long long>(worst));
-    QVERIFY2(worst < 2000, qPrintable(QString("the GUI thread stalled %1 ms (of %2 ms)").arg(worst).arg(total)));
     QVERIFY(w.document()->plan().ok());
+    // The GUI thread solved none of the path's swings: its animation took every one from the
+    // swings the worker solved for the clear plan (a re-solve there was a 1.8 s freeze at 531 holds).
+    const std::size_t swings = w.document()->plan().path->swing_count();
+    QVERIFY(swings >= 3);
+    QCOMPARE(w.document()->memo_hits() - hits_before, swings);
+    // And the GUI thread was free for most of the job: its longest stall a small part of the whole
+    // (relative, so that a loaded machine slows both alike).
+    QVERIFY2(worst * 4 < total, qPrintable(QString("the GUI thread stalled %1 ms (of %2 ms)").arg(worst).arg(total)));
     const MeshClearanceReport added = mesh_clearance(w.document()->animation(), mesh);
     QVERIFY2(added.ok() && added.total.arm_penetrations == 0, added.summary().c_str());
     // The plan took the worker's graph: its blocks are there.
@@ -1528,9 +1570,12 @@ class EditorTest : public QObject {
     QSignalSpy generated(&w, &MainWindow::generated);
     bool seen = false;
     int width = 0, title = 0;
-    QTimer::singleShot(200, [&] {
+    // Polled until the dialog is up (a single shot at 200 ms missed it on a loaded machine).
+    QTimer poll;
+    connect(&poll, &QTimer::timeout, [&] {
       auto* dlg = qobject_cast<QDialog*>(QApplication::activeModalWidget());
       if (!dlg || dlg->objectName() != "generate_dialog") return;
+      poll.stop();
       seen = true;
       width = dlg->width();
       title = QFontMetrics(dlg->font()).horizontalAdvance(dlg->windowTitle());
@@ -1541,7 +1586,9 @@ class EditorTest : public QObject {
       QCOMPARE(seed->value(), 1);
       QTest::mouseClick(dlg->findChild<QDialogButtonBox*>()->button(QDialogButtonBox::Ok), Qt::LeftButton);
     });
+    poll.start(50);
     w.action("generate")->trigger();  // File > Generate Handholds...
+    poll.stop();
     QVERIFY(seen);
     QVERIFY2(width >= title + 200, qPrintable(QString("%1 px wide for a %2 px title").arg(width).arg(title)));
     QTRY_COMPARE_WITH_TIMEOUT(generated.count(), 1, 30000);

@@ -115,3 +115,23 @@ def test_the_gibbon_hangs_and_settles_at_the_goal():
         assert q.total.boundary_velocity_jump <= 0.5
     with pytest.raises(brachiate.InvalidArgument, match="settle"):
         brachiate.animate(scene, path=[0, 1, 2, 3], settle=-1.0)
+
+
+def test_quality_names_the_frame_and_joint_of_the_largest_step_and_turn(level):
+    anim = brachiate.animate(level, fps=60)
+    q = anim.quality()
+    pos = anim.positions
+    steps = np.linalg.norm(np.diff(pos, axis=0), axis=2) * (60 / 120)  # per frame, scaled to 1/120 s
+    for s in [q.total, *q.swings]:
+        f, j = s.max_step_frame, brachiate.JOINT_NAMES.index(s.max_step_joint)
+        assert 1 <= f < anim.frame_count
+        # The step named is the one measured, between frames f - 1 and f, of that joint.
+        assert steps[f - 1, j] == pytest.approx(s.max_joint_step, rel=1e-12)
+        assert 0 <= s.max_turn_frame < anim.frame_count
+    # The whole animation's largest step is the largest of all its frames and joints.
+    assert q.total.max_joint_step == pytest.approx(steps.max(), rel=1e-12)
+    f, j = np.unravel_index(np.argmax(steps), steps.shape)
+    assert q.total.max_step_frame == f + 1
+    turns = [s.max_torso_turn for s in q.swings]
+    if q.total.max_torso_turn == pytest.approx(max(turns)):
+        assert q.total.max_turn_frame == q.swings[int(np.argmax(turns))].max_turn_frame

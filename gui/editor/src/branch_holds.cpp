@@ -212,6 +212,7 @@ void MainWindow::start_branch_job(std::optional<BranchHoldsRequest> request) {
   BranchJob* job = branch_job_.get();
   job->request = request;
   job->before = doc_.scene();
+  job->settings = doc_.settings();
   job->mesh = &mesh.vertices();
   std::optional<std::vector<Branch>> known;
   if (doc_.branches_known()) known = doc_.branches();
@@ -257,8 +258,11 @@ void MainWindow::start_branch_job(std::optional<BranchHoldsRequest> request) {
           if (s.index_of(s.start) >= 0 && s.index_of(s.goal) >= 0) {
             ClearPlanOptions c;
             c.animate = animate;
+            // Through a memo: the document's re-plan takes the swings solved here (offer_graph).
+            o.memo = std::make_shared<SwingMemo>(*solver);
+            o.solver = solver;
             try {
-              (void)clear_plan(*graph, s, s.start, s.goal, mesh, *solver, c);
+              (void)clear_plan(*graph, s, s.start, s.goal, mesh, *o.memo, c);
             } catch (const std::exception&) {
               // The document's own re-plan says what is wrong with the scene.
             }
@@ -280,6 +284,7 @@ void MainWindow::finish_branch_job(BranchJob* job) {
   const std::optional<BranchHoldsRequest> request = job->request;
   const bool same_mesh = job->mesh == &doc_.geometry().vertices();
   const bool same_scene = job->before == doc_.scene();
+  const PlanSettings job_settings = job->settings;
   job->watcher.release()->deleteLater();  // not deleted inside its own signal
   branch_job_.reset();
   bool applied = false;
@@ -299,7 +304,7 @@ void MainWindow::finish_branch_job(BranchJob* job) {
     } else {
       try {
         const BranchHolds& h = *o.holds;
-        if (o.graph) doc_.offer_graph(h.scene, std::move(o.graph));
+        if (o.graph) doc_.offer_graph(h.scene, std::move(o.graph), std::move(o.memo), job_settings);
         doc_.replace_scene(h.scene, QString("Handholds from geometry (%1 on %2 branches, seed %3)")
                                         .arg(h.added).arg(h.branches.size()).arg(request->sampling.seed));
         viewport_->select(-1);

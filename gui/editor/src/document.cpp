@@ -60,31 +60,62 @@ constexpr int kDragMerge = 1000;
 }  // namespace
 
 SwingResult SwingMemo::solve(const SwingInput& in) const {
-  // The key: every input the solvers read, as raw bytes (exact equality, no tolerance).
+  // The key: every input the solvers read, as raw bytes (exact equality, no tolerance). The
+  // solvers read the scene only through the swing's two holds and its world settings.
   std::string key;
-  auto put = [&key](const void* p, std::size_t n) { key.append(static_cast<const char*>(p), n); };
-  const Vec3 a = in.scene->handhold(in.swing.from).position, b = in.scene->handhold(in.swing.to).position;
-  put(&a, sizeof a);
-  put(&b, sizeof b);
-  put(&in.swing.from, sizeof in.swing.from);
-  put(&in.swing.to, sizeof in.swing.to);
-  put(&in.swing.index, sizeof in.swing.index);
-  put(&in.swing.leading, sizeof in.swing.leading);
-  put(&in.swing.weight, sizeof in.swing.weight);
-  put(&in.incoming.body, sizeof in.incoming.body);
-  put(&in.incoming.body_velocity, sizeof in.incoming.body_velocity);
-  put(&in.incoming.orientation, sizeof in.incoming.orientation);
-  for (const HandState& h : in.incoming.hands) {
-    put(&h.position, sizeof h.position);
-    put(&h.hold, sizeof h.hold);
+  auto put = [&key](const auto& v) { key.append(reinterpret_cast<const char*>(&v), sizeof v); };
+  auto put_hold = [&](const Handhold& h) {
+    put(h.id);
+    put(h.position);
+    put(h.radius);
+    put(h.direction.has_value());
+    if (h.direction) put(*h.direction);
+    put(h.compliance.has_value());
+    if (h.compliance) {
+      put(h.compliance->stiffness);
+      put(h.compliance->damping_ratio);
+      put(h.compliance->mass);
+    }
+  };
+  put_hold(in.scene->handhold(in.swing.from));
+  put_hold(in.scene->handhold(in.swing.to));
+  put(in.swing.index);
+  put(in.swing.leading);
+  put(in.swing.weight);
+  put(in.swing.gait);
+  const SwingState& s = in.incoming;
+  put(s.body);
+  put(s.body_velocity);
+  put(s.orientation);
+  put(s.angular_velocity);
+  put(s.torso_lean);
+  for (const HandState& h : s.hands) {
+    put(h.position);
+    put(h.hold);
+    put(h.exact);
   }
-  put(&in.sample_rate, sizeof in.sample_rate);
-  put(&in.first_sample, sizeof in.first_sample);
-  put(&in.scene->world.gravity, sizeof in.scene->world.gravity);
-  for (const auto& [k, r] : cache_)
-    if (k == key) {
+  put(s.chest);
+  put(s.caught);
+  put(in.sample_rate);
+  put(in.first_sample);
+  put(in.scene->world.gravity);
+  put(in.scene->world.branches);
+  // The free elbow's memory carries over from the pose before.
+  put(in.previous_pose != nullptr);
+  if (in.previous_pose) {
+    put(in.previous_time);
+    for (const Vec3& p : in.previous_pose->position) put(p);
+    for (const Quat& q : in.previous_pose->rotation) put(q);
+    put(in.previous_pose->contact);
+    put(in.previous_pose->hold);
+  }
+  // Least recently used first: a hit moves to the back, so the swings of the path last animated
+  // outlive the 200 the cap drops (a clear plan's many rounds solve hundreds of swings).
+  for (auto it = cache_.begin(); it != cache_.end(); ++it)
+    if (it->first == key) {
       ++hits_;
-      return r;
+      std::rotate(it, it + 1, cache_.end());
+      return cache_.back().second;
     }
   if (preview_ && in.swing.weight > 0.0) {
     SwingInput key_based = in;
@@ -219,9 +250,19 @@ std::optional<SwingObstacles> Document::obstacles_for(const Scene& scene) const 
   return SwingObstacles::for_scene(scene, geometry_);
 }
 
-void Document::offer_graph(const Scene& scene, std::shared_ptr<ReachGraph> graph) {
+void SwingMemo::adopt(const SwingMemo& other) {
+  for (const auto& entry : other.cache_)
+    if (std::none_of(cache_.begin(), cache_.end(), [&](const auto& e) { return e.first == entry.first; }))
+      cache_.push_back(entry);
+  if (cache_.size() > 400) cache_.erase(cache_.begin(), cache_.end() - 400);
+}
+
+void Document::offer_graph(const Scene& scene, std::shared_ptr<ReachGraph> graph, std::shared_ptr<const SwingMemo> memo,
+                           const PlanSettings& settings) {
   offered_scene_ = scene;
   offered_graph_ = std::move(graph);
+  offered_memo_ = std::move(memo);
+  offered_settings_ = settings;
   offered_mesh_ = &geometry_.vertices();
 }
 
@@ -235,6 +276,10 @@ void Document::replan() {
     std::optional<SwingObstacles> obstacles = obstacles_for(scene_);
     if (offered_graph_ && offered_mesh_ == &geometry_.vertices() && !geometry_.empty() && offered_scene_ == scene_) {
       graph_ = std::make_unique<ReachGraph>(std::move(*offered_graph_));  // built on the worker
+      if (offered_memo_ && offered_settings_ == plan_settings_) {
+        ensure_solver();
+        memo_->adopt(*offered_memo_);  // and the swings of its clear plan solved there
+      }
     } else {
       // The solver's blocks of the graph before carry over while its settings and both holds stay.
       if (obstacles && graph_ && graph_->obstacles() && vetoes_for_ == plan_settings_)
@@ -248,6 +293,7 @@ void Document::replan() {
       graph_ = std::make_unique<ReachGraph>(scene_, std::nullopt, CostModel{}, std::move(obstacles));
     }
     offered_graph_.reset();
+    offered_memo_.reset();
     replanner_ = std::make_unique<Replanner>(scene_.start, scene_.goal);
     plan_ = replanner_->plan(*graph_);
   }

@@ -27,6 +27,9 @@ class SwingMemo : public SwingSolver {
   SwingResult solve(const SwingInput& in) const override;
   void clear() { cache_.clear(); }
   std::size_t hits() const { return hits_; }
+  // Remembers the swings `other` solved (with a solver of the same settings: the key holds the
+  // swing's inputs, not the solver's), as if solved here; those already remembered are kept.
+  void adopt(const SwingMemo& other);
   // Preview: a swing with a physics weight that is not remembered is solved key-based instead
   // (a drag shows it at once; the physics follows when the drag ends). Its index is recorded.
   void set_preview(bool on) { preview_ = on; }
@@ -119,7 +122,13 @@ class Document : public QObject {
   // A reach graph of `scene` built on another thread (Handholds from Geometry builds the new
   // scene's, and its clear plan, beside the placement): the next re-plan takes it instead of
   // building its own when the document's scene is then exactly `scene` on the same mesh.
-  void offer_graph(const Scene& scene, std::shared_ptr<ReachGraph> graph);
+  // With `memo`, the swings that thread solved for the clear plan (through a SwingMemo of a
+  // make_solver() made with `settings`) are taken too, when the settings are still those: the
+  // re-plan's animation then solves none of them again on the GUI thread.
+  void offer_graph(const Scene& scene, std::shared_ptr<ReachGraph> graph,
+                   std::shared_ptr<const SwingMemo> memo = nullptr, const PlanSettings& settings = {});
+  // Swings the document's animation took from its memo rather than solving them (tests).
+  std::size_t memo_hits() const { return memo_ ? memo_->hits() : 0; }
   // What that thread needs to build the graph and its clear plan as the document would: the
   // obstacles of `scene` against geometry() (none without a mesh), the solver and its options.
   std::optional<SwingObstacles> obstacles_for(const Scene& scene) const;
@@ -168,6 +177,8 @@ class Document : public QObject {
   std::unique_ptr<Replanner> replanner_;
   std::optional<HandholdId> moved_;  // the one handhold the last applied scene moved
   std::shared_ptr<ReachGraph> offered_graph_;
+  std::shared_ptr<const SwingMemo> offered_memo_;
+  PlanSettings offered_settings_;
   Scene offered_scene_;
   const void* offered_mesh_ = nullptr;
   PlanSettings vetoes_for_;  // the settings the solver's blocks in graph_ were found with

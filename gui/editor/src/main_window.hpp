@@ -169,11 +169,14 @@ class MainWindow : public QMainWindow {
       std::vector<Branch> branches;
       std::optional<BranchHolds> holds;
       std::shared_ptr<ReachGraph> graph;  // the new scene's, with its clear plan's blocks (a mesh only)
+      std::shared_ptr<SwingMemo> memo;    // the swings its clear plan solved (with `settings`)
+      std::shared_ptr<const BlendSolver> solver;  // the memo's, kept alive with it
       QString error;
       bool cancelled = false;
     };
     std::optional<BranchHoldsRequest> request;
     Scene before;              // the scene it started from
+    PlanSettings settings;     // the document's plan settings it started with
     const void* mesh = nullptr;  // the mesh it ran on (its vertex storage)
     std::atomic<bool> cancel{false};
     std::atomic<double> done{0.0};
