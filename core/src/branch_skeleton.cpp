@@ -1,5 +1,114 @@
 // Branch centre lines from CGAL's mean curvature flow skeleton, one connected part at a time (the
 // flow needs a closed mesh of one component), chained into branches between forks and tips.
+
+// ---- A deterministic allocator for the flow. CGAL's Mean_curvature_flow_skeletonization works on
+// a Polyhedron_3 whose handles are pointers, and it orders its edge collapses by them (a
+// std::set<edge_descriptor>): with the heap's addresses, the same mesh gave another skeleton
+// from run to run (357 branches of 2,623-2,646 points on the bundled forest, and Handholds from
+// Geometry 525-533 holds for one seed). The Polyhedron's allocator is CGAL_ALLOCATOR, so this
+// translation unit (and only it: nothing else here includes CGAL, and the flow's types do not
+// leave it) defines that to an arena whose addresses are a function of the sequence of
+// allocations alone: one reserved span of address space, bumped through, with freed blocks
+// reused last-in first-out by size. No library provides an allocator with that guarantee.
+#include <sys/mman.h>
+
+#include <algorithm>
+#include <cstddef>
+#include <cstdint>
+#include <new>
+#include <unordered_map>
+#include <vector>
+
+namespace brachiate::skeleton_arena {
+
+class Arena {
+ public:
+  static constexpr std::size_t kReserve = std::size_t{64} << 30;  // address space, not memory
+  static constexpr std::size_t kCommit = std::size_t{64} << 20;
+  Arena() {
+    void* p = ::mmap(nullptr, kReserve, PROT_NONE, MAP_PRIVATE | MAP_ANONYMOUS | MAP_NORESERVE, -1, 0);
+    if (p == MAP_FAILED) throw std::bad_alloc();
+    base_ = static_cast<char*>(p);
+  }
+  ~Arena() { ::munmap(base_, kReserve); }
+  Arena(const Arena&) = delete;
+  Arena& operator=(const Arena&) = delete;
+
+  void* allocate(std::size_t bytes, std::size_t align) {
+    const std::size_t size = round(bytes);
+    if (align <= 16) {
+      auto it = free_.find(size);
+      if (it != free_.end() && !it->second.empty()) {
+        void* p = it->second.back();
+        it->second.pop_back();
+        return p;
+      }
+    }
+    std::size_t at = (top_ + align - 1) / align * align;
+    if (at + size > committed_) {
+      const std::size_t want = (at + size + kCommit - 1) / kCommit * kCommit;
+      if (want > kReserve || ::mprotect(base_ + committed_, want - committed_, PROT_READ | PROT_WRITE) != 0)
+        throw std::bad_alloc();
+      committed_ = want;
+    }
+    top_ = at + size;
+    return base_ + at;
+  }
+  void deallocate(void* p, std::size_t bytes) { free_[round(bytes)].push_back(p); }
+  bool owns(const void* p) const {
+    const auto* c = static_cast<const char*>(p);
+    return c >= base_ && c < base_ + kReserve;
+  }
+
+ private:
+  static std::size_t round(std::size_t bytes) { return (std::max<std::size_t>(bytes, 1) + 15) / 16 * 16; }
+  char* base_ = nullptr;
+  std::size_t top_ = 0, committed_ = 0;
+  std::unordered_map<std::size_t, std::vector<void*>> free_;
+};
+
+// The arena of the flow running on this thread (skeleton_branches sets it), else none: then the
+// allocator is the global one.
+inline thread_local Arena* current = nullptr;
+
+template <class T>
+struct Allocator {
+  using value_type = T;
+  Allocator() = default;
+  template <class U>
+  Allocator(const Allocator<U>&) {}
+  T* allocate(std::size_t n) {
+    if (current) return static_cast<T*>(current->allocate(n * sizeof(T), alignof(T)));
+    return static_cast<T*>(::operator new(n * sizeof(T), std::align_val_t{alignof(T)}));
+  }
+  void deallocate(T* p, std::size_t n) {
+    if (current && current->owns(p)) return current->deallocate(p, n * sizeof(T));
+    ::operator delete(p, std::align_val_t{alignof(T)});
+  }
+  template <class U>
+  bool operator==(const Allocator<U>&) const { return true; }
+  template <class U>
+  bool operator!=(const Allocator<U>&) const { return false; }
+};
+
+// Sets this thread's arena for its lifetime; every object of the flow must die before it.
+class Scope {
+ public:
+  Scope() : previous_(current) { current = &arena_; }
+  ~Scope() { current = previous_; }
+  Scope(const Scope&) = delete;
+  Scope& operator=(const Scope&) = delete;
+
+ private:
+  Arena arena_;
+  Arena* previous_;
+};
+
+}  // namespace brachiate::skeleton_arena
+
+#define CGAL_ALLOCATOR(T) brachiate::skeleton_arena::Allocator<T>
+// ---- end of the deterministic allocator
+
 #include <brachiate/branch_skeleton.hpp>
 #include <brachiate/error.hpp>
 
@@ -139,6 +248,7 @@ std::vector<Branch> skeleton_branches(const Geometry& geometry, const SkeletonPa
   check(std::isfinite(params.min_tip_branch_length) && params.min_tip_branch_length >= 0, "min_tip_branch_length",
         params.min_tip_branch_length, "0 or more (metres)");
   if (geometry.empty()) throw InvalidArgument(geometry.source() + ": skeleton of an empty mesh");
+  const skeleton_arena::Scope arena;  // first, so that the flow's objects all go before it
   if (!geometry.closed())
     throw InvalidArgument(geometry.source() +
                           ": is open; the skeleton needs closed surfaces (close the mesh's holes first)");

@@ -7,6 +7,9 @@
 #include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <cstring>
+#include <memory>
+#include <thread>
 
 #include "test_geometry_meshes.hpp"
 
@@ -102,9 +105,8 @@ TEST_CASE("two cylinders give two parts, each with its own radius, and handholds
   REQUIRE(holds.size() >= 6);
   for (const Handhold& h : holds) {
     CHECK(g.distance(h.position) < 1e-3);
-    // Along the cylinders, within 25 degrees: the skeleton is not bit-reproducible from build to
-    // build (the same mesh, the same code: one build's holds all within 18 degrees of the axis,
-    // another's one hold 19.5 degrees off it, every run).
+    // Along the cylinders, within 25 degrees (one hold of this mesh lies 19.5 degrees off the
+    // axis, where the flow's chain bends at the cylinder's end).
     CHECK(std::abs(h.direction->x) > 0.9);
     CHECK(h.position.z > 2.0);               // on top
   }
@@ -125,4 +127,35 @@ TEST_CASE("the skeleton refuses an open mesh and bad parameters") {
   p = {};
   p.max_triangles_per_part = 10;
   CHECK_THROWS_WITH(skeleton_branches(Geometry::from_triangles(c.v, c.t), p), Catch::Contains("more than max_triangles_per_part (10)"));
+}
+
+TEST_CASE("the skeleton is the same bits on every call, whatever the heap and the thread") {
+  // The flow ordered its edge collapses by heap address: the same mesh gave another skeleton from
+  // run to run (and so another set of handholds for one seed).
+  Mesh m = cylinder({0, 0, 2}, {1.5, 0, 2}, 0.03, 24, 50);
+  append(m, cylinder({0, 1, 2}, {1.5, 1, 2.2}, 0.05, 28, 50));
+  const Geometry g = Geometry::from_triangles(m.v, m.t);
+  auto same = [](const std::vector<Branch>& a, const std::vector<Branch>& b) {
+    if (a.size() != b.size()) return false;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      if (a[i].points.size() != b[i].points.size() || a[i].radii.size() != b[i].radii.size()) return false;
+      if (std::memcmp(a[i].points.data(), b[i].points.data(), a[i].points.size() * sizeof(Vec3)) != 0) return false;
+      if (std::memcmp(a[i].radii.data(), b[i].radii.data(), a[i].radii.size() * sizeof(double)) != 0) return false;
+    }
+    return true;
+  };
+  const std::vector<Branch> first = skeleton_branches(g);
+  REQUIRE(first.size() >= 2);
+  // Another heap: blocks of many sizes taken and every other one given back.
+  std::vector<std::unique_ptr<char[]>> junk;
+  for (int i = 0; i < 20000; ++i) junk.emplace_back(new char[static_cast<std::size_t>(16 + (i * 37) % 3000)]);
+  for (std::size_t i = 0; i < junk.size(); i += 2) junk[i].reset();
+  CHECK(same(skeleton_branches(g), first));
+  // Two at once, on two threads.
+  std::vector<Branch> a, b;
+  std::thread ta([&] { a = skeleton_branches(g); }), tb([&] { b = skeleton_branches(g); });
+  ta.join();
+  tb.join();
+  CHECK(same(a, first));
+  CHECK(same(b, first));
 }

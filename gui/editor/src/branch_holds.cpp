@@ -258,6 +258,9 @@ void MainWindow::start_branch_job(std::optional<BranchHoldsRequest> request) {
           if (s.index_of(s.start) >= 0 && s.index_of(s.goal) >= 0) {
             ClearPlanOptions c;
             c.animate = animate;
+            // Off the GUI thread the rounds may go on past the document's 64 a re-plan: some 500
+            // holds on the bundled forest take 80 (the 16 after 64 were a 2.2 s freeze after it).
+            c.max_rounds = 1000;
             // Through a memo: the document's re-plan takes the swings solved here (offer_graph).
             o.memo = std::make_shared<SwingMemo>(*solver);
             o.solver = solver;
