@@ -1,5 +1,6 @@
 #include <brachiate/blend_solver.hpp>
 #include <brachiate/compliance.hpp>
+#include <brachiate/flight.hpp>  // flight (issue 14)
 
 #include "vector_math.hpp"
 
@@ -124,10 +125,11 @@ SwingResult BlendSolver::solve(const SwingInput& in) const {
   const double w = std::clamp(in.swing.weight, 0.0, 1.0);
   if (w <= 0.0) return keyframe_.solve(in);
   if (w >= 1.0) return physics_.solve(in);
-  // ---- flight (issue 14): a ricochetal swing, or one caught from a flight, is not blended yet
-  // (the two solvers release and catch at different moments): the solver of the larger weight
-  // makes it, key-based below 0.5.
-  if (in.swing.gait == Gait::Ricochetal || in.incoming.caught) return w < 0.5 ? keyframe_.solve(in) : physics_.solve(in);
+  // ---- flight (issue 14): a ricochetal swing flies the exact tangent flight from the
+  // weight-mixed release phase, its way round the hold the two ways mixed (flight_swing.cpp). A
+  // continuous swing caught from a flight is blended below like any other: both solvers start
+  // it from the same caught state.
+  if (in.swing.gait == Gait::Ricochetal) return solve_flight_blend(in, physics_.settings(), w);
   // ---- end flight
 
   SwingInput dense = in;

@@ -111,4 +111,42 @@ FlightStats flight_stats(const Animation& animation) {
   return s;
 }
 
+std::optional<FlightArc> flown_flight(const Scene& scene, const Animation& a, std::size_t swing) {
+  if (swing >= a.swings.size()) return std::nullopt;
+  const SwingRecord& r = a.swings[swing];
+  if (r.diagnostics.release_time < 0.0 || !(r.diagnostics.flight_time > 0.0)) return std::nullopt;
+  const double t_release = r.start_time + r.diagnostics.release_time, T = r.diagnostics.flight_time;
+  // The first and last frames strictly inside the flight: p(tau) = p0 + v0 tau + g tau^2 / 2
+  // through both gives p0 and v0.
+  std::ptrdiff_t first = -1, last = -1;
+  for (std::size_t f = 0; f < a.frames.size(); ++f) {
+    const double tau = a.time(f) - t_release;
+    if (tau <= 1e-9 || tau >= T - 1e-9) continue;
+    if (first < 0) first = static_cast<std::ptrdiff_t>(f);
+    last = static_cast<std::ptrdiff_t>(f);
+  }
+  if (first < 0 || last <= first) return std::nullopt;
+  const Vec3 g = scene.world.gravity;
+  const double t1 = a.time(static_cast<std::size_t>(first)) - t_release, t2 = a.time(static_cast<std::size_t>(last)) - t_release;
+  const Vec3 p1 = a.frames[static_cast<std::size_t>(first)].body(), p2 = a.frames[static_cast<std::size_t>(last)].body();
+  FlightArc arc;
+  arc.from = r.from_position, arc.to = r.to_position, arc.gravity = g, arc.reach = scene.gibbon.arm_length;
+  arc.release_velocity = (p2 - p1 - 0.5 * (t2 * t2 - t1 * t1) * g) / (t2 - t1);
+  arc.release = p1 - t1 * arc.release_velocity - 0.5 * t1 * t1 * g;
+  arc.duration = T;
+  arc.catch_point = arc.position(T);
+  arc.catch_velocity = arc.velocity(T);
+  arc.release_phase = r.diagnostics.release_phase;
+  const double gl = glm::length(g);
+  const Vec3 down = gl > 0 ? g / gl : Vec3{0, 0, -1};
+  Vec3 e = arc.to - arc.from;
+  e -= glm::dot(e, down) * down;
+  if (glm::length(e) > 1e-9) {
+    e = glm::normalize(e);
+    const Vec3 d = arc.catch_point - arc.to;
+    arc.catch_phase = std::atan2(glm::dot(d, e), glm::dot(d, down));
+  }
+  return arc;
+}
+
 }  // namespace brachiate

@@ -315,6 +315,7 @@ std::string fmt2(double v) {
 }
 
 void simulate_leap(Swing3& s, const SwingInput& in, const PhysicsSettings& ps);
+void finish_swing(Swing3& s, const SwingInput& in);
 
 // The plan of a flight swing; throws InvalidArgument with the reason when it cannot be flown.
 // With `physics`, the way round the hold and the release come from simulate_leap.
@@ -362,6 +363,13 @@ Swing3 make_swing(const SwingInput& in, const PhysicsSettings* physics = nullptr
   s.physics = physics && s.fly;
   if (s.physics) simulate_leap(s, in, *physics);
   else s.hold.emplace(s.A, s.reach, p0, v0, p1, v1, s.up, s.g);
+  finish_swing(s, in);
+  return s;
+}
+
+// The timing, the torso's turn and the hands of a swing whose way round the hold and flight are
+// set (make_swing, or the blend of two: blend_flight).
+void finish_swing(Swing3& s, const SwingInput& in) {
   s.t_release = s.hold->duration();
   s.duration = s.t_release + (s.flight ? s.flight->duration : 0.0);
   if (!std::isfinite(s.duration) || !(s.duration > 0.0))
@@ -432,7 +440,6 @@ Swing3 make_swing(const SwingInput& in, const PhysicsSettings* physics = nullptr
     holds[static_cast<std::size_t>(s.lead)] = s.B;
     s.handover = !holds_both(*s.rig, s.hold->end(), orientation_at(s, s.duration), holds, s.locked);
   }
-  return s;
 }
 
 // The physics solver's leap. The body swings on a rod round A at the solver's fixed step, a
@@ -585,6 +592,7 @@ bool flight_swing_applies(const SwingInput& in) {
 
 namespace {
 SwingResult solve_swing(const SwingInput& in, const PhysicsSettings* physics);
+SwingResult run_swing(const Swing3& s, const SwingInput& in);
 }  // namespace
 
 SwingResult solve_flight_swing(const SwingInput& in, const KeyframeSettings& /*settings*/) {
@@ -598,12 +606,16 @@ SwingResult solve_flight_physics(const SwingInput& in, const PhysicsSettings& se
 namespace {
 SwingResult solve_swing(const SwingInput& in, const PhysicsSettings* physics) {
   Swing3 s;
-  SwingResult r;
   try {
     s = make_swing(in, physics);
   } catch (const InvalidArgument& e) {
     return failed_at_start(in, e.what());
   }
+  return run_swing(s, in);
+}
+
+SwingResult run_swing(const Swing3& s, const SwingInput& in) {
+  SwingResult r;
   r.duration = s.duration;
   const double dt = 1.0 / in.sample_rate;
   double err = 0.0;
@@ -647,6 +659,7 @@ SwingResult solve_swing(const SwingInput& in, const PhysicsSettings* physics) {
     out.hands[L] = HandState{r.end_pose.position[index(hand_joint(s.locked))], -1, 1.0};
     r.diagnostics.release_time = s.t_release;
     r.diagnostics.flight_time = s.flight->duration;
+    r.diagnostics.release_phase = s.flight->release_phase;
   } else {
     out.body_velocity = Vec3{0.0};
     out.caught = false;
@@ -668,5 +681,118 @@ SwingResult solve_swing(const SwingInput& in, const PhysicsSettings* physics) {
 }
 
 }  // namespace
+
+// ---- The blend of a ricochetal swing (BlendSolver's flight block) --------------------------
+// The two solvers let go at different phases (key-based at the planned 45 degrees, physics where
+// its shooting found a flight to B) and fly different parabolas. A blend of two parabolas is no
+// parabola, and its hand would miss the hold: so the blend lets go at the weight-mixed release
+// phase and flies the exact tangent flight from there (tangent_flight), itself ballistic, caught
+// on B's circle with the hand on the hold. Before the release the way round the hold is the two
+// solvers' ways mixed frame by frame (each read at the same phase of its own, the blend lasting
+// the weight-mixed time), eased over its last part onto that flight's release point and velocity.
+namespace {
+
+// The quintic Hermite pair with zero first and second derivatives at both ends but the velocity
+// basis' slope of 1 at s = 1: a correction that starts without a jerk and ends on a velocity.
+double ease_position(double s) { return s * s * s * (10.0 + s * (-15.0 + 6.0 * s)); }
+double ease_velocity(double s) { return s * s * s * (-4.0 + s * (7.0 - 3.0 * s)); }
+
+// The tangent flight nearest `theta` (within 20 degrees) at least kMinFlight long.
+std::optional<FlightArc> flight_near(const Swing3& s, const Vec3& gravity, double theta) {
+  constexpr double kMinFlight = 0.1, step = 0.1 * kPi / 180.0;
+  for (int i = 0; i <= 400; ++i) {
+    const double t = theta + (i % 2 == 1 ? 1.0 : -1.0) * ((i + 1) / 2) * step;
+    auto arc = tangent_flight(s.A, s.B, s.reach, gravity, t);
+    if (arc && arc->duration >= kMinFlight) return arc;
+  }
+  return std::nullopt;
+}
+
+// The physics way's last turn from backwards to forwards after a real backswing (the body back
+// a tenth of a reach from the farthest it had come, and that far ahead of its start), s; 0: none.
+// Before it the physics pumps, and the key-based way (which swings straight to its release) is
+// blended with the physics from there on; before, the blend is the physics' pumping.
+double last_turn(const Swing3& p, double dt) {
+  const double T = p.hold->duration();
+  const auto n = static_cast<std::size_t>(std::floor(T / dt));
+  if (n < 3) return 0.0;
+  std::vector<double> f(n + 1);
+  for (std::size_t i = 0; i <= n; ++i) f[i] = glm::dot(p.hold->position(static_cast<double>(i) * dt), p.travel_dir);
+  const double back = 0.1 * p.reach;
+  std::vector<double> ahead(n + 1);
+  for (std::size_t i = 0; i <= n; ++i) ahead[i] = std::max(i > 0 ? ahead[i - 1] : -1e300, f[i]);
+  for (std::size_t i = n; i >= 2; --i)
+    if (f[i - 1] - f[i - 2] <= 0.0 && f[i] - f[i - 1] > 0.0 && ahead[i - 1] - f[i - 1] >= back &&
+        ahead[i - 1] - f[0] >= back)
+      return static_cast<double>(i - 1) * dt;
+  return 0.0;
+}
+
+}  // namespace
+
+SwingResult solve_flight_blend(const SwingInput& in, const PhysicsSettings& physics, double w) {
+  Swing3 k, p;
+  try {
+    k = make_swing(in, nullptr);
+  } catch (const InvalidArgument& e) {
+    return failed_at_start(in, e.what());
+  }
+  try {
+    p = make_swing(in, &physics);
+  } catch (const InvalidArgument& e) {
+    return failed_at_start(in, e.what());  // a leap the physics cannot make fails every blend
+  }
+  if (!k.flight || !p.flight) return run_swing(w < 0.5 ? k : p, in);
+  const Vec3 gravity = k.g * k.down;
+  const std::optional<FlightArc> fw =
+      flight_near(k, gravity, (1.0 - w) * k.flight->release_phase + w * p.flight->release_phase);
+  if (!fw) return run_swing(w < 0.5 ? k : p, in);
+
+  const double Tk = k.hold->duration(), Tp = p.hold->duration();
+  const double T0 = last_turn(p, physics.time_step);
+  const double T = T0 + (1.0 - w) * Tk + w * (Tp - T0);
+  const Vec3 A = k.A;
+  const double pump_ramp = std::min(0.4, T0);
+  // The two ways mixed at blend time t: each read at the same phase of its own after the
+  // physics' last turn; before it the physics' pumping (the key-based side easing from it to its
+  // start over the last pump_ramp), the body put back at the mixed distance from the hold.
+  auto mixed = [&](double t, double& radius) {
+    const double u = t <= T0 ? 0.0 : T > T0 ? std::clamp((t - T0) / (T - T0), 0.0, 1.0) : 1.0;
+    const Vec3 xp = p.hold->position(t <= T0 ? t : T0 + u * (Tp - T0));
+    Vec3 xk = k.hold->position(u * Tk);
+    if (t < T0) xk = glm::mix(xp, xk, pump_ramp > 0.0 ? smoothstep((t - (T0 - pump_ramp)) / pump_ramp) : 1.0);
+    radius = (1.0 - w) * glm::length(xk - A) + w * glm::length(xp - A);
+    return A + radius * safe_normalize(glm::mix(xk, xp, w) - A, k.down);
+  };
+  // Eased onto the blended flight's release point and velocity over the last part before it.
+  double r_end = 0.0, r_before = 0.0;
+  constexpr double h = 1e-5;
+  const Vec3 m_end = mixed(T, r_end);
+  const Vec3 v_end = (m_end - mixed(T - h, r_before)) / h;
+  const Vec3 dp = fw->release - m_end, dv = fw->release_velocity - v_end;
+  const double ramp = std::min(0.4, 0.6 * (T - T0));
+  auto body = [&](double t) {
+    double radius = 0.0;
+    Vec3 x = mixed(t, radius);
+    const double sr = ramp > 0.0 ? std::clamp((t - (T - ramp)) / ramp, 0.0, 1.0) : 1.0;
+    if (sr > 0.0) {
+      x += ease_position(sr) * dp + ramp * ease_velocity(sr) * dv;
+      radius += ease_position(sr) * (k.reach - radius);
+    }
+    return A + radius * safe_normalize(x - A, k.down);
+  };
+  const auto n = static_cast<std::size_t>(std::max(2.0, std::ceil(T / 1e-3)));
+  const double dt = T / static_cast<double>(n);
+  std::vector<Vec3> samples(n + 1);
+  for (std::size_t i = 0; i <= n; ++i) samples[i] = i == n ? fw->release : body(static_cast<double>(i) * dt);
+
+  Swing3 s = k;
+  s.flight = fw;
+  s.hold.emplace(A, k.reach, std::move(samples), dt);
+  s.physics = true;  // the mixed way keeps the physics arm's easing to a reach
+  finish_swing(s, in);
+  return run_swing(s, in);
+}
+// ---- end blend
 
 }  // namespace brachiate

@@ -397,3 +397,110 @@ TEST_CASE("a mixed course is reached through the blend at any weight", "[flight]
     CHECK(flight_stats(m.anim).flights == 2);
   }
 }
+
+namespace {
+// The first swing of `s` from hanging still, as animate() begins it.
+SwingInput first_swing(const Scene& s, const Rig& rig, Gait gait, double weight, double fps) {
+  SwingInput in;
+  in.scene = &s;
+  in.rig = &rig;
+  in.swing = plan_swings(all_ids(s)).front();
+  in.swing.gait = gait;
+  in.swing.weight = weight;
+  const Vec3 travel = s.handholds.back().position - s.handholds.front().position;
+  in.incoming = hanging_state(s, rig, in.swing.from, other(in.swing.leading), travel);
+  in.sample_rate = fps;
+  return in;
+}
+}  // namespace
+
+TEST_CASE("a blended leap lets go at the weight-mixed release phase and flies the closed-form parabola",
+          "[flight][blend]") {
+  for (double rise : {0.0, 0.3, -0.3}) {
+    const Scene s = line_course({2.2, 1.0}, {rise, 0.0});
+    const Rig rig = make_rig(s.gibbon);
+    const Vec3 A = s.handholds[0].position, B = s.handholds[1].position;
+    const SwingInput in = first_swing(s, rig, Gait::Ricochetal, 0.0, 120);
+    const SwingResult key = KeyframeSolver{}.solve(in), phys = PhysicsSolver{}.solve(in);
+    REQUIRE(key.diagnostics.reached);
+    REQUIRE(phys.diagnostics.reached);
+    const double tk = key.diagnostics.release_phase, tp = phys.diagnostics.release_phase;
+    INFO("rise " << rise << ": key-based releases at " << tk * 180 / M_PI << " deg, physics at " << tp * 180 / M_PI);
+    REQUIRE(std::abs(tk - tp) > 1e-3);  // the two solvers differ, so the blend has something to mix
+    for (double w : {0.25, 0.5, 0.75}) {
+      SwingInput bin = in;
+      bin.swing.weight = w;
+      const SwingResult r = BlendSolver{}.solve(bin);
+      INFO("weight " << w << ": " << r.diagnostics.message);
+      REQUIRE(r.diagnostics.reached);
+      CHECK(r.diagnostics.release_phase == Approx((1 - w) * tk + w * tp).margin(1e-12));
+      // The flight is the tangent flight from that phase, and the frames in the air lie on its
+      // closed form: x = r sin(th) + v cos(th) t, z = -r cos(th) + v sin(th) t - g t^2 / 2.
+      const auto arc = tangent_flight(A, B, s.gibbon.arm_length, s.world.gravity, r.diagnostics.release_phase);
+      REQUIRE(arc);
+      CHECK(r.diagnostics.flight_time == Approx(arc->duration).margin(1e-12));
+      const double th = arc->release_phase, v = arc->speed(), L = s.gibbon.arm_length;
+      int in_air = 0;
+      for (std::size_t i = 0; i < r.poses.size(); ++i) {
+        const double t = r.times[i] - r.diagnostics.release_time;
+        if (t <= 0.0) continue;
+        const double x = L * std::sin(th) + v * std::cos(th) * t;
+        const double z = -L * std::cos(th) + v * std::sin(th) * t - 0.5 * 9.81 * t * t;
+        CHECK(glm::length(r.poses[i].body() - (A + Vec3{x, 0, z})) < 1e-9);
+        CHECK_FALSE(r.poses[i].contact[static_cast<std::size_t>(other(in.swing.leading))]);
+        ++in_air;
+      }
+      CHECK(in_air >= static_cast<int>(0.1 * 120));
+      // The catch: the hand on its hold, the body one reach from it, moving along its circle.
+      CHECK(glm::length(r.end_pose.at(hand_joint(in.swing.leading)) - B) < 1e-9);
+      CHECK(std::abs(glm::length(r.end_pose.body() - B) - L) < 1e-9);
+      CHECK(std::abs(glm::dot(glm::normalize(r.outgoing.body_velocity), glm::normalize(r.outgoing.body - B))) < 1e-9);
+      CHECK(r.outgoing.caught);
+      // On the hold the way is the two solvers' mixed: the release comes between theirs.
+      const double lo = std::min(key.diagnostics.release_time, phys.diagnostics.release_time);
+      const double hi = std::max(key.diagnostics.release_time, phys.diagnostics.release_time);
+      CHECK(r.diagnostics.release_time > lo);
+      CHECK(r.diagnostics.release_time < hi);
+      // And the body held one reach from the locked hold there, its hand on it (1 mm).
+      for (std::size_t i = 0; i < r.poses.size(); ++i) {
+        if (r.times[i] > r.diagnostics.release_time) break;
+        CHECK(glm::length(r.poses[i].at(hand_joint(other(in.swing.leading))) - A) < 1e-3);
+      }
+    }
+  }
+}
+
+TEST_CASE("blended mixed courses pass the motion-quality report at 0.25, 0.5 and 0.75 and 30, 60 and 120 fps",
+          "[flight][blend][quality]") {
+  for (double w : {0.25, 0.5, 0.75})
+    for (double fps : {120.0, 60.0, 30.0}) {
+      const Mixed m = mixed_course(BlendSolver{}, fps, w);
+      INFO("weight " << w << " at " << fps << " fps: " << (m.anim.swings.empty() ? "" : m.anim.swings.back().diagnostics.message));
+      REQUIRE(complete(m.anim));
+      CHECK(flight_stats(m.anim).flights == 2);
+      const MotionQuality q = quality(m.anim);
+      INFO(q.summary());
+      CHECK(q.ok());
+      for (const std::size_t i : {std::size_t{2}, std::size_t{4}}) {  // the leaps
+        const SwingRecord& r = m.anim.swings[i];
+        CHECK(r.diagnostics.flight_time > 0.1);
+        CHECK(q.swings[i].early_release == 0.0);
+        CHECK(q.swings[i].boundary_velocity_jump < 0.45);
+        // The flight's frames on the tangent flight from the blend's release phase.
+        const auto arc = tangent_flight(r.from_position, r.to_position, m.scene.gibbon.arm_length,
+                                        m.scene.world.gravity, r.diagnostics.release_phase);
+        REQUIRE(arc);
+        const double t0 = r.start_time + r.diagnostics.release_time;
+        for (std::size_t f = 0; f < m.anim.frames.size(); ++f) {
+          const double t = m.anim.time(f) - t0;
+          if (t <= 0.0 || t >= arc->duration) continue;
+          CHECK(glm::length(m.anim.frames[f].body() - arc->position(t)) < 1e-9);
+        }
+      }
+      // Every catch: the hand on its hold.
+      for (const ContactEvent& e : m.anim.events) {
+        if (e.kind != ContactEvent::Kind::Grasp || e.swing == 0 && e.time == 0.0 || e.frame >= m.anim.frames.size()) continue;
+        CHECK(glm::length(m.anim.frames[e.frame].at(hand_joint(e.hand)) - m.scene.handhold(e.hold).position) < 1e-9);
+      }
+    }
+}

@@ -67,6 +67,12 @@ SwingResult failed_at_start(const SwingInput& input, std::string message);
 // step, the catch where the body first comes within reach of the next hold. A leap the swing
 // cannot make fails with the speed it needs and the speed it had.
 SwingResult solve_flight_physics(const SwingInput& input, const PhysicsSettings& settings);
+// The BlendSolver's ricochetal swings at weight w in (0, 1): released at the weight-mixed release
+// phase of the two solvers on the exact tangent flight from there (so the blend flies a
+// ballistic parabola and its hand takes the hold), the way round the hold before it the two
+// solvers' ways mixed frame by frame and eased onto that release. A leap either solver cannot
+// make fails the blend with that solver's message.
+SwingResult solve_flight_blend(const SwingInput& input, const PhysicsSettings& physics, double w);
 
 // How an animation spends its time: the share in the air, its flights and its speed.
 struct FlightStats {
@@ -79,6 +85,11 @@ struct FlightStats {
 };
 struct Animation;
 FlightStats flight_stats(const Animation& animation);
+// The parabola swing `swing` of `animation` flew, recovered from its frames in the air (which lie
+// on it exactly, whichever solver made them): the release and velocity, the catch, the time in
+// the air. None for a swing without a flight or with fewer than two frames in the air. The view
+// draws these arcs.
+std::optional<FlightArc> flown_flight(const Scene& scene, const Animation& animation, std::size_t swing);
 
 // The NoPath's leap (planner.cpp calls it when a search runs dry): the shortest gap between the
 // reachable slots and those the goal is reachable from. `reached` is by slot.

@@ -86,6 +86,7 @@ struct SwingDiagnostics {
   // none) and its time in the air, s.
   double release_time = -1.0;
   double flight_time = 0.0;
+  double release_phase = 0.0;  // radians ahead of straight below the locked hold at the release
   // ---- end flight
 };
 
