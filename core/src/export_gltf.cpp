@@ -10,6 +10,7 @@
 #include <brachiate/error.hpp>
 #include <brachiate/export.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <set>
@@ -317,6 +318,29 @@ void export_gltf(const Animation& anim, const std::filesystem::path& file, const
       sc.nodes.push_back(static_cast<int>(b.model.nodes.size() - 1));
     }
   }
+  // --- flights (issue 14): which swings fly, in the scene's extras (Blender: the scene's custom
+  // properties; three.js: scene.userData). Only an animation with a flight carries them.
+  if (std::any_of(anim.swings.begin(), anim.swings.end(), [](const SwingRecord& r) { return r.diagnostics.release_time >= 0.0; })) {
+    tinygltf::Value::Array swings;
+    for (const SwingRecord& r : anim.swings) {
+      tinygltf::Value::Object o;
+      o["index"] = tinygltf::Value(static_cast<int>(r.swing.index));
+      o["from"] = tinygltf::Value(static_cast<int>(r.swing.from));
+      o["to"] = tinygltf::Value(static_cast<int>(r.swing.to));
+      o["gait"] = tinygltf::Value(std::string(gait_name(r.swing.gait)));
+      o["start_time"] = tinygltf::Value(r.start_time);
+      o["duration"] = tinygltf::Value(r.duration);
+      if (r.diagnostics.release_time >= 0.0) {
+        o["release_time"] = tinygltf::Value(r.start_time + r.diagnostics.release_time);  // s into the clip
+        o["flight_time"] = tinygltf::Value(r.diagnostics.flight_time);
+      }
+      swings.emplace_back(std::move(o));
+    }
+    tinygltf::Value::Object extras;
+    extras["brachiate_swings"] = tinygltf::Value(std::move(swings));
+    sc.extras = tinygltf::Value(std::move(extras));
+  }
+  // --- end flights
   b.model.scenes.push_back(sc);
   b.model.defaultScene = 0;
 

@@ -2,6 +2,7 @@
 #include <brachiate/error.hpp>
 #include <brachiate/export.hpp>
 
+#include <algorithm>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -19,6 +20,11 @@ void write_csv(const Animation& a, const std::filesystem::path& file, const std:
   out += ",left_contact,right_contact";
   for (const HoldTrack& h : holds)
     for (const char* axis : {".x", ".y", ".z"}) out += ",hold_" + std::to_string(h.hold) + axis;
+  // --- flights (issue 14): an animation with a flight says, per frame, which swing it is in,
+  // that swing's gait and whether the body is in the air (frames after the last swing: settle).
+  const bool flies = std::any_of(a.swings.begin(), a.swings.end(), [](const SwingRecord& r) { return r.diagnostics.release_time >= 0.0; });
+  if (flies) out += ",swing,gait,in_flight";
+  // --- end flights
   out += "\n";
   char buf[96];
   for (std::size_t f = 0; f < a.frames.size(); ++f) {
@@ -34,6 +40,20 @@ void write_csv(const Animation& a, const std::filesystem::path& file, const std:
       const Vec3& p = h.position[f];
       std::snprintf(buf, sizeof buf, ",%.17g,%.17g,%.17g", p.x, p.y, p.z);
       out += buf;
+    }
+    if (flies) {  // --- flights (issue 14)
+      const double t = a.time(f);
+      const SwingRecord* in = nullptr;
+      for (const SwingRecord& r : a.swings)
+        if (t >= r.start_time - 1e-12 && t < r.start_time + r.duration - 1e-12) in = &r;
+      if (in) {
+        const double release = in->diagnostics.release_time;
+        const bool air = release >= 0.0 && t > in->start_time + release + 1e-12;
+        std::snprintf(buf, sizeof buf, ",%zu,%s,%d", in->swing.index, gait_name(in->swing.gait), air ? 1 : 0);
+        out += buf;
+      } else {
+        out += ",,settle,0";
+      }
     }
     out += "\n";
   }
@@ -75,7 +95,15 @@ void write_json(const Animation& a, const std::filesystem::path& file, const std
                       {"leading", hand_name(s.swing.leading)}, {"solver", s.solver},
                       {"start_time", s.start_time}, {"duration", s.duration},
                       {"reached", s.diagnostics.reached}, {"retries", s.diagnostics.retries},
-                      {"max_constraint_error", s.diagnostics.max_constraint_error}});
+                      {"max_constraint_error", s.diagnostics.max_constraint_error},
+                      {"gait", gait_name(s.swing.gait)}});  // flight (issue 14)
+  // --- flights (issue 14): a flying swing's release (s into the clip) and its time in the air.
+  for (std::size_t i = 0; i < a.swings.size(); ++i)
+    if (a.swings[i].diagnostics.release_time >= 0.0) {
+      swings[i]["release_time"] = a.swings[i].start_time + a.swings[i].diagnostics.release_time;
+      swings[i]["flight_time"] = a.swings[i].diagnostics.flight_time;
+    }
+  // --- end flights
   doc["swings"] = swings;
   if (!holds.empty()) {  // compliant holds (issue 16)
     json list = json::array();

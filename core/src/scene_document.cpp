@@ -90,9 +90,31 @@ class Sections {
   std::string source_;
 };
 
-PlanSettings read_plan(const json& p, const Sections& r) {
+// ---- flight (issue 14): plan.gait and plan.gaits, from format version 5.
+Gait read_gait(const json& v, const std::string& where, const Sections& r) {
+  const std::string name = r.text(v, where);
+  if (name != "continuous" && name != "ricochetal" && name != "auto")
+    r.fail(where, "is \"" + name + "\"; a gait is \"continuous\", \"ricochetal\" or \"auto\"");
+  return parse_gait(name);
+}
+
+void read_gaits(const json& p, PlanSettings& s, const Sections& r, int version) {
+  for (const char* k : {"gait", "gaits"})
+    if (p.find(k) != p.end() && version < 5)
+      r.fail(std::string("plan.") + k, "is a version 5 field; this file says \"version\": " + std::to_string(version) +
+                                           " (write 5, or remove it)");
+  if (auto it = p.find("gait"); it != p.end()) s.gait = read_gait(*it, "plan.gait", r);
+  if (auto it = p.find("gaits"); it != p.end()) {
+    if (!it->is_array()) r.fail("plan.gaits", "must be an array of gaits (\"continuous\", \"ricochetal\" or \"auto\"), one per swing");
+    for (std::size_t i = 0; i < it->size(); ++i) s.gaits.push_back(read_gait((*it)[i], "plan.gaits[" + std::to_string(i) + "]", r));
+  }
+}
+// ---- end flight
+
+PlanSettings read_plan(const json& p, const Sections& r, int version) {
   PlanSettings s;
-  r.fields(p, "plan", {"solver", "fps", "default_weight", "weights", "physics_preset", "physics", "keyframe"});
+  r.fields(p, "plan", {"solver", "fps", "default_weight", "weights", "physics_preset", "physics", "keyframe", "gait", "gaits"});
+  read_gaits(p, s, r, version);  // flight (issue 14)
   if (auto it = p.find("physics_preset"); it != p.end()) {
     s.physics_preset = r.text(*it, "plan.physics_preset");
     try {
@@ -187,6 +209,17 @@ void validate(const PlanSettings& p, const std::string& source) {
       fail(std::string("keyframe.") + f.name + " is " + std::to_string(p.keyframe.*f.value) + "; it must be in [0, 1]");
 }
 
+// ---- flight (issue 14)
+std::vector<Gait> swing_gaits(const PlanSettings& plan, const Path& path) {
+  std::vector<Gait> out(path.swing_count(), plan.gait == Gait::Ricochetal ? Gait::Ricochetal : Gait::Auto);
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    if (i < path.gaits.size()) out[i] = path.gaits[i];
+    if (i < plan.gaits.size() && plan.gaits[i] != Gait::Auto) out[i] = plan.gaits[i];
+  }
+  return out;
+}
+// ---- end flight
+
 SceneDocument parse_scene_document(std::string_view text, const std::string& source) {
   SceneDocument d;
   d.scene = parse_scene(text, source);  // the scene's own checks, and that the text is JSON
@@ -195,7 +228,8 @@ SceneDocument parse_scene_document(std::string_view text, const std::string& sou
     return !(depth == 1 && event == json::parse_event_t::key && parsed == "handholds");
   });
   const Sections r(source);
-  if (auto it = doc.find("plan"); it != doc.end()) d.plan = read_plan(*it, r);
+  const int version = doc.at("version").get<int>();  // checked by parse_scene
+  if (auto it = doc.find("plan"); it != doc.end()) d.plan = read_plan(*it, r, version);
   if (auto it = doc.find("editor"); it != doc.end()) d.editor = read_editor(*it, r);
   try {
     validate(d.plan, "plan");
@@ -230,6 +264,14 @@ std::string scene_document_to_json(const SceneDocument& d) {
   ojson keyframe;
   for (const KeyframeField& f : kKeyframeFields) keyframe[f.name] = p.keyframe.*f.value;
   plan["keyframe"] = keyframe;
+  // ---- flight (issue 14): each written when set, and the file is then version 5.
+  if (p.gait != Gait::Continuous) plan["gait"] = gait_name(p.gait);
+  if (!p.gaits.empty()) {
+    ojson gaits = ojson::array();
+    for (Gait g : p.gaits) gaits.push_back(gait_name(g));
+    plan["gaits"] = gaits;
+  }
+  // ---- end flight
   ojson editor;
   editor["cameras"] = ojson::array();
   for (const CameraBookmark& c : d.editor.cameras)
@@ -241,6 +283,14 @@ std::string scene_document_to_json(const SceneDocument& d) {
   if (!d.editor.unsaved_edits_of.empty()) editor["unsaved_edits_of"] = d.editor.unsaved_edits_of;
   // The scene's text (one handhold a line), with the two sections as its first fields.
   std::string scene = scene_to_json(d.scene);
+  // ---- flight (issue 14): gaits need version 5 (the scene's own version is 3 or 4).
+  if (p.has_gaits()) {
+    const std::size_t at = scene.find("\"version\": ");
+    const std::size_t end = scene.find(',', at);
+    if (at != std::string::npos && end != std::string::npos)
+      scene.replace(at, end - at, "\"version\": " + std::to_string(kSceneFormatVersion));
+  }
+  // ---- end flight
   const std::string head = "{\n \"plan\": " + plan.dump() + ",\n \"editor\": " + editor.dump() + ",\n";
   return head + scene.substr(scene.find('\n') + 1);
 }

@@ -463,7 +463,7 @@ std::string scene_to_json(const Scene& scene, int indent) {
   // brachiate that reads version 3.
   bool v4 = !scene.world.branches;
   for (const Handhold& h : scene.handholds) v4 = v4 || h.compliance.has_value();
-  head["version"] = v4 ? kSceneFormatVersion : 3;
+  head["version"] = v4 ? 4 : 3;  // 5 (the plan's gaits, issue 14): scene_document.cpp
   head["start"] = scene.start;
   head["goal"] = scene.goal;
   const GibbonParams& g = scene.gibbon;

@@ -82,6 +82,11 @@ from ._core import (
     sample_until_path,
     skeleton_branches,
 )
+from ._core import (  # the scene file's plan and its gaits (issue 14)
+    PlanSettings,
+    SceneDocument,
+    load_document,
+)
 from ._core import (  # compliant branches (issue 16)
     Compliance,
     WoodParams,
@@ -299,6 +304,10 @@ __all__ = [
     "plan_result",
     "sample_scene",
     "sample_until_path",
+    # the scene file's plan and its gaits (issue 14)
+    "PlanSettings",
+    "SceneDocument",
+    "load_document",
     # compliant branches (issue 16)
     "Compliance",
     "WoodParams",

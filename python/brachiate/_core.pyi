@@ -6,7 +6,7 @@ import numpy
 import numpy.typing
 import os
 import typing
-__all__: list[str] = ['Animation', 'BlendSolver', 'BlockedSwing', 'BodyMesh', 'Branch', 'ClearPlanResult', 'Compliance', 'ContactEvent', 'ContactPose', 'Error', 'FlightArc', 'FlightStats', 'Forest', 'Geometry', 'GeometryReference', 'GibbonParams', 'Handhold', 'InvalidArgument', 'IoError', 'JOINT_NAMES', 'JOINT_PARENTS', 'KeyframeSettings', 'KeyframeSolver', 'MeshClearance', 'MeshClearanceReport', 'MotionQuality', 'NoPath', 'Path', 'PendulumRun', 'PhysicsSettings', 'PhysicsSolver', 'PlanResult', 'ReachGraph', 'RegenerateResult', 'Replanner', 'Rig', 'RigPose', 'Scene', 'SceneError', 'SweepClearance', 'Swing', 'SwingDiagnostics', 'SwingQuality', 'SwingRecord', 'SwingSolver', 'WoodParams', 'WorldSettings', 'animate', 'animate_gaits', 'body_mesh', 'branch_compliance', 'cantilever_compliance', 'clear_plan', 'contact_pose', 'derive_compliance', 'export_bvh', 'export_csv', 'export_gltf', 'export_json', 'flight_cost', 'flight_graph', 'flight_stats', 'generate_forest', 'hold_tracks', 'load_scene_geometry', 'mesh_clearance', 'pendulum_half_period', 'physics_preset', 'plan_flight', 'plan_graph', 'plan_scene', 'plan_scene_gait', 'run_pendulum', 'sample_handholds', 'sample_scene', 'sample_until_path', 'skeleton_branches', 'tangent_flight']
+__all__: list[str] = ['Animation', 'BlendSolver', 'BlockedSwing', 'BodyMesh', 'Branch', 'ClearPlanResult', 'Compliance', 'ContactEvent', 'ContactPose', 'Error', 'FlightArc', 'FlightStats', 'Forest', 'Geometry', 'GeometryReference', 'GibbonParams', 'Handhold', 'InvalidArgument', 'IoError', 'JOINT_NAMES', 'JOINT_PARENTS', 'KeyframeSettings', 'KeyframeSolver', 'MeshClearance', 'MeshClearanceReport', 'MotionQuality', 'NoPath', 'Path', 'PendulumRun', 'PhysicsSettings', 'PhysicsSolver', 'PlanResult', 'PlanSettings', 'ReachGraph', 'RegenerateResult', 'Replanner', 'Rig', 'RigPose', 'Scene', 'SceneDocument', 'SceneError', 'SweepClearance', 'Swing', 'SwingDiagnostics', 'SwingQuality', 'SwingRecord', 'SwingSolver', 'WoodParams', 'WorldSettings', 'animate', 'animate_gaits', 'body_mesh', 'branch_compliance', 'cantilever_compliance', 'clear_plan', 'contact_pose', 'derive_compliance', 'export_bvh', 'export_csv', 'export_gltf', 'export_json', 'flight_cost', 'flight_graph', 'flight_stats', 'generate_forest', 'hold_tracks', 'load_document', 'load_scene_geometry', 'mesh_clearance', 'pendulum_half_period', 'physics_preset', 'plan_flight', 'plan_graph', 'plan_scene', 'plan_scene_gait', 'run_pendulum', 'sample_handholds', 'sample_scene', 'sample_until_path', 'skeleton_branches', 'tangent_flight']
 class Error(Exception):
     """Base of brachiate's errors."""
 class SceneError(Error, ValueError):
@@ -632,6 +632,11 @@ class SwingDiagnostics:
     @property
     def reached(self) -> bool:
         ...
+    @property
+    def release_phase(self) -> float:
+        """
+        radians ahead of straight below the locked hold at the release (ricochetal)
+        """
     @property
     def release_time(self) -> float:
         """
@@ -1665,6 +1670,50 @@ class FlightStats:
     @property
     def swings(self) -> int:
         ...
+class PlanSettings:
+    """
+    The plan settings saved with a scene file (read-only).
+    """
+    def swing_gaits(self, path: Path) -> list[str]:
+        """
+        Each swing's gait: the artist's where set, else the planner's (path.gaits).
+        """
+    @property
+    def default_weight(self) -> float:
+        ...
+    @property
+    def fps(self) -> float:
+        ...
+    @property
+    def gait(self) -> str:
+        """
+        the planner's gait: continuous, ricochetal or auto
+        """
+    @property
+    def gaits(self) -> list[str]:
+        """
+        per swing as the artist set it; auto: the planner's choice
+        """
+    @property
+    def solver(self) -> str:
+        """
+        keyframe, physics or blend
+        """
+    @property
+    def weights(self) -> list[float]:
+        """
+        per swing: 0 key-based, 1 physics
+        """
+class SceneDocument:
+    """
+    A scene file whole: the scene and the plan saved with it.
+    """
+    @property
+    def plan(self) -> PlanSettings:
+        ...
+    @property
+    def scene(self) -> Scene:
+        ...
 def animate(scene: Scene, path: list[int], solver: SwingSolver | None = None, fps: float = 60.0, first_leading: str = 'left', weights: list[float] = [], default_weight: float = 0.0, settle: float = 1.5) -> Animation:
     """
     Animates a path (handhold ids) with a solver (default KeyframeSolver).
@@ -1748,6 +1797,10 @@ def generate_forest(trees: int = 4, seed: int = 1, spacing: float = 4.0, height_
 def hold_tracks(scene: Scene, animation: Animation) -> dict:
     """
     Every compliant hold's position at every frame: {hold id: (frames, 3) array}; empty with no compliant hold.
+    """
+def load_document(path: str | os.PathLike[str]) -> SceneDocument:
+    """
+    Loads a scene file with its plan settings (raises SceneError naming a bad field).
     """
 def load_scene_geometry(scene: Scene, scene_file: str | os.PathLike[str]) -> Geometry:
     """

@@ -56,6 +56,20 @@ def _weights(text: str) -> List[float]:
         raise argparse.ArgumentTypeError(f"expected comma-separated numbers in [0, 1] such as 0,0.5,1, got {text!r}") from None
 
 
+# --- gaits (issue 14): per-swing gaits, as --weights are per-swing weights
+_GAITS = ("continuous", "ricochetal", "auto")
+
+
+def _gaits(text: str) -> List[str]:
+    gaits = [g.strip() for g in text.split(",")]
+    for i, g in enumerate(gaits):
+        if g not in _GAITS:
+            raise argparse.ArgumentTypeError(f"gait {i} is {g!r}; each gait is continuous, ricochetal or auto "
+                                             f"(comma separated, one per swing), got {text!r}")
+    return gaits
+# --- end gaits
+
+
 def _size(text: str) -> Tuple[int, int]:
     try:
         w, h = (int(v) for v in text.lower().split("x"))
@@ -200,6 +214,7 @@ def _animation(args: argparse.Namespace) -> Tuple[Optional[brachiate.Scene], Opt
     with Busy(f"animating {len(path) - 1} swings ({solver.name})"):
         anim = brachiate.animate(scene, path, solver, fps=args.fps, first_leading=args.first_hand,
                                  weights=args.weights or [], default_weight=args.weight,
+                             gaits=getattr(args, "gaits", None),
                              default_gait=getattr(args, "gait", "continuous"))  # issue 14
     t1 = time.perf_counter()
     durations = [s.duration for s in anim.swings] or [0.0]
@@ -613,6 +628,7 @@ def _quality_info(args: argparse.Namespace) -> Dict[str, Any]:
         path = got
     anim = brachiate.animate(scene, path, _solver(args), fps=args.fps, first_leading=args.first_hand,
                              weights=args.weights or [], default_weight=args.weight,
+                             gaits=getattr(args, "gaits", None),
                              default_gait=getattr(args, "gait", "continuous"))  # issue 14
     q = anim.quality()
     t = q.total
@@ -675,6 +691,8 @@ def _animation_options() -> _Parser:
     g.add_argument("--gait", choices=["continuous", "ricochetal", "auto"], default="continuous",  # issue 14
                    help="continuous contact; ricochetal (every swing flies); auto (flies the gaps beyond two "
                    "reaches, up to gibbon.leap_limit). Default continuous")
+    g.add_argument("--gaits", type=_gaits, metavar="G0,G1,...",  # issue 14
+                   help="per-swing gaits, comma separated: continuous, ricochetal or auto (the rest take --gait)")
     return a
 
 
@@ -840,6 +858,7 @@ def _cmd_clearance(args: argparse.Namespace) -> int:
     with Busy(f"animating {len(path) - 1} swings ({solver.name})"):
         anim = brachiate.animate(scene, path, solver, fps=args.fps, first_leading=args.first_hand,
                                  weights=args.weights or [], default_weight=args.weight,
+                             gaits=getattr(args, "gaits", None),
                              default_gait=getattr(args, "gait", "continuous"))  # issue 14
     r = brachiate.mesh_clearance(anim, mesh, hold_zone=args.hold_zone)
     info = {"file": args.scene, "path": how, "solver": solver.name, "swings": len(r.swings), "complete": anim.complete,

@@ -3,6 +3,8 @@
 #include <brachiate/error.hpp>
 #include <brachiate/flight.hpp>
 #include <brachiate/keyframe_solver.hpp>
+#include <brachiate/scene_document.hpp>
+#include <pybind11/stl/filesystem.h>
 #include <pybind11/stl.h>
 
 #include <cstdio>
@@ -68,7 +70,9 @@ void bind_flight(py::module_& m) {
   auto diag = py::reinterpret_borrow<py::class_<SwingDiagnostics>>(m.attr("SwingDiagnostics"));
   diag.def_readonly("release_time", &SwingDiagnostics::release_time,
                     "s into the swing the locked hand let go (ricochetal); -1: none")
-      .def_readonly("flight_time", &SwingDiagnostics::flight_time, "s in the air");
+      .def_readonly("flight_time", &SwingDiagnostics::flight_time, "s in the air")
+      .def_readonly("release_phase", &SwingDiagnostics::release_phase,
+                    "radians ahead of straight below the locked hold at the release (ricochetal)");
 
   py::class_<FlightArc>(m, "FlightArc",
                         "A tangent flight (Bertram et al. 1999): release on one swing circle, an exact parabola, "
@@ -153,6 +157,26 @@ void bind_flight(py::module_& m) {
       .def_property_readonly("flight_fraction", &FlightStats::flight_fraction)
       .def_property_readonly("speed", &FlightStats::speed, "m/s");
   m.def("flight_stats", &flight_stats, "animation"_a);
+
+  // The plan an artist saved with a scene (scene file version 2+), read-only: what animates it,
+  // the gaits among it (version 5).
+  py::class_<PlanSettings>(m, "PlanSettings", "The plan settings saved with a scene file (read-only).")
+      .def_readonly("solver", &PlanSettings::solver, "keyframe, physics or blend")
+      .def_readonly("fps", &PlanSettings::fps)
+      .def_readonly("default_weight", &PlanSettings::default_weight)
+      .def_readonly("weights", &PlanSettings::weights, "per swing: 0 key-based, 1 physics")
+      .def_property_readonly("gait", [](const PlanSettings& p) { return std::string(gait_name(p.gait)); },
+                             "the planner's gait: continuous, ricochetal or auto")
+      .def_property_readonly("gaits", [](const PlanSettings& p) { return gait_names(p.gaits); },
+                             "per swing as the artist set it; auto: the planner's choice")
+      .def(
+          "swing_gaits", [](const PlanSettings& p, const Path& path) { return gait_names(swing_gaits(p, path)); },
+          "path"_a, "Each swing's gait: the artist's where set, else the planner's (path.gaits).");
+  py::class_<SceneDocument>(m, "SceneDocument", "A scene file whole: the scene and the plan saved with it.")
+      .def_readonly("scene", &SceneDocument::scene)
+      .def_readonly("plan", &SceneDocument::plan);
+  m.def("load_document", &load_scene_document, "path"_a,
+        "Loads a scene file with its plan settings (raises SceneError naming a bad field).");
 }
 
 }  // namespace brachiate::python

@@ -98,3 +98,64 @@ TEST_CASE("a bad plan setting is refused with its name") {
   g["plan"]["physics_preset"] = "sleepy";
   CHECK_THAT(refusal(g.dump()), Catch::Contains("plan.physics_preset is not a preset"));
 }
+
+// ---- flight (issue 14): the gaits an artist set, in format version 5.
+TEST_CASE("a document's gaits round-trip as version 5 and a document without them stays as it was", "[flight]") {
+  SceneDocument d = tuned_document();
+  const std::string before = scene_document_to_json(d);
+  d.plan.gait = Gait::Auto;
+  d.plan.gaits = {Gait::Auto, Gait::Ricochetal, Gait::Continuous};
+  const fs::path file = fs::temp_directory_path() / ("brachiate-gaits-" + std::to_string(::getpid()) + ".json");
+  save_scene_document(d, file);
+  const SceneDocument back = load_scene_document(file);
+  fs::remove(file);
+  CHECK(back.plan == d.plan);
+  CHECK(back.plan.gaits == std::vector<Gait>{Gait::Auto, Gait::Ricochetal, Gait::Continuous});
+  const json j = json::parse(scene_document_to_json(d));
+  CHECK(j["version"] == 5);
+  CHECK(j["plan"]["gait"] == "auto");
+  CHECK(j["plan"]["gaits"] == json({"auto", "ricochetal", "continuous"}));
+  // No gaits: the file of before, version 3 and no gait fields.
+  d.plan.gait = Gait::Continuous;
+  d.plan.gaits.clear();
+  CHECK(scene_document_to_json(d) == before);
+  CHECK_FALSE(json::parse(before)["plan"].contains("gaits"));
+}
+
+TEST_CASE("a bad gait in a document is refused with its field", "[flight]") {
+  SceneDocument d = tuned_document();
+  d.plan.gaits = {Gait::Ricochetal};
+  const json good = json::parse(scene_document_to_json(d));
+  json a = good;
+  a["plan"]["gaits"] = {"continuous", "hop"};
+  CHECK_THAT(refusal(a.dump()), Catch::Contains("scene.json: plan.gaits[1] is \"hop\"; a gait is \"continuous\", "
+                                                "\"ricochetal\" or \"auto\""));
+  json b = good;
+  b["plan"]["gait"] = 2;
+  CHECK_THAT(refusal(b.dump()), Catch::Contains("plan.gait must be a string"));
+  json c = good;
+  c["plan"]["gaits"] = "ricochetal";
+  CHECK_THAT(refusal(c.dump()), Catch::Contains("plan.gaits must be an array of gaits"));
+  json e = good;
+  e["version"] = 4;
+  CHECK_THAT(refusal(e.dump()), Catch::Contains("plan.gaits is a version 5 field; this file says \"version\": 4"));
+  CHECK(refusal(good.dump()) == "accepted");
+}
+
+TEST_CASE("each swing takes the artist's gait where set and the planner's elsewhere", "[flight]") {
+  Path path;
+  path.handholds = {0, 1, 2, 3};
+  path.gaits = {Gait::Continuous, Gait::Ricochetal, Gait::Continuous};
+  PlanSettings p;
+  CHECK(swing_gaits(p, path) == path.gaits);
+  p.gaits = {Gait::Auto, Gait::Continuous};  // swing 1 swung by hand; the rest the planner's
+  CHECK(swing_gaits(p, path) == std::vector<Gait>{Gait::Continuous, Gait::Continuous, Gait::Continuous});
+  p.gaits = {Gait::Ricochetal, Gait::Auto, Gait::Auto, Gait::Continuous};  // an entry past the path: unused
+  CHECK(swing_gaits(p, path) == std::vector<Gait>{Gait::Ricochetal, Gait::Ricochetal, Gait::Continuous});
+  Path bare;  // a path planned without gaits (the re-planner): Auto, resolved by animate()
+  bare.handholds = {0, 1, 2};
+  CHECK(swing_gaits(PlanSettings{}, bare) == std::vector<Gait>{Gait::Auto, Gait::Auto});
+  PlanSettings all;
+  all.gait = Gait::Ricochetal;
+  CHECK(swing_gaits(all, bare) == std::vector<Gait>{Gait::Ricochetal, Gait::Ricochetal});
+}

@@ -109,8 +109,8 @@ TEST_CASE("a malformed scene is refused with a message that names the place", "[
   }
   SECTION("unknown version and format") {
     json d = base_doc();
-    d["version"] = 5;
-    CHECK_THAT(refusal(d), Catch::Contains("version is 5; this brachiate reads versions 1 to 4"));
+    d["version"] = 6;
+    CHECK_THAT(refusal(d), Catch::Contains("version is 6; this brachiate reads versions 1 to 5"));
     json e = base_doc();
     e["format"] = "gltf";
     CHECK_THAT(refusal(e), Catch::Contains("format is \"gltf\""));

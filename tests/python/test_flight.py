@@ -68,3 +68,112 @@ def test_ricochetal_gait_flies_every_swing_and_a_graph_shows_flight_edges():
     assert graph.is_flight(1, 2) and not graph.is_flight(0, 1)
     with pytest.raises(brachiate.InvalidArgument, match="gait is 'hop'"):
         brachiate.plan(scene, gait="hop")
+
+
+# ---- which swings fly, in the exports, the scene file and the command line
+
+
+def _leap_animation(fps=30):
+    scene = line_scene([1.2, 2.2, 1.2])
+    path = brachiate.plan(scene, gait="auto")
+    return scene, brachiate.animate(scene, path, fps=fps, settle=0.3)
+
+
+def test_exports_say_which_swings_fly_and_the_gltf_still_validates(tmp_path, source_dir):
+    import csv
+    import json
+
+    import os
+    import subprocess
+
+    def validate(*files):  # the Khronos glTF validator, as test_exports runs it
+        tools = source_dir / "tests" / "tools"
+        r = subprocess.run(["node", str(tools / "validate_gltf.mjs"), *map(str, files)], capture_output=True, text=True,
+                           env={**os.environ, "BRACHIATE_NODE_MODULES": str(tools / "node_modules")})
+        assert r.returncode in (0, 1), r.stderr
+        return json.loads(r.stdout)
+
+    scene, anim = _leap_animation()
+    leap = anim.swings[1]
+    t_release = leap.start_time + leap.diagnostics.release_time
+    t_catch = t_release + leap.diagnostics.flight_time
+    glb, gltf = tmp_path / "leap.glb", tmp_path / "leap.gltf"
+    brachiate.export_gltf(anim, glb, scene)
+    brachiate.export_gltf(anim, gltf, scene)
+    for rep in validate(glb, gltf):
+        assert rep["errors"] == 0, rep["messages"]
+    swings = json.loads(gltf.read_text())["scenes"][0]["extras"]["brachiate_swings"]
+    assert [s["gait"] for s in swings] == ["continuous", "ricochetal", "continuous"]
+    assert "release_time" not in swings[0]
+    assert swings[1]["release_time"] == pytest.approx(t_release, abs=1e-12)
+    assert swings[1]["flight_time"] == pytest.approx(leap.diagnostics.flight_time, abs=1e-12)
+
+    brachiate.export(anim, str(tmp_path / "leap.csv"))
+    with open(tmp_path / "leap.csv", newline="") as fh:
+        rows = list(csv.reader(fh))
+    assert rows[0][-3:] == ["swing", "gait", "in_flight"]
+    assert len({len(r) for r in rows}) == 1
+    air = [float(r[1]) for r in rows[1:] if r[-1] == "1"]
+    expected = [t for t in anim.times if t_release + 1e-12 < t < t_catch - 1e-12]
+    assert air and air == pytest.approx(expected, abs=1e-6)
+    assert all(r[-2] == "ricochetal" for r in rows[1:] if r[-1] == "1")
+    assert rows[-1][-3:] == ["", "settle", "0"]
+
+    brachiate.export(anim, str(tmp_path / "leap.json"))
+    doc = json.loads((tmp_path / "leap.json").read_text())
+    assert [s["gait"] for s in doc["swings"]] == ["continuous", "ricochetal", "continuous"]
+    assert doc["swings"][1]["release_time"] == pytest.approx(t_release, abs=1e-9)
+    assert "release_time" not in doc["swings"][0]
+
+
+def test_an_animation_without_flights_exports_as_before(tmp_path):
+    import json
+
+    scene = line_scene([1.2, 1.1])
+    anim = brachiate.animate(scene, fps=30, settle=0.0)
+    brachiate.export(anim, str(tmp_path / "a.csv"))
+    assert (tmp_path / "a.csv").read_text().split("\n", 1)[0].endswith("left_contact,right_contact")
+    brachiate.export_gltf(anim, tmp_path / "a.gltf", scene)
+    assert "extras" not in json.loads((tmp_path / "a.gltf").read_text())["scenes"][0]
+
+
+def test_the_scene_files_gaits_load_in_python_with_clear_errors(tmp_path):
+    import json
+
+    scene = line_scene([1.2, 2.2, 1.2])
+    scene.save(tmp_path / "s.json")
+    doc = json.loads((tmp_path / "s.json").read_text())
+    doc["version"] = 5
+    doc["plan"] = {"gait": "auto", "gaits": ["auto", "auto", "ricochetal"]}
+    (tmp_path / "s.json").write_text(json.dumps(doc))
+    d = brachiate.load_document(tmp_path / "s.json")
+    assert d.plan.gait == "auto" and list(d.plan.gaits) == ["auto", "auto", "ricochetal"]
+    path = brachiate.plan(d.scene, gait=d.plan.gait)
+    gaits = d.plan.swing_gaits(path)
+    assert gaits == ["continuous", "ricochetal", "ricochetal"]
+    anim = brachiate.animate(d.scene, path, gaits=gaits, settle=0.0)
+    assert anim.complete and brachiate.flight_stats(anim).flights == 2
+    doc["plan"]["gaits"][1] = "hop"
+    (tmp_path / "s.json").write_text(json.dumps(doc))
+    with pytest.raises(brachiate.SceneError, match=r'plan.gaits\[1\] is "hop"; a gait is "continuous", "ricochetal" or "auto"'):
+        brachiate.load_document(tmp_path / "s.json")
+
+
+def test_the_cli_takes_a_gait_per_swing_and_refuses_a_bad_one(tmp_path):
+    import json
+    import subprocess
+    import sys
+
+    def run(*args):
+        return subprocess.run([sys.executable, "-m", "brachiate", *map(str, args)], capture_output=True, text=True)
+
+    scene = line_scene([1.2, 1.3, 1.2])
+    scene.save(tmp_path / "s.json")
+    out = tmp_path / "a.json"
+    r = run("animate", tmp_path / "s.json", "--gaits", "continuous,ricochetal", "--out", out)
+    assert r.returncode == 0, r.stderr
+    assert "flights    1 of 3 swings" in r.stdout
+    assert [s["gait"] for s in json.loads(out.read_text())["swings"]] == ["continuous", "ricochetal", "continuous"]
+    r = run("animate", tmp_path / "s.json", "--gaits", "continuous,hop", "--out", out)
+    assert r.returncode != 0
+    assert "gait 1 is 'hop'; each gait is continuous, ricochetal or auto" in r.stderr

@@ -35,7 +35,7 @@ def test_saved_scenes_validate_against_the_schema(tmp_path, validator):
     "mutate",
     [
         lambda d: d.pop("start"),
-        lambda d: d.update(version=5),
+        lambda d: d.update(version=6),
         lambda d: d.update(geometry=[{"path": "tree.obj"}]),  # a version 1 file has no geometry
         lambda d: d.update(plan={"fps": 30}),  # a version 1 file has no plan section
         lambda d: d["handholds"][0].update(colour="red"),
@@ -66,3 +66,18 @@ def test_a_version_2_document_with_plan_and_cameras_validates(source_dir, valida
     brachiate.Scene.from_json(json.dumps(doc))
     doc["plan"]["weights"][1] = 7
     assert list(validator.iter_errors(doc))
+
+
+def test_gaits_validate_from_version_5_only(source_dir, validator, tmp_path):
+    doc = json.loads((source_dir / "examples" / "scenes" / "default.json").read_text())
+    doc["version"] = 5
+    doc["plan"] = {"gait": "auto", "gaits": ["auto", "ricochetal", "continuous"]}
+    assert not list(validator.iter_errors(doc))
+    (tmp_path / "s.json").write_text(json.dumps(doc))
+    assert list(brachiate.load_document(tmp_path / "s.json").plan.gaits) == ["auto", "ricochetal", "continuous"]
+    for version, gaits in ((4, ["ricochetal"]), (5, ["hop"])):
+        doc["version"], doc["plan"] = version, {"gaits": gaits}
+        assert list(validator.iter_errors(doc))
+        (tmp_path / "s.json").write_text(json.dumps(doc))
+        with pytest.raises(brachiate.SceneError, match=r"plan\.gaits"):
+            brachiate.load_document(tmp_path / "s.json")

@@ -5,6 +5,7 @@
 // settings. Schema: docs/scene.schema.json.
 #include <brachiate/keyframe_solver.hpp>
 #include <brachiate/physics_solver.hpp>
+#include <brachiate/planner.hpp>
 #include <brachiate/scene.hpp>
 
 #include <filesystem>
@@ -22,9 +23,22 @@ struct PlanSettings {
   std::string physics_preset = "normal";  // the preset the physics settings started from
   PhysicsSettings physics = brachiate::physics_preset("normal");
   KeyframeSettings keyframe;
+  // ---- flight (issue 14; scene format version 5): the planner's gait (Continuous: swings only;
+  // Auto: flight edges up to gibbon.leap_limit, flown where a gap is beyond two reaches;
+  // Ricochetal: every swing flies) and each swing's own as the artist set it, in path order
+  // (Auto, or no entry: the planner's choice for that swing).
+  Gait gait = Gait::Continuous;
+  std::vector<Gait> gaits;
+  bool has_gaits() const { return gait != Gait::Continuous || !gaits.empty(); }  // written as version 5
+  // ---- end flight
 
   bool operator==(const PlanSettings&) const = default;
 };
+
+// ---- flight (issue 14): the gait each swing of `path` is animated with: the artist's where set
+// (not Auto), else the planner's (path.gaits; Ricochetal everywhere when the plan's gait is).
+std::vector<Gait> swing_gaits(const PlanSettings& plan, const Path& path);
+// ---- end flight
 
 // A saved view: where the camera is, what it looks at, which way is up, its vertical view angle.
 struct CameraBookmark {

@@ -2,7 +2,8 @@
 // Scene files: JSON, {"format": "brachiate-scene", "version": 3, ...}; versions 1 and 2 still load.
 // Version 3 adds "geometry" (meshes by a path relative to the scene file) and handholds' "direction".
 // Version 4 adds handholds' "compliance" (a swaying branch) and world.branches; a scene without
-// them is still written as version 3. The plan and editor sections of version 2 are read by scene_document.hpp. Schema: docs/scene.schema.json.
+// them is still written as version 3. Version 5 adds the plan's "gait" and "gaits" (issue 14;
+// scene_document.hpp), written only when set. The plan and editor sections of version 2 are read by scene_document.hpp. Schema: docs/scene.schema.json.
 #include <brachiate/scene.hpp>
 
 #include <cstddef>
@@ -12,7 +13,7 @@
 
 namespace brachiate {
 
-inline constexpr int kSceneFormatVersion = 4;  // 4: compliant handholds (issue 16)
+inline constexpr int kSceneFormatVersion = 5;  // 4: compliant handholds (issue 16); 5: gaits in the plan (issue 14)
 // Larger files are refused before parsing: a 10^6-handhold scene is about 90 MB.
 inline constexpr std::size_t kMaxSceneFileBytes = std::size_t{512} << 20;
 // Deeper JSON nesting is refused while parsing: a scene nests at most 4 levels, and the limit
