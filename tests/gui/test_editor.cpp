@@ -1650,6 +1650,114 @@ class EditorTest : public QObject {
     QVERIFY(std::abs(glm::dot(p - w.document()->scene().handhold(other).position, Vec3{dir[0], dir[1], dir[2]})) > 1e-3);
   }
 
+  // ---- flight (issue 14): gaits and flight arcs.
+  void the_gait_auto_flies_a_leap_drawn_as_its_arc_and_undoes() {
+    MainWindow w;
+    w.resize(1280, 800);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    // Swing, swing, a 2.2 m leap (beyond two reaches of 0.75 m), swing.
+    Scene s;
+    const double xs[] = {0.0, 1.2, 2.3, 4.5, 5.7};
+    for (int i = 0; i < 5; ++i) s.handholds.push_back({i, {xs[i], 0.0, 5.0}});
+    s.start = 0;
+    s.goal = 4;
+    w.document()->set_scene(s);
+    QVERIFY(!w.document()->plan().ok());  // continuous: no swing spans the gap
+    auto* vp = w.viewport();
+    QCOMPARE(vp->flight_arcs(), std::size_t{0});
+    QComboBox* gait = w.parameters()->gait_box();
+    QVERIFY(gait && !gait->toolTip().isEmpty());
+    gait->setCurrentIndex(gait->findData("auto"));
+    emit gait->activated(gait->currentIndex());
+    QVERIFY(w.document()->plan().ok());
+    QCOMPARE(w.document()->plan_gait(), Gait::Auto);
+    const Animation& a = w.document()->animation();
+    QVERIFY(complete(a));
+    QCOMPARE(a.swings.size(), std::size_t{4});
+    QCOMPARE(w.document()->gait(2), Gait::Ricochetal);
+    QCOMPARE(w.document()->gait(1), Gait::Continuous);
+    // The Swings dock's gait column says so.
+    QTableWidget* t = w.swings_table();
+    QCOMPARE(t->horizontalHeaderItem(editor::SwingsDock::Gait)->text(), QString("gait"));
+    auto* g2 = qobject_cast<QComboBox*>(t->cellWidget(2, editor::SwingsDock::Gait));
+    auto* g1 = qobject_cast<QComboBox*>(t->cellWidget(1, editor::SwingsDock::Gait));
+    QVERIFY(g1 && g2);
+    QCOMPARE(g2->currentData().toString(), QString("ricochetal"));
+    QCOMPARE(g1->currentData().toString(), QString("continuous"));
+    // One arc, the leap's parabola: from one reach of hold 2 to one reach of hold 3, under gravity.
+    QCOMPARE(vp->flight_arcs(), std::size_t{1});
+    const std::vector<Vec3>& arc = vp->flight_arc_points().front();
+    QVERIFY(std::abs(glm::length(arc.front() - s.handholds[2].position) - 0.75) < 1e-6);
+    QVERIFY(std::abs(glm::length(arc.back() - s.handholds[3].position) - 0.75) < 1e-6);
+    // Drawn: the arc's highest point (off the holds' line and the body) is sky blue on screen.
+    auto sky = [](const QColor& c) { return c.red() < 80 && c.blue() > 190 && c.blue() > c.green() + 50; };
+    const Vec3 top = *std::max_element(arc.begin(), arc.end(), [](const Vec3& p, const Vec3& q) { return p.z < q.z; });
+    QVERIFY(top.z > s.handholds[2].position.z - 0.75);
+    const QImage with = grab_viewport(w);
+    const QPoint at = vp->screen_position(top);
+    const int drawn = count_pixels(with, at, 3, sky);
+    QVERIFY2(drawn >= 6, qPrintable(QString("%1 arc pixels at (%2, %3)").arg(drawn).arg(at.x()).arg(at.y())));
+    // Undo: continuous again, no path, nothing drawn there.
+    w.action("undo")->trigger();
+    QCOMPARE(w.document()->plan_gait(), Gait::Continuous);
+    QVERIFY(!w.document()->plan().ok());
+    QCOMPARE(vp->flight_arcs(), std::size_t{0});
+    QCOMPARE(count_pixels(grab_viewport(w), at, 3, sky), 0);
+    w.action("redo")->trigger();
+    QCOMPARE(vp->flight_arcs(), std::size_t{1});
+  }
+
+  void a_swing_set_ricochetal_in_the_swings_dock_flies_saves_and_undoes() {
+    MainWindow w;
+    w.show();
+    Scene s;
+    const double xs[] = {0.0, 1.2, 2.5, 3.7};  // 1.3 m: within two reaches, flyable
+    for (int i = 0; i < 4; ++i) s.handholds.push_back({i, {xs[i], 0.0, 5.0}});
+    s.start = 0;
+    s.goal = 3;
+    w.document()->set_scene(s);
+    QVERIFY(w.document()->plan().ok());
+    QCOMPARE(w.document()->gait(1), Gait::Continuous);
+    QCOMPARE(w.viewport()->flight_arcs(), std::size_t{0});
+    auto* g = qobject_cast<QComboBox*>(w.swings_table()->cellWidget(1, editor::SwingsDock::Gait));
+    QVERIFY(g);
+    g->setCurrentIndex(g->findData("ricochetal"));
+    emit g->activated(g->currentIndex());
+    QCOMPARE(w.document()->gait(1), Gait::Ricochetal);
+    QCOMPARE(w.document()->gait(0), Gait::Continuous);
+    QVERIFY(w.document()->animation().swings[1].diagnostics.flight_time > 0.1);
+    QVERIFY(complete(w.document()->animation()));
+    QCOMPARE(w.viewport()->flight_arcs(), std::size_t{1});
+    QCOMPARE(w.document()->settings().gaits.size(), std::size_t{3});
+    // Saved and opened again: the swing still flies (scene format version 5).
+    QTemporaryDir dir;
+    const QString file = dir.path() + "/leap.json";
+    w.document()->save(file);
+    const SceneDocument back = load_scene_document(file.toStdString());
+    QCOMPARE(back.plan.gaits.size(), std::size_t{3});
+    QVERIFY(back.plan.gaits[1] == Gait::Ricochetal && back.plan.gaits[0] == Gait::Auto);
+    MainWindow w2;
+    QVERIFY(w2.open_file(file));
+    QCOMPARE(w2.document()->gait(1), Gait::Ricochetal);
+    QCOMPARE(qobject_cast<QComboBox*>(w2.swings_table()->cellWidget(1, editor::SwingsDock::Gait))->currentData().toString(),
+             QString("ricochetal"));
+    // One undo step, back to continuous.
+    w.action("undo")->trigger();
+    QCOMPARE(w.document()->gait(1), Gait::Continuous);
+    QCOMPARE(w.viewport()->flight_arcs(), std::size_t{0});
+    QCOMPARE(g->currentData().toString(), QString("continuous"));
+    // The leap limit in the Parameters dock, with its unit, undoable.
+    auto* leap = w.findChild<QDoubleSpinBox*>("gibbon_leap_limit");
+    QVERIFY(leap && leap->suffix().trimmed() == "m");
+    leap->setValue(2.5);
+    emit leap->editingFinished();
+    QCOMPARE(w.document()->scene().gibbon.leap_limit, 2.5);
+    w.action("undo")->trigger();
+    QCOMPARE(w.document()->scene().gibbon.leap_limit, GibbonParams{}.leap_limit);
+  }
+  // ---- end flight
+
   void main_window_screenshot_matches_its_baseline() {
     MainWindow w;
     w.resize(1280, 800);
@@ -1668,6 +1776,13 @@ class EditorTest : public QObject {
     QTRY_VERIFY_WITH_TIMEOUT(table->rowCount() > 0 && table->item(0, editor::SwingsDock::Quality) &&
                                  !table->item(0, editor::SwingsDock::Quality)->text().isEmpty(),
                              60000);
+    // ---- flight (issue 14): and the cell widgets laid out in their cells (under load the gait
+    // column's combo boxes were still at the table's corner in the shot, the rows unpainted).
+    QTRY_VERIFY_WITH_TIMEOUT(table->cellWidget(0, editor::SwingsDock::Gait) &&
+                                 std::abs(table->cellWidget(0, editor::SwingsDock::Gait)->x() -
+                                          table->columnViewportPosition(editor::SwingsDock::Gait)) <= 2,
+                             60000);
+    // ---- end flight
     QTest::qWait(500);
     const QImage shot = w.screen()->grabWindow(w.winId()).toImage().convertToFormat(QImage::Format_RGB888);
     view::Image img;

@@ -290,7 +290,11 @@ void Document::replan() {
               scene_.handholds[static_cast<std::size_t>(ib)].position == graph_->handhold(pair.second).position)
             obstacles->vetoed.emplace(pair, why);
         }
-      graph_ = std::make_unique<ReachGraph>(scene_, std::nullopt, CostModel{}, std::move(obstacles));
+      // ---- flight (issue 14): flight edges up to the leap limit unless the gait is continuous.
+      std::optional<Flights> flights;
+      if (plan_settings_.gait != Gait::Continuous) flights = scene_flights(scene_);
+      graph_ = std::make_unique<ReachGraph>(scene_, std::nullopt, CostModel{}, std::move(obstacles), std::move(flights));
+      // ---- end flight
     }
     offered_graph_.reset();
     offered_memo_.reset();
@@ -315,6 +319,12 @@ AnimateOptions Document::animate_options() const {
   } else {
     o.default_weight = plan_settings_.solver == "physics" ? 1.0 : 0.0;
   }
+  // ---- flight (issue 14): the artist's gaits; Auto (and swings without one) the planner's: with
+  // auto the gap decides (a flight edge is a gap beyond two reaches), with ricochetal all fly.
+  const Gait planner = plan_settings_.gait;
+  o.default_gait = planner == Gait::Ricochetal ? Gait::Ricochetal : planner == Gait::Auto ? Gait::Auto : Gait::Continuous;
+  for (Gait g : plan_settings_.gaits) o.gaits.push_back(g == Gait::Auto ? o.default_gait : g);
+  // ---- end flight
   return o;
 }
 
@@ -389,6 +399,9 @@ const Animation& Document::pure_animation(bool physics) {
       AnimateOptions o;
       o.fps = plan_settings_.fps;
       o.default_weight = physics ? 1.0 : 0.0;
+      const AnimateOptions planned = animate_options();  // flight (issue 14): the same gaits
+      o.gaits = planned.gaits;
+      o.default_gait = planned.default_gait;
       pure_[i] = animate(scene_, *plan_.path, *memo_, o);
       memo_->take_previewed();  // the ghosts' previews are not the document's
     }
@@ -498,6 +511,30 @@ void Document::set_weights(const std::vector<std::size_t>& swings, double weight
   }
   push_settings(std::move(after), "Set blend weight");
 }
+
+// ---- flight (issue 14)
+void Document::set_plan_gait(Gait gait) {
+  PlanSettings after = plan_settings_;
+  after.gait = gait;
+  push_settings(std::move(after), QString("Plan with the %1 gait").arg(gait_name(gait)));
+}
+
+void Document::set_gaits(const std::vector<std::size_t>& swings, Gait gait) {
+  PlanSettings after = plan_settings_;
+  const std::size_t n = animation_.swings.size();
+  if (after.gaits.size() < n) after.gaits.resize(n, Gait::Auto);
+  for (std::size_t s : swings) {
+    if (s >= after.gaits.size())
+      throw InvalidArgument("swing " + std::to_string(s) + " does not exist; the path has " + std::to_string(n) + " swings");
+    after.gaits[s] = gait;
+  }
+  push_settings(std::move(after), QString("Set gait %1").arg(gait_name(gait)));
+}
+
+Gait Document::gait(std::size_t swing) const {
+  return swing < animation_.swings.size() ? animation_.swings[swing].swing.gait : Gait::Continuous;
+}
+// ---- end flight
 
 void Document::set_start_goal(HandholdId start, HandholdId goal) {
   Scene after = scene_;

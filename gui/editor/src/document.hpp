@@ -106,6 +106,15 @@ class Document : public QObject {
   void replace_scene(Scene scene, const QString& what);      // undoable (a generated forest)
   void set_preset(const std::string& preset);  // resets the physics settings to the preset's
   void set_cameras(std::vector<CameraBookmark> cameras, const QString& what);
+  // ---- flight (issue 14): gaits. The planner's (continuous: swings only; auto: flight edges up
+  // to gibbon.leap_limit, flown beyond two reaches; ricochetal: every swing flies) and each
+  // swing's own as the artist sets it (Auto: the planner's choice). Undoable, saved with the scene.
+  void set_plan_gait(Gait gait);
+  void set_gaits(const std::vector<std::size_t>& swings, Gait gait);
+  Gait plan_gait() const { return plan_settings_.gait; }
+  // The gait swing `swing` is animated with (Continuous for a swing the animation has not).
+  Gait gait(std::size_t swing) const;
+  // ---- end flight
 
   // The scene's meshes (scene.geometry), loaded relative to the document's file (to the working
   // folder while it has none): the view draws them and the reach graph's swings must clear them.

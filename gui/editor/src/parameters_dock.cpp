@@ -30,9 +30,27 @@ ParametersDock::ParametersDock(Document* doc, MainWindow* window) : QDockWidget(
   preset_->setObjectName("preset");
   for (const char* p : {"lethargic", "normal", "vigorous"}) preset_->addItem(p);
   preset_->setToolTip("The physics character (the paper's section 5.3); choosing one resets the springs below");
+  // ---- flight (issue 14): the planner's gait.
+  gait_ = new QComboBox(w);
+  gait_->setObjectName("gait");
+  gait_->addItem("continuous", "continuous");  // short: the dock keeps its width (the tooltip says more)
+  gait_->addItem("auto", "auto");
+  gait_->addItem("ricochetal", "ricochetal");
+  gait_->setToolTip("How the planner crosses gaps: continuous contact only; auto adds flight edges up to the leap limit "
+                    "and flies the gaps beyond two reaches; ricochetal flies every swing. Each swing's own gait is in "
+                    "the Swings dock");
+  connect(gait_, QOverload<int>::of(&QComboBox::activated), this, [this](int) {
+    try {
+      doc_->set_plan_gait(parse_gait(gait_->currentData().toString().toStdString()));
+    } catch (const std::exception& e) {
+      window_->show_error(e.what());
+    }
+  });
+  // ---- end flight
   form->addRow("frame rate", fps_);
   form->addRow("solver", solver_);
   form->addRow("physics character", preset_);
+  form->addRow("gait", gait_);  // flight (issue 14)
   auto spin = [&](const QString& name, const QString& label, const QString& unit, const QString& tip, double lo, double hi,
                   double step, int decimals) {
     auto* b = new QDoubleSpinBox(w);
@@ -67,6 +85,9 @@ ParametersDock::ParametersDock(Document* doc, MainWindow* window) : QDockWidget(
   gibbon("upper_arm_length", "upper arm", "m", "Shoulder to elbow", 0.1, 1.0, 0.01, &GibbonParams::upper_arm_length);
   gibbon("forearm_length", "forearm", "m", "Elbow to hand", 0.1, 1.0, 0.01, &GibbonParams::forearm_length);
   gibbon("mass", "mass", "kg", "Total body mass (Hylobates lar: about 5.5 kg)", 1.0, 50.0, 0.1, &GibbonParams::mass);
+  gibbon("leap_limit", "leap limit", "m",  // flight (issue 14)
+         "The longest gap a ricochetal flight is planned over (gait auto or ricochetal); default 3 m, docs/parameters.md",
+         0.0, kMaxLeapLimit, 0.05, &GibbonParams::leap_limit);
   auto physics = [&](const char* name, const QString& label, const QString& unit, const QString& tip, double lo, double hi,
                      double step, double PhysicsSettings::*field) {
     QDoubleSpinBox* b = spin(QString("physics_") + name, label, unit, tip, lo, hi, step, 2);
@@ -128,6 +149,7 @@ void ParametersDock::refresh() {
   if (f >= 0) fps_->setCurrentIndex(f);
   solver_->setCurrentIndex(std::max(0, solver_->findData(QString::fromStdString(doc_->solver()))));
   preset_->setCurrentText(QString::fromStdString(doc_->preset()));
+  gait_->setCurrentIndex(std::max(0, gait_->findData(QString(gait_name(doc_->plan_gait())))));  // flight (issue 14)
   for (auto& [box, field] : gibbon_) box->setValue(doc_->scene().gibbon.*field);
   for (auto& [box, field] : physics_) box->setValue(doc_->physics().*field);
   widget()->setEnabled(doc_->has_scene());  // nothing to set with no document open

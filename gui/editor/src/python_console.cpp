@@ -174,6 +174,21 @@ PYBIND11_EMBEDDED_MODULE(brachiate_editor, m) {
       .def("set_weights", [](Doc&, double w) { on_gui([w] { doc().set_weights(brachiate::editor::all_swings(), w); }, true); },
            "weight"_a, "the same blend weight for every swing, in [0, 1]; refused outside")
       .def("weight", [](Doc&, std::size_t swing) { return on_gui([swing] { return doc().weight(swing); }, false); }, "swing"_a)
+      // ---- flight (issue 14): gaits
+      .def("set_gait", [](Doc&, std::size_t swing, const std::string& g) {
+             const brachiate::Gait gait = brachiate::parse_gait(g);
+             on_gui([swing, gait] { doc().set_gaits({swing}, gait); }, true);
+           },
+           "swing"_a, "gait"_a, "one swing's gait: continuous, ricochetal or auto (the planner's choice)")
+      .def("gait", [](Doc&, std::size_t swing) { return std::string(brachiate::gait_name(on_gui([swing] { return doc().gait(swing); }, false))); },
+           "swing"_a, "the gait the swing is animated with")
+      .def_property("plan_gait", [](Doc&) { return std::string(brachiate::gait_name(on_gui([] { return doc().plan_gait(); }, false))); },
+                    [](Doc&, const std::string& g) {
+                      const brachiate::Gait gait = brachiate::parse_gait(g);
+                      on_gui([gait] { doc().set_plan_gait(gait); }, true);
+                    },
+                    "the planner's gait: continuous, auto (fly the gaps beyond two reaches) or ricochetal")
+      // ---- end flight
       .def_property("solver", [](Doc&) { return on_gui([] { return doc().solver(); }, false); },
                     [](Doc&, const std::string& s) { on_gui([s] { doc().set_solver(s); }, true); },
                     "\"keyframe\", \"physics\" or \"blend\" (the per-swing weights)")

@@ -2,6 +2,7 @@
 
 #include <QBrush>
 #include <QColor>
+#include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QHBoxLayout>
 #include <QHeaderView>
@@ -27,11 +28,13 @@ SwingsDock::SwingsDock(Document* doc, MainWindow* window) : QDockWidget("Swings"
   setObjectName("swings_dock");
   table_ = new QTableWidget(0, kColumns, this);
   table_->setObjectName("swings_table");
-  table_->setHorizontalHeaderLabels({"from", "to", "hand", "gap, m", "duration, s", "weight", "quality", "status"});
+  table_->setHorizontalHeaderLabels({"from", "to", "hand", "gap, m", "duration, s", "weight", "gait", "quality", "status"});
   const char* tips[kColumns] = {
       "Handhold id the swing leaves", "Handhold id the swing reaches", "The hand that reaches for the next hold",
       "Distance between the two holds, metres", "Time the swing takes, seconds",
       "Solver blend weight: 0 key-based (the paper's section 3), 1 physics (section 4), between them a blend",
+      "Gait: continuous (a hand on a hold throughout) or ricochetal (let go and fly to the next hold); the "
+      "planner's choice (Parameters: gait) until set here",
       "Motion quality of the swing (the core's quality report; marked when the swing breaks it)",
       "Whether the hand reached its hold, and retries"};
   for (int c = 0; c < kColumns; ++c) table_->horizontalHeaderItem(c)->setToolTip(tips[c]);
@@ -40,7 +43,7 @@ SwingsDock::SwingsDock(Document* doc, MainWindow* window) : QDockWidget("Swings"
   // every cell again each time a drag changes one (a third of a drag step).
   table_->horizontalHeader()->setSectionResizeMode(QHeaderView::Interactive);
   const QFontMetrics fm(table_->font());
-  const char* widest[kColumns] = {"00000", "00000", "right", "gap, m 0", "duration, s", "0.00 +-", "quality", "reached"};
+  const char* widest[kColumns] = {"00000", "00000", "right", "gap, m 0", "duration, s", "0.00 +-", "ricochetal +-", "quality", "reached"};
   for (int c = 0; c < kColumns; ++c) table_->horizontalHeader()->resizeSection(c, fm.horizontalAdvance(widest[c]) + 24);
   table_->verticalHeader()->setVisible(false);
   table_->verticalHeader()->setDefaultSectionSize(fm.height() + 10);
@@ -141,6 +144,30 @@ void SwingsDock::refresh() {
     }
     w->setEnabled(blend);  // the key-based and physics solvers are weight 0 and 1 for every swing
     if (w->value() != doc_->weight(i)) w->setValue(doc_->weight(i));
+    // ---- flight (issue 14): the swing's gait, as animated; a choice is one undo step.
+    auto* g = qobject_cast<QComboBox*>(table_->cellWidget(r, Gait));
+    if (!g) {
+      g = new QComboBox(table_);
+      g->addItem("continuous", "continuous");
+      g->addItem("ricochetal", "ricochetal");
+      g->setToolTip("Gait of this swing: continuous contact, or ricochetal (a flight between release and grasp)");
+      connect(g, QOverload<int>::of(&QComboBox::activated), this, [this, r, g](int) {
+        if (refreshing_) return;
+        const brachiate::Gait chosen = parse_gait(g->currentData().toString().toStdString());
+        if (chosen == doc_->gait(static_cast<std::size_t>(r))) return;
+        try {
+          doc_->set_gaits({static_cast<std::size_t>(r)}, chosen);
+        } catch (const std::exception& e) {
+          window_->show_error(e.what());
+        }
+      });
+      table_->setCellWidget(r, Gait, g);
+    }
+    {
+      const int want = doc_->gait(i) == brachiate::Gait::Ricochetal ? 1 : 0;
+      if (g->currentIndex() != want) g->setCurrentIndex(want);
+    }
+    // ---- end flight
     // The core's motion-quality report: "ok", or the number of limits the swing breaks, each
     // named in the tooltip.
     if (i < quality.swings.size()) {

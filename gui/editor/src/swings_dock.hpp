@@ -1,8 +1,9 @@
 #pragma once
 // The Swings dock: one row per swing of the path (from, to, leading hand, gap, duration, blend
-// weight, motion quality, status), a dope-sheet-like strip above the timeline. Selecting swings
+// weight, gait, motion quality, status), a dope-sheet-like strip above the timeline. Selecting swings
 // limits the ghosts to them; a click frames the swing; the weight of the selected swings (all when
-// none is selected) is set in one step.
+// none is selected) is set in one step. The gait column (issue 14) sets a swing continuous or
+// ricochetal, one undo step each.
 #include <QDockWidget>
 
 class QTableWidget;
@@ -17,7 +18,7 @@ class MainWindow;
 class SwingsDock : public QDockWidget {
   Q_OBJECT
  public:
-  enum Column { From, To, Hand, Gap, Duration, Weight, Quality, Status, kColumns };
+  enum Column { From, To, Hand, Gap, Duration, Weight, Gait, Quality, Status, kColumns };  // Gait: issue 14
   SwingsDock(Document* doc, MainWindow* window);
   QTableWidget* table() { return table_; }
   QDoubleSpinBox* weight_of_selected() { return weight_; }

@@ -8,6 +8,10 @@
 #include <QMouseEvent>
 #include <QPlainTextEdit>
 #include <vtkActor.h>
+#include <vtkCellArray.h>
+#include <vtkPoints.h>
+#include <vtkPolyData.h>
+#include <vtkPolyLine.h>
 #include <vtkPlaneSource.h>
 #include <vtkPolyDataMapper.h>
 #include <vtkProperty.h>
@@ -23,6 +27,8 @@
 #include <cmath>
 
 #include "document.hpp"
+
+#include <brachiate/flight.hpp>
 
 namespace brachiate::editor {
 
@@ -55,6 +61,19 @@ Viewport::Viewport(Document* doc, QWidget* parent) : QVTKOpenGLStereoWidget(pare
   };
   plane_actor_ = actor(plane_, 0.35, 0.6, 0.95, 0.18);
   marker_actor_ = actor(marker_, 0.35, 0.75, 1.0, 0.9);
+  // ---- flight (issue 14): the flight arcs, lines of a few pixels over the scene.
+  flight_lines_ = vtkSmartPointer<vtkPolyData>::New();
+  {
+    vtkNew<vtkPolyDataMapper> m;
+    m->SetInputData(flight_lines_);
+    flight_actor_ = vtkSmartPointer<vtkActor>::New();
+    flight_actor_->SetMapper(m);
+    flight_actor_->GetProperty()->SetColor(0.1, 0.5, 1.0);  // sky blue: apart from the path's amber
+    flight_actor_->GetProperty()->SetLineWidth(4.0);
+    flight_actor_->GetProperty()->LightingOff();
+    flight_actor_->PickableOff();
+  }
+  // ---- end flight
   connect(doc_, &Document::changed, this, [this] { rebuild(); });
   rebuild();
 }
@@ -74,6 +93,7 @@ void Viewport::rebuild() {
       if (!doc_->plan().ok() && s.index_of(doc_->plan().no_path.closest_reachable) >= 0)
         view_->set_gap(std::make_pair(s.handhold(doc_->plan().no_path.closest_reachable).position, s.handhold(s.goal).position));
       apply_geometry(false);
+      update_flights();  // flight (issue 14)
       renderWindow()->Render();
       update();
       return;
@@ -113,6 +133,7 @@ void Viewport::rebuild() {
     view_->set_gap(std::make_pair(s.handhold(doc_->plan().no_path.closest_reachable).position, s.handhold(s.goal).position));
   apply_geometry(true);
   attach_overlays();
+  update_flights();  // flight (issue 14)
   // Drawn now: a new scene (opened, recovered) shows before any other event asks for a frame.
   if (isVisible()) renderWindow()->Render();
   update();
@@ -122,7 +143,48 @@ void Viewport::attach_overlays() {
   if (!renderer_) return;
   if (!renderer_->HasViewProp(plane_actor_)) renderer_->AddActor(plane_actor_);
   if (!renderer_->HasViewProp(marker_actor_)) renderer_->AddActor(marker_actor_);
+  if (!renderer_->HasViewProp(flight_actor_)) renderer_->AddActor(flight_actor_);  // flight (issue 14)
 }
+
+// ---- flight (issue 14): each flight swing's parabola as the animation flew it (flown_flight).
+void Viewport::update_flights() {
+  flight_arcs_.clear();
+  vtkNew<vtkPoints> points;
+  vtkNew<vtkCellArray> lines;
+  if (doc_->has_animation()) {
+    const Animation& a = doc_->animation();
+    for (std::size_t i = 0; i < a.swings.size(); ++i) {
+      const std::optional<FlightArc> arc = flown_flight(doc_->scene(), a, i);
+      if (!arc) continue;
+      constexpr int kSegments = 48;
+      std::vector<Vec3> pts;
+      vtkNew<vtkPolyLine> line;
+      line->GetPointIds()->SetNumberOfIds(kSegments + 1);
+      for (int k = 0; k <= kSegments; ++k) {
+        const Vec3 p = arc->position(arc->duration * k / kSegments);
+        pts.push_back(p);
+        line->GetPointIds()->SetId(k, points->InsertNextPoint(p.x, p.y, p.z));
+      }
+      lines->InsertNextCell(line);
+      flight_arcs_.push_back(std::move(pts));
+    }
+  }
+  flight_lines_->SetPoints(points);
+  flight_lines_->SetLines(lines);
+  flight_lines_->Modified();
+  flight_actor_->SetVisibility(!flight_arcs_.empty());
+}
+
+QPoint Viewport::screen_position(const Vec3& p) {
+  if (!renderer_) return {-1, -1};
+  renderer_->SetWorldPoint(p.x, p.y, p.z, 1.0);
+  renderer_->WorldToDisplay();
+  double d[3];
+  renderer_->GetDisplayPoint(d);
+  const double ratio = effectiveDevicePixelRatio();
+  return {static_cast<int>(std::lround(d[0] / ratio)), static_cast<int>(std::lround(height() - d[1] / ratio))};
+}
+// ---- end flight
 
 void Viewport::set_interactive(bool on) {
   // While a handhold is dragged the viewport draws without multisampling: under a software

@@ -13,6 +13,7 @@ class vtkRenderer;
 class vtkActor;
 class vtkPlaneSource;
 class vtkSphereSource;
+class vtkPolyData;
 
 namespace brachiate::editor {
 
@@ -62,6 +63,12 @@ class Viewport : public QVTKOpenGLStereoWidget {
   HandholdId selected() const { return selected_; }
   // Where a handhold appears in the widget, in Qt pixels (for picking and for the tests).
   QPoint screen_position(HandholdId id);
+  QPoint screen_position(const Vec3& p);  // of a point in the world
+  // ---- flight (issue 14): the flight arcs drawn (each flight swing's parabola, from the
+  // release to the catch, sky blue over the scene): their number and their points, for the tests.
+  std::size_t flight_arcs() const { return flight_arcs_.size(); }
+  const std::vector<std::vector<Vec3>>& flight_arc_points() const { return flight_arcs_; }
+  // ---- end flight
   HandholdId pick(const QPoint& p, double radius_px = 12.0);
   // Multisamples of the window now: 0 while a handhold is dragged, the still quality otherwise.
   int multisamples();
@@ -121,6 +128,12 @@ class Viewport : public QVTKOpenGLStereoWidget {
   vtkSmartPointer<vtkPlaneSource> plane_;
   vtkSmartPointer<vtkSphereSource> marker_;
   vtkSmartPointer<vtkActor> plane_actor_, marker_actor_;
+  // ---- flight (issue 14)
+  void update_flights();
+  std::vector<std::vector<Vec3>> flight_arcs_;
+  vtkSmartPointer<vtkPolyData> flight_lines_;
+  vtkSmartPointer<vtkActor> flight_actor_;
+  // ---- end flight
   bool editable_ = true;
   int gesture_ = 0;
 };
