@@ -1,6 +1,7 @@
 // Ricochetal brachiation (issue 14): plan + animate a 100-swing mixed course with 30% flights,
 // beside the same course with its 30 leaps shortened to swings (all continuous), and that course
-// flown ricochetal throughout, in one run. Medians of --repeat runs (default 5).
+// flown ricochetal throughout, in one run; and the mixed course blended at 0.5 (issue 14's per-swing
+// blend of flights). Medians of --repeat runs (default 5).
 #include <brachiate/brachiate.hpp>
 
 #include <algorithm>
@@ -47,13 +48,14 @@ struct Run {
   std::size_t swings = 0, flights = 0, frames = 0;
   double clip = 0, speed = 0, fraction = 0;  // s, m/s, 0-1
   bool complete = false;
+  bool quality_ok = false;  // the motion-quality report at its defaults
 };
 
 double now() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
-Run run(const Scene& s, Gait gait) {
+Run run(const Scene& s, Gait gait, double weight) {
   Run r;
   const double t0 = now();
   const ReachGraph g = gait == Gait::Continuous ? ReachGraph(s)
@@ -69,19 +71,22 @@ Run run(const Scene& s, Gait gait) {
   }
   AnimateOptions o;
   o.fps = 60;
-  const Animation a = animate(s, *pr.path, KeyframeSolver{}, o);
+  o.default_weight = weight;
+  const BlendSolver blend;  // weight 0: the key-based solver's result, bit for bit
+  const Animation a = animate(s, *pr.path, blend, o);
   const double t3 = now();
   const FlightStats st = flight_stats(a);
   r.graph = t1 - t0, r.plan = t2 - t1, r.animate = t3 - t2;
   r.swings = st.swings, r.flights = st.flights, r.frames = a.frame_count();
   r.clip = st.duration, r.speed = st.speed(), r.fraction = st.flight_fraction();
   r.complete = complete(a);
+  r.quality_ok = quality(a).ok();
   return r;
 }
 
-Run median(const Scene& s, Gait gait, int repeat) {
+Run median(const Scene& s, Gait gait, int repeat, double weight = 0.0) {
   std::vector<Run> runs;
-  for (int i = 0; i < repeat; ++i) runs.push_back(run(s, gait));
+  for (int i = 0; i < repeat; ++i) runs.push_back(run(s, gait, weight));
   auto med = [&](double Run::*f) {
     std::vector<double> v;
     for (const Run& r : runs) v.push_back(r.*f);
@@ -103,18 +108,20 @@ int main(int argc, char** argv) {
   const Run a = median(mixed, Gait::Auto, repeat);
   const Run b = median(closed, Gait::Continuous, repeat);
   const Run c = median(closed, Gait::Ricochetal, repeat);
-  std::printf("| course (key-based, 60 fps; medians of %d) | swings | flights | graph, ms | plan, ms | animate, ms "
-              "| frames | clip, s | speed, m/s | in the air |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n",
+  const Run d = median(mixed, Gait::Auto, repeat, 0.5);
+  std::printf("| course (60 fps; medians of %d) | swings | flights | graph, ms | plan, ms | animate, ms "
+              "| frames | clip, s | speed, m/s | in the air | quality |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|\n",
               repeat);
   auto row = [](const char* name, const Run& r) {
-    std::printf("| %s | %zu | %zu | %.2f | %.3f | %.1f | %zu | %.1f | %.2f | %.0f%% |%s\n", name, r.swings, r.flights,
-                1e3 * r.graph, 1e3 * r.plan, 1e3 * r.animate, r.frames, r.clip, r.speed, 100 * r.fraction,
-                r.complete ? "" : " (incomplete)");
+    std::printf("| %s | %zu | %zu | %.2f | %.3f | %.1f | %zu | %.1f | %.2f | %.0f%% | %s |%s\n", name, r.swings,
+                r.flights, 1e3 * r.graph, 1e3 * r.plan, 1e3 * r.animate, r.frames, r.clip, r.speed, 100 * r.fraction,
+                r.quality_ok ? "ok" : "broken", r.complete ? "" : " (incomplete)");
   };
-  row("mixed: 30 leaps of 1.7-2.8 m, gait auto", a);
-  row("the same, leaps shortened to 1.4 m swings, continuous (peer)", b);
-  row("that course flown ricochetal throughout", c);
+  row("mixed: 30 leaps of 1.7-2.8 m, gait auto, key-based", a);
+  row("the same, leaps shortened to 1.4 m swings, continuous, key-based (peer)", b);
+  row("that course flown ricochetal throughout, key-based", c);
+  row("mixed, blended at 0.5 (both solvers per swing, flights too)", d);
   std::printf("\nplan + animate, mixed / continuous peer: %.2fx the time for %.2fx the speed along the holds\n",
               (a.graph + a.plan + a.animate) / (b.graph + b.plan + b.animate), a.speed / b.speed);
-  return a.complete && b.complete && c.complete ? 0 : 1;
+  return a.complete && b.complete && c.complete && d.complete ? 0 : 1;
 }

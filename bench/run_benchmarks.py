@@ -16,7 +16,8 @@ Then key-based animation, rendering and the editor's drag (--parts picks among t
 Also: animation and export, USD export beside glTF (usd_export_bench.py), batch runs on Dask (batch_bench.py), rendering, the editor drag,
 drawing the skinned body (body_draw_bench.cpp: the skinned mesh beside the old parts drawing, per frame), and the motion sweep (motion_sweep.cpp:
 random courses through both solvers and blends, held to the motion-quality report), and geometry (geometry_bench.py: a
-1e6-triangle forest imported, its handholds, clearance queries beside trimesh's).
+1e6-triangle forest imported, its handholds, clearance queries beside trimesh's), and ricochetal flight
+(flight_bench.cpp: a 100-swing mixed course with 30% flights beside all swings and all flights).
 Then the issue's targets, each met or not. Exits non-zero when two sides disagree on a result
 (points, edges, path length); a missed target is reported, not an error.
 """
@@ -48,7 +49,7 @@ TARGET_REPLAN_1E5_S = 0.005  # moving one handhold and re-planning on 1e5 under 
 
 # What a run measures (--parts): the planner's three tables, then the rest.
 PARTS = ("end_to_end", "replan", "cgal", "animation", "usd", "physics", "render", "editor", "body", "batch", "sweep",
-         "geometry")
+         "geometry", "flight")
 
 SIDES = {
     "ours": "brachiate",
@@ -531,6 +532,15 @@ def main() -> None:
             if sweep.returncode != 0:
                 report.failures.append("motion_sweep failed: " + (sweep.stderr.strip().splitlines() or ["?"])[-1])
         report()
+    # --- flight (issue 14): plan + animate a 100-swing mixed course (30% flights) beside the same
+    # course all swings and flown ricochetal throughout (docs/benchmarks.md section 11).
+    flight_bin = args.build / "bench" / "flight_bench"
+    if "flight" in parts:
+        if flight_bin.exists():
+            echo_part(report, "flight_bench", [str(flight_bin)], env, cwd=ROOT)
+        else:
+            report.failures.append("flight_bench was not built")
+    # --- end flight
     end_load = list(os.getloadavg())
     report("load average at the end: " + ", ".join(f"{v:.2f}" for v in end_load))
     report(f"wall time {perf_counter() - t0:.0f} s; results in {args.out}")
