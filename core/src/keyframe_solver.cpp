@@ -8,6 +8,7 @@
 #include <numbers>
 
 #include "compliance_swing.hpp"
+#include "pendulum_clock.hpp"
 #include "vector_math.hpp"
 
 namespace brachiate {
@@ -34,9 +35,18 @@ struct Plan {
   double amplitude, duration;
   double pendulum_duration;  // the pendulum's half period; `duration` is longer where the free hand
                              // would otherwise move faster than kFreeHandSpeed
+  detail::PendulumClock clock;  // the pendulum of the swing's reach, gravity and amplitude
   Quat tilt0, tilt1;  // from "arm straight to the locked hold" to the torso's up at each end
   double psi0, dpsi;  // yaw of the shoulder line about the torso axis
   Vec3 l0, lm, l1;    // free hand in the body frame: start, mid-swing, end
+  // The free hand's path round the shoulder (free_hand_local), the parts that do not depend on
+  // the time: set by plan_hand_path() once l0, lm and l1 are.
+  struct HandPath {
+    bool flat = false;  // a point within a micrometre of the shoulder: a plain Bezier
+    Vec3 sh{0.0}, d0{0.0}, dm{0.0}, d1{0.0}, c{0.0}, q{0.0};
+    double r0 = 0.0, r1 = 0.0, rq = 0.0;
+    double theta0 = 0.0, sin0 = 0.0, theta1 = 0.0, sin1 = 0.0;  // the arcs d0 -> c and c -> d1
+  } hand_path;
   Vec3 mean_axis{0, 0, 1}, mean_ref{1, 0, 0};  // the yaw reference's origin (see reference())
   Vec3 hand_start;    // free hand's world position at the start
   double lateral_gain;
@@ -93,7 +103,7 @@ Vec3 direction(const Plan& p, double alpha, double beta) {
 // Progress of the swing in [0, 1], following a pendulum of the swing's amplitude.
 double progress(const Plan& p, double t) {
   const double tp = p.duration > 0 ? t * p.pendulum_duration / p.duration : t;
-  const double theta = pendulum_angle(p.reach, p.g, p.amplitude, std::clamp(tp, 0.0, p.pendulum_duration));
+  const double theta = p.clock.angle(std::clamp(tp, 0.0, p.pendulum_duration));
   const double s = p.amplitude > 1e-9 ? theta / p.amplitude : -std::cos(kPi * t / p.duration);
   return std::clamp(0.5 * (s + 1.0), 0.0, 1.0);
 }
@@ -122,14 +132,21 @@ Quat orientation_at(const Plan& p, const Vec3& up, double psi) {
   return body_orientation(up, right);
 }
 
-// Unit vectors a to b by the fraction u along the great circle (a and b not opposite).
-Vec3 arc(const Vec3& a, const Vec3& b, double u) {
-  const double c = std::clamp(glm::dot(a, b), -1.0, 1.0);
-  const double theta = std::acos(c);
+// Unit vectors a to b by the fraction u along the great circle (a and b not opposite), with the
+// angle between them and its sine given (arc_angle), or found.
+void arc_angle(const Vec3& a, const Vec3& b, double& theta, double& s) {
+  theta = std::acos(std::clamp(glm::dot(a, b), -1.0, 1.0));
+  s = std::sin(theta);
+}
+Vec3 arc(const Vec3& a, const Vec3& b, double u, double theta, double s) {
   if (theta < 1e-9) return a;
-  const double s = std::sin(theta);
   if (s < 1e-9) return glm::normalize(glm::mix(a, b, u));
   return (std::sin((1 - u) * theta) / s) * a + (std::sin(u * theta) / s) * b;
+}
+Vec3 arc(const Vec3& a, const Vec3& b, double u) {
+  double theta, s;
+  arc_angle(a, b, theta, s);
+  return arc(a, b, u, theta, s);
 }
 
 // The free hand in the body frame: a quadratic Bezier through the mid-swing point, drawn on
@@ -137,21 +154,35 @@ Vec3 arc(const Vec3& a, const Vec3& b, double u) {
 // the hand sweeps round the shoulder with the arm out, as a gibbon's does. A straight Bezier
 // passes the hand within a few centimetres of the shoulder on its way from the old hold (up and
 // back) to the front, where the folded arm's elbow plane spins: elbows at 8-17 m/s.
-Vec3 free_hand_local(const Plan& p, double u) {
-  const Vec3 sh = p.rig->rest_position[index(shoulder_joint(p.lead))];
-  const Vec3 v0 = p.l0 - sh, vm = p.lm - sh, v1 = p.l1 - sh;
-  const double r0 = glm::length(v0), rm = glm::length(vm), r1 = glm::length(v1);
-  if (r0 < 1e-6 || rm < 1e-6 || r1 < 1e-6) {
-    const Vec3 q = 2.0 * p.lm - 0.5 * (p.l0 + p.l1);
-    return (1 - u) * (1 - u) * p.l0 + 2 * u * (1 - u) * q + u * u * p.l1;
+void plan_hand_path(Plan& p) {
+  Plan::HandPath& h = p.hand_path;
+  h.sh = p.rig->rest_position[index(shoulder_joint(p.lead))];
+  const Vec3 v0 = p.l0 - h.sh, vm = p.lm - h.sh, v1 = p.l1 - h.sh;
+  h.r0 = glm::length(v0);
+  const double rm = glm::length(vm);
+  h.r1 = glm::length(v1);
+  h.flat = h.r0 < 1e-6 || rm < 1e-6 || h.r1 < 1e-6;
+  if (h.flat) {
+    h.q = 2.0 * p.lm - 0.5 * (p.l0 + p.l1);
+    return;
   }
-  const Vec3 d0 = v0 / r0, dm = vm / rm, d1 = v1 / r1;
+  h.d0 = v0 / h.r0;
+  h.dm = vm / rm;
+  h.d1 = v1 / h.r1;
   // The control direction that puts the curve through dm at u = 1/2 (to first order).
-  const Vec3 c = detail::safe_normalize(2.0 * dm - 0.5 * (d0 + d1), dm);
-  const Vec3 d = arc(detail::safe_normalize(arc(d0, c, u), c), detail::safe_normalize(arc(c, d1, u), c), u);
-  const double rq = 2.0 * rm - 0.5 * (r0 + r1);
-  const double r = (1 - u) * (1 - u) * r0 + 2 * u * (1 - u) * rq + u * u * r1;
-  return sh + r * detail::safe_normalize(d, dm);
+  h.c = detail::safe_normalize(2.0 * h.dm - 0.5 * (h.d0 + h.d1), h.dm);
+  h.rq = 2.0 * rm - 0.5 * (h.r0 + h.r1);
+  arc_angle(h.d0, h.c, h.theta0, h.sin0);
+  arc_angle(h.c, h.d1, h.theta1, h.sin1);
+}
+
+Vec3 free_hand_local(const Plan& p, double u) {
+  const Plan::HandPath& h = p.hand_path;
+  if (h.flat) return (1 - u) * (1 - u) * p.l0 + 2 * u * (1 - u) * h.q + u * u * p.l1;
+  const Vec3 d = arc(detail::safe_normalize(arc(h.d0, h.c, u, h.theta0, h.sin0), h.c),
+                     detail::safe_normalize(arc(h.c, h.d1, u, h.theta1, h.sin1), h.c), u);
+  const double r = (1 - u) * (1 - u) * h.r0 + 2 * u * (1 - u) * h.rq + u * u * h.r1;
+  return h.sh + r * detail::safe_normalize(d, h.dm);
 }
 
 struct Frame {
@@ -240,6 +271,7 @@ Plan make_plan_about(const SwingInput& in, const KeyframeSettings& settings, con
   angles(p0, p.alpha0, p.beta0);
   angles(p1, p.alpha1, p.beta1);
   p.amplitude = 0.5 * std::abs(p.alpha1 - p.alpha0);
+  p.clock = detail::PendulumClock(p.reach, p.g, p.amplitude);
   p.duration = pendulum_half_period(p.reach, p.g, p.amplitude);
   p.pendulum_duration = p.duration;
   if (!std::isfinite(p.duration) || !(p.duration > 0) || !std::isfinite(p.alpha1) || !std::isfinite(p.beta1))
@@ -290,6 +322,7 @@ Plan make_plan_about(const SwingInput& in, const KeyframeSettings& settings, con
   p.l1 = glm::inverse(o1) * (p.b - p1);
   const double side = p.lead == Hand::Left ? -1.0 : 1.0;
   p.lm = p.reach * Vec3{side * 0.16, 0.47, -0.2};
+  plan_hand_path(p);
   std::array<Vec3, 2> holds;
   holds[static_cast<std::size_t>(p.locked)] = p.a;
   holds[static_cast<std::size_t>(p.lead)] = p.b;
@@ -383,22 +416,7 @@ double pendulum_half_period(double length, double gravity, double amplitude) {
 }
 
 double pendulum_angle(double length, double gravity, double amplitude, double t) {
-  const double amp = std::min(std::abs(amplitude), 0.999 * kPi);
-  const double k = std::sin(0.5 * amp);
-  const double K = std::comp_ellint_1(k);
-  const double w = std::sqrt(gravity / length);
-  const double uu = std::clamp(t * w - K, -K, K);  // elliptic argument, 0 at the bottom
-  if (k < 1e-12) return 0.0;
-  // Jacobi amplitude phi = am(uu, k) by Newton on F(phi, k) = uu.
-  double phi = uu * (kPi / 2) / K;
-  for (int i = 0; i < 50; ++i) {
-    const double f = std::ellint_1(k, phi) - uu;
-    const double sn = std::sin(phi);
-    const double step = f * std::sqrt(1.0 - k * k * sn * sn);
-    phi = std::clamp(phi - step, -kPi / 2, kPi / 2);
-    if (std::abs(step) < 1e-15) break;
-  }
-  return 2.0 * std::asin(std::clamp(k * std::sin(phi), -1.0, 1.0));
+  return detail::PendulumClock(length, gravity, amplitude).angle(t);
 }
 
 KeyframeSolver::KeyframeSolver(KeyframeSettings settings) : settings_(settings) {

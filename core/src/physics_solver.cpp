@@ -324,15 +324,20 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
   // the simulated one is not (a world path followed from a body elsewhere folded and straightened
   // the arm in a tenth of a second).
   const double guide_end = guide_path.hand.size() > 1 ? static_cast<double>(guide_path.hand.size() - 1) * guide_step : 0.0;
-  auto hand_ref_on_body = [&](const State& st, double time, Vec3& xr, Vec3& vr) {
-    if (guide.empty() || guide_end <= 0.0) return;
-    const double window = std::min(kHandoverTime, 0.5 * guide_end);
-    const double on = smoothstep(time / window) * (1.0 - smoothstep((time - (guide_end - window)) / window));
+  // What the accelerations read of the references at a step's time, found once a step (both of
+  // a step's accelerations are taken at its start time): the body's reference, the free hand's,
+  // how far the hand's is carried with the body, and the guidance's gains.
+  struct StepReference {
+    Vec3 xg{0.0}, vg{0.0};  // the key-based body
+    Vec3 xr{0.0}, vr{0.0};  // the key-based free hand
+    double on = 0.0;        // how far the hand's path is carried with the simulated body
+    double k = 0.0, k_damp = 0.0;
+  } step_ref;
+  auto hand_ref_on_body = [&](const State& st, Vec3& xr, Vec3& vr) {
+    const double on = step_ref.on;
     if (on <= 0.0) return;
-    Vec3 xg, vg;
-    guide_at(time, xg, vg);
-    xr += on * (st.xb - xg);
-    vr += on * (st.vb - vg);
+    xr += on * (st.xb - step_ref.xg);
+    vr += on * (st.vb - step_ref.vg);
     if (keep_low_over_A) {
       // Nor does it pass high over its own locked hold: a hand carried with a body hanging back
       // on a steep climb went forwards over the top of the hold, then back under it on the
@@ -378,51 +383,64 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
   int loop_arounds = 0;
   bool over_top = false;
 
-  double st_time = 0.0;
   const double energy_in = 0.5 * glm::dot(s.vb, s.vb) + gmag * glm::dot(s.xb, up);
-  // A brake of at most `magnitude` against velocity v, falling to zero with the speed (20 1/s).
-  auto brake_of = [](double magnitude, const Vec3& v) {
-    const double speed = glm::length(v);
+  double energy_ceiling = 0.0;  // see the accelerations' first block; set each step (A and p1 may move)
+  // The references at a step's start time (see StepReference).
+  auto reference_at = [&](double time) {
+    if (!guide.empty()) {
+      guide_at(time, step_ref.xg, step_ref.vg);
+      step_ref.k = ps.guidance * std::pow(2.0, retries);
+      step_ref.k_damp = 2.0 * std::sqrt(step_ref.k);
+    }
+    if (!guide_path.hand.empty()) sample_of(guide_path.hand, time, step_ref.xr, step_ref.vr);
+    step_ref.on = 0.0;
+    if (!guide.empty() && guide_end > 0.0) {
+      const double window = std::min(kHandoverTime, 0.5 * guide_end);
+      step_ref.on = smoothstep(time / window) * (1.0 - smoothstep((time - (guide_end - window)) / window));
+    }
+    energy_ceiling = std::max(energy_in, gmag * (glm::dot(A, up) + std::max(0.25 * L, glm::dot(p1 - A, up) + 0.25 * L)));
+  };
+  // A brake of at most `magnitude` against velocity v of length `speed`, falling to zero with the
+  // speed (20 1/s).
+  auto brake_of = [](double magnitude, const Vec3& v, double speed) {
     return speed > 1e-12 ? std::min(magnitude, 20.0 * speed) * (v / speed) : Vec3{0.0};
   };
+  const double speed_cap = 4.2 * std::sqrt(L / 0.75);
+  const double hand_gain = std::sqrt(ps.hand_spring), body_damp = 2.0 * std::sqrt(ps.body_spring);
+  const double hand_effort = 3.0 * gmag + 10.0;
   auto accel = [&](const State& st, Vec3& ab, Vec3& ah) {
     ab = scene.world.gravity;
     ah = scene.world.gravity;
     if (!ps.controls) return;
+    const double energy = 0.5 * glm::dot(st.vb, st.vb) + gmag * glm::dot(st.xb, up);
+    const double speed = glm::length(st.vb);
+    const Vec3 r = safe_normalize(st.xb - A, down);  // along the locked arm, from the hold
     {
       // No loop-arounds: never more energy than reaches a quarter reach above the hold (going
       // over it takes a full reach); the excess is braked along the velocity.
       // The brake is viscous at low speed: it takes out kinetic energy and never holds a body
       // still against gravity (which would let it hover above its hold). A body that starts
       // higher (after a steep climb) keeps the energy it came with.
-      const double energy = 0.5 * glm::dot(st.vb, st.vb) + gmag * glm::dot(st.xb, up);
-      const double ceiling =
-          std::max(energy_in, gmag * (glm::dot(A, up) + std::max(0.25 * L, glm::dot(p1 - A, up) + 0.25 * L)));
-      if (energy > ceiling) ab -= brake_of(2.0 * gmag * std::clamp((energy - ceiling) / (gmag * 0.05), 0.0, 1.0), st.vb);
+      const double ceiling = energy_ceiling;
+      if (energy > ceiling) ab -= brake_of(2.0 * gmag * std::clamp((energy - ceiling) / (gmag * 0.05), 0.0, 1.0), st.vb, speed);
       // Nor faster than 4.2 m/s at a 0.75 m reach (scaled by the square root of the reach, as a
       // pendulum's speeds are): the tucked feet, a quarter reach beyond the body from the hold,
       // then keep under 6 m/s (5 cm a 1/120 s frame). Bodies falling from a steep two-reach
       // climb's contact pose, 0.4 m above the hold, reached 4.8 m/s at the bottom.
-      const double speed = glm::length(st.vb), speed_cap = 4.2 * std::sqrt(L / 0.75);
-      if (speed > speed_cap) ab -= brake_of(3.0 * gmag * std::clamp((speed - speed_cap) / 0.2, 0.0, 1.0), st.vb);
+      if (speed > speed_cap) ab -= brake_of(3.0 * gmag * std::clamp((speed - speed_cap) / 0.2, 0.0, 1.0), st.vb, speed);
     }
     if (!guide.empty()) {
       // Towards the key-based path, across the rod only (the rod holds the distance).
-      Vec3 xg, vg;
-      guide_at(st_time, xg, vg);
-      const double k = ps.guidance * std::pow(2.0, retries);
-      const Vec3 r = safe_normalize(st.xb - A, down);
-      Vec3 f = k * (xg - st.xb) + 2.0 * std::sqrt(k) * (vg - st.vb);
+      Vec3 f = step_ref.k * (step_ref.xg - st.xb) + step_ref.k_damp * (step_ref.vg - st.vb);
       ab += f - glm::dot(f, r) * r;
     }
     if (!active && !guide_path.hand.empty()) {
       // The free arm reaches along the reference from the start, as the key-based arm does.
-      Vec3 xr, vr;
-      sample_of(guide_path.hand, st_time, xr, vr);
-      hand_ref_on_body(st, st_time, xr, vr);
-      Vec3 servo = ps.hand_damping * (vr + std::sqrt(ps.hand_spring) * (xr - st.xh) - st.vh);
-      const double amax = 3.0 * gmag + 10.0;
-      if (glm::length(servo) > amax) servo *= amax / glm::length(servo);
+      Vec3 xr = step_ref.xr, vr = step_ref.vr;
+      hand_ref_on_body(st, xr, vr);
+      Vec3 servo = ps.hand_damping * (vr + hand_gain * (xr - st.xh) - st.vh);
+      const double effort = glm::length(servo);
+      if (effort > hand_effort) servo *= hand_effort / effort;
       ah += servo - scene.world.gravity;
     }
     {
@@ -433,12 +451,13 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
       // push out along the radius, acting only inside the sphere. At 0.3 m the arm still folded
       // to a quarter metre and straightened again within 0.15 s after leaving a two-reach hold,
       // its elbow over 5 cm a frame (on 1% of sweep swings; 0.6% at 0.45 m).
-      const Vec3 neck = st.xb + rig.shoulder_height * safe_normalize(A - st.xb, up);
-      const Vec3 r = st.xh - neck;
-      const double dist = glm::length(r);
+      // (Towards the hold is exactly -r: A - xb is -(xb - A) to the bit, and up is -down.)
+      const Vec3 neck = st.xb - rig.shoulder_height * r;
+      const Vec3 out = st.xh - neck;
+      const double dist = glm::length(out);
       const double radius = 0.45;
       if (dist < radius && dist > 1e-9) {
-        const Vec3 n = r / dist;
+        const Vec3 n = out / dist;
         const double k = 2000.0;
         const double inward = std::min(0.0, glm::dot(st.vh - st.vb, n));
         ah += (k * (radius - dist) - 2.0 * std::sqrt(k) * inward) * n;
@@ -448,11 +467,11 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
       // Energy shaping: pump along the way to the contact pose while the body lacks the energy
       // to get there (arriving at arrival_speed), brake along its velocity when it has more.
       const double z_goal = glm::dot(p1, up);
-      const double energy = 0.5 * glm::dot(st.vb, st.vb) + gmag * glm::dot(st.xb, up);
       const double target = gmag * z_goal + 0.5 * ps.arrival_speed * ps.arrival_speed + gmag * ps.retry_energy * retries;
       // Both fade out at the contact pose, where the body spring takes over (a push along the
       // way there would otherwise hold the body past it).
-      const double fade = std::clamp(glm::length(p1 - st.xb) / ps.near_radius, 0.0, 1.0);
+      const double dist = glm::length(p1 - st.xb);
+      const double fade = std::clamp(dist / ps.near_radius, 0.0, 1.0);
       const double pump = fade * std::clamp((target - energy) / (gmag * 0.05), 0.0, 1.0);
       // Above its hold the brake acts only while the body rises (a gibbon checks its swing on
       // the way up): braking a fall from up there (a steep descent's contact pose leaves the
@@ -460,7 +479,6 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
       const double below = std::clamp((glm::dot(A - st.xb, up) - 0.05 * L) / (0.1 * L), 0.0, 1.0);
       const double rising = std::max(below, std::clamp(glm::dot(st.vb, up) / 0.2, 0.0, 1.0));
       const double brake = fade * rising * std::clamp((energy - target) / (gmag * 0.05), 0.0, 1.0);
-      const Vec3 r = safe_normalize(st.xb - A, down);
       Vec3 to_goal = p1 - st.xb;
       to_goal -= glm::dot(to_goal, r) * r;
       const Vec3 dir = safe_normalize(to_goal, e);
@@ -470,34 +488,36 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
       // falling from above its hold towards a goal below on the other side has a way (the goal's
       // direction across the rod) that is short and mostly sideways, so its whole fall read as
       // "across" and was damped, held up there in slow motion (0.28 s over the hold).
-      ab += ps.bias * gmag * pump * dir - brake_of(ps.bias * gmag * brake, vt) - rising * ps.lateral_damping * across;
+      const double vt_speed = glm::length(vt);
+      ab += ps.bias * gmag * pump * dir - brake_of(ps.bias * gmag * brake, vt, vt_speed) - rising * ps.lateral_damping * across;
       // Near the contact pose the body spring, critically damped, holds it there for the grasp.
-      const double dist = glm::length(p1 - st.xb);
       if (dist < ps.near_radius) {
         const double w = 1.0 - dist / ps.near_radius;
         const Vec3 g_t = scene.world.gravity - glm::dot(scene.world.gravity, r) * r;
         // The locked arm holds the body up against gravity while the spring settles it.
         // Only a slow body is held: a fast one must not coast uphill for free (over the hold).
-        const double hold = std::min(1.0, 2.0 * w) * std::clamp(1.0 - glm::length(vt) / 0.5, 0.0, 1.0);
-        ab += w * (ps.body_spring * (p1 - st.xb) - 2.0 * std::sqrt(ps.body_spring) * vt) - hold * g_t;
+        const double hold = std::min(1.0, 2.0 * w) * std::clamp(1.0 - vt_speed / 0.5, 0.0, 1.0);
+        ab += w * (ps.body_spring * (p1 - st.xb) - body_damp * vt) - hold * g_t;
       }
       // The reaching arm carries its own weight (muscle, not a free mass on a string) and moves
       // the hand towards the hold at a speed that falls to zero on it: a velocity servo whose
       // gain comes from hand_spring, its speed capped at a gibbon hand's and its effort at 3 g.
-      const double k = std::sqrt(ps.hand_spring);
-      Vec3 v_goal = k * (B - st.xh);
+      const double k = hand_gain;
+      Vec3 v_goal;
       if (!guide_path.hand.empty()) {
         // Along the key-based hand path, which reaches the hold when that swing ends.
-        Vec3 xr, vr;
-        sample_of(guide_path.hand, st_time, xr, vr);
-        hand_ref_on_body(st, st_time, xr, vr);
+        Vec3 xr = step_ref.xr, vr = step_ref.vr;
+        hand_ref_on_body(st, xr, vr);
         v_goal = vr + k * (xr - st.xh);
+      } else {
+        v_goal = k * (B - st.xh);
       }
       const double vmax = 5.0;
-      if (glm::length(v_goal) > vmax) v_goal *= vmax / glm::length(v_goal);
+      const double hand_speed = glm::length(v_goal);
+      if (hand_speed > vmax) v_goal *= vmax / hand_speed;
       Vec3 servo = ps.hand_damping * (v_goal - st.vh);
-      const double amax = 3.0 * gmag + 10.0;
-      if (glm::length(servo) > amax) servo *= amax / glm::length(servo);
+      const double effort = glm::length(servo);
+      if (effort > hand_effort) servo *= hand_effort / effort;
       ah += servo - scene.world.gravity;
     } else {
       ah += -ps.hand_damping * (st.vh - st.vb);
@@ -521,6 +541,8 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
     const Vec3 to_hold = safe_normalize(A - xb, up);
     return detail::torso_up(to_hold, (xh - xb) / std::max(glm::length(xh - xb), 0.35), amount, up);
   };
+  // cos(0.02 x 4/3) + 1e-12: a dot of the two axes over this turns them under 4/3 rad per unit of lean.
+  static const double kLeanCapFree = std::cos(0.02 * (8.0 / 6.0)) + 1e-12;
   double len, rate;
   rod(0.0, len, rate);
   samples.push_back({0.0, s.xb, s.xh, len, lean});
@@ -529,7 +551,7 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
     rod(t + dt, len_next, rate_next);
     const Constraints c{A, len, rate, L + kReachSlack, 1.0 / mb, mh > 0 ? 1.0 / mh : 0.0};
     const Constraints cn{A, len_next, rate_next, L, c.inv_mb, c.inv_mh};
-    st_time = t;
+    reference_at(t);
     if (lock.moving()) {  // compliance: the hold moves with the body, the contact pose with it
       detail::coupled_rattle_step(s, lock, dt, c, cn, accel);
       A = lock.at();
@@ -556,12 +578,18 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
       // degrees a frame at 120 fps): where the two holds pull the axis opposite ways (a gap near
       // two reaches), a small change of lean swings it through a right angle.
       // (The axis's turn is probed only while the lean has somewhere to go.)
+      // The cap takes part only where it is under 6 per second, where the axis turns over 4/3
+      // rad per unit of lean: below that (with a margin far above the rounding of acos and cos)
+      // the angle is not needed, and most steps skip its acos.
       const double goal = lean_goal(s.xh);
       if (goal != lean) {
         const double step = 0.02;
-        const double turn = std::acos(std::clamp(glm::dot(torso_axis(s.xb, s.xh, lean),
-                                                          torso_axis(s.xb, s.xh, std::min(1.0, lean + step))), -1.0, 1.0)) / step;
-        const double cap = turn > 1e-9 ? 8.0 / turn : 1e9;
+        const double dot = std::clamp(glm::dot(torso_axis(s.xb, s.xh, lean), torso_axis(s.xb, s.xh, std::min(1.0, lean + step))), -1.0, 1.0);
+        double cap = 1e9;
+        if (!(dot > kLeanCapFree)) {
+          const double turn = std::acos(dot) / step;
+          cap = turn > 1e-9 ? 8.0 / turn : 1e9;
+        }
         lean = std::clamp(lean + std::clamp(goal - lean, -std::min(3.0, cap) * dt, std::min(6.0, cap) * dt), 0.0, 1.0);
       }
     }
@@ -640,10 +668,19 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
     for (std::size_t i = 1; i < samples.size(); ++i) {
       const Vec3 raw = torso_axis(samples[i].xb, samples[i].xh, samples[i].lean);
       const Vec3 prev = samples[i - 1].axis;
-      const double angle = std::acos(std::clamp(glm::dot(prev, raw), -1.0, 1.0));
+      const double c = std::clamp(glm::dot(prev, raw), -1.0, 1.0);
       const double h = samples[i].t - samples[i - 1].t;
       const double speed = h > 0.0 ? glm::length(samples[i].xb - samples[i - 1].xb) / h : 0.0;
       const double most = (axis_rate - 3.0 * smoothstep(speed - 3.0)) * h;
+      // Most steps turn the axis well under `most`: 1 - c = 2 sin^2(angle / 2), and sin x is at
+      // least x - x^3 / 6, so below this bound (with a margin far above the rounding of acos) the
+      // angle is under `most` without its acos.
+      const double half = 0.5 * most, sin_low = half - half * half * half / 6.0;
+      if (most > 0.0 && most < 1.0 && 1.0 - c < 2.0 * sin_low * sin_low * (1.0 - 1e-6)) {
+        samples[i].axis = raw;
+        continue;
+      }
+      const double angle = std::acos(c);
       samples[i].axis = angle > most ? glm::normalize(glm::slerp(Quat(1, 0, 0, 0), detail::rotation_between(prev, raw), most / angle) * prev) : raw;
     }
   }
