@@ -77,6 +77,39 @@ double soft_reach(double d, double soft_start, double limit) {
   return soft_start + w * (1.0 - std::exp(-(d - soft_start) / w));
 }
 
+// The least x in [lo, hi] where `excess` (continuous, falling through zero once: over zero at lo,
+// at most zero at hi, whose values e_lo and e_hi are) is at most zero, within 1e-15: regula falsi
+// with the Illinois correction, halving the bracket where that stalls. The thorax and clavicle
+// searches below took 60 halvings each (over a third of a blend's time); this takes about ten
+// evaluations for the same point (what a halving found to the last bit, this to a few).
+template <class Excess>
+double least_not_over(const Excess& excess, double lo, double hi, double e_lo, double e_hi) {
+  constexpr double kTolerance = 1e-15;
+  int kept = 0;  // which end the last step kept: +1 lo, -1 hi
+  double width = hi - lo;
+  for (int it = 0; it < 200 && hi - lo > kTolerance; ++it) {
+    double x = hi - e_hi * ((hi - lo) / (e_hi - e_lo));
+    // Halve instead where the step would not move inside the bracket, and on every third step
+    // where the last three have not halved it (a flat or a sharply bent excess).
+    const bool halve = it % 3 == 2 && hi - lo > 0.5 * width;
+    if (it % 3 == 2) width = hi - lo;
+    if (halve || !(x > lo && x < hi)) x = 0.5 * (lo + hi);
+    const double e = excess(x);
+    if (e <= 0.0) {
+      hi = x;
+      e_hi = e;
+      if (kept == 1) e_lo *= 0.5;
+      kept = 1;
+    } else {
+      lo = x;
+      e_lo = e;
+      if (kept == -1) e_hi *= 0.5;
+      kept = -1;
+    }
+  }
+  return hi;
+}
+
 // The clavicle for one hand: its rotation (world, applied after the chest's) and the shoulder
 // position it gives.
 struct Girdle {
@@ -142,16 +175,13 @@ Girdle girdle(const Rig& r, const Chest& c, Hand h, const Vec3& target, bool as_
   // straight at 6 m/s and stopped), the clavicle turning further as far as it goes; a soft hand
   // by `extra` of that turn, continuously.
   const double want = soft_reach(d_follow, onset, limit);
-  if (glm::length(target - at(turn).shoulder) > want) {
+  const double d_turn = glm::length(target - at(turn).shoulder);
+  if (d_turn > want) {
     if (d_far >= want) {
       turn = amax;
     } else {
-      double lo = turn, hi = amax;
-      for (int it = 0; it < 60; ++it) {
-        const double mid = 0.5 * (lo + hi);
-        (glm::length(target - at(mid).shoulder) <= want ? hi : lo) = mid;
-      }
-      turn = hi;
+      turn = least_not_over([&](double x) { return glm::length(target - at(x).shoulder) - want; }, turn, amax,
+                            d_turn - want, d_far - want);
     }
   }
   return at(a + ex * (turn - a));
@@ -327,12 +357,9 @@ Chest pinned_chest(const Rig& rig, const Vec3& body, const Quat& orientation, Ha
     return Chest{chest.spine, glm::normalize(glm::slerp(Quat(1, 0, 0, 0), full, beta) * orientation)};
   };
   auto least = [&](double reach) {
-    double lo = 0.0, hi = 1.0;
-    for (int it = 0; it < 60; ++it) {
-      const double mid = 0.5 * (lo + hi);
-      (glm::length(target - girdle(rig, chest_at(mid), pin, target, true).shoulder) <= reach ? hi : lo) = mid;
-    }
-    return hi;
+    auto excess = [&](double beta) { return glm::length(target - girdle(rig, chest_at(beta), pin, target, true).shoulder) - reach; };
+    const double e_hi = excess(1.0);
+    return e_hi > 0.0 ? 1.0 : least_not_over(excess, 0.0, 1.0, d0 - reach, e_hi);
   };
   const double hard = d0 <= limit ? 0.0 : least(limit);
   if (sf <= 0.0) return chest_at(hard);
