@@ -99,6 +99,8 @@ Vec3 between_arms(const Vec3& arm_a, const Vec3& arm_b, const Vec3& down) {
 Vec3 direction(const Plan& p, double alpha, double beta) {
   return std::cos(beta) * (std::sin(alpha) * p.e + std::cos(alpha) * p.down) + std::sin(beta) * p.w;
 }
+// The same with the in-plane part sin(alpha) e + cos(alpha) down given.
+Vec3 direction(const Plan& p, const Vec3& in_plane, double beta) { return std::cos(beta) * in_plane + std::sin(beta) * p.w; }
 
 // Progress of the swing in [0, 1], following a pendulum of the swing's amplitude.
 double progress(const Plan& p, double t) {
@@ -108,12 +110,12 @@ double progress(const Plan& p, double t) {
   return std::clamp(0.5 * (s + 1.0), 0.0, 1.0);
 }
 
-Vec3 up_at(const Plan& p, const Vec3& body, double u) {
-  const Vec3 to_hold = glm::normalize(p.a - body);
-  // The torso leans towards the second hand at the contact poses and hangs straight mid-swing.
-  const Quat tilt = glm::slerp(Quat(1, 0, 0, 0), glm::slerp(p.tilt0, p.tilt1, u), 1.0 - std::sin(kPi * u));
-  return tilt * to_hold;
+// The torso leans towards the second hand at the contact poses and hangs straight mid-swing.
+Quat tilt_at(const Plan& p, double u) {
+  return glm::slerp(Quat(1, 0, 0, 0), glm::slerp(p.tilt0, p.tilt1, u), 1.0 - std::sin(kPi * u));
 }
+Vec3 up_at(const Quat& tilt, const Plan& p, const Vec3& body) { return tilt * glm::normalize(p.a - body); }
+Vec3 up_at(const Plan& p, const Vec3& body, double u) { return up_at(tilt_at(p, u), p, body); }
 
 // Yaw is measured from a reference carried to each torso axis by the shortest rotation from the
 // swing's mean axis: smooth for every axis a swing passes through (they stay well within a half
@@ -126,11 +128,13 @@ double yaw_of(const Vec3& right, const Vec3& up, const Vec3& ref) {
   return std::atan2(glm::dot(right, glm::cross(up, ref)), glm::dot(right, ref));
 }
 
-Quat orientation_at(const Plan& p, const Vec3& up, double psi) {
+// With the yaw's cosine and sine given, or found.
+Quat orientation_at(const Plan& p, const Vec3& up, double cos_psi, double sin_psi) {
   const Vec3 r = reference(p, up);
-  const Vec3 right = std::cos(psi) * r + std::sin(psi) * glm::cross(up, r);
+  const Vec3 right = cos_psi * r + sin_psi * glm::cross(up, r);
   return body_orientation(up, right);
 }
+Quat orientation_at(const Plan& p, const Vec3& up, double psi) { return orientation_at(p, up, std::cos(psi), std::sin(psi)); }
 
 // Unit vectors a to b by the fraction u along the great circle (a and b not opposite), with the
 // angle between them and its sine given (arc_angle), or found.
@@ -211,9 +215,14 @@ Frame evaluate(const Plan& p, double t) {
   const double alpha = p.alpha0 + (p.alpha1 - p.alpha0) * u;
   const double beta = p.beta0 + (p.beta1 - p.beta0) * u;
   Frame f;
-  f.body = p.a + p.reach * direction(p, alpha, beta);
-  Vec3 up = up_at(p, f.body, u);
-  f.orientation = orientation_at(p, up, p.psi0 + p.dpsi * u);
+  // The tilt, the yaw and the swing plane's direction depend on u alone: found once for both
+  // bodies (with and without the lateral corrective).
+  const Vec3 in_plane = std::sin(alpha) * p.e + std::cos(alpha) * p.down;
+  const Quat tilt = tilt_at(p, u);
+  const double psi = p.psi0 + p.dpsi * u, cos_psi = std::cos(psi), sin_psi = std::sin(psi);
+  f.body = p.a + p.reach * direction(p, in_plane, beta);
+  Vec3 up = up_at(tilt, p, f.body);
+  f.orientation = orientation_at(p, up, cos_psi, sin_psi);
   Vec3 local = free_hand_local(p, hand_progress(u));
   if (p.lateral_gain != 0.0) {
     // Lateral corrective: the body moves against the free arm's sideways offset so that the
@@ -221,9 +230,9 @@ Frame evaluate(const Plan& p, double t) {
     const Vec3 hand = f.body + f.orientation * local;
     const double side = glm::dot(hand - f.body, p.w);
     const double shift = -p.lateral_gain * side / p.reach * std::sin(kPi * u);
-    f.body = p.a + p.reach * direction(p, alpha, beta + shift);
-    up = up_at(p, f.body, u);
-    f.orientation = orientation_at(p, up, p.psi0 + p.dpsi * u);
+    f.body = p.a + p.reach * direction(p, in_plane, beta + shift);
+    up = up_at(tilt, p, f.body);
+    f.orientation = orientation_at(p, up, cos_psi, sin_psi);
   }
   if (p.hold.moving()) f.body += hold_offset(p, t);  // compliance hook: carried with the hold
   f.free_hand = f.body + f.orientation * local;

@@ -79,20 +79,20 @@ void rattle_step(State& s, double dt, const Constraints& c, const Constraints& c
   accel(n, ab, ah);
   vb += 0.5 * dt * ab;
   vh += 0.5 * dt * ah;
+  // The positions are final: the rod's and the tether's directions are the same in every round.
+  const Vec3 r = glm::normalize(xb - c_next.pivot);
+  const Vec3 q = xh - xb;
+  const double ql = glm::length(q);
+  const bool taut = hand && ql >= c.tether - 1e-9 && ql > 0;
+  const Vec3 qn = taut ? q / ql : Vec3{0.0};
   for (int it = 0; it < 4; ++it) {
-    const Vec3 r = glm::normalize(xb - c_next.pivot);
     vb -= (glm::dot(vb, r) - c_next.len_rate) * r;
-    if (hand) {
-      const Vec3 q = xh - xb;
-      const double ql = glm::length(q);
-      if (ql >= c.tether - 1e-9 && ql > 0) {
-        const Vec3 qn = q / ql;
-        const double sep = glm::dot(vh - vb, qn);
-        if (sep > 0) {
-          const double w = c.inv_mb + c.inv_mh;
-          vh -= sep * (c.inv_mh / w) * qn;
-          vb += sep * (c.inv_mb / w) * qn;
-        }
+    if (taut) {
+      const double sep = glm::dot(vh - vb, qn);
+      if (sep > 0) {
+        const double w = c.inv_mb + c.inv_mh;
+        vh -= sep * (c.inv_mh / w) * qn;
+        vb += sep * (c.inv_mb / w) * qn;
       }
     }
   }
@@ -546,6 +546,9 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
   double len, rate;
   rod(0.0, len, rate);
   samples.push_back({0.0, s.xb, s.xh, len, lean});
+  // The body's swing angle at every sample, as the loop-around watch finds it, for the torso's
+  // yaw below (which reads it about the hold where the swing ends: the same on a rigid hold).
+  std::vector<double> sample_angles{swing_angle(s.xb)};
   while (true) {
     double len_next, rate_next;
     rod(t + dt, len_next, rate_next);
@@ -605,7 +608,9 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
         az_min = az_max = az_acc;
       }
     }
-    const bool top = std::abs(swing_angle(s.xb)) > 0.9 * kPi;
+    const double angle_now = swing_angle(s.xb);
+    sample_angles.push_back(angle_now);
+    const bool top = std::abs(angle_now) > 0.9 * kPi;
     if (top && !over_top) ++loop_arounds;
     over_top = top;
     closest = std::min(closest, glm::length(s.xh - B));
@@ -732,7 +737,8 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
     for (std::size_t i = 0; i < samples.size(); ++i) {
       if (i > 0) {
         const double h = samples[i].t - samples[i - 1].t;
-        const double goal = psi0 + dpsi * smoothstep((swing_angle(samples[i].xb) - a0) / span);
+        const double angle = lock.moving() ? swing_angle(samples[i].xb) : sample_angles[i];
+        const double goal = psi0 + dpsi * smoothstep((angle - a0) / span);
         turn_rate = std::clamp(turn_rate + h * (wn * wn * (goal - psi) - 2.0 * wn * turn_rate), -rate_max, rate_max);
         psi += h * turn_rate;
       }
