@@ -549,6 +549,13 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
   // The body's swing angle at every sample, as the loop-around watch finds it, for the torso's
   // yaw below (which reads it about the hold where the swing ends: the same on a rigid hold).
   std::vector<double> sample_angles{swing_angle(s.xb)};
+  {
+    // Room for the swing a first try takes (the reference's length, or a second), grown only by
+    // retries: each growth copied every sample so far.
+    const auto expected = static_cast<std::size_t>(1.3 * std::max(guide_end, 1.0) / dt) + 16;
+    samples.reserve(expected);
+    sample_angles.reserve(expected);
+  }
   while (true) {
     double len_next, rate_next;
     rod(t + dt, len_next, rate_next);
