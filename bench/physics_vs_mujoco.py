@@ -10,7 +10,9 @@ masses, gravity and 1 ms step, no contacts. MuJoCo steps it two ways: a Python l
 
 Rows: steps per second of each, and the 100-swing course (animation_bench.course) solved with
 PhysicsSolver and with BlendSolver (weight 0.5 every swing) beside MuJoCo rolling its chain out
-for the same number of steps. Medians of REPEATS runs. Prints a table and one JSON line.
+for the same number of steps. Medians of REPEATS runs, of the wall clock (the target's figure)
+and of the calling thread's CPU time (both sides step in the calling thread: on a loaded machine
+the CPU ratio moves less than the wall ratio). Prints a table and one JSON line.
 
     PYTHONPATH=build/bench/python .venv/bin/python bench/physics_vs_mujoco.py
 """
@@ -19,7 +21,9 @@ from __future__ import annotations
 
 import json
 import sys
+import time
 from pathlib import Path
+from statistics import median
 
 import numpy as np
 
@@ -27,7 +31,7 @@ import brachiate
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
-from animation_bench import REPEATS, course, timed  # noqa: E402
+from animation_bench import REPEATS, course  # noqa: E402
 
 SWINGS = 100
 FPS = 30.0
@@ -50,6 +54,21 @@ CHAIN = """
   </worldbody>
 </mujoco>
 """
+
+
+CPU = {}  # label -> median CPU seconds of the calling thread, filled by timed()
+
+
+def timed(fn, label, repeats=REPEATS):
+    """Median wall seconds of fn over `repeats` runs; the median CPU seconds go to CPU[label]."""
+    wall, cpu = [], []
+    for _ in range(repeats):
+        c0, t0 = time.thread_time(), time.perf_counter()
+        fn()
+        wall.append(time.perf_counter() - t0)
+        cpu.append(time.thread_time() - c0)
+    CPU[label] = median(cpu)
+    return median(wall)
 
 
 def mujoco_chain(settings: brachiate.PhysicsSettings, gibbon: brachiate.GibbonParams):
@@ -75,13 +94,13 @@ def main() -> int:
     anim = brachiate.animate(scene, path, solver=physics, fps=FPS)
     simulated = sum(s.duration for s in anim.swings)
     steps = int(round(simulated / dt))
-    t_physics = timed(lambda: brachiate.animate(scene, path, solver=physics, fps=FPS))
+    t_physics = timed(lambda: brachiate.animate(scene, path, solver=physics, fps=FPS), "physics")
     blend = brachiate.BlendSolver()
     weights = [0.5] * SWINGS
     blended = brachiate.animate(scene, path, solver=blend, fps=FPS, weights=weights)
-    t_blend = timed(lambda: brachiate.animate(scene, path, solver=blend, fps=FPS, weights=weights))
+    t_blend = timed(lambda: brachiate.animate(scene, path, solver=blend, fps=FPS, weights=weights), "blend")
     # The bare step: a passive rigid pendulum of one arm length, as many steps.
-    t_pendulum = timed(lambda: brachiate.run_pendulum(scene.gibbon.arm_length, 9.81, 1.0, simulated, dt))
+    t_pendulum = timed(lambda: brachiate.run_pendulum(scene.gibbon.arm_length, 9.81, 1.0, simulated, dt), "pendulum")
 
     mujoco, model, data = mujoco_chain(settings, scene.gibbon)
     from mujoco import rollout
@@ -93,14 +112,14 @@ def main() -> int:
             mujoco.mj_step(model, data)
 
     loop_steps = min(steps, 20000)  # the Python loop is slow; its rate does not depend on length
-    t_loop = timed(lambda: python_loop(loop_steps))
+    t_loop = timed(lambda: python_loop(loop_steps), "loop")
     mujoco.mj_resetData(model, data)
     data.qvel[:] = 0.5
     spec = mujoco.mjtState.mjSTATE_FULLPHYSICS
     state0 = np.empty(mujoco.mj_stateSize(model, spec))
     mujoco.mj_getState(model, data, state0, spec)
     state0 = state0[None, :]
-    t_rollout = timed(lambda: rollout.rollout(model, data, state0, nstep=steps))
+    t_rollout = timed(lambda: rollout.rollout(model, data, state0, nstep=steps), "rollout")
     final = rollout.rollout(model, data, state0, nstep=steps)[0]
     finite = bool(np.isfinite(final).all())
 
@@ -113,28 +132,38 @@ def main() -> int:
     }
     ratio_physics = rate["brachiate PhysicsSolver, course"] / rate["MuJoCo rollout"]
     ratio_blend = rate["brachiate BlendSolver (0.5), course"] / rate["MuJoCo rollout"]
+    cpu_ratio_physics = CPU["rollout"] / CPU["physics"]
+    cpu_ratio_blend = CPU["rollout"] / CPU["blend"]
 
     print(f"Physics beside MuJoCo {mujoco.__version__}: a {SWINGS}-swing course, {simulated:.1f} s simulated "
           f"= {steps:,} steps of {dt * 1e3:g} ms; medians of {REPEATS} runs")
-    print(f"  {'what':<46}{'s':>10}{'M steps/s':>12}{'us/step':>10}")
+    print(f"  {'what':<46}{'s':>10}{'M steps/s':>12}{'us/step':>10}{'CPU us/step':>13}")
     rows = [
-        ("brachiate PhysicsSolver, course (30 fps out)", t_physics, rate["brachiate PhysicsSolver, course"]),
-        ("brachiate BlendSolver 0.5, course (30 fps out)", t_blend, rate["brachiate BlendSolver (0.5), course"]),
-        ("brachiate run_pendulum, same steps", t_pendulum, rate["brachiate run_pendulum (bare RATTLE step)"]),
-        ("MuJoCo 3-body chain, rollout", t_rollout, rate["MuJoCo rollout"]),
-        (f"MuJoCo 3-body chain, mj_step loop ({loop_steps:,})", t_loop, rate["MuJoCo mj_step, Python loop"]),
+        ("brachiate PhysicsSolver, course (30 fps out)", t_physics, rate["brachiate PhysicsSolver, course"],
+         "physics"),
+        ("brachiate BlendSolver 0.5, course (30 fps out)", t_blend, rate["brachiate BlendSolver (0.5), course"],
+         "blend"),
+        ("brachiate run_pendulum, same steps", t_pendulum, rate["brachiate run_pendulum (bare RATTLE step)"],
+         "pendulum"),
+        ("MuJoCo 3-body chain, rollout", t_rollout, rate["MuJoCo rollout"], "rollout"),
+        (f"MuJoCo 3-body chain, mj_step loop ({loop_steps:,})", t_loop, rate["MuJoCo mj_step, Python loop"], "loop"),
     ]
-    for label, t, r in rows:
-        print(f"  {label:<46}{t:>10.4f}{r / 1e6:>12.3f}{1e6 / r:>10.3f}")
+    for label, t, r, key in rows:
+        n = loop_steps if key == "loop" else steps
+        print(f"  {label:<46}{t:>10.4f}{r / 1e6:>12.3f}{1e6 / r:>10.3f}{CPU[key] / n * 1e6:>13.3f}")
     print(f"  ratio per step, PhysicsSolver / MuJoCo rollout: {ratio_physics:.2f}x "
-          f"(blended {ratio_blend:.2f}x; target {TARGET_RATIO:g}x)")
+          f"(blended {ratio_blend:.2f}x; target {TARGET_RATIO:g}x); "
+          f"by CPU time {cpu_ratio_physics:.2f}x (blended {cpu_ratio_blend:.2f}x)")
     print(f"  course complete: physics {anim.complete}, blended {blended.complete}; MuJoCo state finite: {finite}")
     print(json.dumps({
         "mujoco": mujoco.__version__,
         "swings": SWINGS,
         "simulated_s": simulated,
         "steps": steps,
-        "time_s": {label: t for label, t, _ in rows},
+        "time_s": {label: t for label, t, _, _ in rows},
+        "cpu_s": {label: CPU[key] for label, _, _, key in rows},
+        "cpu_ratio_physics_over_rollout": cpu_ratio_physics,
+        "cpu_ratio_blend_over_rollout": cpu_ratio_blend,
         "steps_per_s": rate,
         "ratio_physics_over_rollout": ratio_physics,
         "ratio_blend_over_rollout": ratio_blend,
