@@ -23,6 +23,30 @@ using detail::any_perpendicular;
 using detail::rotation_between;
 constexpr auto wrap = detail::wrap_angle;
 
+// glm::slerp(x, y, a) for fixed x and y, with their angle found once (the same arithmetic).
+struct FixedSlerp {
+  Quat x{1, 0, 0, 0}, z{1, 0, 0, 0};
+  bool linear = true;
+  double angle = 0.0, sin_angle = 1.0;
+  FixedSlerp() = default;
+  FixedSlerp(const Quat& from, const Quat& to) : x(from), z(to) {
+    double cos_theta = glm::dot(x, to);
+    if (cos_theta < 0.0) {
+      z = -to;
+      cos_theta = -cos_theta;
+    }
+    linear = cos_theta > 1.0 - glm::epsilon<double>();
+    if (!linear) {
+      angle = std::acos(cos_theta);
+      sin_angle = std::sin(angle);
+    }
+  }
+  Quat operator()(double a) const {
+    if (linear) return Quat(glm::mix(x.w, z.w, a), glm::mix(x.x, z.x, a), glm::mix(x.y, z.y, a), glm::mix(x.z, z.z, a));
+    return (std::sin((1.0 - a) * angle) * x + std::sin(a * angle) * z) / sin_angle;
+  }
+};
+
 // Everything about one swing that does not depend on time.
 struct Plan {
   const Rig* rig;
@@ -37,6 +61,7 @@ struct Plan {
                              // would otherwise move faster than kFreeHandSpeed
   detail::PendulumClock clock;  // the pendulum of the swing's reach, gravity and amplitude
   Quat tilt0, tilt1;  // from "arm straight to the locked hold" to the torso's up at each end
+  FixedSlerp tilt;    // tilt0 to tilt1
   double psi0, dpsi;  // yaw of the shoulder line about the torso axis
   Vec3 l0, lm, l1;    // free hand in the body frame: start, mid-swing, end
   // The free hand's path round the shoulder (free_hand_local), the parts that do not depend on
@@ -112,7 +137,7 @@ double progress(const Plan& p, double t) {
 
 // The torso leans towards the second hand at the contact poses and hangs straight mid-swing.
 Quat tilt_at(const Plan& p, double u) {
-  return glm::slerp(Quat(1, 0, 0, 0), glm::slerp(p.tilt0, p.tilt1, u), 1.0 - std::sin(kPi * u));
+  return glm::slerp(Quat(1, 0, 0, 0), p.tilt(u), 1.0 - std::sin(kPi * u));
 }
 Vec3 up_at(const Quat& tilt, const Plan& p, const Vec3& body) { return tilt * glm::normalize(p.a - body); }
 Vec3 up_at(const Plan& p, const Vec3& body, double u) { return up_at(tilt_at(p, u), p, body); }
@@ -297,6 +322,7 @@ Plan make_plan_about(const SwingInput& in, const KeyframeSettings& settings, con
   const Vec3 up1 = between_arms(arm1, glm::normalize(p.b - p1), p.down);
   p.tilt0 = rotation_between(arm0, up0);
   p.tilt1 = rotation_between(arm1, up1);
+  p.tilt = FixedSlerp(p.tilt0, p.tilt1);
   p.mean_axis = detail::safe_normalize(up0 + up1, up0);
   p.mean_ref = detail::safe_normalize(p.w - glm::dot(p.w, p.mean_axis) * p.mean_axis, any_perpendicular(p.mean_axis));
 

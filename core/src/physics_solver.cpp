@@ -770,10 +770,20 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
   for (std::size_t i = 0; i + 1 < samples.size(); i += kTurnStride) turn_at.push_back(i);
   turn_at.push_back(samples.size() - 1);
   std::vector<Quat> turns(turn_at.size());
+  // detail::turn_at_most, without its acos where the turn is clearly under `most` (1 - c is
+  // 2 sin^2(angle / 4) for the rotation angle, and sin x is at least x - x^3 / 6; the margin is far
+  // above the rounding of acos): most nodes turn well under it.
+  auto turn_towards = [](const Quat& prev, Quat q, double most) {
+    if (glm::dot(prev, q) < 0.0) q = -q;
+    const double c = std::clamp(glm::dot(prev, q), -1.0, 1.0);
+    const double quarter = 0.25 * most, sin_low = quarter - quarter * quarter * quarter / 6.0;
+    if (most > 0.0 && most < 1.0 && 1.0 - c < 2.0 * sin_low * sin_low * (1.0 - 1e-6)) return q;
+    return detail::turn_at_most(prev, q, most);
+  };
   for (std::size_t j = 0; j < turn_at.size(); ++j) {
     const std::size_t i = turn_at[j];
     const Quat q = orientation(samples[i].t, samples[i].axis, yaws[i]);
-    turns[j] = j > 0 ? detail::turn_at_most(turns[j - 1], q, 11.5 * (samples[i].t - samples[turn_at[j - 1]].t)) : q;
+    turns[j] = j > 0 ? turn_towards(turns[j - 1], q, 11.5 * (samples[i].t - samples[turn_at[j - 1]].t)) : q;
   }
   auto turn_of = [&](double fk) {  // the torso at fractional step fk
     const std::size_t j = std::min(static_cast<std::size_t>(std::max(0.0, fk)) / kTurnStride, turn_at.size() - 2);
