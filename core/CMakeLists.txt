@@ -31,6 +31,7 @@ add_library(brachiate_core
   src/clear_plan.cpp
   src/compliance.cpp
   src/compliance_physics.cpp
+  src/compliance_bend.cpp
 )
 add_library(brachiate::core ALIAS brachiate_core)
 target_include_directories(brachiate_core PUBLIC

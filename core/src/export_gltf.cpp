@@ -9,6 +9,7 @@
 #include <brachiate/compliance.hpp>
 #include <brachiate/error.hpp>
 #include <brachiate/export.hpp>
+#include <brachiate/geometry.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -341,6 +342,99 @@ void export_gltf(const Animation& anim, const std::filesystem::path& file, const
     sc.extras = tinygltf::Value(std::move(extras));
   }
   // --- end flights
+  // --- branch mesh (issue 16): the scene's mesh as bark, skinned where compliant holds bend it ---
+  std::vector<std::pair<int, HoldTrack>> bend_nodes;  // joint node, the hold's track
+  if (options.geometry && !options.geometry->empty()) {
+    const Geometry& g = *options.geometry;
+    BranchBend bend;
+    std::vector<HoldTrack> all;
+    if (scene) {
+      bend = branch_bend(g, *scene, options.branches ? *options.branches : std::vector<Branch>{});
+      all = hold_tracks(*scene, anim);
+    }
+    // The holds that move get a joint; a hold at rest throughout is the static root's.
+    std::vector<std::uint16_t> joint_of(bend.holds.size(), 0);
+    tinygltf::Node root;
+    root.name = "Branches";
+    const int root_node = static_cast<int>(b.model.nodes.size());
+    b.model.nodes.push_back(root);
+    sc.nodes.push_back(root_node);
+    tinygltf::Skin skin;
+    skin.name = "branches_skin";
+    skin.joints.push_back(root_node);
+    std::vector<float> ibm = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
+    for (std::size_t i = 0; i < bend.holds.size() && !bend.empty(); ++i) {
+      const auto t = std::find_if(all.begin(), all.end(), [&](const HoldTrack& h) { return h.hold == bend.holds[i]; });
+      if (t == all.end() || std::none_of(t->displacement.begin(), t->displacement.end(), [](double x) { return x != 0; }))
+        continue;
+      tinygltf::Node jn;
+      jn.name = "Branch_" + std::to_string(t->hold);
+      const Vec3 rest = to_y_up(t->rest);
+      jn.translation = vec(rest);
+      const int node = static_cast<int>(b.model.nodes.size());
+      b.model.nodes.push_back(jn);
+      b.model.nodes[static_cast<std::size_t>(root_node)].children.push_back(node);
+      joint_of[i] = static_cast<std::uint16_t>(skin.joints.size());
+      skin.joints.push_back(node);
+      const float m[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0,
+                           static_cast<float>(-rest.x), static_cast<float>(-rest.y), static_cast<float>(-rest.z), 1};
+      ibm.insert(ibm.end(), m, m + 16);
+      bend_nodes.push_back({node, *t});
+    }
+    const bool bends = skin.joints.size() > 1;
+    // Smooth normals (area-weighted), in the rest pose: the bend moves the vertices by centimetres.
+    const auto& verts = g.vertices();
+    std::vector<Vec3> normal(verts.size(), Vec3{0.0});
+    for (const Triangle& t : g.triangles()) {
+      const Vec3 n = glm::cross(verts[t[1]] - verts[t[0]], verts[t[2]] - verts[t[0]]);
+      for (std::uint32_t v : t) normal[v] += n;
+    }
+    Mesh bark;
+    for (std::size_t v = 0; v < verts.size(); ++v) {
+      const Vec3 p = to_y_up(verts[v]);
+      const double len = glm::length(normal[v]);
+      const Vec3 n = to_y_up(len > 0 ? normal[v] / len : Vec3{0, 0, 1});
+      for (int c = 0; c < 3; ++c) {
+        bark.positions.push_back(static_cast<float>(p[c]));
+        bark.normals.push_back(static_cast<float>(n[c]));
+      }
+    }
+    if (bends) {
+      bark.joints.assign(4 * verts.size(), 0);
+      bark.weights.assign(4 * verts.size(), 0.0f);
+      for (std::size_t v = 0; v < verts.size(); ++v) bark.weights[4 * v] = 1.0f;
+      for (std::size_t q = 0; q < bend.vertices.size(); ++q) {
+        const std::size_t v = bend.vertices[q];
+        float rest_share = 1.0f;
+        for (std::size_t s = 0; s < 3; ++s) {
+          const std::uint16_t j = joint_of[bend.joints[q][s]];
+          const float w = bend.weights[q][s];
+          if (j == 0 || w <= 0.0f) continue;
+          bark.joints[4 * v + 1 + s] = j;
+          bark.weights[4 * v + 1 + s] = w;
+          rest_share -= w;
+        }
+        bark.weights[4 * v] = std::max(0.0f, rest_share);
+      }
+    }
+    for (const Triangle& t : g.triangles()) bark.indices.insert(bark.indices.end(), t.begin(), t.end());
+    const int bark_material = b.material("bark", 0.40, 0.31, 0.23, 0.95);
+    const int bark_mesh = b.mesh("branches", bark, bark_material, bends);
+    if (bends) {
+      skin.inverseBindMatrices = b.accessor(ibm, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_MAT4, 16);
+      skin.skeleton = root_node;
+      b.model.skins.push_back(skin);
+      tinygltf::Node mn;
+      mn.name = "BranchesMesh";
+      mn.mesh = bark_mesh;
+      mn.skin = static_cast<int>(b.model.skins.size() - 1);
+      b.model.nodes.push_back(mn);
+      sc.nodes.push_back(static_cast<int>(b.model.nodes.size() - 1));
+    } else {
+      b.model.nodes[static_cast<std::size_t>(root_node)].mesh = bark_mesh;
+    }
+  }
+  // --- end branch mesh
   b.model.scenes.push_back(sc);
   b.model.defaultScene = 0;
 
@@ -391,6 +485,16 @@ void export_gltf(const Animation& anim, const std::filesystem::path& file, const
     }
     channel(track_nodes[i], "translation", b.accessor(pos, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, 3));
   }
+  // --- branch mesh (issue 16): each bending hold's joint follows its track
+  for (const auto& [node, track] : bend_nodes) {
+    std::vector<float> pos(n * 3);
+    for (std::size_t f = 0; f < n; ++f) {
+      const Vec3 t = to_y_up(track.position[f]);
+      for (int c = 0; c < 3; ++c) pos[f * 3 + static_cast<std::size_t>(c)] = static_cast<float>(t[c]);
+    }
+    channel(node, "translation", b.accessor(pos, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, 3));
+  }
+  // --- end branch mesh
   b.model.animations.push_back(ta);
 
   if (!binary) {

@@ -88,8 +88,11 @@ from ._core import (  # the scene file's plan and its gaits (issue 14)
     load_document,
 )
 from ._core import (  # compliant branches (issue 16)
+    BranchBend,
     Compliance,
     WoodParams,
+    bent_vertices,
+    branch_bend,
     branch_compliance,
     cantilever_compliance,
     derive_compliance,
@@ -223,14 +226,15 @@ from .usd import MissingDependency, export_usd  # noqa: E402  (pxr is imported o
 from . import batch  # noqa: E402  (dask and pyarrow are imported only when a batch runs)
 
 
-def export(animation: Animation, file: str, scene: Optional[Scene] = None) -> None:
+def export(animation: Animation, file: str, scene: Optional[Scene] = None, geometry: Optional[Geometry] = None) -> None:
     """Writes ``file`` in the format its extension names: .glb, .gltf, .bvh, .csv, .json, or USD
-    (.usda, .usdc, .usdz, .usd; see ``export_usd``, which needs ``pip install brachiate[usd]``)."""
+    (.usda, .usdc, .usdz, .usd; see ``export_usd``, which needs ``pip install brachiate[usd]``).
+    glTF only: ``geometry`` (the scene's mesh) is written as bark, bending near compliant holds."""
     ext = str(file).lower().rsplit(".", 1)[-1]
     if ext in ("usd", "usda", "usdc", "usdz"):
         export_usd(animation, file, scene)
     elif ext in ("glb", "gltf"):
-        export_gltf(animation, file, scene)
+        export_gltf(animation, file, scene, geometry=geometry)  # geometry: issue 16
     elif ext == "bvh":
         export_bvh(animation, file) if scene is None else export_bvh(animation, scene, file)
     elif ext == "csv":
@@ -312,6 +316,9 @@ __all__ = [
     "Compliance",
     "WoodParams",
     "branch_compliance",
+    "branch_bend",
+    "bent_vertices",
+    "BranchBend",
     "cantilever_compliance",
     "derive_compliance",
     "hold_tracks",

@@ -6,7 +6,7 @@ import numpy
 import numpy.typing
 import os
 import typing
-__all__: list[str] = ['Animation', 'BlendSolver', 'BlockedSwing', 'BodyMesh', 'Branch', 'ClearPlanResult', 'Compliance', 'ContactEvent', 'ContactPose', 'Error', 'FlightArc', 'FlightStats', 'Forest', 'Geometry', 'GeometryReference', 'GibbonParams', 'Handhold', 'InvalidArgument', 'IoError', 'JOINT_NAMES', 'JOINT_PARENTS', 'KeyframeSettings', 'KeyframeSolver', 'MeshClearance', 'MeshClearanceReport', 'MotionQuality', 'NoPath', 'Path', 'PendulumRun', 'PhysicsSettings', 'PhysicsSolver', 'PlanResult', 'PlanSettings', 'ReachGraph', 'RegenerateResult', 'Replanner', 'Rig', 'RigPose', 'Scene', 'SceneDocument', 'SceneError', 'SweepClearance', 'Swing', 'SwingDiagnostics', 'SwingQuality', 'SwingRecord', 'SwingSolver', 'WoodParams', 'WorldSettings', 'animate', 'animate_gaits', 'body_mesh', 'branch_compliance', 'cantilever_compliance', 'clear_plan', 'contact_pose', 'derive_compliance', 'export_bvh', 'export_csv', 'export_gltf', 'export_json', 'flight_cost', 'flight_graph', 'flight_stats', 'generate_forest', 'hold_tracks', 'load_document', 'load_scene_geometry', 'mesh_clearance', 'pendulum_half_period', 'physics_preset', 'plan_flight', 'plan_graph', 'plan_scene', 'plan_scene_gait', 'run_pendulum', 'sample_handholds', 'sample_scene', 'sample_until_path', 'skeleton_branches', 'tangent_flight']
+__all__: list[str] = ['Animation', 'BlendSolver', 'BlockedSwing', 'BodyMesh', 'Branch', 'BranchBend', 'ClearPlanResult', 'Compliance', 'ContactEvent', 'ContactPose', 'Error', 'FlightArc', 'FlightStats', 'Forest', 'Geometry', 'GeometryReference', 'GibbonParams', 'Handhold', 'InvalidArgument', 'IoError', 'JOINT_NAMES', 'JOINT_PARENTS', 'KeyframeSettings', 'KeyframeSolver', 'MeshClearance', 'MeshClearanceReport', 'MotionQuality', 'NoPath', 'Path', 'PendulumRun', 'PhysicsSettings', 'PhysicsSolver', 'PlanResult', 'PlanSettings', 'ReachGraph', 'RegenerateResult', 'Replanner', 'Rig', 'RigPose', 'Scene', 'SceneDocument', 'SceneError', 'SweepClearance', 'Swing', 'SwingDiagnostics', 'SwingQuality', 'SwingRecord', 'SwingSolver', 'WoodParams', 'WorldSettings', 'animate', 'animate_gaits', 'bent_vertices', 'body_mesh', 'branch_bend', 'branch_compliance', 'cantilever_compliance', 'clear_plan', 'contact_pose', 'derive_compliance', 'export_bvh', 'export_csv', 'export_gltf', 'export_json', 'flight_cost', 'flight_graph', 'flight_stats', 'generate_forest', 'hold_tracks', 'load_document', 'load_scene_geometry', 'mesh_clearance', 'pendulum_half_period', 'physics_preset', 'plan_flight', 'plan_graph', 'plan_scene', 'plan_scene_gait', 'run_pendulum', 'sample_handholds', 'sample_scene', 'sample_until_path', 'skeleton_branches', 'tangent_flight']
 class Error(Exception):
     """Base of brachiate's errors."""
 class SceneError(Error, ValueError):
@@ -1595,6 +1595,32 @@ class WoodParams:
     @youngs_modulus.setter
     def youngs_modulus(self, arg0: float) -> None:
         ...
+class BranchBend:
+    """
+    How a mesh bends near the scene's compliant holds (branch_bend): per moving vertex, up to 3 holds and the share of each one's displacement it moves by.
+    """
+    def __len__(self) -> int:
+        ...
+    @property
+    def holds(self) -> list[int]:
+        """
+        the hold ids, in the order joints index them
+        """
+    @property
+    def joints(self) -> numpy.typing.NDArray[numpy.int64]:
+        """
+        (n, 3) indices into holds
+        """
+    @property
+    def vertices(self) -> numpy.typing.NDArray[numpy.int64]:
+        """
+        (n,) indices of the mesh vertices that move
+        """
+    @property
+    def weights(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        (n, 3) each hold's share of its displacement (0 in unused slots)
+        """
 class FlightArc:
     """
     A tangent flight (Bertram et al. 1999): release on one swing circle, an exact parabola, the catch on the next hold's circle moving along it.
@@ -1722,9 +1748,17 @@ def animate_gaits(scene: Scene, path: list[int], solver: SwingSolver | None = No
     """
     Animates with a gait per swing (missing entries take default_gait; auto flies beyond two reaches).
     """
+def bent_vertices(mesh: Geometry, bend: BranchBend, scene: Scene, animation: Animation, frame: int) -> numpy.typing.NDArray[numpy.float64]:
+    """
+    The mesh's vertices (n, 3) at a frame of the animation, bent by the holds' tracks.
+    """
 def body_mesh(rig: typing.Any = None, resolution: float = 0.006) -> BodyMesh:
     """
     The gibbon's skinned body mesh for a Rig (e.g. animation.rig), GibbonParams or the default gibbon: the same mesh the view draws and glTF export writes. resolution is the meshing grid spacing in metres for a 0.75 m reach.
+    """
+def branch_bend(mesh: Geometry, scene: Scene, branches: list[Branch] = [], wood: WoodParams = ...) -> BranchBend:
+    """
+    How the mesh bends near the scene's compliant holds: along the holds' branches (by id) when given, else along each hold's direction (docs/compliance.md).
     """
 def branch_compliance(branch: Branch, hold: tuple[float, float, float], wood: WoodParams = ...) -> Compliance:
     """
@@ -1766,9 +1800,9 @@ def export_csv(animation: Animation, scene: Scene, path: str | os.PathLike[str])
     """
     CSV with hold_<id>.x/.y/.z columns for each compliant hold of the scene.
     """
-def export_gltf(animation: Animation, path: str | os.PathLike[str], scene: Scene | None = None, handholds: bool = True, path_only: bool = False, skinned: bool = True) -> None:
+def export_gltf(animation: Animation, path: str | os.PathLike[str], scene: Scene | None = None, handholds: bool = True, path_only: bool = False, skinned: bool = True, geometry: Geometry | None = None, branches: list[Branch] = []) -> None:
     """
-    glTF 2.0: .glb (binary) or .gltf (embedded buffer), Y up; handholds from `scene` if given; skinned=False gives rigid part meshes under the joints, for viewers without skinning.
+    glTF 2.0: .glb (binary) or .gltf (embedded buffer), Y up; handholds from `scene` if given; skinned=False gives rigid part meshes under the joints, for viewers without skinning; `geometry` (a Geometry) adds the mesh as bark, bending near the scene's compliant holds (along `branches` by id, else each hold's direction).
     """
 @typing.overload
 def export_json(animation: Animation, path: str | os.PathLike[str]) -> None:

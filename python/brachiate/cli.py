@@ -232,6 +232,7 @@ def _write(anim: brachiate.Animation, scene: brachiate.Scene, outs: Sequence[str
     forced = getattr(args, "format", None)
     formats = [_format_of(out, forced) for out in outs]  # refuse a bad name before writing anything
     bar = Bar("exporting")
+    mesh = None  # issue 16: the scene's geometry, loaded once for every glTF --out with --mesh
     for i, (out, fmt) in enumerate(zip(outs, formats)):
         bar(i, len(outs))
         _parent_dir(out)
@@ -239,9 +240,15 @@ def _write(anim: brachiate.Animation, scene: brachiate.Scene, outs: Sequence[str
             if forced and not out.lower().endswith("." + fmt):
                 raise brachiate.InvalidArgument(f"{out}: a {fmt} file must end in .{fmt} (the exporter picks "
                                                 f"binary or JSON by the extension)")
+            # --- branch mesh (issue 16): --mesh adds the scene's geometry as bark, bending at its holds
+            if getattr(args, "mesh", False) and mesh is None:
+                if not scene.geometry:
+                    raise brachiate.InvalidArgument(f"{args.scene}: --mesh, but the scene stands in no mesh")
+                mesh = scene.load_geometry(args.scene)
+            # --- end branch mesh
             brachiate.export_gltf(anim, out, scene, handholds=not getattr(args, "no_handholds", False),
                                   path_only=getattr(args, "path_only", False),
-                                  skinned=not getattr(args, "rigid", False))
+                                  skinned=not getattr(args, "rigid", False), geometry=mesh)
         elif fmt in USD_FORMATS:
             if forced and not out.lower().endswith("." + fmt):
                 raise brachiate.InvalidArgument(f"{out}: a {fmt} file must end in .{fmt} (usd-core picks "
@@ -1112,6 +1119,8 @@ def build_parser() -> argparse.ArgumentParser:
                    help="glTF: rigid part meshes under the joints instead of a skin (viewers without skinning)")
     e.add_argument("--path-only", action="store_true", help="glTF, USD: only the handholds the animation visits")
     e.add_argument("--no-handholds", action="store_true", help="glTF, USD: no handholds")
+    e.add_argument("--mesh", action="store_true",  # issue 16
+                   help="glTF: the scene's mesh as bark, bending near its compliant holds (along each hold's direction)")
     e.add_argument("--anim-layer", action="store_true",
                    help="USD: the SkelAnimation in its own layer (shot.anim.usdc beside shot.usdc), referenced by the shot")
     e.set_defaults(func=_cmd_animate)

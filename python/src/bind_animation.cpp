@@ -299,12 +299,8 @@ void bind_animation(py::module_& m) {
       "weights"_a = std::vector<double>{}, "default_weight"_a = 0.0, "settle"_a = 1.5,
       "Animates a path (handhold ids) with a solver (default KeyframeSolver).");
 
-  m.def("export_gltf",
-        [](const Animation& a, const std::filesystem::path& f, const Scene* scene, bool handholds, bool path_only,
-           bool skinned) { export_gltf(a, f, scene, GltfOptions{handholds, path_only, skinned}); },
-        "animation"_a, "path"_a, "scene"_a = nullptr, "handholds"_a = true, "path_only"_a = false, "skinned"_a = true,
-        "glTF 2.0: .glb (binary) or .gltf (embedded buffer), Y up; handholds from `scene` if given; "
-        "skinned=False gives rigid part meshes under the joints, for viewers without skinning.");
+  // export_gltf is bound in bind_compliance.cpp, after Geometry and Branch (its geometry and branches
+  // arguments, issue 16), so the stubs name their types.
   m.def("export_bvh", &export_bvh, "animation"_a, "path"_a, "BVH: Y up, centimetres, ZXY rotations.");
   m.def("export_csv", &export_csv, "animation"_a, "path"_a, "Joint world positions per frame (Z up, metres).");
   m.def("export_json", &export_json, "animation"_a, "path"_a,

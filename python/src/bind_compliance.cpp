@@ -101,6 +101,76 @@ void bind_compliance(py::module_& m) {
       "The motion-quality report with the scene's compliant holds moving: each hand in contact measured against "
       "its hold's track at that frame (hold_tracks), not the hold's rest place.");
 
+  py::class_<BranchBend>(m, "BranchBend",
+                         "How a mesh bends near the scene's compliant holds (branch_bend): per moving vertex, "
+                         "up to 3 holds and the share of each one's displacement it moves by.")
+      .def_readonly("holds", &BranchBend::holds, "the hold ids, in the order joints index them")
+      .def_property_readonly("vertices",
+                             [](const BranchBend& b) {
+                               py::array_t<std::int64_t> out(std::vector<py::ssize_t>{static_cast<py::ssize_t>(b.vertices.size())});
+                               auto o = out.mutable_unchecked<1>();
+                               for (std::size_t i = 0; i < b.vertices.size(); ++i)
+                                 o(static_cast<py::ssize_t>(i)) = static_cast<std::int64_t>(b.vertices[i]);
+                               return out;
+                             },
+                             "(n,) indices of the mesh vertices that move")
+      .def_property_readonly("joints",
+                             [](const BranchBend& b) {
+                               py::array_t<std::int64_t> out(std::vector<py::ssize_t>{static_cast<py::ssize_t>(b.joints.size()), 3});
+                               auto o = out.mutable_unchecked<2>();
+                               for (std::size_t i = 0; i < b.joints.size(); ++i)
+                                 for (int k = 0; k < 3; ++k) o(static_cast<py::ssize_t>(i), k) = b.joints[i][static_cast<std::size_t>(k)];
+                               return out;
+                             },
+                             "(n, 3) indices into holds")
+      .def_property_readonly("weights",
+                             [](const BranchBend& b) {
+                               py::array_t<double> out(std::vector<py::ssize_t>{static_cast<py::ssize_t>(b.weights.size()), 3});
+                               auto o = out.mutable_unchecked<2>();
+                               for (std::size_t i = 0; i < b.weights.size(); ++i)
+                                 for (int k = 0; k < 3; ++k) o(static_cast<py::ssize_t>(i), k) = b.weights[i][static_cast<std::size_t>(k)];
+                               return out;
+                             },
+                             "(n, 3) each hold's share of its displacement (0 in unused slots)")
+      .def("__len__", [](const BranchBend& b) { return b.vertices.size(); });
+  m.def(
+      "branch_bend",
+      [](const Geometry& mesh, const Scene& s, const std::vector<Branch>& branches, const WoodParams& wood) {
+        return branch_bend(mesh, s, branches, wood);
+      },
+      "mesh"_a, "scene"_a, "branches"_a = std::vector<Branch>{}, py::arg_v("wood", WoodParams{}, "WoodParams()"),
+      "How the mesh bends near the scene's compliant holds: along the holds' branches (by id) when given, "
+      "else along each hold's direction (docs/compliance.md).");
+  m.def(
+      "bent_vertices",
+      [](const Geometry& mesh, const BranchBend& bend, const Scene& s, const Animation& a, std::size_t frame) {
+        const std::vector<Vec3> v = bent_vertices(mesh, bend, hold_tracks(s, a), frame);
+        py::array_t<double> out(std::vector<py::ssize_t>{static_cast<py::ssize_t>(v.size()), 3});
+        auto o = out.mutable_unchecked<2>();
+        for (std::size_t i = 0; i < v.size(); ++i)
+          for (int k = 0; k < 3; ++k) o(static_cast<py::ssize_t>(i), k) = v[i][k];
+        return out;
+      },
+      "mesh"_a, "bend"_a, "scene"_a, "animation"_a, "frame"_a,
+      "The mesh's vertices (n, 3) at a frame of the animation, bent by the holds' tracks.");
+
+  // --- branch mesh (issue 16): export_gltf with the scene's mesh as bark (moved from bind_animation.cpp)
+  m.def("export_gltf",
+        [](const Animation& a, const std::filesystem::path& f, const Scene* scene, bool handholds, bool path_only,
+           bool skinned, const Geometry* geometry, const std::vector<Branch>& branches) {
+          GltfOptions o{handholds, path_only, skinned};
+          o.geometry = geometry;
+          o.branches = &branches;
+          export_gltf(a, f, scene, o);
+        },
+        "animation"_a, "path"_a, "scene"_a = nullptr, "handholds"_a = true, "path_only"_a = false, "skinned"_a = true,
+        "geometry"_a = nullptr, "branches"_a = std::vector<Branch>{},
+        "glTF 2.0: .glb (binary) or .gltf (embedded buffer), Y up; handholds from `scene` if given; "
+        "skinned=False gives rigid part meshes under the joints, for viewers without skinning; `geometry` (a "
+        "Geometry) adds the mesh as bark, bending near the scene's compliant holds (along `branches` by id, "
+        "else each hold's direction).");
+  // --- end branch mesh
+
   // The exporters with a scene: its compliant holds animated too (overloads of the scene-less ones).
   m.def("export_bvh", &export_bvh_with_holds, "animation"_a, "scene"_a, "path"_a,
         "BVH with an extra ROOT per compliant hold of the scene (position channels).");

@@ -23,6 +23,7 @@ add_executable(brachiate_core_tests
   test_geometry_skeleton.cpp
   test_flight.cpp
   test_compliance.cpp
+  test_compliance_bend.cpp
 )
 # test_search_heap.cpp tests the planners' internal queues through their headers.
 target_include_directories(brachiate_core_tests PRIVATE ${PROJECT_SOURCE_DIR}/core/src)

@@ -5,9 +5,12 @@
 // (what the exporters and the view animate). Defaults and their sources: docs/compliance.md.
 #include <brachiate/animation.hpp>
 #include <brachiate/forest.hpp>
+#include <brachiate/geometry.hpp>
 #include <brachiate/quality.hpp>
 #include <brachiate/scene.hpp>
 
+#include <array>
+#include <cstdint>
 #include <optional>
 #include <vector>
 
@@ -124,5 +127,38 @@ std::vector<HoldTrack> hold_tracks(const Scene& scene, const Animation& animatio
 MotionQuality quality(const Animation& animation, const std::vector<HoldTrack>& tracks, const QualityLimits& limits = {});
 // The same with the tracks of the scene's compliant holds (hold_tracks(scene, animation)).
 MotionQuality quality(const Scene& scene, const Animation& animation, const QualityLimits& limits = {});
+
+// --- the branch bending with its holds (compliance_bend.cpp) -----------------------------------
+// A mesh the scene stands in (trees, a set) bends near each compliant hold as the hold moves: a
+// vertex of the hold's branch moves by the hold's displacement times the branch's deflection shape
+// at its place (the tapered Euler-Bernoulli beam of branch_compliance, clamped at the branch's base,
+// 0 there and 1 at the hold), the branch beyond the hold and every branch forking from the bending
+// part moving rigidly with it (at the weight of their fork); between two holds on one branch it
+// eases from the one's displacement to the other's (a smoothstep), so the bark under every hold is
+// where the hold is. Linear in the holds' displacements, so
+// an exporter writes it as a skin (one joint a hold) and a view adds it up per frame.
+struct BranchBend {
+  std::vector<HandholdId> holds;                      // the holds that bend the mesh, scene order
+  std::vector<std::uint32_t> vertices;                // the mesh vertices that move, ascending
+  std::vector<std::array<std::uint16_t, 3>> joints;   // per moving vertex: up to 3 indices into holds
+  std::vector<std::array<float, 3>> weights;          // their shares of each hold's displacement (sum <= 1;
+                                                      // unused slots 0)
+  bool empty() const { return vertices.empty(); }
+};
+
+// The bend of `mesh` under the scene's compliant holds (none with world.branches off). A hold whose
+// branch id is one of `branches` (generate_forest's, skeleton_branches') bends that branch's
+// vertices: those within 1.5 radii of its centre line, and those of the branches forking from it.
+// A hold without one, but with a direction (sample_handholds gives it), bends a straight branch of
+// its radius along that direction, clamped the length of its own cantilever back from it
+// (cbrt(3 E I / k), E from `wood`), the bend fading out over half that length beyond it (the tip is
+// not known). A hold with neither bends nothing. Throws InvalidArgument for an invalid wood.
+BranchBend branch_bend(const Geometry& mesh, const Scene& scene, const std::vector<Branch>& branches = {},
+                       const WoodParams& wood = {});
+// The mesh's vertices at frame `frame` of the tracks (hold_tracks of the same scene): each moving
+// vertex displaced by the sum of its weights times its holds' displacements. A hold without a
+// track does not move. Throws InvalidArgument for a frame beyond a track.
+std::vector<Vec3> bent_vertices(const Geometry& mesh, const BranchBend& bend, const std::vector<HoldTrack>& tracks,
+                                std::size_t frame);
 
 }  // namespace brachiate

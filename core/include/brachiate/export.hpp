@@ -3,8 +3,12 @@
 #include <brachiate/animation.hpp>
 
 #include <filesystem>
+#include <vector>
 
 namespace brachiate {
+
+class Geometry;
+struct Branch;
 
 struct GltfOptions {
   bool handholds = true;   // static spheres at the scene's handholds (needs a scene)
@@ -12,6 +16,15 @@ struct GltfOptions {
   // true: one mesh skinned to the joints (for DCC tools). false: each part its own mesh, a child
   // of its joint's node, moved by the node animation alone (for viewers without skinning).
   bool skinned = true;
+  // --- branch mesh (issue 16) ---
+  // The scene's mesh (trees, a set) as bark in node "Branches". With compliant holds (and a scene)
+  // it is skinned: near each hold that moves the branch bends with it (branch_bend, compliance.hpp),
+  // a joint "Branch_<id>" under "Branches" following the hold's track. nullptr: no mesh.
+  const Geometry* geometry = nullptr;
+  // The mesh's branch centre lines (generate_forest's, skeleton_branches') the holds' branch ids
+  // name; without them each hold bends a straight branch along its direction.
+  const std::vector<Branch>* branches = nullptr;
+  // --- end branch mesh
 };
 
 // glTF 2.0, binary (.glb) or JSON with an embedded buffer (.gltf), by the file's extension.
