@@ -9,6 +9,7 @@
 #include <cstring>
 #include <QSurfaceFormat>
 #include <QTableWidget>
+#include <QSettings>
 #include <QTemporaryDir>
 #include <QFileDialog>
 #include <QTextStream>
@@ -1573,8 +1574,10 @@ class EditorTest : public QObject {
     // Polled until the dialog is up (a single shot at 200 ms missed it on a loaded machine).
     QTimer poll;
     connect(&poll, &QTimer::timeout, [&] {
-      auto* dlg = qobject_cast<QDialog*>(QApplication::activeModalWidget());
-      if (!dlg || dlg->objectName() != "generate_dialog") return;
+      // By name among the window's children: a modal widget an earlier test left open would be
+      // the active one.
+      auto* dlg = w.findChild<QDialog*>("generate_dialog");
+      if (!dlg || !dlg->isVisible()) return;
       poll.stop();
       seen = true;
       width = dlg->width();
@@ -1818,6 +1821,11 @@ class EditorTest : public QObject {
 int main(int argc, char** argv) {
   QSurfaceFormat::setDefaultFormat(QVTKOpenGLStereoWidget::defaultFormat());
   QApplication app(argc, argv);
+  // Settings of this run alone: test mode shares ~/.qttest among every test process of the user,
+  // and two runs at once (CI beside a developer's) switched Snap to Branches under each other.
+  QTemporaryDir settings;
+  QSettings::setPath(QSettings::NativeFormat, QSettings::UserScope, settings.path());
+  QSettings::setPath(QSettings::IniFormat, QSettings::UserScope, settings.path());
   EditorTest t;
   return QTest::qExec(&t, argc, argv);
 }
