@@ -189,10 +189,29 @@ const Compliance* active_compliance(const Scene& scene, const Handhold& hold) {
 
 namespace detail {
 
-double LockedHold::x(double t) const {
+double LockedHold::loaded_x(double t) const {
   if (!compliance) return 0.0;
   if (preloaded) return static_sag(*compliance, load_mass, gravity);
   return loaded(*compliance, load_mass, gravity, at_grasp, t).x;
+}
+
+double LockedHold::x(double t) const {
+  const double x = loaded_x(t);
+  // --- sag reach (issue 16): lifted towards the cap over the swing's second half (position and
+  // velocity continuous: the smoothstep's ends are flat)
+  if (x <= lift_cap || !(lift_end > 0.0)) return x;  // no window yet: the plan's start is unlifted
+  const double u = detail::smoothstep(std::clamp((t - 0.5 * lift_end) / (0.5 * lift_end), 0.0, 1.0));
+  return x - u * (x - lift_cap);
+  // --- end sag reach
+}
+
+double reach_cap(const Vec3& a, const Vec3& b, const Vec3& down, double reach) {
+  // |b - a - x down| = 2 reach: x = q + sqrt(q^2 - |r|^2 + R^2), the larger root.
+  const Vec3 r = b - a;
+  const double q = glm::dot(r, down), R = 2.0 * reach;
+  const double disc = q * q - glm::dot(r, r) + R * R;
+  if (disc < 0.0) return 0.0;
+  return std::max(0.0, q + std::sqrt(disc));
 }
 
 LockedHold locked_hold(const SwingInput& in) {

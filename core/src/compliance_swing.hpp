@@ -13,11 +13,24 @@ struct LockedHold {
   double load_mass = 0.0, gravity = 0.0;
   bool preloaded = false;  // hanging from it since before the swing: at its static sag throughout
   HoldState at_grasp;      // grasped at the swing's start in this state, then loaded()
+  // --- sag reach (issue 16): a sag that takes the next hold beyond two reaches is lifted off at
+  // the swing's apex to `lift_cap` (the arm's pull on the branch falls to nearly nothing there),
+  // eased in over the second half of the swing, [lift_end / 2, lift_end]. INFINITY: never lifted;
+  // lift_end 0: not yet (the window is the plan's duration, known once it is planned).
+  double lift_cap = INFINITY;
+  double lift_end = 0.0;
+  double loaded_x(double t) const;  // the load model alone
+  // --- end sag reach
   double x(double t) const;  // displacement along `down` from rest, m
   Vec3 at(double t) const { return rest + x(t) * down; }
   bool moving() const { return compliance != nullptr; }
 };
 
 LockedHold locked_hold(const SwingInput& in);
+
+// --- sag reach (issue 16): the largest displacement along `down` (>= 0) of the hold at `a` that
+// leaves `b` within two reaches (0 when b is beyond them already at rest).
+double reach_cap(const Vec3& a, const Vec3& b, const Vec3& down, double reach);
+// --- end sag reach
 
 }  // namespace brachiate::detail

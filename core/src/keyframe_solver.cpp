@@ -99,14 +99,21 @@ Plan make_plan(const SwingInput& in, const KeyframeSettings& settings, bool movi
     hold.compliance = nullptr;
     return make_plan_about(in, settings, hold, 0.0);
   }
-  double x_end = hold.x(INFINITY);
+  // --- sag reach: where the sag would take the target out of reach the hold is lifted to the cap
+  // by the swing's end (compliance_swing.hpp); a sag that leaves it in reach changes nothing.
+  hold.lift_cap = detail::reach_cap(hold.rest, in.scene->handhold(in.swing.to).position, hold.down,
+                                    in.rig->params.arm_length);
+  auto at_end = [&](double duration) { return std::min(hold.loaded_x(duration), hold.lift_cap); };
+  // --- end sag reach
+  double x_end = at_end(INFINITY);
   Plan p = make_plan_about(in, settings, hold, x_end);
   for (int round = 0; round < 8; ++round) {
-    const double x = hold.x(p.duration);
+    const double x = at_end(p.duration);
     if (std::abs(x - x_end) < 1e-12) break;
     x_end = x;
     p = make_plan_about(in, settings, hold, x_end);
   }
+  p.hold.lift_end = p.duration;  // sag reach: the lift ends with the swing
   return p;
 }
 // --- END compliance hook ----------------------------------------------------------------------

@@ -587,3 +587,60 @@ TEST_CASE("physics: a hold bouncing the next one beyond two reaches fails the sw
   REQUIRE_FALSE(anim.swings.empty());
   if (!complete(anim)) CHECK_THAT(anim.swings.back().diagnostics.message, Catch::Contains("missed handhold"));
 }
+
+// A sag that takes the next hold beyond two reaches is lifted at the swing's apex.
+TEST_CASE("key-based: a sag that leaves the next hold out of reach is lifted at the apex", "[compliance][sag]") {
+  // Holds 1.48 m apart, each 0.3 m up: at rest within two reaches (1.5 m), but 400 N/m sags the
+  // locked hold 13.5 cm and leaves the next one 1.51 m away.
+  const Scene rigid = testing::course({{0, 0, 5}, {1.45, 0, 5.3}, {2.9, 0.05, 5.6}, {4.35, 0.1, 5.9}});
+  const double k = 400.0, sag = rigid.gibbon.mass * 9.81 / k, reach = rigid.gibbon.arm_length;
+  const Scene s = compliant(rigid, k);
+  for (std::size_t i = 0; i + 1 < s.handholds.size(); ++i) {
+    const Vec3 a = s.handholds[i].position, b = s.handholds[i + 1].position;
+    REQUIRE(glm::length(b - a) < 2 * reach);
+    REQUIRE(glm::length(b - (a + Vec3{0, 0, -sag})) > 2 * reach + 0.005);
+  }
+  for (double fps : {30.0, 60.0, 120.0}) {
+    CAPTURE(fps);
+    AnimateOptions opt;
+    opt.fps = fps;
+    const Animation anim = animate(s, testing::all_ids(s), KeyframeSolver{}, opt);
+    REQUIRE(complete(anim));
+    const std::vector<HoldTrack> tracks = hold_tracks(s, anim);
+    const MotionQuality q = quality(anim, tracks);
+    INFO(q.summary());
+    CHECK(q.ok());  // the hand on its moving hold to 1 mm, no pops
+    for (std::size_t i = 0; i < anim.swings.size(); ++i) {
+      const SwingRecord& sw = anim.swings[i];
+      const Hand locked = other(sw.swing.leading), lead = sw.swing.leading;
+      // The first half of the swing the hold takes the load as before.
+      double first_half = 0.0;
+      std::size_t catch_frame = 0;
+      for (std::size_t f = 0; f < anim.frames.size(); ++f) {
+        const RigPose& p = anim.frames[f];
+        const double t = anim.time(f) - sw.start_time;
+        const auto L = static_cast<std::size_t>(locked), H = static_cast<std::size_t>(lead);
+        if (t >= 0 && t < 0.5 * sw.duration && p.contact[L] && p.hold[L] == sw.swing.from)
+          first_half = std::max(first_half, sw.from_position.z - p.at(hand_joint(locked)).z);
+        if (!catch_frame && t >= 0 && p.contact[H] && p.hold[H] == sw.swing.to) catch_frame = f;
+      }
+      if (i == 0) CHECK(first_half == Approx(sag).margin(1e-9));  // hanging since before the clip
+      CHECK(first_half > 0.8 * sag);
+      // At the catch the body is one reach from the hold lifted to where the next hold is two
+      // reaches away: x solves |body - (from + x down)| = reach.
+      REQUIRE(catch_frame > 0);
+      const Vec3 r = anim.frames[catch_frame].body() - sw.from_position;
+      const double sq = std::sqrt(std::max(0.0, reach * reach - r.x * r.x - r.y * r.y));
+      const double x = std::abs(-r.z + sq - 0.5 * sag) < std::abs(-r.z - sq - 0.5 * sag) ? -r.z + sq : -r.z - sq;
+      CAPTURE(i, x, sag);
+      CHECK(x < sag - 0.005);
+      CHECK(glm::length(sw.to_position - (sw.from_position + Vec3{0, 0, -x})) == Approx(2 * reach).margin(2e-3));
+    }
+  }
+  // A sag that leaves the next hold in reach is not lifted: the course of 1.1 m gaps sags in full.
+  const Scene level = compliant(level_course(), k);
+  const Animation anim = animate(level, testing::all_ids(level), KeyframeSolver{});
+  const SwingRecord& sw = anim.swings[2];
+  const auto end = static_cast<std::size_t>(std::floor((sw.start_time + sw.duration) * anim.fps));
+  CHECK(sw.from_position.z - anim.frames[end].at(hand_joint(other(sw.swing.leading))).z == Approx(sag).margin(1e-6));
+}

@@ -133,3 +133,34 @@ def test_both_solvers_keep_the_hand_on_its_moving_hold(solver):
     rest = anim.quality()  # against the holds' rest places: the sag shows
     assert rest.total.locked_hand_error > 0.9 * s.gibbon.mass * 9.81 / 2000
     assert not rest.ok
+
+
+def bench_course(swings=100, seed=1):
+    """bench/animation_bench.py's course: holds 0.75 to 1.5 m apart (up to two reaches), wandering."""
+    rng = np.random.default_rng(seed)
+    pts = [np.array([0.0, 0.0, 5.0])]
+    heading = 0.0
+    for _ in range(swings):
+        heading += rng.uniform(-0.6, 0.6)
+        gap = rng.uniform(0.5, 1.0) * 1.5
+        dz = rng.uniform(-0.3, 0.3) * gap
+        flat = np.sqrt(gap * gap - dz * dz)
+        pts.append(pts[-1] + [flat * np.cos(heading), flat * np.sin(heading), dz])
+    return brachiate.Scene.from_arrays(np.array(pts), start=0, goal=swings)
+
+
+@pytest.mark.parametrize("weight", [0.0, 0.5], ids=["keyframe", "blend"])
+def test_the_100_swing_course_on_400_n_per_m_is_reached_in_full(weight):
+    """Benchmark 12's course: 13.5 cm of sag left holds beyond two reaches of the sagged one (key-based and
+    the 0.5 blend stopped at swing 56); the hold is lifted at the swing's apex, and every swing reaches."""
+    s = bench_course()
+    holds = s.handholds
+    for h in holds:
+        h.compliance = brachiate.Compliance(400.0)
+    s.handholds = holds
+    solver = brachiate.KeyframeSolver() if weight == 0 else brachiate.BlendSolver()
+    anim = brachiate.animate(s, list(range(101)), solver, fps=60, default_weight=weight)
+    assert sum(r.diagnostics.reached for r in anim.swings) == 100
+    assert anim.complete
+    q = anim.quality(s)
+    assert q.total.locked_hand_error < 1e-3, q.summary()
