@@ -151,29 +151,56 @@ BranchBend branch_bend(const Geometry& mesh, const Scene& scene, const std::vect
   }
   const std::size_t real = lines.size();
 
+  // Holds on a branch the list does not have, but with a direction: one straight-ish branch
+  // through the holds of each branch id (each hold alone without one), sorted along it.
+  std::map<std::pair<bool, std::int64_t>, std::vector<std::pair<const Handhold*, std::size_t>>> groups;
   for (const Handhold& h : scene.handholds) {
     const Compliance* c = active_compliance(scene, h);
     if (!c) continue;
     std::size_t line = real;
     if (h.branch)
       if (auto it = by_id.find(*h.branch); it != by_id.end()) line = it->second;
-    if (line == real) {
-      if (!h.direction || glm::length(*h.direction) < 1e-9) continue;
-      // A straight branch of the hold's radius along its direction: the hold sits on its top, the
-      // clamp is as far back as the cantilever of that radius with the hold's stiffness.
-      const Vec3 d = glm::normalize(*h.direction);
-      const Vec3 across = up - glm::dot(up, d) * d;
-      const Vec3 centre = h.position - h.radius * detail::safe_normalize(across, up);
-      const double r = std::max(h.radius, 1e-3);
-      const double inertia = std::numbers::pi * r * r * r * r / 4.0;
-      const double len = std::clamp(std::cbrt(3.0 * wood.youngs_modulus * inertia / c->stiffness), 4 * r, 10.0);
-      lines.emplace_back(Line({centre - len * d, centre, centre + 0.5 * len * d}, {r, r, r}));
-      lines.back().fade = 0.5 * len;
-      line = lines.size() - 1;
-    }
+    if (line == real && (!h.direction || glm::length(*h.direction) < 1e-9)) continue;
     const std::size_t index = out.holds.size();
     out.holds.push_back(h.id);
-    lines[line].holds.push_back({lines[line].line.closest(h.position).second, index});
+    if (line < real) {
+      lines[line].holds.push_back({lines[line].line.closest(h.position).second, index});
+    } else {
+      const auto key = h.branch ? std::make_pair(true, *h.branch) : std::make_pair(false, static_cast<std::int64_t>(index));
+      groups[key].push_back({&h, index});
+    }
+  }
+  for (auto& [key, holds] : groups) {
+    // The centre under each hold (it sits on the branch's top), ordered along the first's direction.
+    const Vec3 d = glm::normalize(*holds.front().first->direction);
+    auto centre = [&](const Handhold& h) {
+      const Vec3 across = up - glm::dot(up, d) * d;
+      return h.position - h.radius * detail::safe_normalize(across, up);
+    };
+    std::sort(holds.begin(), holds.end(), [&](const auto& a, const auto& b) {
+      return glm::dot(centre(*a.first), d) < glm::dot(centre(*b.first), d);
+    });
+    // The clamp as far back as the first hold's cantilever of its radius and stiffness is long.
+    auto length = [&](const Handhold& h) {
+      const double r = std::max(h.radius, 1e-3);
+      const double inertia = std::numbers::pi * r * r * r * r / 4.0;
+      return std::clamp(std::cbrt(3.0 * wood.youngs_modulus * inertia / h.compliance->stiffness), 4 * r, 10.0);
+    };
+    const Handhold& first = *holds.front().first;
+    const Handhold& last = *holds.back().first;
+    std::vector<Vec3> pts = {centre(first) - length(first) * d};
+    std::vector<double> radii = {std::max(first.radius, 1e-3)};
+    for (const auto& [h, index] : holds) {
+      const Vec3 c = centre(*h);
+      if (glm::length(c - pts.back()) < 1e-9) continue;
+      pts.push_back(c);
+      radii.push_back(std::max(h->radius, 1e-3));
+    }
+    pts.push_back(centre(last) + 0.5 * length(last) * d);
+    radii.push_back(std::max(last.radius, 1e-3));
+    lines.emplace_back(Line(pts, radii));
+    lines.back().fade = 0.5 * length(last);
+    for (const auto& [h, index] : holds) lines.back().holds.push_back({lines.back().line.closest(h->position).second, index});
   }
   if (out.holds.empty()) return out;
   for (BranchMotion& m : lines) m.finish();

@@ -108,3 +108,83 @@ TEST_CASE("the view draws a swaying hold where its track has it, apart from its 
   // Below its rest place at the bottom of the sway, above it at the top: 0.16 m apart or more.
   CHECK(y_low - y_high > 10.0);
 }
+
+TEST_CASE("the view bends the bark with its compliant holds", "[view][compliance]") {
+  // A 2 cm branch under four holds on top of it, 400 N/m (13 cm of sag), each hold with the
+  // branch's direction (the view bends along it); the mesh drawn solid, from the side.
+  Scene s;
+  for (int i = 0; i < 4; ++i)
+    s.handholds.push_back({i, {1.1 * i, 0, 5}, 0.02, 0, Vec3{1, 0, 0}, Compliance{400.0}});  // one branch, id 0
+  s.start = 0;
+  s.goal = 3;
+  std::vector<Vec3> v;
+  std::vector<Triangle> t;
+  const int rings = 81, sides = 8;
+  for (int r = 0; r < rings; ++r)
+    for (int k = 0; k < sides; ++k) {
+      const double phi = 2 * 3.14159265358979 * k / sides;
+      v.push_back({-0.6 + 4.6 * r / (rings - 1), 0.02 * std::cos(phi), 4.98 + 0.02 * std::sin(phi)});
+    }
+  for (int r = 0; r + 1 < rings; ++r)
+    for (int k = 0; k < sides; ++k) {
+      const auto a = static_cast<std::uint32_t>(r * sides + k), b = static_cast<std::uint32_t>(r * sides + (k + 1) % sides);
+      t.push_back({a, b, b + sides});
+      t.push_back({a, b + sides, a + sides});
+    }
+  GeometryOptions go;
+  go.allow_open = true;
+  go.repair = false;
+  const Geometry mesh = Geometry::from_triangles(v, t, go, "branch");
+  const Animation anim = animate(s, std::vector<HandholdId>{0, 1, 2, 3}, KeyframeSolver{}, {60});
+  REQUIRE(complete(anim));
+  const std::vector<HoldTrack> tracks = hold_tracks(s, anim);
+  std::size_t low = 0;  // hold 1 at its deepest
+  for (std::size_t f = 0; f < anim.frames.size(); ++f)
+    if (tracks[1].displacement[f] > tracks[1].displacement[low]) low = f;
+  REQUIRE(tracks[1].displacement[low] > 0.1);
+  view::ViewOptions o;
+  o.width = 640;
+  o.height = 360;
+  o.camera = view::Camera::Side;
+  o.ground = false;
+  view::SceneView view(s, std::nullopt, &anim, o);
+  view.set_geometry(mesh);
+  auto bark_rows = [&](const view::Image& im, double x) {  // bark-coloured pixels in the column at x
+    std::vector<int> rows;
+    for (int py = 0; py < o.height; ++py) {
+      const auto c = pixel(im, x, py);
+      if (c[0] > c[2] + 15 && c[0] < 140 && c[1] < 110 && c[0] > 50) rows.push_back(py);
+    }
+    return rows;
+  };
+  view.set_time(anim.time(low));
+  const view::Image bent = view.render();
+  const auto [x, y] = to_pixel(view, tracks[1].position[low], o.height);
+  const auto [xr, yr] = to_pixel(view, tracks[1].rest, o.height);
+  const auto [xf, yf] = to_pixel(view, Vec3{-0.55, 0, 5}, o.height);  // the clamped base
+  const std::filesystem::path out = std::filesystem::path(BRACHIATE_BINARY_DIR) / "test-output";
+  std::filesystem::create_directories(out);
+  bent.save_png(out / "bark_bent.png");  // to look at
+  REQUIRE(y - yr > 8.0);  // 13 cm is several pixels
+  // Beside the hand (8 cm along, clear of the holds' spheres) the bark is down by nearly the hold's
+  // sag (its top a pixel or two above the hold's centre, which sits on it), no longer at rest; the
+  // clamped base has not moved.
+  const Vec3 beside = tracks[1].position[low] + Vec3{0.08, 0, 0};
+  const auto [xb, yb] = to_pixel(view, beside, o.height);
+  const auto [xbr, ybr] = to_pixel(view, tracks[1].rest + Vec3{0.08, 0, 0}, o.height);
+  const std::vector<int> under = bark_rows(bent, xb);
+  REQUIRE_FALSE(under.empty());
+  CHECK(std::abs(under.front() - yb) < 4.0);
+  CHECK(under.front() > ybr + 5.0);
+  const std::vector<int> base = bark_rows(bent, xf);
+  REQUIRE_FALSE(base.empty());
+  CHECK(std::abs(base.front() - yf) < 4.0);
+  // Branches off: the bark stays straight.
+  Scene rigid = s;
+  rigid.world.branches = false;
+  REQUIRE(view.update(rigid, std::nullopt, &anim));
+  view.set_time(anim.time(low));
+  const std::vector<int> straight = bark_rows(view.render(), xbr);
+  REQUIRE_FALSE(straight.empty());
+  CHECK(std::abs(straight.front() - ybr) < 4.0);
+}

@@ -149,10 +149,11 @@ struct BranchBend {
 // The bend of `mesh` under the scene's compliant holds (none with world.branches off). A hold whose
 // branch id is one of `branches` (generate_forest's, skeleton_branches') bends that branch's
 // vertices: those within 1.5 radii of its centre line, and those of the branches forking from it.
-// A hold without one, but with a direction (sample_handholds gives it), bends a straight branch of
-// its radius along that direction, clamped the length of its own cantilever back from it
-// (cbrt(3 E I / k), E from `wood`), the bend fading out over half that length beyond it (the tip is
-// not known). A hold with neither bends nothing. Throws InvalidArgument for an invalid wood.
+// Holds without one, but with a direction (sample_handholds gives it), bend a branch through the
+// holds of one branch id (each hold alone without an id), along the first one's direction, clamped
+// the length of the first one's own cantilever back from it (cbrt(3 E I / k), E from `wood`), the
+// bend fading out over half the last one's length beyond it (the tip is not known). A hold with
+// neither bends nothing. Throws InvalidArgument for an invalid wood.
 BranchBend branch_bend(const Geometry& mesh, const Scene& scene, const std::vector<Branch>& branches = {},
                        const WoodParams& wood = {});
 // The mesh's vertices at frame `frame` of the tracks (hold_tracks of the same scene): each moving

@@ -30,6 +30,8 @@ class HoldSway {
   // Places them at time t (between frames linearly; before the first and after the last, held).
   void set_time(double t);
   std::size_t holds() const { return tracks_.size(); }
+  // Each compliant hold's displacement from rest at time t (as set_time places it).
+  std::vector<std::pair<HandholdId, Vec3>> offsets(double t) const;
 
  private:
   std::vector<HoldTrack> tracks_;

@@ -43,6 +43,9 @@
 #include <tuple>
 #include <vector>
 
+#include <brachiate/compliance.hpp>
+#include <brachiate/geometry.hpp>
+
 #include "hold_sway.hpp"
 #include "vtk_image.hpp"
 
@@ -178,6 +181,35 @@ struct SceneView::Impl {
   const Scene* scene = nullptr;
   Vec3 body{0.0};
   std::unique_ptr<detail::HoldSway> sway;  // compliant holds where their tracks have them (issue 16)
+  // --- bark bending (issue 16): the mesh near each compliant hold bends with it (branch_bend
+  // along each hold's direction: the view has no branch centre lines); only its points change.
+  Geometry bark;
+  BranchBend bend;
+  std::vector<std::uint32_t> bent;  // the vertices moved off rest at the last bend_bark
+  double time = 0.0;
+  void rebend() { bend = bark.empty() || !scene ? BranchBend{} : branch_bend(bark, *scene); }
+  void bend_bark(double t) {
+    vtkPoints* pts = mesh_poly->GetPoints();
+    if (!pts || (bent.empty() && bend.empty())) return;
+    const std::vector<Vec3>& rest = bark.vertices();
+    for (std::uint32_t v : bent) pts->SetPoint(v, rest[v].x, rest[v].y, rest[v].z);
+    bent.clear();
+    if (!bend.empty()) {
+      std::vector<Vec3> moved(bend.holds.size(), Vec3{0.0});
+      for (const auto& [id, d] : sway->offsets(t))
+        for (std::size_t i = 0; i < bend.holds.size(); ++i)
+          if (bend.holds[i] == id) moved[i] = d;
+      for (std::size_t k = 0; k < bend.vertices.size(); ++k) {
+        Vec3 p = rest[bend.vertices[k]];
+        for (std::size_t j = 0; j < 3; ++j) p += static_cast<double>(bend.weights[k][j]) * moved[bend.joints[k][j]];
+        pts->SetPoint(bend.vertices[k], p.x, p.y, p.z);
+        bent.push_back(bend.vertices[k]);
+      }
+    }
+    pts->Modified();
+    mesh_poly->Modified();
+  }
+  // --- end bark bending
 };
 
 SceneView::SceneView(const Scene& scene, std::optional<Path> path, const Animation* animation, ViewOptions options)
@@ -567,6 +599,8 @@ bool SceneView::update(const Scene& scene, const std::optional<Path>& path, cons
   m.set_markers(scene, path);
   m.gap->VisibilityOff();
   m.sway->set(scene, animation);
+  m.rebend();  // bark bending (issue 16): the holds may have changed
+  m.bend_bark(m.time);
   return true;
 }
 
@@ -622,6 +656,10 @@ void SceneView::set_geometry(const Geometry& mesh, MeshStyle style) {
   m.mesh_poly->SetPoints(pts);
   m.mesh_poly->SetPolys(tris);
   m.mesh_poly->Modified();
+  m.bark = mesh;  // bark bending (issue 16)
+  m.bent.clear();
+  m.rebend();
+  m.bend_bark(m.time);
   std::copy(m.hold_bounds, m.hold_bounds + 6, m.bounds);
   const double* hb = m.hold_bounds;
   const Vec3 hlo{hb[0], hb[2], hb[4]}, hhi{hb[1], hb[3], hb[5]};
@@ -689,6 +727,8 @@ const ViewOptions& SceneView::options() const { return impl_->options; }
 void SceneView::set_time(double t) {
   if (impl_->animation && !impl_->animation->frames.empty()) set_pose(impl_->animation->sample(t));
   impl_->sway->set_time(t);
+  impl_->time = t;  // bark bending (issue 16)
+  impl_->bend_bark(t);
 }
 
 void SceneView::Impl::Figure::build(Impl& m, const double rgb[3], double opacity) {
