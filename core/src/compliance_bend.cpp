@@ -171,15 +171,28 @@ BranchBend branch_bend(const Geometry& mesh, const Scene& scene, const std::vect
     }
   }
   for (auto& [key, holds] : groups) {
-    // The centre under each hold (it sits on the branch's top), ordered along the first's direction.
-    const Vec3 d = glm::normalize(*holds.front().first->direction);
+    // The centre under each hold (it sits on the branch's top, across its own direction), chained
+    // from the hindmost one (no other behind it along its direction) to the nearest next.
+    auto dir = [](const Handhold& h) { return glm::normalize(*h.direction); };
     auto centre = [&](const Handhold& h) {
-      const Vec3 across = up - glm::dot(up, d) * d;
+      const Vec3 hd = dir(h), across = up - glm::dot(up, hd) * hd;
       return h.position - h.radius * detail::safe_normalize(across, up);
     };
-    std::sort(holds.begin(), holds.end(), [&](const auto& a, const auto& b) {
-      return glm::dot(centre(*a.first), d) < glm::dot(centre(*b.first), d);
-    });
+    std::size_t start = 0;
+    for (std::size_t i = 0; i < holds.size(); ++i) {
+      bool hindmost = true;
+      for (std::size_t j = 0; j < holds.size(); ++j)
+        hindmost = hindmost && (i == j || glm::dot(centre(*holds[j].first) - centre(*holds[i].first), dir(*holds[i].first)) > 0);
+      if (hindmost) { start = i; break; }
+    }
+    std::swap(holds[0], holds[start]);
+    for (std::size_t k = 1; k < holds.size(); ++k) {
+      const Vec3 at = centre(*holds[k - 1].first);
+      std::size_t best = k;
+      for (std::size_t j = k + 1; j < holds.size(); ++j)
+        if (glm::length(centre(*holds[j].first) - at) < glm::length(centre(*holds[best].first) - at)) best = j;
+      std::swap(holds[k], holds[best]);
+    }
     // The clamp as far back as the first hold's cantilever of its radius and stiffness is long.
     auto length = [&](const Handhold& h) {
       const double r = std::max(h.radius, 1e-3);
@@ -188,7 +201,7 @@ BranchBend branch_bend(const Geometry& mesh, const Scene& scene, const std::vect
     };
     const Handhold& first = *holds.front().first;
     const Handhold& last = *holds.back().first;
-    std::vector<Vec3> pts = {centre(first) - length(first) * d};
+    std::vector<Vec3> pts = {centre(first) - length(first) * dir(first)};
     std::vector<double> radii = {std::max(first.radius, 1e-3)};
     for (const auto& [h, index] : holds) {
       const Vec3 c = centre(*h);
@@ -196,7 +209,7 @@ BranchBend branch_bend(const Geometry& mesh, const Scene& scene, const std::vect
       pts.push_back(c);
       radii.push_back(std::max(h->radius, 1e-3));
     }
-    pts.push_back(centre(last) + 0.5 * length(last) * d);
+    pts.push_back(centre(last) + 0.5 * length(last) * dir(last));
     radii.push_back(std::max(last.radius, 1e-3));
     lines.emplace_back(Line(pts, radii));
     lines.back().fade = 0.5 * length(last);
