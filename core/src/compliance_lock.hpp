@@ -70,22 +70,7 @@ void coupled_rattle_step(State& s, CompliantLock& h, double dt, const Constraint
     x_hold -= l1 * share;
     v_hold -= (l1 / dt) * share;
     double err = std::abs(glm::length(xb - h.pivot(x_hold)) - c_next.len);
-    if (hand) {
-      const Vec3 q = xh - xb;
-      const double ql = glm::length(q);
-      if (ql > c.tether) {
-        const double wsum = c.inv_mb + c.inv_mh;
-        const double denom = glm::dot(q / ql, g2) * wsum;
-        if (std::abs(denom) > 1e-12) {
-          const double mu = (c.tether - ql) / denom;
-          xh += mu * c.inv_mh * g2;
-          xb -= mu * c.inv_mb * g2;
-          vh += (mu * c.inv_mh / dt) * g2;
-          vb -= (mu * c.inv_mb / dt) * g2;
-        }
-        err = std::max(err, ql - c.tether);
-      }
-    }
+    if (hand) err = std::max(err, detail::tether_correction(xb, vb, xh, vh, g2, c.tether, c.inv_mb, c.inv_mh, dt));
     if (err < 1e-13) break;
   }
   State n{xb, vb, xh, vh};

@@ -89,4 +89,24 @@ inline double sphere_root(const Vec3& r, const Vec3& w, double len) {
   return std::abs(l1) < std::abs(l2) ? l1 : l2;
 }
 
+// One SHAKE/RATTLE iteration of the free hand's tether (at most `tether` from the body), along the
+// step-start direction g2 = hand - body, shared by body and hand by inverse mass; positions and
+// velocities move together. Returns the constraint's error before the correction (0 if slack).
+inline double tether_correction(Vec3& xb, Vec3& vb, Vec3& xh, Vec3& vh, const Vec3& g2, double tether, double inv_mb,
+                                double inv_mh, double dt) {
+  const Vec3 q = xh - xb;
+  const double ql = glm::length(q);
+  if (ql <= tether) return 0.0;
+  const double w = inv_mb + inv_mh;
+  const double denom = glm::dot(q / ql, g2) * w;
+  if (std::abs(denom) > 1e-12) {
+    const double mu = (tether - ql) / denom;
+    xh += mu * inv_mh * g2;
+    xb -= mu * inv_mb * g2;
+    vh += (mu * inv_mh / dt) * g2;
+    vb -= (mu * inv_mb / dt) * g2;
+  }
+  return ql - tether;
+}
+
 }  // namespace brachiate::detail

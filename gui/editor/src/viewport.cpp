@@ -437,13 +437,7 @@ void Viewport::select(HandholdId id) {
 QPoint Viewport::screen_position(HandholdId id) {
   const Scene& s = doc_->scene();
   if (!renderer_ || s.index_of(id) < 0) return {-1, -1};
-  const Vec3 p = s.handhold(id).position;
-  renderer_->SetWorldPoint(p.x, p.y, p.z, 1.0);
-  renderer_->WorldToDisplay();
-  double d[3];
-  renderer_->GetDisplayPoint(d);
-  const double ratio = effectiveDevicePixelRatio();
-  return {static_cast<int>(std::lround(d[0] / ratio)), static_cast<int>(std::lround(height() - d[1] / ratio))};
+  return screen_position(s.handhold(id).position);
 }
 
 HandholdId Viewport::pick(const QPoint& p, double radius) {

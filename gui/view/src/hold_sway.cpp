@@ -53,14 +53,19 @@ void HoldSway::set(const Scene& scene, const Animation* animation) {
   set_time(0.0);
 }
 
+// The track's place at time t: between its two frames about t, held at either end.
+Vec3 HoldSway::place(const HoldTrack& tr, double t) const {
+  const double f = std::clamp(std::isfinite(t) ? t * fps_ : 0.0, 0.0, static_cast<double>(tr.position.size() - 1));
+  const auto i = static_cast<std::size_t>(f);
+  return i + 1 < tr.position.size() ? glm::mix(tr.position[i], tr.position[i + 1], f - static_cast<double>(i))
+                                    : tr.position.back();
+}
+
 std::vector<std::pair<HandholdId, Vec3>> HoldSway::offsets(double t) const {
   std::vector<std::pair<HandholdId, Vec3>> out;
   for (const HoldTrack& tr : tracks_) {
     if (tr.position.empty()) continue;
-    const double f = std::clamp(std::isfinite(t) ? t * fps_ : 0.0, 0.0, static_cast<double>(tr.position.size() - 1));
-    const auto i = static_cast<std::size_t>(f);
-    const Vec3 p = i + 1 < tr.position.size() ? glm::mix(tr.position[i], tr.position[i + 1], f - static_cast<double>(i))
-                                              : tr.position.back();
+    const Vec3 p = place(tr, t);
     out.push_back({tr.hold, p - tr.rest});
   }
   return out;
@@ -71,10 +76,7 @@ void HoldSway::set_time(double t) {
   vtkNew<vtkCellArray> verts, segments;
   for (const HoldTrack& tr : tracks_) {
     if (tr.position.empty()) continue;
-    const double f = std::clamp(std::isfinite(t) ? t * fps_ : 0.0, 0.0, static_cast<double>(tr.position.size() - 1));
-    const auto i = static_cast<std::size_t>(f);
-    const Vec3 p = i + 1 < tr.position.size() ? glm::mix(tr.position[i], tr.position[i + 1], f - static_cast<double>(i))
-                                              : tr.position.back();
+    const Vec3 p = place(tr, t);
     const vtkIdType c = centres->InsertNextPoint(p.x, p.y, p.z);
     verts->InsertNextCell(1, &c);
     if (glm::length(p - tr.rest) >= kShown) {

@@ -36,6 +36,7 @@ class HoldSway {
  private:
   std::vector<HoldTrack> tracks_;
   double fps_ = 60.0;
+  Vec3 place(const HoldTrack& track, double t) const;  // a non-empty track's
   vtkNew<vtkPolyData> spheres_, lines_;
   vtkSmartPointer<vtkActor> sphere_actor_, line_actor_;
 };
