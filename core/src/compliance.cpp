@@ -3,6 +3,7 @@
 #include <brachiate/compliance.hpp>
 #include <brachiate/error.hpp>
 
+#include "centre_line.hpp"
 #include "compliance_swing.hpp"
 #include "vector_math.hpp"
 
@@ -65,25 +66,9 @@ Compliance branch_compliance(const Branch& branch, const Vec3& hold, const WoodP
                           std::to_string(pts.size()) + " points and " + std::to_string(branch.radii.size()) +
                           " radii; it needs two or more points, a radius for each");
   // Arc length at each point, and the hold's closest point on the centre line.
-  std::vector<double> arc(pts.size(), 0.0);
-  for (std::size_t i = 1; i < pts.size(); ++i) arc[i] = arc[i - 1] + glm::length(pts[i] - pts[i - 1]);
-  double s_hold = 0.0, best = INFINITY;
-  for (std::size_t i = 0; i + 1 < pts.size(); ++i) {
-    const Vec3 d = pts[i + 1] - pts[i];
-    const double len2 = glm::dot(d, d);
-    const double u = len2 > 0 ? std::clamp(glm::dot(hold - pts[i], d) / len2, 0.0, 1.0) : 0.0;
-    const double dist = glm::length(pts[i] + u * d - hold);
-    if (dist < best) best = dist, s_hold = arc[i] + u * (arc[i + 1] - arc[i]);
-  }
-  auto radius_at = [&](double s) {
-    const auto it = std::upper_bound(arc.begin(), arc.end(), s);
-    if (it == arc.begin()) return branch.radii.front();
-    if (it == arc.end()) return branch.radii.back();
-    const std::size_t j = static_cast<std::size_t>(it - arc.begin());
-    const double span = arc[j] - arc[j - 1];
-    const double u = span > 0 ? (s - arc[j - 1]) / span : 0.0;
-    return std::max(1e-6, branch.radii[j - 1] + u * (branch.radii[j] - branch.radii[j - 1]));
-  };
+  const std::vector<double> arc = detail::arc_lengths(pts);
+  const double s_hold = detail::closest_on_line(pts, arc, hold).second;
+  auto radius_at = [&](double s) { return detail::radius_along(arc, branch.radii, s); };
   if (s_hold < 1e-9) return bounded(kMaxStiffness, kMinHoldMass, wood.damping_ratio);  // held at the clamp
   // Euler-Bernoulli beam clamped at the base, a unit load at s_hold: curvature y'' = (s_hold - s) / (E I),
   // integrated twice (trapezoid on a fine grid); past the load the beam carries no moment and

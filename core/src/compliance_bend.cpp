@@ -3,6 +3,7 @@
 #include <brachiate/compliance.hpp>
 #include <brachiate/error.hpp>
 
+#include "centre_line.hpp"
 #include "vector_math.hpp"
 
 #include <algorithm>
@@ -24,8 +25,7 @@ struct Line {
   Vec3 lo{INFINITY}, hi{-INFINITY};
 
   Line(std::vector<Vec3> p, std::vector<double> r) : points(std::move(p)), radii(std::move(r)) {
-    arc.assign(points.size(), 0.0);
-    for (std::size_t i = 1; i < points.size(); ++i) arc[i] = arc[i - 1] + glm::length(points[i] - points[i - 1]);
+    arc = detail::arc_lengths(points);
     const double grow = kReach * *std::max_element(radii.begin(), radii.end());
     for (const Vec3& q : points) lo = glm::min(lo, q - grow), hi = glm::max(hi, q + grow);
   }
@@ -33,26 +33,8 @@ struct Line {
     return p.x >= lo.x && p.y >= lo.y && p.z >= lo.z && p.x <= hi.x && p.y <= hi.y && p.z <= hi.z;
   }
   // The closest point of the centre line: distance and arc length.
-  std::pair<double, double> closest(const Vec3& p) const {
-    double best = INFINITY, s = 0.0;
-    for (std::size_t i = 0; i + 1 < points.size(); ++i) {
-      const Vec3 d = points[i + 1] - points[i];
-      const double len2 = glm::dot(d, d);
-      const double u = len2 > 0 ? std::clamp(glm::dot(p - points[i], d) / len2, 0.0, 1.0) : 0.0;
-      const double dist = glm::length(points[i] + u * d - p);
-      if (dist < best) best = dist, s = arc[i] + u * (arc[i + 1] - arc[i]);
-    }
-    return {best, s};
-  }
-  double radius_at(double s) const {
-    const auto it = std::upper_bound(arc.begin(), arc.end(), s);
-    if (it == arc.begin()) return radii.front();
-    if (it == arc.end()) return radii.back();
-    const auto j = static_cast<std::size_t>(it - arc.begin());
-    const double span = arc[j] - arc[j - 1];
-    const double u = span > 0 ? (s - arc[j - 1]) / span : 0.0;
-    return std::max(1e-6, radii[j - 1] + u * (radii[j] - radii[j - 1]));
-  }
+  std::pair<double, double> closest(const Vec3& p) const { return detail::closest_on_line(points, arc, p); }
+  double radius_at(double s) const { return detail::radius_along(arc, radii, s); }
   double length() const { return arc.back(); }
 };
 
