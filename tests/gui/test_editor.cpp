@@ -1194,6 +1194,68 @@ class EditorTest : public QObject {
     QVERIFY(w.document()->scene().geometry.empty());
   }
 
+  void opening_a_forest_plans_it_on_a_worker_and_shows_what_the_document_would() {
+    // The reference: the document's own load, its meshes, graph and clear plan made on this thread.
+    editor::Document reference;
+    reference.load(kForest);
+    QVERIFY(reference.plan().ok());
+    MainWindow w;
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    // The window keeps being served while the file opens: a timer on this thread ticks meanwhile.
+    int ticks = 0;
+    QTimer tick;
+    connect(&tick, &QTimer::timeout, [&] { ++ticks; });
+    tick.start(10);
+    const std::size_t hits_before = w.document()->memo_hits();
+    QVERIFY(w.open_file(kForest));
+    tick.stop();
+    QVERIFY2(ticks >= 5, qPrintable(QString("%1 ticks while the forest opened").arg(ticks)));
+    const editor::Document& d = *w.document();
+    QVERIFY(!d.geometry().empty());
+    QVERIFY(!d.modified());
+    QVERIFY(w.windowTitle().startsWith("forest.json"));
+    QVERIFY(d.plan().ok());
+    QCOMPARE(d.plan().path->handholds, reference.plan().path->handholds);
+    QCOMPARE(d.blocked_swings().size(), reference.blocked_swings().size());
+    // The GUI thread solved none of the path's swings: each one came from those the worker solved.
+    const std::size_t swings = d.plan().path->swing_count();
+    QVERIFY(swings >= 3);
+    QCOMPARE(d.memo_hits() - hits_before, swings);
+    // And the animation is the document's own, frame for frame.
+    QCOMPARE(d.animation().frames.size(), reference.animation().frames.size());
+    double worst = 0.0;
+    for (std::size_t f = 0; f < d.animation().frames.size(); ++f)
+      for (std::size_t j = 0; j < d.animation().frames[f].position.size(); ++j)
+        worst = std::max(worst, glm::length(d.animation().frames[f].position[j] - reference.animation().frames[f].position[j]));
+    QVERIFY2(worst < 1e-12, qPrintable(QString("frames differ by %1 m").arg(worst)));
+  }
+
+  void cancelling_an_open_leaves_the_open_document_as_it_was() {
+    MainWindow w;
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    QVERIFY(w.open_file(kDefault));
+    const Scene before = w.document()->scene();
+    // Cancel as soon as the window is served again, before the worker's first swing is solved.
+    QTimer::singleShot(0, &w, [&] {
+      auto* progress = w.findChild<QProgressDialog*>("open_progress");
+      QVERIFY(progress);
+      auto* button = progress->findChild<QPushButton*>();
+      QVERIFY(button && button->text() == "Cancel");
+      button->click();
+    });
+    QVERIFY(!w.open_file(kForest));
+    QVERIFY(w.last_message().contains("cancelled"));
+    QVERIFY(w.document()->scene() == before);
+    QVERIFY(w.document()->geometry().empty());
+    QVERIFY(w.document()->plan().ok());
+    QVERIFY(!w.windowTitle().startsWith("forest.json"));
+    // The next open is not refused: nothing is left opening.
+    QVERIFY(w.open_file(kForest));
+    QVERIFY(!w.document()->geometry().empty());
+  }
+
   void handholds_from_geometry_lie_on_the_mesh_and_undo_as_one_step() {
     MainWindow w;
     w.show();

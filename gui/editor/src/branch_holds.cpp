@@ -240,7 +240,8 @@ void MainWindow::start_branch_job(std::optional<BranchHoldsRequest> request) {
   std::optional<SwingObstacles> obstacles = request ? doc_.obstacles_for(before) : std::nullopt;
   const std::shared_ptr<const BlendSolver> solver = doc_.make_solver();
   const AnimateOptions animate = doc_.animate_options();
-  job->watcher->setFuture(QtConcurrent::run([job, mesh, known, request, before, obstacles, solver, animate]() {
+  const PlanSettings settings = doc_.settings();
+  job->watcher->setFuture(QtConcurrent::run([job, mesh, known, request, before, obstacles, solver, animate, settings]() {
     BranchJob::Outcome o;
     try {
       auto go_on = [job](double done) {
@@ -254,7 +255,7 @@ void MainWindow::start_branch_job(std::optional<BranchHoldsRequest> request) {
         o.branches = o.holds->branches;
         if (obstacles && !job->cancel.load()) {
           const Scene& s = o.holds->scene;
-          auto graph = std::make_shared<ReachGraph>(s, std::nullopt, CostModel{}, *obstacles);
+          std::shared_ptr<ReachGraph> graph = Document::make_graph(s, settings, *obstacles);  // as the re-plan's
           if (s.index_of(s.start) >= 0 && s.index_of(s.goal) >= 0) {
             ClearPlanOptions c;
             c.animate = animate;

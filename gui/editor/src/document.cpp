@@ -137,9 +137,7 @@ void Document::set_scene(Scene scene) {
   set_document(std::move(d), QString());
 }
 
-void Document::set_document(SceneDocument d, const QString& file) {
-  validate(d.scene);
-  validate(d.plan);
+void Document::reset_document(SceneDocument d, const QString& file) {
   undo_.clear();
   scene_ = std::move(d.scene);
   plan_settings_ = std::move(d.plan);
@@ -147,6 +145,83 @@ void Document::set_document(SceneDocument d, const QString& file) {
   editor_.unsaved_edits_of.clear();
   file_ = file;
   moved_.reset();
+}
+
+void Document::set_document(SceneDocument d, const QString& file) {
+  validate(d.scene);
+  validate(d.plan);
+  reset_document(std::move(d), file);
+  recompute();
+  emit cameras_changed();
+}
+
+namespace {
+// The worker's swings, solved through the document's kind of memo; raising `cancel` stops it
+// between two swings (the clear plan's rounds have no other place to stop).
+class CancellableSolver : public SwingSolver {
+ public:
+  CancellableSolver(const SwingSolver& inner, const std::atomic<bool>* cancel) : inner_(inner), cancel_(cancel) {}
+  std::string name() const override { return inner_.name(); }
+  SwingResult solve(const SwingInput& in) const override {
+    if (cancel_ && cancel_->load()) throw PrepareCancelled();
+    return inner_.solve(in);
+  }
+
+ private:
+  const SwingSolver& inner_;
+  const std::atomic<bool>* cancel_;
+};
+}  // namespace
+
+PreparedDocument Document::prepare(SceneDocument d, const QString& file, const std::atomic<bool>* cancel) {
+  validate(d.scene);
+  validate(d.plan);
+  PreparedDocument p;
+  p.file = file;
+  try {
+    p.geometry = load_scene_geometry(d.scene, scene_path(file));
+  } catch (const std::exception& e) {
+    p.geometry_error = e.what();  // the document's own message for a mesh that does not load
+  }
+  const Scene& s = d.scene;
+  if (cancel && cancel->load()) throw PrepareCancelled();
+  if (s.index_of(s.start) >= 0 && s.index_of(s.goal) >= 0) {
+    std::optional<SwingObstacles> obstacles;
+    if (!p.geometry.empty()) obstacles = SwingObstacles::for_scene(s, p.geometry);
+    std::shared_ptr<ReachGraph> graph = make_graph(s, d.plan, std::move(obstacles));
+    const std::shared_ptr<const BlendSolver> solver = make_solver(d.plan);
+    const CancellableSolver stoppable(*solver, cancel);
+    auto memo = std::make_shared<SwingMemo>(stoppable);
+    ClearPlanOptions c;
+    c.animate = animate_options(d.plan);
+    c.max_rounds = 1000;  // off the GUI thread the rounds may go on past a re-plan's 64
+    try {
+      (void)clear_plan(*graph, s, s.start, s.goal, p.geometry, *memo, c);
+    } catch (const std::exception&) {
+      // The document's own re-plan says what is wrong with the scene.
+    }
+    // animate() turns a solver's exception into a failed swing: the flag is read again here.
+    if (cancel && cancel->load()) throw PrepareCancelled();
+    memo->set_inner(*solver);  // the memo outlives `stoppable`; it is only read from now on
+    p.graph = std::move(graph);
+    p.memo = std::move(memo);
+    p.solver = solver;
+  }
+  p.doc = std::move(d);
+  return p;
+}
+
+void Document::set_prepared(PreparedDocument p) {
+  reset_document(std::move(p.doc), p.file);
+  // The meshes as refresh_geometry() would load them for this file.
+  geometry_refs_ = scene_.geometry;
+  geometry_base_ = scene_path().parent_path() / "scene.json";
+  geometry_ = std::move(p.geometry);
+  geometry_error_ = std::move(p.geometry_error);
+  branches_.clear();
+  branches_known_ = false;
+  graph_.reset();
+  if (p.graph) offer_graph(scene_, std::move(p.graph), std::move(p.memo), plan_settings_);
   recompute();
   emit cameras_changed();
 }
@@ -202,10 +277,12 @@ void Document::apply_scene(const Scene& scene) {
   recompute();
 }
 
-std::filesystem::path Document::scene_path() const {
-  if (file_.isEmpty()) return std::filesystem::current_path() / "untitled.json";
-  return std::filesystem::absolute(file_.toStdString());
+std::filesystem::path Document::scene_path(const QString& file) {
+  if (file.isEmpty()) return std::filesystem::current_path() / "untitled.json";
+  return std::filesystem::absolute(file.toStdString());
 }
+
+std::filesystem::path Document::scene_path() const { return scene_path(file_); }
 
 void Document::refresh_geometry() {
   const std::filesystem::path base = scene_path().parent_path();
@@ -274,7 +351,7 @@ void Document::replan() {
   } else {
     validate(scene_);
     std::optional<SwingObstacles> obstacles = obstacles_for(scene_);
-    if (offered_graph_ && offered_mesh_ == &geometry_.vertices() && !geometry_.empty() && offered_scene_ == scene_) {
+    if (offered_graph_ && offered_mesh_ == &geometry_.vertices() && offered_scene_ == scene_) {
       graph_ = std::make_unique<ReachGraph>(std::move(*offered_graph_));  // built on the worker
       if (offered_memo_ && offered_settings_ == plan_settings_) {
         ensure_solver();
@@ -290,11 +367,7 @@ void Document::replan() {
               scene_.handholds[static_cast<std::size_t>(ib)].position == graph_->handhold(pair.second).position)
             obstacles->vetoed.emplace(pair, why);
         }
-      // ---- flight (issue 14): flight edges up to the leap limit unless the gait is continuous.
-      std::optional<Flights> flights;
-      if (plan_settings_.gait != Gait::Continuous) flights = scene_flights(scene_);
-      graph_ = std::make_unique<ReachGraph>(scene_, std::nullopt, CostModel{}, std::move(obstacles), std::move(flights));
-      // ---- end flight
+      graph_ = make_graph(scene_, plan_settings_, std::move(obstacles));
     }
     offered_graph_.reset();
     offered_memo_.reset();
@@ -305,25 +378,34 @@ void Document::replan() {
   moved_.reset();
 }
 
-std::unique_ptr<BlendSolver> Document::make_solver() const {
-  return std::make_unique<BlendSolver>(KeyframeSolver{plan_settings_.keyframe}, PhysicsSolver{plan_settings_.physics});
+std::unique_ptr<ReachGraph> Document::make_graph(const Scene& scene, const PlanSettings& p,
+                                                 std::optional<SwingObstacles> obstacles) {
+  // ---- flight (issue 14): flight edges up to the leap limit unless the gait is continuous.
+  std::optional<Flights> flights;
+  if (p.gait != Gait::Continuous) flights = scene_flights(scene);
+  return std::make_unique<ReachGraph>(scene, std::nullopt, CostModel{}, std::move(obstacles), std::move(flights));
+  // ---- end flight
 }
 
-AnimateOptions Document::animate_options() const {
+std::unique_ptr<BlendSolver> Document::make_solver(const PlanSettings& p) {
+  return std::make_unique<BlendSolver>(KeyframeSolver{p.keyframe}, PhysicsSolver{p.physics});
+}
+
+AnimateOptions Document::animate_options(const PlanSettings& p) {
   // The key-based and physics solvers are the blend at weight 0 and 1, bit for bit.
   AnimateOptions o;
-  o.fps = plan_settings_.fps;
-  if (plan_settings_.solver == "blend") {
-    o.weights = plan_settings_.weights;
-    o.default_weight = plan_settings_.default_weight;
+  o.fps = p.fps;
+  if (p.solver == "blend") {
+    o.weights = p.weights;
+    o.default_weight = p.default_weight;
   } else {
-    o.default_weight = plan_settings_.solver == "physics" ? 1.0 : 0.0;
+    o.default_weight = p.solver == "physics" ? 1.0 : 0.0;
   }
   // ---- flight (issue 14): the artist's gaits; Auto (and swings without one) the planner's: with
   // auto the gap decides (a flight edge is a gap beyond two reaches), with ricochetal all fly.
-  const Gait planner = plan_settings_.gait;
+  const Gait planner = p.gait;
   o.default_gait = planner == Gait::Ricochetal ? Gait::Ricochetal : planner == Gait::Auto ? Gait::Auto : Gait::Continuous;
-  for (Gait g : plan_settings_.gaits) o.gaits.push_back(g == Gait::Auto ? o.default_gait : g);
+  for (Gait g : p.gaits) o.gaits.push_back(g == Gait::Auto ? o.default_gait : g);
   // ---- end flight
   return o;
 }

@@ -7,6 +7,7 @@
 
 #include <QObject>
 #include <QUndoStack>
+#include <atomic>
 #include <filesystem>
 #include <functional>
 #include <memory>
@@ -44,6 +45,24 @@ class SwingMemo : public SwingSolver {
   mutable std::size_t hits_ = 0;
 };
 
+// A document made ready to open off the GUI thread (Document::prepare): the file's document, its
+// meshes, and the reach graph and clear plan the first re-plan would build, with the swings solved
+// for them. Document::set_prepared then opens it without solving them again on the GUI thread.
+struct PreparedDocument {
+  SceneDocument doc;
+  QString file;  // the name it goes by (may be empty)
+  Geometry geometry;
+  std::string geometry_error;
+  std::shared_ptr<ReachGraph> graph;     // null when the scene lacks a start or a goal
+  std::shared_ptr<const SwingMemo> memo;
+  std::shared_ptr<const SwingSolver> solver;  // the memo's inner solver, kept alive with it
+};
+
+// Thrown by Document::prepare when its `cancel` flag is raised (between two swings it solves).
+struct PrepareCancelled : std::exception {
+  const char* what() const noexcept override { return "opening cancelled"; }
+};
+
 class Document : public QObject {
   Q_OBJECT
  public:
@@ -56,6 +75,12 @@ class Document : public QObject {
   void set_scene(Scene scene);     // a new document (clears the undo stack)
   // A new document from a whole saved one; `file` is the name it goes by (may be empty).
   void set_document(SceneDocument d, const QString& file);
+  // Safe on any thread: validates `d` (throws brachiate::Error), loads its meshes relative to
+  // `file` (to the working folder when empty) and builds what its first re-plan needs, as
+  // set_document would on the GUI thread. Throws PrepareCancelled once `cancel` is raised.
+  static PreparedDocument prepare(SceneDocument d, const QString& file, const std::atomic<bool>* cancel = nullptr);
+  // set_document(p.doc, p.file), taking p's meshes, graph and solved swings instead of making them.
+  void set_prepared(PreparedDocument p);
   // The document as it would be saved.
   SceneDocument document() const { return {scene_, plan_settings_, editor_}; }
 
@@ -141,8 +166,14 @@ class Document : public QObject {
   // What that thread needs to build the graph and its clear plan as the document would: the
   // obstacles of `scene` against geometry() (none without a mesh), the solver and its options.
   std::optional<SwingObstacles> obstacles_for(const Scene& scene) const;
-  std::unique_ptr<BlendSolver> make_solver() const;
-  AnimateOptions animate_options() const;
+  std::unique_ptr<BlendSolver> make_solver() const { return make_solver(plan_settings_); }
+  AnimateOptions animate_options() const { return animate_options(plan_settings_); }
+  static std::unique_ptr<BlendSolver> make_solver(const PlanSettings& p);
+  static AnimateOptions animate_options(const PlanSettings& p);
+  // The reach graph the document plans on for `scene` under `p` (flight edges unless the gait is
+  // continuous), with `obstacles` when the scene has a mesh.
+  static std::unique_ptr<ReachGraph> make_graph(const Scene& scene, const PlanSettings& p,
+                                                std::optional<SwingObstacles> obstacles);
   // Adds the mesh in `file` to the scene, undoable: referenced relative to the document's folder
   // when it has a file, else by its absolute path. Throws brachiate::Error (nothing changed) for
   // a mesh that does not load.
@@ -171,7 +202,9 @@ class Document : public QObject {
   void recompute();
   void replan();
   void refresh_geometry();
+  void reset_document(SceneDocument d, const QString& file);  // set_document without re-planning
   std::filesystem::path scene_path() const;  // what the meshes' relative paths are relative to
+  static std::filesystem::path scene_path(const QString& file);
   Geometry geometry_;
   std::vector<GeometryReference> geometry_refs_;  // what geometry_ was loaded from
   std::filesystem::path geometry_base_;

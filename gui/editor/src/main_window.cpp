@@ -5,6 +5,7 @@
 #include <QCloseEvent>
 #include <QDir>
 #include <QDockWidget>
+#include <QEventLoop>
 #include <QFileInfo>
 #include <QLabel>
 #include <QMenu>
@@ -15,6 +16,7 @@
 #include <QSlider>
 #include <QStatusBar>
 #include <QTableWidget>
+#include <QtConcurrent/QtConcurrentRun>
 
 #include "handhold_dock.hpp"
 #include "parameters_dock.hpp"
@@ -196,9 +198,55 @@ void MainWindow::show_error(const QString& what) {
   if (!qEnvironmentVariableIsSet("BRACHIATE_NO_DIALOGS")) QMessageBox::warning(this, "brachiate", what);
 }
 
+std::optional<PreparedDocument> MainWindow::prepare_document(SceneDocument d, const QString& file, const QString& what) {
+  // A forest's meshes, reach graph and clear plan take seconds: they are made on a worker while
+  // this loop keeps the window drawn (a frozen window for as long was what opening one showed).
+  if (opening_) throw InvalidArgument("another scene is being opened; wait for it, or cancel it, first");
+  struct Outcome {
+    std::optional<PreparedDocument> prepared;
+    QString error;
+  };
+  opening_ = true;
+  auto cancel = std::make_shared<std::atomic<bool>>(false);
+  QProgressDialog dialog("Opening " + what + ": loading its meshes and planning a path clear of them ...", "Cancel", 0, 0,
+                         this);
+  dialog.setObjectName("open_progress");
+  dialog.setWindowTitle("Open");
+  dialog.setWindowModality(Qt::WindowModal);
+  dialog.setMinimumDuration(300);
+  dialog.setAutoClose(false);
+  dialog.setAutoReset(false);
+  connect(&dialog, &QProgressDialog::canceled, this, [cancel] { *cancel = true; });
+  QFutureWatcher<Outcome> watcher;
+  QEventLoop loop;
+  connect(&watcher, &QFutureWatcher<Outcome>::finished, &loop, &QEventLoop::quit);
+  watcher.setFuture(QtConcurrent::run([d = std::move(d), file, cancel]() mutable {
+    Outcome o;
+    try {
+      o.prepared = Document::prepare(std::move(d), file, cancel.get());
+    } catch (const PrepareCancelled&) {
+    } catch (const std::exception& e) {
+      o.error = QString::fromStdString(e.what());  // QFuture carries only QExceptions
+    }
+    return o;
+  }));
+  if (!watcher.isFinished()) loop.exec();
+  opening_ = false;
+  Outcome o = watcher.result();
+  if (!o.error.isEmpty()) throw InvalidArgument(o.error.toStdString());
+  return std::move(o.prepared);
+}
+
 bool MainWindow::open_file(const QString& file) {
   try {
-    doc_.load(file);
+    std::optional<PreparedDocument> p = prepare_document(load_scene_document(file.toStdString()), file,
+                                                         QFileInfo(file).fileName());
+    if (!p) {
+      message("Opening " + QDir::toNativeSeparators(file) + " cancelled; the open document is unchanged");
+      return false;
+    }
+    doc_.set_prepared(std::move(*p));
+    doc_.undo_stack()->setClean();
     add_recent(file);
     viewport_->select(-1);
     set_time(0);
@@ -286,7 +334,12 @@ bool MainWindow::offer_recovery(bool ask) {
   try {
     SceneDocument d = load_scene_document(o.file.toStdString());
     const QString source = QString::fromStdString(d.editor.unsaved_edits_of);
-    doc_.set_document(std::move(d), source);
+    std::optional<PreparedDocument> p = prepare_document(std::move(d), source, what);
+    if (!p) {
+      message("Recovering the unsaved edits to " + what + " cancelled; they are kept for the next start");
+      return false;
+    }
+    doc_.set_prepared(std::move(*p));
     // Recovered edits are unsaved work: the document is modified, and this window's own
     // recovery file keeps them before the old one goes.
     doc_.undo_stack()->resetClean();

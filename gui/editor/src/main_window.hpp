@@ -128,6 +128,10 @@ class MainWindow : public QMainWindow {
   void set_editing_enabled(bool on);
   void branch_holds_dialog();
   void find_branches_for_snapping();
+  // Document::prepare on a worker while the window stays drawn, behind a progress dialog whose
+  // Cancel returns nothing. Throws brachiate::Error for a document it refuses.
+  std::optional<PreparedDocument> prepare_document(SceneDocument d, const QString& file, const QString& what);
+  bool opening_ = false;
 
   Document doc_;
   Viewport* viewport_ = nullptr;
