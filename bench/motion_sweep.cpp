@@ -2,6 +2,10 @@
 // solver, the physics solver and blends, each held to the motion-quality report. Prints courses
 // per second and every failure count, and writes them as JSON.
 //   motion_sweep [--courses N] [--seed S] [--out FILE] [--solvers keyframe,physics,0.25,0.5,0.75]
+//                [--fps F] [--gait continuous|auto|ricochetal] [--max-gap M] [--compliant]
+//     --gait auto flies the gaps beyond two reaches (with --max-gap up to the leap limit, 3 m);
+//     --compliant makes half the holds compliant, stiffness, damping and mass anywhere valid;
+//     a swing a solver cannot make must end the course with a diagnostic (counted as failed).
 //   motion_sweep --save-course SEED FILE   (one course's scene, to open in the editor or Python)
 //   motion_sweep --list TEXT ...            (also prints every swing whose broken limit contains
 //                                            TEXT, with its seed, gap and climb: what to look at)
@@ -52,6 +56,9 @@ int main(int argc, char** argv) {
   std::string out = "bench/results/motion_sweep.json";
   std::string list;  // --list: the swings breaking a limit whose text contains this
   std::vector<std::string> solvers{"keyframe", "physics", "0.25", "0.5", "0.75"};
+  double fps = 120;
+  Gait gait = Gait::Continuous;
+  testing::SweepOptions wide;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&]() { return std::string(i + 1 < argc ? argv[++i] : ""); };
@@ -59,8 +66,20 @@ int main(int argc, char** argv) {
     else if (a == "--seed") seed = std::stoull(next());
     else if (a == "--out") out = next();
     else if (a == "--list") list = next();
-    else if (a == "--save-course") {  // --save-course SEED FILE: write one course's scene to look at
-      const auto course = testing::sweep_course(std::stoull(next()));
+    else if (a == "--fps") fps = std::stod(next());
+    else if (a == "--max-gap") wide.max_gap = std::stod(next());
+    else if (a == "--compliant") wide.compliant = true;
+    else if (a == "--gait") {
+      const std::string g = next();
+      if (g == "continuous") gait = Gait::Continuous;
+      else if (g == "auto") gait = Gait::Auto;
+      else if (g == "ricochetal") gait = Gait::Ricochetal;
+      else {
+        std::fprintf(stderr, "motion_sweep: --gait is %s; use continuous, auto or ricochetal\n", g.c_str());
+        return 2;
+      }
+    } else if (a == "--save-course") {  // --save-course SEED FILE: write one course's scene to look at
+      const auto course = testing::sweep_course(std::stoull(next()), wide);
       save_scene(course.scene, next());
       return 0;
     }
@@ -86,10 +105,11 @@ int main(int argc, char** argv) {
     const double weight = name == "keyframe" ? 0.0 : name == "physics" ? 1.0 : std::stod(name);
     const auto t0 = std::chrono::steady_clock::now();
     for (int k = 0; k < courses; ++k) {
-      const auto course = testing::sweep_course(seed + static_cast<std::uint64_t>(k));
+      const auto course = testing::sweep_course(seed + static_cast<std::uint64_t>(k), wide);
       AnimateOptions opt;
-      opt.fps = 120;
+      opt.fps = fps;
       opt.default_weight = weight;
+      opt.default_gait = gait;
       ++c.courses;
       Animation a;
       try {
@@ -100,7 +120,7 @@ int main(int argc, char** argv) {
         continue;
       }
       c.anim_seconds += a.end_time;
-      const MotionQuality q = quality(a);
+      const MotionQuality q = wide.compliant ? quality(course.scene, a) : quality(a);  // hands on the holds' tracks
       const std::size_t planned = course.scene.handholds.size() - 1;
       c.swings += static_cast<int>(planned);
       int reached = 0;
@@ -159,7 +179,10 @@ int main(int argc, char** argv) {
     all.push_back(c);
   }
 
-  std::printf("motion sweep: %d courses from seed %llu, 120 fps\n", courses, static_cast<unsigned long long>(seed));
+  std::printf("motion sweep: %d courses from seed %llu, %g fps, gait %s%s%s\n", courses,
+              static_cast<unsigned long long>(seed), fps, gait_name(gait),
+              wide.max_gap > 0 ? (", gaps to " + std::to_string(wide.max_gap) + " m").c_str() : "",
+              wide.compliant ? ", compliant holds" : "");
   std::printf("%-9s %9s %7s %7s %6s %6s %7s %6s %6s %8s %7s %7s %7s %7s\n", "solver", "courses/s", "ratio",
               "swings", "failed", "core", "incompl", "loops", "broken", "torso", "step", "jump", "grasp", "hand");
   const double peer = all.empty() ? 1 : all.front().courses / all.front().seconds;
@@ -178,7 +201,9 @@ int main(int argc, char** argv) {
               all.empty() ? "-" : all.front().solver.c_str());
   std::ofstream js(out);
   if (js) {
-    js << "{\"benchmark\": \"motion_sweep\", \"courses\": " << courses << ", \"seed\": " << seed << ", \"fps\": 120, \"solvers\": [";
+    js << "{\"benchmark\": \"motion_sweep\", \"courses\": " << courses << ", \"seed\": " << seed << ", \"fps\": " << fps
+       << ", \"gait\": \"" << gait_name(gait) << "\", \"max_gap\": " << wide.max_gap
+       << ", \"compliant\": " << (wide.compliant ? "true" : "false") << ", \"solvers\": [";
     for (std::size_t i = 0; i < all.size(); ++i) {
       const Counts& c = all[i];
       js << (i ? ", " : "") << "{\"solver\": \"" << c.solver << "\", \"courses_per_second\": " << c.courses / c.seconds

@@ -53,10 +53,22 @@ struct SweepCourse {
   bool zigzag = false;
 };
 
-inline SweepCourse sweep_course(std::uint64_t seed) {
+// The wider sweeps, for the flight gaits and compliant holds: `max_gap` > two reaches draws gaps
+// up to it (edge courses: one gap in three exactly two reaches, just past them or exactly
+// max_gap), `compliant` makes each hold compliant one time in two, its stiffness, damping and
+// mass anywhere the scene accepts (one draw in ten at each edge). The holds' places are those of
+// the same seed without compliance.
+struct SweepOptions {
+  double max_gap = 0.0;  // 0: two reaches
+  bool compliant = false;
+};
+
+inline SweepCourse sweep_course(std::uint64_t seed, const SweepOptions& o = {}) {
   std::mt19937_64 rng(seed * 0x9E3779B97F4A7C15ull + 12345);
   std::uniform_real_distribution<double> u(0, 1);
   const double reach2 = 2 * GibbonParams{}.arm_length;
+  const bool wide = o.max_gap > reach2;
+  const double top = wide ? o.max_gap : reach2;
   const int holds = 3 + static_cast<int>(u(rng) * 28);
   const bool edge = seed % 2 == 1;
   SweepCourse c;
@@ -68,9 +80,17 @@ inline SweepCourse sweep_course(std::uint64_t seed) {
     else heading += (u(rng) - 0.5) * 1.2;
     double gap;
     const double r = u(rng);
-    if (edge && r < 1.0 / 3) gap = reach2;
-    else if (edge && r < 2.0 / 3) gap = 0.2 + 0.3 * u(rng);
-    else gap = 0.2 + (reach2 - 0.2) * u(rng);
+    if (edge && r < 1.0 / 3) {
+      gap = reach2;
+      if (wide) {
+        const double e = u(rng);
+        gap = e < 1.0 / 3 ? reach2 : e < 2.0 / 3 ? reach2 * (1 + 1e-9) : top;
+      }
+    } else if (edge && r < 2.0 / 3) {
+      gap = 0.2 + 0.3 * u(rng);
+    } else {
+      gap = 0.2 + (top - 0.2) * u(rng);
+    }
     const double climb = (u(rng) * 2 - 1) * 40.0 * M_PI / 180;
     const Vec3 step{gap * std::cos(climb) * std::cos(heading), gap * std::cos(climb) * std::sin(heading),
                     gap * std::sin(climb)};
@@ -80,6 +100,24 @@ inline SweepCourse sweep_course(std::uint64_t seed) {
     c.max_gap = std::max(c.max_gap, gap);
   }
   c.scene = course(h);
+  if (o.compliant) {
+    std::mt19937_64 crng(seed * 0xD1B54A32D192ED03ull + 777);  // its own stream: the holds stay put
+    auto pick = [&](double lo, double hi, double log_lo, double log_hi) {
+      const double e = u(crng);
+      if (e < 0.1) return lo;
+      if (e < 0.2) return hi;
+      return std::exp(std::log(log_lo) + (std::log(log_hi) - std::log(log_lo)) * u(crng));
+    };
+    for (Handhold& hold : c.scene.handholds) {
+      if (u(crng) < 0.5) continue;
+      Compliance k;
+      k.stiffness = pick(kMinStiffness, kMaxStiffness, 50.0, 1e5);
+      const double d = u(crng);
+      k.damping_ratio = d < 0.1 ? 0.0 : d < 0.2 ? kMaxDampingRatio : u(crng);
+      k.mass = pick(kMinHoldMass, kMaxHoldMass, 0.05, 20.0);
+      hold.compliance = k;
+    }
+  }
   return c;
 }
 
