@@ -1231,6 +1231,69 @@ class EditorTest : public QObject {
     QVERIFY2(worst < 1e-12, qPrintable(QString("frames differ by %1 m").arg(worst)));
   }
 
+  void a_settings_edit_on_a_forest_clears_its_path_on_a_worker_and_settles_on_the_documents_plan() {
+    // The reference: the same edit on a document whose rounds all run on this thread.
+    editor::Document reference;
+    reference.load(kForest);
+    reference.set_fps(60);
+    QVERIFY(!reference.busy());
+    QVERIFY(reference.plan().ok());
+    MainWindow w;
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    QVERIFY(w.open_file(kForest));
+    editor::Document& d = *w.document();
+    QSignalSpy settled(&d, &editor::Document::settled);
+    // A new frame rate drops the solver's blocks: the path's first round meets the mesh, is shown
+    // at once, and the rounds that clear it go on on the worker.
+    d.set_fps(60);
+    QVERIFY(d.busy());
+    QVERIFY(d.has_animation());
+    QVERIFY(w.findChild<QLabel*>("plan_status")->text().contains("clearing the path of the mesh"));
+    int ticks = 0;
+    QTimer tick;
+    connect(&tick, &QTimer::timeout, [&] { ++ticks; });
+    tick.start(10);
+    QVERIFY(settled.wait(300000));
+    tick.stop();
+    QVERIFY(!d.busy());
+    QVERIFY2(ticks >= 5, qPrintable(QString("%1 ticks while the worker cleared the path").arg(ticks)));
+    QVERIFY(!w.findChild<QLabel*>("plan_status")->text().contains("clearing"));
+    QVERIFY(d.plan().ok());
+    QCOMPARE(d.plan().path->handholds, reference.plan().path->handholds);
+    QCOMPARE(d.blocked_swings().size(), reference.blocked_swings().size());
+    QCOMPARE(d.animation().frames.size(), reference.animation().frames.size());
+    double worst = 0.0;
+    for (std::size_t f = 0; f < d.animation().frames.size(); ++f)
+      for (std::size_t j = 0; j < d.animation().frames[f].position.size(); ++j)
+        worst = std::max(worst, glm::length(d.animation().frames[f].position[j] - reference.animation().frames[f].position[j]));
+    QVERIFY2(worst < 1e-12, qPrintable(QString("frames differ by %1 m").arg(worst)));
+    const MeshClearanceReport clear = mesh_clearance(d.animation(), d.geometry());
+    QVERIFY2(clear.ok(), clear.summary().c_str());
+
+    // An edit while the worker runs supersedes it: the document settles on the later edit's plan.
+    reference.set_fps(120);
+    d.set_fps(30);
+    QVERIFY(d.busy());
+    d.set_fps(120);
+    QVERIFY(d.busy() || d.plan().ok());
+    QTRY_VERIFY_WITH_TIMEOUT(!d.busy(), 300000);
+    QCOMPARE(d.fps(), 120.0);
+    QCOMPARE(d.plan().path->handholds, reference.plan().path->handholds);
+    QCOMPARE(d.animation().frames.size(), reference.animation().frames.size());
+
+    // An export waits for the clear path: what is written is what the document settles on.
+    QTemporaryDir tmp;
+    d.set_fps(60);
+    QVERIFY(d.busy());
+    w.export_to(tmp.path() + "/shot.csv");
+    QVERIFY(!d.busy());
+    QVERIFY(QFileInfo(tmp.path() + "/shot.csv").size() > 0);
+    QCOMPARE(d.animation().fps, 60.0);
+    const MeshClearanceReport exported = mesh_clearance(d.animation(), d.geometry());
+    QVERIFY2(exported.ok(), exported.summary().c_str());
+  }
+
   void cancelling_an_open_leaves_the_open_document_as_it_was() {
     MainWindow w;
     w.show();

@@ -1,6 +1,8 @@
 #include "document.hpp"
 
+#include <QFutureWatcher>
 #include <QUndoCommand>
+#include <QtConcurrent/QtConcurrentRun>
 #include <algorithm>
 #include <cmath>
 
@@ -130,6 +132,28 @@ SwingResult SwingMemo::solve(const SwingInput& in) const {
 }
 
 Document::Document(QObject* parent) : QObject(parent) {}
+
+// A clear plan's rounds on a worker: copies of everything it reads (the scene, the graph with the
+// blocks so far, the swings solved so far, its own solver), so the GUI thread's edits never race it.
+struct Document::ClearJob {
+  Scene scene;
+  PlanSettings settings;
+  const void* mesh = nullptr;
+  std::shared_ptr<ReachGraph> graph;
+  std::shared_ptr<SwingMemo> memo;
+  std::shared_ptr<const SwingSolver> solver;
+  std::atomic<bool> cancel{false};
+  std::unique_ptr<QFutureWatcher<void>> watcher;
+};
+
+Document::~Document() { drop_clear_job(); }
+
+void Document::drop_clear_job() {
+  if (!job_) return;
+  job_->cancel = true;  // the worker stops before its next swing; its result is not taken
+  job_->watcher.reset();  // (never inside its own signal: the finish lets go of job_ first)
+  job_.reset();
+}
 
 void Document::set_scene(Scene scene) {
   SceneDocument d;
@@ -411,6 +435,7 @@ AnimateOptions Document::animate_options(const PlanSettings& p) {
 }
 
 void Document::clear_path() {
+  drop_clear_job();  // an edit's re-plan supersedes the rounds of the one before
   const AnimateOptions o = animate_options();
   for (int round = 1;; ++round) {
     animation_ = animate(scene_, *plan_.path, *memo_, o);
@@ -420,6 +445,9 @@ void Document::clear_path() {
     const std::vector<BlockedSwing> blocks =
         swings_meeting_mesh(*plan_.path, animation_, report, geometry_, memo_->name());
     if (blocks.empty()) return;
+    // The first round is shown; the rest (tens of rounds of swings solved: seconds on a forest)
+    // go on on a worker.
+    if (background_ && !adopting_ && round == 1) return start_clear_job();
     for (const BlockedSwing& b : blocks) graph_->block(b);
     plan_ = replanner_->plan(*graph_);
     if (!plan_.ok()) {
@@ -428,6 +456,47 @@ void Document::clear_path() {
       return;
     }
   }
+}
+
+void Document::start_clear_job() {
+  auto job = std::make_shared<ClearJob>();
+  job->scene = scene_;
+  job->settings = plan_settings_;
+  job->mesh = &geometry_.vertices();
+  job->graph = std::make_shared<ReachGraph>(*graph_);  // with the blocks found so far
+  job->solver = make_solver(plan_settings_);
+  job->memo = std::make_shared<SwingMemo>(*memo_);   // and the swings solved so far
+  job->memo->set_preview(false);
+  job->memo->take_previewed();
+  job->watcher = std::make_unique<QFutureWatcher<void>>();
+  ClearPlanOptions c;
+  c.animate = animate_options();
+  c.max_rounds = 1000;  // off the GUI thread the rounds may go on past a re-plan's 64
+  job_ = job;
+  connect(job->watcher.get(), &QFutureWatcher<void>::finished, this, [this, job] {
+    if (job_ != job) return;  // superseded: dropped meanwhile
+    job->watcher.release()->deleteLater();
+    job_.reset();
+    if (scene_ == job->scene && plan_settings_ == job->settings && job->mesh == &geometry_.vertices()) {
+      job->memo->set_inner(*job->solver);
+      offer_graph(scene_, job->graph, job->memo, job->settings);
+      adopting_ = true;
+      recompute();  // takes the graph and its swings: the clear path, nothing solved here
+      adopting_ = false;
+    }
+    emit settled();
+  });
+  const Geometry mesh = geometry_;  // copies share the mesh and its (thread-safe) tree
+  job->watcher->setFuture(QtConcurrent::run([job, mesh, c] {
+    const CancellableSolver stoppable(*job->solver, &job->cancel);
+    job->memo->set_inner(stoppable);
+    try {
+      (void)clear_plan(*job->graph, job->scene, job->scene.start, job->scene.goal, mesh, *job->memo, c);
+    } catch (const std::exception&) {
+      // The document's own re-plan says what is wrong; a cancelled job is not taken.
+    }
+    job->memo->set_inner(*job->solver);
+  }));
 }
 
 void Document::apply_settings(const PlanSettings& p) {
@@ -521,6 +590,7 @@ bool Document::previewed(std::size_t swing) const {
 }
 
 void Document::recompute() {
+  drop_clear_job();
   pure_ok_[0] = pure_ok_[1] = false;
   plan_ = PlanResult{};
   animation_ = Animation{};

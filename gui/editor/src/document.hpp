@@ -67,6 +67,7 @@ class Document : public QObject {
   Q_OBJECT
  public:
   explicit Document(QObject* parent = nullptr);
+  ~Document() override;
 
   // Loading replaces the document only when the file is valid; throws brachiate::Error otherwise.
   // A scene file keeps the plan settings and camera bookmarks too (format version 2).
@@ -106,6 +107,14 @@ class Document : public QObject {
   bool modified() const { return !undo_.isClean(); }
   QString file() const { return file_; }
   void set_file(const QString& file) { file_ = file; }
+
+  // Clear plans off the GUI thread (the main window turns it on; off, every round runs here):
+  // after an edit of a scene with a mesh the document shows the path's first round at once (its
+  // swings blocked by the mesh drawn as such) and the rounds that clear the mesh go on on a
+  // worker; busy() meanwhile. When they come back (the scene and settings unchanged) the
+  // document shows the clear path and emits changed() and settled(). A later edit supersedes them.
+  void set_background(bool on) { background_ = on; }
+  bool busy() const { return job_ != nullptr; }
 
   // While a drag is under way (interactive), swings whose physics is not solved yet for the new
   // input are shown key-based and marked previewed; ending it solves them (emits changed()).
@@ -197,6 +206,7 @@ class Document : public QObject {
  signals:
   void changed();
   void cameras_changed();
+  void settled();  // a background clear plan came back (or was dropped: busy() is false again)
 
  private:
   void recompute();
@@ -225,6 +235,14 @@ class Document : public QObject {
   const void* offered_mesh_ = nullptr;
   PlanSettings vetoes_for_;  // the settings the solver's blocks in graph_ were found with
   void clear_path();          // the clear plan's rounds on graph_ (see blocked_swings())
+  // ---- background clear plans (set_background)
+  struct ClearJob;
+  std::shared_ptr<ClearJob> job_;
+  bool background_ = false;
+  bool adopting_ = false;  // the re-plan taking a job's graph: its rounds, if any are left, run here
+  void start_clear_job();
+  void drop_clear_job();
+  // ---- end background
   void push_settings(PlanSettings after, const QString& what);
   void push(QUndoCommand* c);
   std::function<void()> before_push_;

@@ -22,6 +22,8 @@ bool MainWindow::export_file(const QString& file) {
 }
 
 void MainWindow::export_to(const QString& file) {
+  if (!wait_for_clear_plan("Export " + QFileInfo(file).fileName()))
+    throw Error("export: cancelled while the path was being cleared of the mesh; nothing was written");
   if (!doc_.has_animation()) throw Error("export: there is no animation (the scene has no path)");
   const std::string f = file.toStdString();
   const QString ext = QFileInfo(file).suffix().toLower();

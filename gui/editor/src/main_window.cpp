@@ -48,6 +48,9 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     refresh();
     find_branches_for_snapping();  // a new mesh while snapping is on
   });
+  // A scene with a mesh is cleared of it on a worker after each edit (Document::set_background).
+  doc_.set_background(true);
+  connect(&doc_, &Document::settled, this, [this] { refresh(); });
   connect(doc_.undo_stack(), &QUndoStack::cleanChanged, this, [this](bool clean) {
     update_title();
     if (clean && recovery_) recovery_->remove();  // saved, or undone to the saved state
@@ -138,6 +141,7 @@ void MainWindow::refresh() {
                       .arg(QString::number(a.end_time, 'f', 2));
     const bool failed = !complete(a);
     if (failed) msg += ": " + QString::fromStdString(a.swings.back().diagnostics.message);
+    if (doc_.busy()) msg += "; clearing the path of the mesh ...";
     plan_status_->setText(msg);
     plan_status_->setToolTip(msg);
     if (failed) problem(msg);
@@ -235,6 +239,24 @@ std::optional<PreparedDocument> MainWindow::prepare_document(SceneDocument d, co
   Outcome o = watcher.result();
   if (!o.error.isEmpty()) throw InvalidArgument(o.error.toStdString());
   return std::move(o.prepared);
+}
+
+bool MainWindow::wait_for_clear_plan(const QString& what) {
+  if (!doc_.busy()) return true;
+  QProgressDialog dialog(what + ": clearing the path of the mesh first ...", "Cancel", 0, 0, this);
+  dialog.setObjectName("clear_plan_progress");
+  dialog.setWindowModality(Qt::WindowModal);
+  dialog.setMinimumDuration(300);
+  dialog.setAutoClose(false);
+  dialog.setAutoReset(false);
+  QEventLoop loop;
+  connect(&doc_, &Document::settled, &loop, &QEventLoop::quit);
+  connect(&dialog, &QProgressDialog::canceled, &loop, &QEventLoop::quit);
+  connect(&doc_, &Document::changed, &loop, [&] {
+    if (!doc_.busy()) loop.quit();
+  });
+  loop.exec();
+  return !doc_.busy();
 }
 
 bool MainWindow::open_file(const QString& file) {

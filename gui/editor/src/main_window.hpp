@@ -132,6 +132,9 @@ class MainWindow : public QMainWindow {
   // Cancel returns nothing. Throws brachiate::Error for a document it refuses.
   std::optional<PreparedDocument> prepare_document(SceneDocument d, const QString& file, const QString& what);
   bool opening_ = false;
+  // Waits (the window drawn, behind a progress dialog) for the document's clear plan on its
+  // worker; false when cancelled. What is exported or rendered is then the clear path.
+  bool wait_for_clear_plan(const QString& what);
 
   Document doc_;
   Viewport* viewport_ = nullptr;

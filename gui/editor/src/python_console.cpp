@@ -85,6 +85,16 @@ Document& doc() {
   return *g_window->document();
 }
 
+// A script reading the plan or the animation after an edit sees what the document settles on:
+// the path cleared of the mesh on the document's worker (Document::busy), waited for here.
+void wait_settled() {
+  while (on_gui([] { return doc().busy(); }, false)) {
+    if (g_stop.load()) throw Error("stopped while the path was being cleared of the mesh");
+    py::gil_scoped_release release;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+}
+
 std::vector<std::size_t> all_swings() {
   std::vector<std::size_t> all(doc().animation().swings.size());
   for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
@@ -197,6 +207,7 @@ PYBIND11_EMBEDDED_MODULE(brachiate_editor, m) {
       .def("set_preset", [](Doc&, const std::string& p) { on_gui([p] { doc().set_preset(p); }, true); }, "name"_a,
            "lethargic, normal or vigorous: resets the physics settings")
       .def("plan", [](Doc&) -> py::object {
+        brachiate::editor::wait_settled();
         auto p = on_gui([]() -> std::optional<Path> {
           if (!doc().plan().ok()) return std::nullopt;
           return *doc().plan().path;
@@ -204,7 +215,10 @@ PYBIND11_EMBEDDED_MODULE(brachiate_editor, m) {
         if (!p) return py::none();
         return py::cast(*p);
       }, "the current path, or None")
-      .def_property_readonly("animation", [](Doc&) { return on_gui([] { return doc().animation(); }, false); })
+      .def_property_readonly("animation", [](Doc&) {
+        brachiate::editor::wait_settled();
+        return on_gui([] { return doc().animation(); }, false);
+      })
       .def("export", [](Doc&, const std::string& file, bool wait, std::pair<int, int> size) {
         auto* w = brachiate::editor::g_window;
         on_gui([w, file, size] {
