@@ -23,6 +23,19 @@ std::string metres(double x) {
   else std::snprintf(buf, sizeof buf, "%.3g m", x);
   return buf;
 }
+// x, which exceeds `limit`, with the digits that tell the two apart: a leap of 3.000000001 m
+// beyond a 3 m limit reads "3.000000001 m" beside "3.00 m", not "3.00 m" twice.
+std::string metres_past(double x, double limit) {
+  const std::string short_form = metres(x);
+  if (!(x > limit) || short_form != metres(limit)) return short_form;
+  for (int digits = 4; digits <= 17; ++digits) {
+    char a[48], b[48];
+    std::snprintf(a, sizeof a, "%.*g m", digits, x);
+    std::snprintf(b, sizeof b, "%.*g m", digits, limit);
+    if (std::string(a) != b) return a;
+  }
+  return short_form;
+}
 }  // namespace
 
 std::string NoPath::message() const {
@@ -47,8 +60,8 @@ std::string NoPath::message() const {
       std::snprintf(lb, sizeof lb,
                     ". The goal needs a leap of %s, from %lld to %lld, beyond the leap limit %s "
                     "(gibbon.leap_limit)",
-                    metres(leap).c_str(), static_cast<long long>(leap_from), static_cast<long long>(leap_to),
-                    metres(leap_limit).c_str());
+                    metres_past(leap, leap_limit).c_str(), static_cast<long long>(leap_from),
+                    static_cast<long long>(leap_to), metres(leap_limit).c_str());
     out += lb;
   }
   // ---- end flight

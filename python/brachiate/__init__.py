@@ -185,6 +185,21 @@ def plan(
     return result.path
 
 
+_GAITS = ("continuous", "ricochetal", "auto")
+
+
+def _check_gaits(gaits: Optional[Sequence[str]], default_gait: str) -> None:
+    if isinstance(gaits, (str, bytes)):
+        raise InvalidArgument(f"animate: gaits is the string {gaits!r}; give one gait a swing (a list), "
+                              f"or default_gait={gaits!r} for all")
+    for i, g in enumerate(gaits or []):
+        if not isinstance(g, str) or g not in _GAITS:
+            raise InvalidArgument(f"animate: gaits[{i}] is {type(g).__name__} {g!r}; use continuous, ricochetal or auto")
+    if not isinstance(default_gait, str) or default_gait not in _GAITS:
+        raise InvalidArgument(f"animate: default_gait is {type(default_gait).__name__} {default_gait!r}; "
+                              "use continuous, ricochetal or auto")
+
+
 def animate(
     scene: Scene,
     path: Union[Path, Sequence[int], None] = None,
@@ -210,6 +225,7 @@ def animate(
     ``gaits`` gives each swing's gait ("continuous", "ricochetal" or "auto": ricochetal beyond two
     reaches; missing swings take ``default_gait``); a planned Path brings its own.
     """
+    _check_gaits(gaits, default_gait)
     if path is None:
         path = plan(scene)
     ids = [int(i) for i in (path.handholds if isinstance(path, Path) else path)]

@@ -282,6 +282,10 @@ TEST_CASE("a gap beyond the leap limit is a NoPath that says how far the leap is
   Scene far = s;
   far.gibbon.leap_limit = 4.0;
   CHECK(plan(far, po).ok());
+  // Just past the limit the leap is printed with the digits that tell it from the limit.
+  r = plan(line_course({1.2, 3.000000001, 1.2}), po);
+  REQUIRE_FALSE(r.ok());
+  CHECK_THAT(r.no_path.message(), Catch::Contains("needs a leap of 3.000000001 m, from 1 to 2, beyond the leap limit 3.00 m"));
   // Two gaps with holds between: the leap is the longer gap, not the way round them.
   const Scene two = line_course({1.2, 2.2, 1.3, 2.6, 1.2});
   r = plan(two, PlanOptions{});

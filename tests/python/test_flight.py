@@ -177,3 +177,15 @@ def test_the_cli_takes_a_gait_per_swing_and_refuses_a_bad_one(tmp_path):
     r = run("animate", tmp_path / "s.json", "--gaits", "continuous,hop", "--out", out)
     assert r.returncode != 0
     assert "gait 1 is 'hop'; each gait is continuous, ricochetal or auto" in r.stderr
+
+
+def test_animate_names_a_bad_gait_argument():
+    scene = line_scene([1.2, 1.2, 1.2])
+    with pytest.raises(brachiate.InvalidArgument, match="gaits is the string 'ricochetal'; give one gait a swing"):
+        brachiate.animate(scene, gaits="ricochetal")
+    with pytest.raises(brachiate.InvalidArgument, match=r"gaits\[1\] is NoneType None; use continuous, ricochetal or auto"):
+        brachiate.animate(scene, gaits=["ricochetal", None, "auto"])
+    with pytest.raises(brachiate.InvalidArgument, match=r"gaits\[0\] is str 'ricochetal\\udcff'"):
+        brachiate.animate(scene, gaits=["ricochetal\udcff"])
+    with pytest.raises(brachiate.InvalidArgument, match="default_gait is int 3"):
+        brachiate.animate(scene, default_gait=3)
