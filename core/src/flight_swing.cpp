@@ -29,6 +29,10 @@ constexpr double kPi = std::numbers::pi;
 constexpr double kAirPace = 0.0;       // the reaching hand's pace in the air against on the hold, less one
 constexpr double kCatchSlack = 0.005;  // m within reach a physics catch may take the body
 constexpr double kTrailTime = 0.4;     // s of flight the released arm takes to swing through
+constexpr double kMinFlightTime = 0.1;   // s: plan_flight's shortest flight
+constexpr double kFullTurnFlight = 0.3;  // s: a flight this long turns the torso to hang from B
+constexpr double kAcrossPart = 1.0;     // of the reach after it, over which that pace turns onto the reach's way
+constexpr double kCarrySpeed = 4.25;      // m/s against the torso a short flight's released hand keeps
 using detail::safe_normalize;
 using detail::smoothstep;
 
@@ -181,7 +185,12 @@ struct Swing3 {
   // Hands.
   Vec3 hand_start, lead_l0, lead_mid, trail_rest, trail_l0, trail_ready;
   double trail_reach0 = 0.0;  // the released hand's hold from its shoulder at release
+  double trail_way = 0.0;     // how far round its way the released arm gets in the air, 0-1
+  double trail_carry = 0.0;   // 0: it comes to rest against the torso at the catch; 1: swings on
+  Vec3 trail_v1{0.0};         // its velocity against the torso at the catch, torso frame
   HandState lead_in;
+  double lead_a = 0.0;        // the reach's opening pace, carried on from the flight before
+  Vec3 lead_dv{0.0};          // and the part of that velocity across the reach's way
 };
 
 Vec3 body_at(const Swing3& s, double t) {
@@ -200,6 +209,24 @@ Vec3 hang_up_rate(const Vec3& hold, const Vec3& x, const Vec3& v, const Vec3& up
   return (hang_up(hold, x + h * v, up) - hang_up(hold, x - h * v, up)) / (2 * h);
 }
 
+// The torso's up axis at a catch: hanging from B. A short flight does not get there: the tilt
+// from hanging behind A to hanging ahead of B is twice the release phase's half, 35-45 degrees,
+// and turned in a 0.1 s hop it passed 6 degrees a 1/120 s frame and swung the released hand
+// past 6 m/s. In the air the torso keeps turning as it turned at the release (its angular
+// momentum); the shorter the flight, the more of the tilt is left to the next swing, whose first
+// moments ease the incoming torso onto hanging from its hold (up_at's tilt0). Flights of
+// kFullTurnFlight and more turn all the way.
+Vec3 flight_end_up(const Swing3& s) {
+  const FlightArc& f = *s.flight;
+  const Vec3 uc = hang_up(s.B, f.catch_point, s.up);
+  const double full = smoothstep((f.duration - kMinFlightTime) / (kFullTurnFlight - kMinFlightTime));
+  if (full >= 1.0) return uc;
+  const Vec3 dr = hang_up_rate(s.A, f.release, f.release_velocity, s.up),
+             dc = hang_up_rate(s.B, f.catch_point, f.catch_velocity, s.up);
+  const Vec3 coast = safe_normalize(hang_up(s.A, f.release, s.up) + 0.5 * f.duration * (dr + dc), uc);
+  return safe_normalize(arc(coast, uc, full), uc);
+}
+
 // The torso's up axis: hang_up on the hold, eased from the incoming torso over the first moments;
 // in flight a Hermite from hang_up of A at the release to hang_up of B at the catch, each end
 // turning as it does on its hold, so the torso's turn carries on through both.
@@ -216,11 +243,12 @@ Vec3 up_at(const Swing3& s, double t) {
     return safe_normalize(q * n, n);
   }
   const FlightArc& f = *s.flight;
-  const Vec3 ur = hang_up(s.A, f.release, s.up), uc = hang_up(s.B, f.catch_point, s.up);
+  const Vec3 ur = hang_up(s.A, f.release, s.up);
   const Vec3 dr = hang_up_rate(s.A, f.release, f.release_velocity, s.up),
              dc = hang_up_rate(s.B, f.catch_point, f.catch_velocity, s.up);
   const double u = std::clamp((t - s.t_release) / f.duration, 0.0, 1.0);
-  return safe_normalize(hermite(ur, f.duration * dr, uc, f.duration * dc, u), uc);
+  const Vec3 ue = flight_end_up(s);
+  return safe_normalize(hermite(ur, f.duration * dr, ue, f.duration * dc, u), ue);
 }
 
 Quat orientation_at(const Swing3& s, double t) {
@@ -254,9 +282,18 @@ Vec3 lead_target(const Swing3& s, double t, const Vec3& x, const Quat& o) {
   // Eased at both ends: it leaves its hold at rest and arrives with the body's turn about B. A
   // flight's reach is timed as if the air took twice as long (reach_clock): on the hold the body
   // swings at its fastest, and a hand reaching at the same pace there went past 6 m/s.
-  const double u = smoothstep(reach_clock(s, t) / reach_clock(s, s.duration));
+  const double rc = reach_clock(s, s.duration), sigma = std::clamp(reach_clock(s, t) / rc, 0.0, 1.0);
   if (t >= s.duration) return s.B;
-  return x + o * round_shoulder(sh, s.lead_l0, s.lead_mid, reachB, u);
+  if (s.lead_a == 0.0 && s.lead_dv == Vec3{0.0})
+    return x + o * round_shoulder(sh, s.lead_l0, s.lead_mid, reachB, smoothstep(sigma));
+  // An arm still swinging from the flight before: the reach starts at its pace (a cubic Hermite
+  // with that opening slope), and the part of its velocity across the reach's way dies out over
+  // the first kAcrossPart of the reach (over all of it, it still pushed the hand onto its hold at
+  // 1 m/s; over half of it, it swung the arm back faster than it had come, at 7 m/s).
+  auto h10 = [](double v) { return v * (1.0 - v) * (1.0 - v); };
+  const double u = smoothstep(sigma) + s.lead_a * h10(sigma);
+  const Vec3 across = kAcrossPart * rc * h10(std::min(1.0, sigma / kAcrossPart)) * s.lead_dv;
+  return x + o * (round_shoulder(sh, s.lead_l0, s.lead_mid, reachB, u) + across);
 }
 
 Vec3 trail_target(const Swing3& s, double t, const Vec3& x, const Quat& o) {
@@ -271,10 +308,14 @@ Vec3 trail_target(const Swing3& s, double t, const Vec3& x, const Quat& o) {
   // head after it (7.7 m/s).
   // A flight shorter than kTrailTime takes the arm only part of the way (the next swing's reach
   // goes on from there): all the way in 0.3 s its hand passed 6 m/s against the body.
-  const double u = smoothstep((t - s.t_release) / s.flight->duration);
-  const double way = std::min(1.0, s.flight->duration / kTrailTime);
+  // A short flight (trail_carry) gets the arm under way only: its way eases in (quadratically) and
+  // the arm swings on at kCarrySpeed into the next swing's reach, which starts at that pace.
+  const double sf = std::clamp((t - s.t_release) / s.flight->duration, 0.0, 1.0);
+  const double u = smoothstep(sf);
+  const double along = s.trail_carry > 0.0 ? (1.0 - s.trail_carry) * u + s.trail_carry * sf * sf : u;
   const Vec3 sh = s.rig->rest_position[index(shoulder_joint(s.locked))];
-  const Vec3 target = glm::mix(s.A, x + o * round_shoulder(sh, s.trail_l0, s.trail_rest, s.trail_ready, way * u), u);
+  const Vec3 target =
+      glm::mix(s.A, x + o * round_shoulder(sh, s.trail_l0, s.trail_rest, s.trail_ready, s.trail_way * along), u);
   const Vec3 shoulder = x + o * sh, d = target - shoulder;
   // The reach allowed eases from the hold's at release to the soft one.
   const double soft = s.rig->soft_reach_start * (s.rig->params.upper_arm_length + s.rig->params.forearm_length);
@@ -433,6 +474,39 @@ void finish_swing(Swing3& s, const SwingInput& in) {
   if (s.flight) {
     s.trail_l0 = glm::inverse(orientation_at(s, s.t_release)) * (s.A - s.flight->release);
     s.trail_reach0 = glm::length(s.trail_l0 - trail_sh);
+    // The released arm. A flight of kTrailTime or more swings it all the way, to rest against the
+    // torso at the catch; a shorter one part of the way (all of it in 0.3 s passed 6 m/s). Under
+    // 0.4 s it comes to rest less and less, and under 0.2 s it swings on at kCarrySpeed into the
+    // next swing's reach: brought to rest at the catch of a 0.1 s flight, the reach after it had
+    // the whole way round the shoulder to make in one swing (8 m/s against the torso).
+    const double Tf = s.flight->duration;
+    auto way_at = [&](double part) { return round_shoulder(trail_sh, s.trail_l0, s.trail_rest, s.trail_ready, part); };
+    constexpr double dw = 1e-4;
+    s.trail_carry = 1.0 - smoothstep((Tf - 0.2) / 0.2);
+    const double rest_way = std::min(1.0, Tf / kTrailTime);
+    s.trail_way = rest_way;
+    if (s.trail_carry > 0.0) {
+      const double pace = glm::length(way_at(dw) - way_at(0.0)) / dw;  // m per unit of way
+      const double carry_way = std::min(rest_way, kCarrySpeed * Tf / (2.0 * std::max(pace, 1e-6)));
+      s.trail_way = (1.0 - s.trail_carry) * rest_way + s.trail_carry * carry_way;
+      const Vec3 tangent = (way_at(s.trail_way) - way_at(s.trail_way - dw)) / dw;
+      s.trail_v1 = tangent * (s.trail_way * s.trail_carry * 2.0 / Tf);
+    }
+  }
+  // The reach after a short flight starts at the released arm's pace (trail_v1 of that flight).
+  const Vec3 v_in = s.caught ? s.lead_in.swing_velocity : Vec3{0.0};
+  if (v_in != Vec3{0.0}) {
+    const double rc = reach_clock(s, s.duration);
+    const Vec3 x0 = s.hold->start(), toB = s.B - x0;
+    const double dist = glm::length(toB);
+    const Vec3 reachB = glm::inverse(o0) * (toB * (dist > s.reach ? s.reach / dist : 1.0));
+    const Vec3 lead_sh = in.rig->rest_position[index(shoulder_joint(s.lead))];
+    constexpr double du = 1e-4;
+    const Vec3 d0 = (round_shoulder(lead_sh, s.lead_l0, s.lead_mid, reachB, du) -
+                     round_shoulder(lead_sh, s.lead_l0, s.lead_mid, reachB, 0.0)) / du;
+    const double dd = glm::dot(d0, d0);
+    s.lead_a = dd > 1e-12 ? std::clamp(rc * glm::dot(v_in, d0) / dd, 0.0, 3.0) : 0.0;
+    s.lead_dv = v_in - d0 * (s.lead_a / rc);
   }
   if (!s.flight) {
     std::array<Vec3, 2> holds;
@@ -657,6 +731,7 @@ SwingResult run_swing(const Swing3& s, const SwingInput& in) {
     out.body_velocity = s.flight->catch_velocity - glm::dot(s.flight->catch_velocity, n) * n;
     out.caught = true;
     out.hands[L] = HandState{r.end_pose.position[index(hand_joint(s.locked))], -1, 1.0};
+    out.hands[L].swing_velocity = s.trail_v1;
     r.diagnostics.release_time = s.t_release;
     r.diagnostics.flight_time = s.flight->duration;
     r.diagnostics.release_phase = s.flight->release_phase;

@@ -508,3 +508,57 @@ TEST_CASE("blended mixed courses pass the motion-quality report at 0.25, 0.5 and
       }
     }
 }
+
+namespace {
+// A course of `n` gaps of 0.9-1.4 m (the heading wandering by up to 0.3 rad a hold, the height by
+// +-0.2 m), as flight_bench's continuous peer: under two reaches, so every flight is short.
+Scene short_gap_course(unsigned seed, int n) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0, 1);
+  std::vector<Vec3> h{{0, 0, 10}};
+  double heading = 0;
+  for (int i = 0; i < n; ++i) {
+    const double gap = 0.9 + 0.5 * u(rng);
+    heading += (u(rng) - 0.5) * 0.6;
+    const double dz = (u(rng) - 0.5) * 0.4, flat = std::sqrt(gap * gap - dz * dz);
+    h.push_back(h.back() + Vec3{flat * std::cos(heading), flat * std::sin(heading), dz});
+  }
+  return course(h);
+}
+}  // namespace
+
+TEST_CASE("short gaps flown ricochetal throughout keep every hand's step and the torso's turn in limits",
+          "[flight][quality][physics][blend]") {
+  // Flights of 0.10-0.25 s: the released arm swings on into the next swing's reach and the torso
+  // keeps its turn in the air. Before, a released hand stepped 5.0-6.0 cm a 1/120 s frame and the
+  // torso turned 6.7 degrees (limits 5 cm and 6 degrees) in a quarter of these swings.
+  const KeyframeSolver keyframe;
+  const PhysicsSolver physics;
+  const BlendSolver blend;
+  struct Run {
+    const SwingSolver* solver;
+    double weight, fps;
+    unsigned seeds;
+  };
+  const std::vector<Run> runs{{&keyframe, 0.0, 30.0, 6}, {&keyframe, 0.0, 60.0, 6}, {&keyframe, 0.0, 120.0, 6},
+                              {&physics, 0.0, 60.0, 2},  {&blend, 0.5, 60.0, 2}};
+  for (const Run& r : runs)
+    for (unsigned seed = 1; seed <= r.seeds; ++seed) {
+      const Scene s = short_gap_course(seed, 40);
+      AnimateOptions o;
+      o.fps = r.fps;
+      o.default_weight = r.weight;
+      o.gaits.assign(40, Gait::Ricochetal);
+      const Animation a = animate(s, all_ids(s), *r.solver, o);
+      INFO(r.solver->name() << " at weight " << r.weight << ", " << r.fps << " fps, seed " << seed);
+      REQUIRE(complete(a));
+      REQUIRE(flight_stats(a).flights == 40);
+      const MotionQuality q = quality(a);
+      INFO(q.summary());
+      for (const SwingQuality& sq : q.swings) {
+        INFO("swing " << sq.swing << ": " << sq.max_step_joint << " at frame " << sq.max_step_frame);
+        CHECK(sq.max_joint_step < q.limits.joint_step);
+        CHECK(sq.max_torso_turn < q.limits.torso_turn);
+      }
+    }
+}

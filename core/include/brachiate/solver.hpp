@@ -35,6 +35,12 @@ struct HandState {
   // How exactly the last swing's rig put the hand on `position`, 0-1: 0 where a handover let it
   // go out of reach of its hold (it hangs at a softened full reach); the next swing starts there.
   double exact = 1.0;
+  // --- released arm carried on (issue 14)
+  // A free hand's velocity against the torso at the swing's start, in the torso's frame, m/s:
+  // the arm a short flight released still swinging round the shoulder, carried on into the next
+  // swing's reach. Zero otherwise.
+  Vec3 swing_velocity{0.0};
+  // --- end
   bool on_hold() const { return hold >= 0; }
 };
 

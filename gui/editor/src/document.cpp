@@ -95,6 +95,7 @@ SwingResult SwingMemo::solve(const SwingInput& in) const {
     put(h.position);
     put(h.hold);
     put(h.exact);
+    put(h.swing_velocity);  // --- released arm carried on (issue 14) --- end
   }
   put(s.chest);
   put(s.caught);
