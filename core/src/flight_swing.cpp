@@ -30,9 +30,12 @@ constexpr double kAirPace = 0.0;       // the reaching hand's pace in the air ag
 constexpr double kCatchSlack = 0.005;  // m within reach a physics catch may take the body
 constexpr double kTrailTime = 0.4;     // s of flight the released arm takes to swing through
 constexpr double kMinFlightTime = 0.1;   // s: plan_flight's shortest flight
+constexpr double kAirTurn = 3.5;        // rad/s of tilt a short flight turns beyond its coasting
 constexpr double kFullTurnFlight = 0.3;  // s: a flight this long turns the torso to hang from B
 constexpr double kAcrossPart = 1.0;     // of the reach after it, over which that pace turns onto the reach's way
-constexpr double kCarrySpeed = 4.25;      // m/s against the torso a short flight's released hand keeps
+constexpr double kCarryFull = 0.15;  // s: a flight this short carries its arm on at kCarrySpeed
+constexpr double kCarryNone = 0.3;   // s: a flight this long brings it to rest at the catch
+constexpr double kCarrySpeed = 5.0;      // m/s against the torso a short flight's released hand keeps
 using detail::safe_normalize;
 using detail::smoothstep;
 
@@ -141,13 +144,19 @@ Vec3 arc(const Vec3& a, const Vec3& b, double u) {
 
 // A hand in the body frame from l0 to l1 by the fraction u, round the shoulder `sh` through the
 // direction of lm (spherical de Casteljau, as the key-based free hand): the arm swings out and
-// round, never through the shoulder.
-Vec3 round_shoulder(const Vec3& sh, const Vec3& l0, const Vec3& lm, const Vec3& l1, double u) {
+// round, never through the shoulder. `leave`, when not zero: the direction (across the arm) the
+// hand leaves l0 along, the way turned to it about l0's direction (an arm already swinging).
+Vec3 round_shoulder(const Vec3& sh, const Vec3& l0, const Vec3& lm, const Vec3& l1, double u,
+                    const Vec3& leave = Vec3{0.0}) {
   const Vec3 v0 = l0 - sh, vm = lm - sh, v1 = l1 - sh;
   const double r0 = glm::length(v0), rm = glm::length(vm), r1 = glm::length(v1);
   if (r0 < 1e-6 || rm < 1e-6 || r1 < 1e-6) return glm::mix(l0, l1, u);
   const Vec3 d0 = v0 / r0, dm = vm / rm, d1 = v1 / r1;
-  const Vec3 c = safe_normalize(2.0 * dm - 0.5 * (d0 + d1), dm);
+  Vec3 c = safe_normalize(2.0 * dm - 0.5 * (d0 + d1), dm);
+  if (leave != Vec3{0.0}) {
+    const double angle = std::acos(std::clamp(glm::dot(d0, c), -1.0, 1.0));
+    c = std::cos(angle) * d0 + std::sin(angle) * leave;
+  }
   const Vec3 d = arc(safe_normalize(arc(d0, c, u), c), safe_normalize(arc(c, d1, u), c), u);
   const double rq = 2.0 * rm - 0.5 * (r0 + r1);
   const double r = (1 - u) * (1 - u) * r0 + 2 * u * (1 - u) * rq + u * u * r1;
@@ -191,6 +200,8 @@ struct Swing3 {
   HandState lead_in;
   double lead_a = 0.0;        // the reach's opening pace, carried on from the flight before
   Vec3 lead_dv{0.0};          // and the part of that velocity across the reach's way
+  Vec3 lead_leave{0.0};       // the way the reach leaves its start: along that velocity
+  std::vector<double> lead_arc;  // such a reach's way by length: at u = i / (size - 1), 0-1
 };
 
 Vec3 body_at(const Swing3& s, double t) {
@@ -219,11 +230,16 @@ Vec3 hang_up_rate(const Vec3& hold, const Vec3& x, const Vec3& v, const Vec3& up
 Vec3 flight_end_up(const Swing3& s) {
   const FlightArc& f = *s.flight;
   const Vec3 uc = hang_up(s.B, f.catch_point, s.up);
-  const double full = smoothstep((f.duration - kMinFlightTime) / (kFullTurnFlight - kMinFlightTime));
+  double full = smoothstep((f.duration - kMinFlightTime) / (kFullTurnFlight - kMinFlightTime));
   if (full >= 1.0) return uc;
   const Vec3 dr = hang_up_rate(s.A, f.release, f.release_velocity, s.up),
              dc = hang_up_rate(s.B, f.catch_point, f.catch_velocity, s.up);
   const Vec3 coast = safe_normalize(hang_up(s.A, f.release, s.up) + 0.5 * f.duration * (dr + dc), uc);
+  // Some of the tilt is still turned in the air, at kAirTurn beyond the coasting turn: a torso
+  // left hanging from A at the catch put B beyond the reaching arm's shoulder, and the hand took
+  // its hold at 1 m/s.
+  const double tilt = std::acos(std::clamp(glm::dot(coast, uc), -1.0, 1.0));
+  if (tilt > 1e-9) full = std::max(full, std::min(1.0, kAirTurn * f.duration / tilt));
   return safe_normalize(arc(coast, uc, full), uc);
 }
 
@@ -284,16 +300,24 @@ Vec3 lead_target(const Swing3& s, double t, const Vec3& x, const Quat& o) {
   // swings at its fastest, and a hand reaching at the same pace there went past 6 m/s.
   const double rc = reach_clock(s, s.duration), sigma = std::clamp(reach_clock(s, t) / rc, 0.0, 1.0);
   if (t >= s.duration) return s.B;
-  if (s.lead_a == 0.0 && s.lead_dv == Vec3{0.0})
+  if (s.lead_arc.empty())
     return x + o * round_shoulder(sh, s.lead_l0, s.lead_mid, reachB, smoothstep(sigma));
   // An arm still swinging from the flight before: the reach starts at its pace (a cubic Hermite
   // with that opening slope), and the part of its velocity across the reach's way dies out over
   // the first kAcrossPart of the reach (over all of it, it still pushed the hand onto its hold at
   // 1 m/s; over half of it, it swung the arm back faster than it had come, at 7 m/s).
   auto h10 = [](double v) { return v * (1.0 - v) * (1.0 - v); };
-  const double u = smoothstep(sigma) + s.lead_a * h10(sigma);
+  // Timed by the length along its way (at its start's geometry): by the curve's own parameter,
+  // the hand slowed to 1.8 m/s after the catch and went 4.4 m/s mid-swing.
+  const double along = std::clamp(smoothstep(sigma) + s.lead_a * h10(sigma), 0.0, 1.0);
+  const auto it = std::lower_bound(s.lead_arc.begin(), s.lead_arc.end(), along);
+  const auto k = static_cast<std::size_t>(std::clamp<std::ptrdiff_t>(it - s.lead_arc.begin(), 1,
+                                                                     static_cast<std::ptrdiff_t>(s.lead_arc.size()) - 1));
+  const double span = s.lead_arc[k] - s.lead_arc[k - 1];
+  const double n = static_cast<double>(s.lead_arc.size() - 1);
+  const double u = (static_cast<double>(k - 1) + (span > 0.0 ? (along - s.lead_arc[k - 1]) / span : 0.0)) / n;
   const Vec3 across = kAcrossPart * rc * h10(std::min(1.0, sigma / kAcrossPart)) * s.lead_dv;
-  return x + o * (round_shoulder(sh, s.lead_l0, s.lead_mid, reachB, u) + across);
+  return x + o * (round_shoulder(sh, s.lead_l0, s.lead_mid, reachB, u, s.lead_leave) + across);
 }
 
 Vec3 trail_target(const Swing3& s, double t, const Vec3& x, const Quat& o) {
@@ -482,7 +506,7 @@ void finish_swing(Swing3& s, const SwingInput& in) {
     const double Tf = s.flight->duration;
     auto way_at = [&](double part) { return round_shoulder(trail_sh, s.trail_l0, s.trail_rest, s.trail_ready, part); };
     constexpr double dw = 1e-4;
-    s.trail_carry = 1.0 - smoothstep((Tf - 0.2) / 0.2);
+    s.trail_carry = 1.0 - smoothstep((Tf - kCarryFull) / (kCarryNone - kCarryFull));
     const double rest_way = std::min(1.0, Tf / kTrailTime);
     s.trail_way = rest_way;
     if (s.trail_carry > 0.0) {
@@ -497,16 +521,39 @@ void finish_swing(Swing3& s, const SwingInput& in) {
   const Vec3 v_in = s.caught ? s.lead_in.swing_velocity : Vec3{0.0};
   if (v_in != Vec3{0.0}) {
     const double rc = reach_clock(s, s.duration);
-    const Vec3 x0 = s.hold->start(), toB = s.B - x0;
-    const double dist = glm::length(toB);
-    const Vec3 reachB = glm::inverse(o0) * (toB * (dist > s.reach ? s.reach / dist : 1.0));
+    auto reach_for_B = [&](double t) {  // lead_target's end of the way at time t
+      const Vec3 toB = s.B - body_at(s, t);
+      const double dist = glm::length(toB);
+      return glm::inverse(orientation_at(s, t)) * (toB * (dist > s.reach ? s.reach / dist : 1.0));
+    };
+    Vec3 reachB = reach_for_B(0.0);
     const Vec3 lead_sh = in.rig->rest_position[index(shoulder_joint(s.lead))];
-    constexpr double du = 1e-4;
-    const Vec3 d0 = (round_shoulder(lead_sh, s.lead_l0, s.lead_mid, reachB, du) -
-                     round_shoulder(lead_sh, s.lead_l0, s.lead_mid, reachB, 0.0)) / du;
-    const double dd = glm::dot(d0, d0);
-    s.lead_a = dd > 1e-12 ? std::clamp(rc * glm::dot(v_in, d0) / dd, 0.0, 3.0) : 0.0;
-    s.lead_dv = v_in - d0 * (s.lead_a / rc);
+    const Vec3 arm0 = safe_normalize(s.lead_l0 - lead_sh, Vec3{0, 0, 1});
+    const Vec3 sideways = v_in - glm::dot(v_in, arm0) * arm0;
+    if (glm::length(sideways) > 1e-6) s.lead_leave = glm::normalize(sideways);
+    constexpr int kArc = 64;
+    s.lead_arc.assign(kArc + 1, 0.0);
+    // The way as the hand goes it: within the arm's length of the shoulder.
+    auto reached = [&](double part) {
+      const Vec3 d = round_shoulder(lead_sh, s.lead_l0, s.lead_mid, reachB, part, s.lead_leave) - lead_sh;
+      const double len = glm::length(d);
+      return len > arm ? lead_sh + d * (arm / len) : lead_sh + d;
+    };
+    Vec3 prev = reached(0.0);
+    for (int i = 1; i <= kArc; ++i) {
+      const Vec3 p = reached(static_cast<double>(i) / kArc);
+      s.lead_arc[i] = s.lead_arc[i - 1] + glm::length(p - prev);
+      prev = p;
+    }
+    const double length = s.lead_arc.back();
+    if (length > 1e-9) {
+      for (double& a : s.lead_arc) a /= length;
+      const Vec3 d0 = safe_normalize(reached(1e-4) - reached(0.0), s.lead_leave);
+      s.lead_a = std::clamp(rc * glm::dot(v_in, d0) / length, 0.0, 3.0);
+      s.lead_dv = v_in - d0 * (s.lead_a * length / rc);
+    } else {
+      s.lead_arc.clear();
+    }
   }
   if (!s.flight) {
     std::array<Vec3, 2> holds;
