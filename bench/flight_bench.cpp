@@ -1,7 +1,10 @@
 // Ricochetal brachiation (issue 14): plan + animate a 100-swing mixed course with 30% flights,
 // beside the same course with its 30 leaps shortened to swings (all continuous), and that course
 // flown ricochetal throughout, in one run; and the mixed course blended at 0.5 (issue 14's per-swing
-// blend of flights). Medians of --repeat runs (default 5).
+// blend of flights). Medians of --repeat runs (default 5). Then realism against the published
+// figures: level courses of 20 holds at 1.2-3.0 m spacing flown ricochetal throughout by both
+// solvers, their speed and share of time in the air over the whole course and in steady
+// brachiation (the swings after the first, which starts hanging still).
 #include <brachiate/brachiate.hpp>
 
 #include <algorithm>
@@ -98,6 +101,42 @@ Run median(const Scene& s, Gait gait, int repeat, double weight = 0.0) {
   return m;
 }
 
+// A level course of `holds` holds `spacing` apart, every swing ricochetal.
+struct Realism {
+  double speed = 0, fraction = 0;                // the whole course
+  double steady_speed = 0, steady_fraction = 0;  // the swings after the first
+  double first = 0;                              // s, the first swing (from hanging still)
+  bool complete = false, quality_ok = false;
+};
+Realism realism(double spacing, const SwingSolver& solver, int holds = 20) {
+  Scene s;
+  for (int i = 0; i < holds; ++i) s.handholds.push_back({i, Vec3{spacing * i, 0, 10}});
+  s.start = 0;
+  s.goal = holds - 1;
+  std::vector<HandholdId> ids;
+  for (int i = 0; i < holds; ++i) ids.push_back(i);
+  AnimateOptions o;
+  o.fps = 60;
+  o.settle = 0.0;
+  o.gaits.assign(static_cast<std::size_t>(holds - 1), Gait::Ricochetal);
+  const Animation a = animate(s, ids, solver, o);
+  Realism r;
+  const FlightStats st = flight_stats(a);
+  r.speed = st.speed(), r.fraction = st.flight_fraction();
+  double time = 0, air = 0, way = 0;
+  for (std::size_t i = 1; i < a.swings.size(); ++i) {
+    time += a.swings[i].duration;
+    air += a.swings[i].diagnostics.flight_time;
+    way += glm::length(a.swings[i].to_position - a.swings[i].from_position);
+  }
+  r.steady_speed = time > 0 ? way / time : 0.0;
+  r.steady_fraction = time > 0 ? air / time : 0.0;
+  r.first = a.swings.empty() ? 0.0 : a.swings.front().duration;
+  r.complete = complete(a);
+  r.quality_ok = quality(a).ok();
+  return r;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -123,5 +162,22 @@ int main(int argc, char** argv) {
   row("mixed, blended at 0.5 (both solvers per swing, flights too)", d);
   std::printf("\nplan + animate, mixed / continuous peer: %.2fx the time for %.2fx the speed along the holds\n",
               (a.graph + a.plan + a.animate) / (b.graph + b.plan + b.animate), a.speed / b.speed);
-  return a.complete && b.complete && c.complete && d.complete ? 0 : 1;
+
+  // Realism: Reda, Ling & van de Panne 2022's simulated gibbon brachiates gaps of 1.2-2.0 m at
+  // 1.1-2.2 m/s (typically about 1.9) with 19-48% of the time in the air; issue 14's target is
+  // 1.5-3 m/s and 15-50% in the air at 1.2-2.0 m spacing.
+  std::printf("\n| spacing (20 level holds, ricochetal, 60 fps) | solver | speed, m/s | in the air | steady: speed, m/s "
+              "| steady: in the air | first swing, s | quality |\n|---|---|---:|---:|---:|---:|---:|---|\n");
+  const KeyframeSolver keyframe;
+  const PhysicsSolver physics;
+  bool all = true;
+  for (double spacing : {1.2, 1.6, 2.0, 3.0})
+    for (const SwingSolver* solver : {static_cast<const SwingSolver*>(&keyframe), static_cast<const SwingSolver*>(&physics)}) {
+      const Realism r = realism(spacing, *solver);
+      all = all && r.complete;
+      std::printf("| %.1f m | %s | %.2f | %.0f%% | %.2f | %.0f%% | %.2f | %s |%s\n", spacing, solver->name().c_str(), r.speed,
+                  100 * r.fraction, r.steady_speed, 100 * r.steady_fraction, r.first, r.quality_ok ? "ok" : "broken",
+                  r.complete ? "" : " (incomplete)");
+    }
+  return a.complete && b.complete && c.complete && d.complete && all ? 0 : 1;
 }
