@@ -30,12 +30,11 @@ constexpr double kAirPace = 0.0;       // the reaching hand's pace in the air ag
 constexpr double kCatchSlack = 0.005;  // m within reach a physics catch may take the body
 constexpr double kTrailTime = 0.4;     // s of flight the released arm takes to swing through
 constexpr double kMinFlightTime = 0.1;   // s: plan_flight's shortest flight
-constexpr double kAirTurn = 3.5;        // rad/s of tilt a short flight turns beyond its coasting
 constexpr double kFullTurnFlight = 0.3;  // s: a flight this long turns the torso to hang from B
-constexpr double kAcrossPart = 1.0;     // of the reach after it, over which that pace turns onto the reach's way
-constexpr double kCarryFull = 0.15;  // s: a flight this short carries its arm on at kCarrySpeed
-constexpr double kCarryNone = 0.3;   // s: a flight this long brings it to rest at the catch
-constexpr double kCarrySpeed = 5.0;      // m/s against the torso a short flight's released hand keeps
+constexpr double kAirTurn = 3.5;         // rad/s of tilt a shorter one turns beyond its coasting
+constexpr double kCarryFull = 0.15;      // s: a flight this short carries its arm on at kCarrySpeed
+constexpr double kCarryNone = 0.3;       // s: a flight this long brings it to rest at the catch
+constexpr double kCarrySpeed = 5.0;      // m/s against the torso: the released arm's pace at the catch
 using detail::safe_normalize;
 using detail::smoothstep;
 
@@ -302,13 +301,12 @@ Vec3 lead_target(const Swing3& s, double t, const Vec3& x, const Quat& o) {
   if (t >= s.duration) return s.B;
   if (s.lead_arc.empty())
     return x + o * round_shoulder(sh, s.lead_l0, s.lead_mid, reachB, smoothstep(sigma));
-  // An arm still swinging from the flight before: the reach starts at its pace (a cubic Hermite
-  // with that opening slope), and the part of its velocity across the reach's way dies out over
-  // the first kAcrossPart of the reach (over all of it, it still pushed the hand onto its hold at
-  // 1 m/s; over half of it, it swung the arm back faster than it had come, at 7 m/s).
+  // An arm still swinging from the flight before (lead_arc set): the reach leaves along the arm's
+  // velocity and starts at its pace (a cubic Hermite with that opening slope), timed by the
+  // length along its way (at its start's geometry; by the curve's own parameter the hand slowed
+  // to 1.8 m/s after the catch and went 4.4 m/s mid-swing). What is left of the velocity across
+  // the way dies out over the reach (over its first half, the arm swung back at 7 m/s).
   auto h10 = [](double v) { return v * (1.0 - v) * (1.0 - v); };
-  // Timed by the length along its way (at its start's geometry): by the curve's own parameter,
-  // the hand slowed to 1.8 m/s after the catch and went 4.4 m/s mid-swing.
   const double along = std::clamp(smoothstep(sigma) + s.lead_a * h10(sigma), 0.0, 1.0);
   const auto it = std::lower_bound(s.lead_arc.begin(), s.lead_arc.end(), along);
   const auto k = static_cast<std::size_t>(std::clamp<std::ptrdiff_t>(it - s.lead_arc.begin(), 1,
@@ -316,7 +314,7 @@ Vec3 lead_target(const Swing3& s, double t, const Vec3& x, const Quat& o) {
   const double span = s.lead_arc[k] - s.lead_arc[k - 1];
   const double n = static_cast<double>(s.lead_arc.size() - 1);
   const double u = (static_cast<double>(k - 1) + (span > 0.0 ? (along - s.lead_arc[k - 1]) / span : 0.0)) / n;
-  const Vec3 across = kAcrossPart * rc * h10(std::min(1.0, sigma / kAcrossPart)) * s.lead_dv;
+  const Vec3 across = rc * h10(sigma) * s.lead_dv;
   return x + o * (round_shoulder(sh, s.lead_l0, s.lead_mid, reachB, u, s.lead_leave) + across);
 }
 
@@ -500,9 +498,10 @@ void finish_swing(Swing3& s, const SwingInput& in) {
     s.trail_reach0 = glm::length(s.trail_l0 - trail_sh);
     // The released arm. A flight of kTrailTime or more swings it all the way, to rest against the
     // torso at the catch; a shorter one part of the way (all of it in 0.3 s passed 6 m/s). Under
-    // 0.4 s it comes to rest less and less, and under 0.2 s it swings on at kCarrySpeed into the
-    // next swing's reach: brought to rest at the catch of a 0.1 s flight, the reach after it had
-    // the whole way round the shoulder to make in one swing (8 m/s against the torso).
+    // kCarryNone it comes to rest less and less, and under kCarryFull it swings on at kCarrySpeed
+    // into the next swing's reach: brought to rest at the catch of a 0.1 s flight, the reach after
+    // it had the whole way round the shoulder to make in one swing (8 m/s against the torso; at
+    // 4 m/s carried, 6 m/s mid-reach; at 6 m/s the released hand itself passed 6 m/s).
     const double Tf = s.flight->duration;
     auto way_at = [&](double part) { return round_shoulder(trail_sh, s.trail_l0, s.trail_rest, s.trail_ready, part); };
     constexpr double dw = 1e-4;
@@ -521,12 +520,9 @@ void finish_swing(Swing3& s, const SwingInput& in) {
   const Vec3 v_in = s.caught ? s.lead_in.swing_velocity : Vec3{0.0};
   if (v_in != Vec3{0.0}) {
     const double rc = reach_clock(s, s.duration);
-    auto reach_for_B = [&](double t) {  // lead_target's end of the way at time t
-      const Vec3 toB = s.B - body_at(s, t);
-      const double dist = glm::length(toB);
-      return glm::inverse(orientation_at(s, t)) * (toB * (dist > s.reach ? s.reach / dist : 1.0));
-    };
-    Vec3 reachB = reach_for_B(0.0);
+    const Vec3 toB = s.B - s.hold->start();  // lead_target's end of the way at the start
+    const double dist = glm::length(toB);
+    const Vec3 reachB = glm::inverse(o0) * (toB * (dist > s.reach ? s.reach / dist : 1.0));
     const Vec3 lead_sh = in.rig->rest_position[index(shoulder_joint(s.lead))];
     const Vec3 arm0 = safe_normalize(s.lead_l0 - lead_sh, Vec3{0, 0, 1});
     const Vec3 sideways = v_in - glm::dot(v_in, arm0) * arm0;
