@@ -20,8 +20,10 @@ constexpr double kPi = std::numbers::pi;
 // short of the contact pose (the rig's arm reaches one reach exactly, so the new locked arm
 // starts at one reach: the body moves those 2 mm in one step).
 constexpr double kReachSlack = 0.03;
-// The key-based reference is sampled every this many physics steps (8 ms at the default 1 ms).
-constexpr double kGuideStride = 8.0;
+// The key-based reference is sampled every this many physics steps (16 ms at the default 1 ms).
+constexpr double kGuideStride = 16.0;
+// The loop-around watch reads every this many steps (see the step loop).
+constexpr std::size_t kWatchStride = 8;
 
 using detail::any_perpendicular;
 using detail::safe_normalize;
@@ -40,9 +42,23 @@ struct Constraints {
   double inv_mb, inv_mh;  // inverse masses; inv_mh = 0 for a massless hand
 };
 
+// detail::sphere_root with one division (the root of smaller magnitude as c / q, which also
+// spares it the cancellation of -b + sqrt(disc)), saying whether there was a root: then
+// |r + lambda w| is len to rounding, and the step need not measure it.
+double rod_root(const Vec3& r, const Vec3& w, double len, bool& rooted) {
+  const double a = glm::dot(w, w), b = 2 * glm::dot(r, w), c = glm::dot(r, r) - len * len;
+  const double disc = b * b - 4 * a * c;
+  rooted = a >= 1e-300 && disc >= 0;
+  if (!rooted) return 0.0;
+  const double q = -0.5 * (b + std::copysign(std::sqrt(disc), b));
+  return q != 0.0 ? c / q : 0.0;
+}
+
 // One RATTLE step. `accel(state, ab, ah)` gives accelerations; positions are corrected along the
 // constraint gradients of the step's start (SHAKE) and velocities projected onto the constraint
 // manifold at its end, which keeps a passive swing's energy bounded and its period exact to O(dt^2).
+// Most steps leave the tether slack: one exact root puts the body on its rod, and the velocity
+// needs one projection.
 template <class Accel>
 void rattle_step(State& s, double dt, const Constraints& c, const Constraints& c_next, const Accel& accel) {
   Vec3 ab, ah;
@@ -52,12 +68,19 @@ void rattle_step(State& s, double dt, const Constraints& c, const Constraints& c
   const Vec3 g1 = s.xb - c.pivot;
   const Vec3 g2 = s.xh - s.xb;
   const bool hand = c.inv_mh > 0;
+  const double tether2 = c.tether * c.tether;
+  bool on_rod = false;  // the last round ended on an exact root of the rod
   for (int it = 0; it < 50; ++it) {
-    const double l1 = detail::sphere_root(xb - c_next.pivot, g1, c_next.len);
+    bool rooted = false;
+    const double l1 = rod_root(xb - c_next.pivot, g1, c_next.len, rooted);
     xb += l1 * g1;
     vb += (l1 / dt) * g1;
-    double err = std::abs(glm::length(xb - c_next.pivot) - c_next.len);
-    if (hand) err = std::max(err, detail::tether_correction(xb, vb, xh, vh, g2, c.tether, c.inv_mb, c.inv_mh, dt));
+    double err = rooted ? 0.0 : std::abs(glm::length(xb - c_next.pivot) - c_next.len);
+    on_rod = rooted;
+    if (hand && glm::dot(xh - xb, xh - xb) > tether2) {
+      err = std::max(err, detail::tether_correction(xb, vb, xh, vh, g2, c.tether, c.inv_mb, c.inv_mh, dt));
+      on_rod = false;
+    }
     if (err < 1e-13) break;
   }
   State n{xb, vb, xh, vh};
@@ -65,14 +88,16 @@ void rattle_step(State& s, double dt, const Constraints& c, const Constraints& c
   vb += 0.5 * dt * ab;
   vh += 0.5 * dt * ah;
   // The positions are final: the rod's and the tether's directions are the same in every round.
-  const Vec3 r = glm::normalize(xb - c_next.pivot);
+  const Vec3 r = on_rod && c_next.len > 0 ? (xb - c_next.pivot) / c_next.len : glm::normalize(xb - c_next.pivot);
   const Vec3 q = xh - xb;
-  const double ql = glm::length(q);
-  const bool taut = hand && ql >= c.tether - 1e-9 && ql > 0;
-  const Vec3 qn = taut ? q / ql : Vec3{0.0};
-  for (int it = 0; it < 4; ++it) {
+  const double slack = std::max(0.0, c.tether - 1e-9);
+  const bool taut = hand && glm::dot(q, q) >= slack * slack && glm::dot(q, q) > 0;
+  if (!taut) {
     vb -= (glm::dot(vb, r) - c_next.len_rate) * r;
-    if (taut) {
+  } else {
+    const Vec3 qn = q / glm::length(q);
+    for (int it = 0; it < 4; ++it) {
+      vb -= (glm::dot(vb, r) - c_next.len_rate) * r;
       const double sep = glm::dot(vh - vb, qn);
       if (sep > 0) {
         const double w = c.inv_mb + c.inv_mh;
@@ -89,7 +114,6 @@ struct Sample {
   Vec3 xb, xh;
   double len;
   double lean;  // how far the torso leans towards the free arm, 0-1
-  Vec3 axis{0, 0, 1};  // the torso's axis (set once the swing is simulated)
 };
 
 }  // namespace
@@ -282,13 +306,14 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
     }
   }
   const std::vector<Vec3>& guide = guide_path.body;
-  // The reference is sampled every kGuideStride steps and read between its samples: the position
-  // linearly, the velocity between the samples' central differences (evaluating the key-based
-  // swing at every step was three quarters of a physics course's time).
-  const double guide_step = dt * kGuideStride;
+  // The reference is sampled every kGuideStride steps and read between its samples by a cubic
+  // Hermite curve through them with their central differences as tangents (Catmull-Rom), whose
+  // derivative is the velocity: evaluating the key-based swing at every step was three quarters
+  // of a physics course's time, and a sample every 8 ms, read linearly, still a fifth.
+  const double guide_step = dt * kGuideStride, per_step = 1.0 / guide_step;
   auto sample_of = [&](const std::vector<Vec3>& path, double time, Vec3& x, Vec3& v) {
     const std::size_t n = path.size();
-    const double f = std::max(0.0, time / guide_step);
+    const double f = std::max(0.0, time * per_step);
     if (n < 2 || f >= static_cast<double>(n - 1)) {
       x = path[n - 1];
       v = Vec3{0.0};
@@ -296,12 +321,16 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
     }
     const auto i = static_cast<std::size_t>(f);
     const double u = f - static_cast<double>(i);
-    auto node_v = [&](std::size_t j) {
-      if (j + 1 >= n) return Vec3{0.0};  // held at the contact pose after the reference ends
-      return j == 0 ? (path[1] - path[0]) / guide_step : (path[j + 1] - path[j - 1]) / (2.0 * guide_step);
+    // Node tangents per sample interval; the last is at rest (held at the contact pose after the
+    // reference ends).
+    auto tangent = [&](std::size_t j) {
+      if (j + 1 >= n) return Vec3{0.0};
+      return j == 0 ? path[1] - path[0] : 0.5 * (path[j + 1] - path[j - 1]);
     };
-    x = glm::mix(path[i], path[i + 1], u);
-    v = glm::mix(node_v(i), node_v(i + 1), u);
+    const Vec3 x0 = path[i], x1 = path[i + 1], m0 = tangent(i), m1 = tangent(i + 1);
+    const double u2 = u * u, u3 = u2 * u;
+    x = (2 * u3 - 3 * u2 + 1) * x0 + (u3 - 2 * u2 + u) * m0 + (3 * u2 - 2 * u3) * x1 + (u3 - u2) * m1;
+    v = per_step * ((6 * u2 - 6 * u) * (x0 - x1) + (3 * u2 - 4 * u + 1) * m0 + (3 * u2 - 2 * u) * m1);
   };
   auto guide_at = [&](double time, Vec3& x, Vec3& v) { sample_of(guide, time, x, v); };
   // The key-based hand path carried with the simulated body in mid-swing: it leaves its old hold
@@ -353,7 +382,7 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
   double t = 0.0;
   const double t_max = (ps.max_retries + 2) * 3.0;
   std::vector<Sample> samples;
-  double closest = glm::length(s.xh - B);
+  double closest2 = glm::dot(s.xh - B, s.xh - B);  // the hand's least squared distance to the next hold
   std::string why;
 
   // Loop-around watch: the body's angle about the hold in the swing plane, the free hand's
@@ -531,15 +560,11 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
   double len, rate;
   rod(0.0, len, rate);
   samples.push_back({0.0, s.xb, s.xh, len, lean});
-  // The body's swing angle at every sample, as the loop-around watch finds it, for the torso's
-  // yaw below (which reads it about the hold where the swing ends: the same on a rigid hold).
-  std::vector<double> sample_angles{swing_angle(s.xb)};
   {
     // Room for the swing a first try takes (the reference's length, or a second), grown only by
     // retries: each growth copied every sample so far.
     const auto expected = static_cast<std::size_t>(1.3 * std::max(guide_end, 1.0) / dt) + 16;
     samples.reserve(expected);
-    sample_angles.reserve(expected);
   }
   while (true) {
     double len_next, rate_next;
@@ -547,13 +572,22 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
     const Constraints c{A, len, rate, L + kReachSlack, 1.0 / mb, mh > 0 ? 1.0 / mh : 0.0};
     const Constraints cn{A, len_next, rate_next, L, c.inv_mb, c.inv_mh};
     reference_at(t);
+    // The controller is found once a step, at its start, and held over the step: both of its
+    // half kicks take the same accelerations (gravity is constant, so a passive swing is the
+    // same RATTLE step). Evaluating it again at the step's end was a third of a course's time.
+    Vec3 ab0, ah0;
+    accel(s, ab0, ah0);
+    auto held = [&](const State&, Vec3& ab, Vec3& ah) {
+      ab = ab0;
+      ah = ah0;
+    };
     if (lock.moving()) {  // compliance: the hold moves with the body, the contact pose with it
-      detail::coupled_rattle_step(s, lock, dt, c, cn, accel);
+      detail::coupled_rattle_step(s, lock, dt, c, cn, held);
       A = lock.at();
       p1 = contact_about_hold(p1_hint);
       lock.track.push_back(lock.state.x);
     } else {
-      rattle_step(s, dt, c, cn, accel);
+      rattle_step(s, dt, c, cn, held);
     }
     t += dt;
     since_miss += dt;
@@ -589,23 +623,25 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
       }
     }
     samples.push_back({t, s.xb, s.xh, len, lean});
-    if (glm::length(s.xh - A) > 0.2 * L) {  // near the hold its angle means nothing
-      const double az = hand_azimuth(s.xh);
-      az_acc += wrap(az - az_prev);
-      az_prev = az;
-      az_min = std::min(az_min, az_acc);
-      az_max = std::max(az_max, az_acc);
-      if (az_max - az_min > 2 * kPi) {
-        ++loop_arounds;
-        az_min = az_max = az_acc;
+    // The loop-around watch reads every kWatchStride-th step: a hand or body turns at most a
+    // tenth of a radian about the hold in that time, far under the half turn its unwrapping needs.
+    if (samples.size() % kWatchStride == 0) {
+      if (glm::length(s.xh - A) > 0.2 * L) {  // near the hold its angle means nothing
+        const double az = hand_azimuth(s.xh);
+        az_acc += wrap(az - az_prev);
+        az_prev = az;
+        az_min = std::min(az_min, az_acc);
+        az_max = std::max(az_max, az_acc);
+        if (az_max - az_min > 2 * kPi) {
+          ++loop_arounds;
+          az_min = az_max = az_acc;
+        }
       }
+      const bool top = std::abs(swing_angle(s.xb)) > 0.9 * kPi;
+      if (top && !over_top) ++loop_arounds;
+      over_top = top;
     }
-    const double angle_now = swing_angle(s.xb);
-    sample_angles.push_back(angle_now);
-    const bool top = std::abs(angle_now) > 0.9 * kPi;
-    if (top && !over_top) ++loop_arounds;
-    over_top = top;
-    closest = std::min(closest, glm::length(s.xh - B));
+    closest2 = std::min(closest2, glm::dot(s.xh - B, s.xh - B));
 
     const double sp = toward(s), vz = glm::dot(s.vb, up);
     if (ps.controls) {
@@ -654,31 +690,42 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
     }
   }
 
-  // The torso's axis at every step, turning no faster than 7 rad/s (3.3 degrees a 1/120 s frame):
+  // The torso is built on nodes every kTurnStride steps (8 ms; its frame is costly to build at
+  // every step) and read between them: its axis, its yaw and the rate caps on their turns are
+  // taken node to node.
+  constexpr std::size_t kTurnStride = 8;
+  std::vector<std::size_t> turn_at;  // the step of each node
+  for (std::size_t i = 0; i + 1 < samples.size(); i += kTurnStride) turn_at.push_back(i);
+  turn_at.push_back(samples.size() - 1);
+  const std::size_t nodes = turn_at.size();
+  // The torso's axis at every node, turning no faster than 7 rad/s (3.3 degrees a 1/120 s frame):
   // the lean is capped so its own change turns the axis at most 8 rad/s, but the direction to a
   // free hand passing close by the body turns too (the lean's pull shrinking inside 0.35 m), and
   // with the torso's yaw the frame's turn reached 6.7 degrees, just after the release on steep
-  // two-reach descents. Beyond the rate the axis follows a step behind, catching up where it may.
+  // two-reach descents. Beyond the rate the axis follows a node behind, catching up where it may.
+  std::vector<Vec3> axes(nodes);
   {
     const double axis_rate = 7.0;
-    samples[0].axis = torso_axis(samples[0].xb, samples[0].xh, samples[0].lean);
-    for (std::size_t i = 1; i < samples.size(); ++i) {
-      const Vec3 raw = torso_axis(samples[i].xb, samples[i].xh, samples[i].lean);
-      const Vec3 prev = samples[i - 1].axis;
+    axes[0] = torso_axis(samples[0].xb, samples[0].xh, samples[0].lean);
+    for (std::size_t j = 1; j < nodes; ++j) {
+      const Sample& now = samples[turn_at[j]];
+      const Sample& was = samples[turn_at[j - 1]];
+      const Vec3 raw = torso_axis(now.xb, now.xh, now.lean);
+      const Vec3 prev = axes[j - 1];
       const double c = std::clamp(glm::dot(prev, raw), -1.0, 1.0);
-      const double h = samples[i].t - samples[i - 1].t;
-      const double speed = h > 0.0 ? glm::length(samples[i].xb - samples[i - 1].xb) / h : 0.0;
+      const double h = now.t - was.t;
+      const double speed = h > 0.0 ? glm::length(now.xb - was.xb) / h : 0.0;
       const double most = (axis_rate - 3.0 * smoothstep(speed - 3.0)) * h;
-      // Most steps turn the axis well under `most`: 1 - c = 2 sin^2(angle / 2), and sin x is at
+      // Most nodes turn the axis well under `most`: 1 - c = 2 sin^2(angle / 2), and sin x is at
       // least x - x^3 / 6, so below this bound (with a margin far above the rounding of acos) the
       // angle is under `most` without its acos.
       const double half = 0.5 * most, sin_low = half - half * half * half / 6.0;
       if (most > 0.0 && most < 1.0 && 1.0 - c < 2.0 * sin_low * sin_low * (1.0 - 1e-6)) {
-        samples[i].axis = raw;
+        axes[j] = raw;
         continue;
       }
       const double angle = std::acos(c);
-      samples[i].axis = angle > most ? glm::normalize(glm::slerp(Quat(1, 0, 0, 0), detail::rotation_between(prev, raw), most / angle) * prev) : raw;
+      axes[j] = angle > most ? glm::normalize(glm::slerp(Quat(1, 0, 0, 0), detail::rotation_between(prev, raw), most / angle) * prev) : raw;
     }
   }
 
@@ -720,21 +767,29 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
   // shoulder line turns a half circle with the swing's progress; that turn follows its target
   // through a critically damped spring with a capped rate, from the incoming turn rate, so that
   // short swings and retries never spin the torso faster than a gibbon turns (12 rad/s).
-  std::vector<double> yaws(samples.size());
+  // The spring steps every physics step; the swing angle it reads is found at the nodes and
+  // read linearly between them (its atan2 at every step was a tenth of a course's time).
+  std::vector<double> yaws(nodes);
   double yaw_rate_out = 0.0;
   {
     const double span = std::abs(a1 - a0) > 1e-6 ? a1 - a0 : 1.0;
     double psi = psi0, turn_rate = glm::dot(in.incoming.angular_velocity, up_start);
     const double wn = 14.0, rate_max = 12.0;
-    for (std::size_t i = 0; i < samples.size(); ++i) {
-      if (i > 0) {
+    yaws[0] = psi;
+    double angle_was = swing_angle(samples[0].xb);
+    for (std::size_t j = 1; j < nodes; ++j) {
+      const std::size_t i0 = turn_at[j - 1], i1 = turn_at[j];
+      const double angle_now = swing_angle(samples[i1].xb);
+      const double turn = wrap(angle_now - angle_was) / static_cast<double>(std::max<std::size_t>(i1 - i0, 1));
+      for (std::size_t i = i0 + 1; i <= i1; ++i) {
         const double h = samples[i].t - samples[i - 1].t;
-        const double angle = lock.moving() ? swing_angle(samples[i].xb) : sample_angles[i];
+        const double angle = angle_was + turn * static_cast<double>(i - i0);
         const double goal = psi0 + dpsi * smoothstep((angle - a0) / span);
         turn_rate = std::clamp(turn_rate + h * (wn * wn * (goal - psi) - 2.0 * wn * turn_rate), -rate_max, rate_max);
         psi += h * turn_rate;
       }
-      yaws[i] = psi;
+      yaws[j] = psi;
+      angle_was = angle_now;
     }
     yaw_rate_out = turn_rate;
   }
@@ -746,15 +801,10 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
     const Vec3 r = ref(u_axis);
     return body_orientation(u_axis, std::cos(psi) * r + std::sin(psi) * glm::cross(u_axis, r));
   };
-  // The torso at every step, turning no faster than 11.5 rad/s in all (5.5 degrees a 1/120 s
+  // The torso at every node, turning no faster than 11.5 rad/s in all (5.5 degrees a 1/120 s
   // frame) however its axis and its yaw add up (each capped alone: a body swinging fast round
   // its hold turned its torso 6.1 degrees a frame for a tenth of a second on a retried swing).
-  // On every 4th step (4 ms; the torso's frame is costly to build at every step), read between.
-  constexpr std::size_t kTurnStride = 4;
-  std::vector<std::size_t> turn_at;  // the step of each node
-  for (std::size_t i = 0; i + 1 < samples.size(); i += kTurnStride) turn_at.push_back(i);
-  turn_at.push_back(samples.size() - 1);
-  std::vector<Quat> turns(turn_at.size());
+  std::vector<Quat> turns(nodes);
   // detail::turn_at_most, without its acos where the turn is clearly under `most` (1 - c is
   // 2 sin^2(angle / 4) for the rotation angle, and sin x is at least x - x^3 / 6; the margin is far
   // above the rounding of acos): most nodes turn well under it.
@@ -765,9 +815,9 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
     if (most > 0.0 && most < 1.0 && 1.0 - c < 2.0 * sin_low * sin_low * (1.0 - 1e-6)) return q;
     return detail::turn_at_most(prev, q, most);
   };
-  for (std::size_t j = 0; j < turn_at.size(); ++j) {
+  for (std::size_t j = 0; j < nodes; ++j) {
     const std::size_t i = turn_at[j];
-    const Quat q = orientation(samples[i].t, samples[i].axis, yaws[i]);
+    const Quat q = orientation(samples[i].t, axes[j], yaws[j]);
     turns[j] = j > 0 ? turn_towards(turns[j - 1], q, 11.5 * (samples[i].t - samples[turn_at[j - 1]].t)) : q;
   }
   auto turn_of = [&](double fk) {  // the torso at fractional step fk
@@ -848,7 +898,7 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
   if (!d.reached) {
     char buf[256];
     std::snprintf(buf, sizeof buf, "swing %zu: missed handhold %lld after %d retries (the hand came within %.2f m)%s%s",
-                  in.swing.index, static_cast<long long>(in.swing.to), d.retries, closest,
+                  in.swing.index, static_cast<long long>(in.swing.to), d.retries, std::sqrt(closest2),
                   why.empty() ? "" : "; ", why.c_str());
     d.message = buf;
   }

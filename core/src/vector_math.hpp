@@ -43,20 +43,31 @@ inline double wrap_angle(double a) {
 }
 
 // Rotation taking unit vector a onto unit vector b by the shortest arc; about `fallback_axis`
-// when they are opposite.
+// when they are opposite. The half-vector form, (1 + a.b, a x b) normalised, with no acos, sin or
+// cos; 1 + a.b is |a + b|^2 / 2, which keeps its digits near a half turn.
 inline Quat rotation_between(const Vec3& a, const Vec3& b, const Vec3& fallback_axis) {
-  const double c = std::clamp(glm::dot(a, b), -1.0, 1.0);
-  if (c > 1.0 - 1e-15) return Quat(1, 0, 0, 0);
-  Vec3 axis = glm::cross(a, b);
-  if (glm::length(axis) < 1e-12) axis = fallback_axis;
-  return glm::angleAxis(std::acos(c), glm::normalize(axis));
+  const Vec3 axis = glm::cross(a, b);
+  const Vec3 h = a + b;
+  const double w = 0.5 * glm::dot(h, h);
+  if (w < 1.0 && glm::dot(axis, axis) < 1e-24) {
+    const Vec3 n = glm::normalize(fallback_axis);
+    return Quat(0.0, n.x, n.y, n.z);  // a half turn
+  }
+  return glm::normalize(Quat(w, axis.x, axis.y, axis.z));
 }
 inline Quat rotation_between(const Vec3& a, const Vec3& b) { return rotation_between(a, b, any_perpendicular(a)); }
 
 // A yaw reference for torso axis `up`: `ref` (perpendicular to `mean`) carried from `mean` to
 // `up` by the shortest rotation. Smooth for every axis short of the opposite of `mean`.
+// Rodrigues' formula for the least turn (k = mean x up, 1 + cos = |mean + up|^2 / 2), without
+// building the quaternion.
 inline Vec3 carried_reference(const Vec3& mean, const Vec3& ref, const Vec3& up) {
-  const Vec3 r = rotation_between(mean, up) * ref;
+  const Vec3 k = glm::cross(mean, up);
+  const Vec3 h = mean + up;
+  const double w = 0.5 * glm::dot(h, h);
+  const Vec3 r = w < 1.0 && glm::dot(k, k) < 1e-24
+                     ? rotation_between(mean, up) * ref
+                     : ref * glm::dot(mean, up) + glm::cross(k, ref) + k * (glm::dot(k, ref) / w);
   return safe_normalize(r - glm::dot(r, up) * up, any_perpendicular(up));
 }
 
