@@ -281,11 +281,16 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
   const Vec3 r0 = safe_normalize(p0 - A, down);
   const double vr0 = std::clamp(glm::dot(in.incoming.body_velocity, r0), -3.0, 3.0);
   const double wr = 2.0 / ps.arm_extension_time;
+  // Its decay exp(-wr t) is carried from step to step by the factor of one step (an exp at every
+  // step was a twentieth of the loop), down to where it no longer moves the rod.
+  const double rod_c1 = len0 - L, rod_c2 = vr0 + wr * rod_c1, rod_factor = std::exp(-wr * dt);
+  double rod_decay = 1.0;  // exp(-wr t) at the time of the last rod() call
   auto rod = [&](double t, double& len, double& rate) {
-    const double c1 = len0 - L, c2 = vr0 + wr * c1, k = std::exp(-wr * t);
-    len = L + (c1 + c2 * t) * k;
-    rate = (c2 - wr * (c1 + c2 * t)) * k;
+    const double k = rod_decay;
+    len = L + (rod_c1 + rod_c2 * t) * k;
+    rate = (rod_c2 - wr * (rod_c1 + rod_c2 * t)) * k;
   };
+  auto rod_next = [&] { rod_decay = rod_decay > 1e-200 ? rod_decay * rod_factor : 0.0; };
 
   State s;
   s.xb = A + len0 * r0;
@@ -361,8 +366,10 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
       // side along the swing.
       const Vec3 dh = xr - A;
       const double he = glm::dot(dh, e_flat), dz = glm::dot(dh, up);
-      const double ceiling = kWedgeTop + std::sqrt(he * he + 1e-4);
-      if (dz > ceiling) xr -= on * (dz - ceiling) * up;
+      if (dz > kWedgeTop + std::abs(he)) {  // under that it is under the ceiling
+        const double ceiling = kWedgeTop + std::sqrt(he * he + 1e-4);
+        if (dz > ceiling) xr -= on * (dz - ceiling) * up;
+      }
     }
   };
 
@@ -400,11 +407,15 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
   const double energy_in = 0.5 * glm::dot(s.vb, s.vb) + gmag * glm::dot(s.xb, up);
   double energy_ceiling = 0.0;  // see the accelerations' first block; set each step (A and p1 may move)
   // The references at a step's start time (see StepReference).
+  int gains_for = -1;  // the retries the guidance's gains were found for
   auto reference_at = [&](double time) {
     if (!guide.empty()) {
       guide_at(time, step_ref.xg, step_ref.vg);
-      step_ref.k = ps.guidance * std::pow(2.0, retries);
-      step_ref.k_damp = 2.0 * std::sqrt(step_ref.k);
+      if (retries != gains_for) {  // the gains change only with a retry
+        gains_for = retries;
+        step_ref.k = ps.guidance * std::pow(2.0, retries);
+        step_ref.k_damp = 2.0 * std::sqrt(step_ref.k);
+      }
     }
     if (!guide_path.hand.empty()) sample_of(guide_path.hand, time, step_ref.xr, step_ref.vr);
     step_ref.on = 0.0;
@@ -426,8 +437,9 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
     ab = scene.world.gravity;
     ah = scene.world.gravity;
     if (!ps.controls) return;
-    const double energy = 0.5 * glm::dot(st.vb, st.vb) + gmag * glm::dot(st.xb, up);
-    const double speed = glm::length(st.vb);
+    // (Square roots only where a limit is passed: most evaluations pass none.)
+    const double speed2 = glm::dot(st.vb, st.vb);
+    const double energy = 0.5 * speed2 + gmag * glm::dot(st.xb, up);
     const Vec3 r = safe_normalize(st.xb - A, down);  // along the locked arm, from the hold
     {
       // No loop-arounds: never more energy than reaches a quarter reach above the hold (going
@@ -436,12 +448,16 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
       // still against gravity (which would let it hover above its hold). A body that starts
       // higher (after a steep climb) keeps the energy it came with.
       const double ceiling = energy_ceiling;
-      if (energy > ceiling) ab -= brake_of(2.0 * gmag * std::clamp((energy - ceiling) / (gmag * 0.05), 0.0, 1.0), st.vb, speed);
+      if (energy > ceiling)
+        ab -= brake_of(2.0 * gmag * std::clamp((energy - ceiling) / (gmag * 0.05), 0.0, 1.0), st.vb, std::sqrt(speed2));
       // Nor faster than 4.2 m/s at a 0.75 m reach (scaled by the square root of the reach, as a
       // pendulum's speeds are): the tucked feet, a quarter reach beyond the body from the hold,
       // then keep under 6 m/s (5 cm a 1/120 s frame). Bodies falling from a steep two-reach
       // climb's contact pose, 0.4 m above the hold, reached 4.8 m/s at the bottom.
-      if (speed > speed_cap) ab -= brake_of(3.0 * gmag * std::clamp((speed - speed_cap) / 0.2, 0.0, 1.0), st.vb, speed);
+      if (speed2 > speed_cap * speed_cap) {
+        const double speed = std::sqrt(speed2);
+        ab -= brake_of(3.0 * gmag * std::clamp((speed - speed_cap) / 0.2, 0.0, 1.0), st.vb, speed);
+      }
     }
     if (!guide.empty()) {
       // Towards the key-based path, across the rod only (the rod holds the distance).
@@ -453,8 +469,8 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
       Vec3 xr = step_ref.xr, vr = step_ref.vr;
       hand_ref_on_body(st, xr, vr);
       Vec3 servo = ps.hand_damping * (vr + hand_gain * (xr - st.xh) - st.vh);
-      const double effort = glm::length(servo);
-      if (effort > hand_effort) servo *= hand_effort / effort;
+      const double effort2 = glm::dot(servo, servo);
+      if (effort2 > hand_effort * hand_effort) servo *= hand_effort / std::sqrt(effort2);
       ah += servo - scene.world.gravity;
     }
     {
@@ -468,8 +484,9 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
       // (Towards the hold is exactly -r: A - xb is -(xb - A) to the bit, and up is -down.)
       const Vec3 neck = st.xb - rig.shoulder_height * r;
       const Vec3 out = st.xh - neck;
-      const double dist = glm::length(out);
       const double radius = 0.45;
+      const double dist2 = glm::dot(out, out);
+      const double dist = dist2 < radius * radius ? std::sqrt(dist2) : radius;
       if (dist < radius && dist > 1e-9) {
         const Vec3 n = out / dist;
         const double k = 2000.0;
@@ -527,11 +544,11 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
         v_goal = k * (B - st.xh);
       }
       const double vmax = 5.0;
-      const double hand_speed = glm::length(v_goal);
-      if (hand_speed > vmax) v_goal *= vmax / hand_speed;
+      const double hand_speed2 = glm::dot(v_goal, v_goal);
+      if (hand_speed2 > vmax * vmax) v_goal *= vmax / std::sqrt(hand_speed2);
       Vec3 servo = ps.hand_damping * (v_goal - st.vh);
-      const double effort = glm::length(servo);
-      if (effort > hand_effort) servo *= hand_effort / effort;
+      const double effort2 = glm::dot(servo, servo);
+      if (effort2 > hand_effort * hand_effort) servo *= hand_effort / std::sqrt(effort2);
       ah += servo - scene.world.gravity;
     } else {
       ah += -ps.hand_damping * (st.vh - st.vb);
@@ -542,8 +559,10 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
   // takes), at a capped rate, so the torso tilts over a few tenths of a second however fast the
   // hand arrives; a grasp waits until the lean is complete.
   auto lean_goal = [&](const Vec3& xh) {
+    const double reach = ps.capture_radius + 0.7 * L;  // no lean from a hold farther than this
     auto near = [&](const Vec3& hold) {
-      return smoothstep(1.0 - (glm::length(xh - hold) - ps.capture_radius) / (0.7 * L));
+      const double d2 = glm::dot(xh - hold, xh - hold);
+      return d2 >= reach * reach ? 0.0 : smoothstep(1.0 - (std::sqrt(d2) - ps.capture_radius) / (0.7 * L));
     };
     return std::max(near(B), free_in.on_hold() ? near(free_in.position) : 0.0);
   };
@@ -568,6 +587,7 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
   }
   while (true) {
     double len_next, rate_next;
+    rod_next();
     rod(t + dt, len_next, rate_next);
     const Constraints c{A, len, rate, L + kReachSlack, 1.0 / mb, mh > 0 ? 1.0 / mh : 0.0};
     const Constraints cn{A, len_next, rate_next, L, c.inv_mb, c.inv_mh};
@@ -646,16 +666,18 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
     const double sp = toward(s), vz = glm::dot(s.vb, up);
     if (ps.controls) {
       // Past the bottom and rising, or hanging nearly still (a reach-over needs no swing).
-      if (!active && ((sp > 0 && prev_vz < 0 && vz >= 0) || (glm::length(s.vb) < 0.15 && since_miss > 0.3)))
+      // (Lengths against their limits squared: no square roots.)
+      const bool slow = glm::dot(s.vb, s.vb) < 0.15 * 0.15;
+      if (!active && ((sp > 0 && prev_vz < 0 && vz >= 0) || (slow && since_miss > 0.3)))
         active = true;
-      if (glm::length(s.xh - B) <= ps.capture_radius && glm::length(s.vh) <= 0.5 && glm::length(s.xb - B) <= L + kReachSlack &&
-          lean >= 1.0 && t >= min_swing) {
+      if (glm::dot(s.xh - B, s.xh - B) <= ps.capture_radius * ps.capture_radius && glm::dot(s.vh, s.vh) <= 0.5 * 0.5 &&
+          glm::dot(s.xb - B, s.xb - B) <= (L + kReachSlack) * (L + kReachSlack) && lean >= 1.0 && t >= min_swing) {
         captured = true;
         break;
       }
       const double gap = glm::length(s.xb - p1);
       if (active && gap < ps.near_radius) near_time += dt;
-      still_time = glm::length(s.vb) < 0.15 ? still_time + dt : 0.0;
+      still_time = slow ? still_time + dt : 0.0;
       // A miss: the frontswing turned short of the contact pose, or the body spent too long
       // near it without the hand getting there, or it hung still short of the pose (a weak
       // preset's body hung there until the 15 s ran out, never counting a miss, so never

@@ -25,11 +25,6 @@ constexpr std::array<int, kJointCount> kParents = {-1, 0, 1, 2, 1, 4, 5, 6, 1, 8
 
 double side(Hand h) { return h == Hand::Left ? -1.0 : 1.0; }
 
-Quat from_columns(const Vec3& x, const Vec3& y, const Vec3& z) {
-  glm::dmat3 m(x, y, z);
-  return glm::normalize(glm::quat_cast(m));
-}
-
 // The arm's bend-plane normal: shoulder-to-hand axis x the pole's part across it. Upper arm and
 // forearm share it, so the elbow turns about one hinge axis.
 Vec3 bend_normal(const Vec3& axis, const Vec3& pole) {
@@ -187,6 +182,27 @@ Girdle girdle(const Rig& r, const Chest& c, Hand h, const Vec3& target, bool as_
   return at(a + ex * (turn - a));
 }
 
+// girdle(r, c, h, target, true).shoulder, the shoulder with the clavicle raised as far as allowed
+// towards the target, without girdle()'s quaternions: the clavicle turns onto the target's
+// direction where that is within girdle_max_angle of its rest direction, else by that angle
+// towards it (cos_max and sin_max its cosine and sine). Past 0.7 pi, where girdle() eases over to
+// its lift axis, it is girdle() itself. The thorax searches below evaluate this a score of times
+// a pose.
+Vec3 raised_shoulder(const Rig& r, const Chest& c, Hand h, const Vec3& target, double cos_max, double sin_max) {
+  static const double kCosLiftBand = std::cos(0.7 * std::numbers::pi);
+  const Vec3 root = chest_point(r, c, clavicle_joint(h));
+  const Vec3 d0 = c.q * r.clavicle_rest_dir(h);
+  const Vec3 to_t = target - root;
+  const double dist = glm::length(to_t);
+  if (!(dist > 1e-12)) return root + r.clavicle_length * d0;
+  const Vec3 dir = to_t / dist;
+  const double cosang = std::clamp(glm::dot(d0, dir), -1.0, 1.0);
+  if (cosang < kCosLiftBand) return girdle(r, c, h, target, true).shoulder;
+  if (cosang >= cos_max) return root + r.clavicle_length * dir;
+  const Vec3 across = detail::safe_normalize(dir - cosang * d0, any_perpendicular(d0));
+  return root + r.clavicle_length * (cos_max * d0 + sin_max * across);
+}
+
 }  // namespace
 
 const char* hand_name(Hand h) { return h == Hand::Left ? "left" : "right"; }
@@ -316,8 +332,11 @@ Rig make_rig(const GibbonParams& p) {
 Quat body_orientation(const Vec3& up, const Vec3& right) {
   const Vec3 z = glm::normalize(up);
   Vec3 x = right - glm::dot(right, z) * z;
-  x = glm::length(x) < 1e-9 ? any_perpendicular(z) : glm::normalize(x);
-  return from_columns(x, glm::cross(z, x), z);
+  const double n = glm::length(x);
+  x = n < 1e-9 ? any_perpendicular(z) : x / n;
+  // The frame is orthonormal to rounding, so quat_cast's quaternion is unit to rounding: it needs
+  // no normalising (this runs a few hundred times a swing).
+  return glm::quat_cast(glm::dmat3(x, glm::cross(z, x), z));
 }
 
 Vec3 two_bone_elbow(const Vec3& s, const Vec3& t, double a, double b, const Vec3& pole) {
@@ -345,7 +364,8 @@ Chest pinned_chest(const Rig& rig, const Vec3& body, const Quat& orientation, Ha
   Chest chest{body + orientation * rig.rest_position[index(Joint::Spine)], orientation};
   const double span = rig.params.upper_arm_length + rig.params.forearm_length;
   const double limit = rig.max_arm_extension * span, onset = std::min(limit, rig.soft_reach_start * span);
-  const double d0 = glm::length(target - girdle(rig, chest, pin, target, true).shoulder);
+  const double cos_max = std::cos(rig.girdle_max_angle), sin_max = std::sin(rig.girdle_max_angle);
+  const double d0 = glm::length(target - raised_shoulder(rig, chest, pin, target, cos_max, sin_max));
   const double sf = std::isfinite(soft) ? std::clamp(soft, 0.0, 1.0) : 0.0;
   const double want = sf > 0.0 ? soft_reach(d0, onset, limit) : limit;
   if (d0 <= want) return chest;
@@ -353,11 +373,20 @@ Chest pinned_chest(const Rig& rig, const Vec3& body, const Quat& orientation, Ha
                                                   rig.rest_position[index(Joint::Spine)]));
   const Vec3 to = detail::safe_normalize(target - chest.spine, from);
   const Quat full = rotation_between(from, to, orientation * Vec3{0, 1, 0});
+  // slerp(identity, full, beta) is the turn about full's axis by beta of its angle (full's w is
+  // never negative: the least turn).
+  const Vec3 full_axis{full.x, full.y, full.z};
+  const double full_sin = glm::length(full_axis), full_half = std::atan2(full_sin, full.w);
+  const Vec3 axis = full_sin > 0.0 ? full_axis / full_sin : Vec3{1, 0, 0};
   auto chest_at = [&](double beta) {
-    return Chest{chest.spine, glm::normalize(glm::slerp(Quat(1, 0, 0, 0), full, beta) * orientation)};
+    const double a = beta * full_half;
+    const Vec3 v = std::sin(a) * axis;
+    return Chest{chest.spine, glm::normalize(Quat(std::cos(a), v.x, v.y, v.z) * orientation)};
   };
   auto least = [&](double reach) {
-    auto excess = [&](double beta) { return glm::length(target - girdle(rig, chest_at(beta), pin, target, true).shoulder) - reach; };
+    auto excess = [&](double beta) {
+      return glm::length(target - raised_shoulder(rig, chest_at(beta), pin, target, cos_max, sin_max)) - reach;
+    };
     const double e_hi = excess(1.0);
     return e_hi > 0.0 ? 1.0 : least_not_over(excess, 0.0, 1.0, d0 - reach, e_hi);
   };
@@ -546,11 +575,16 @@ RigPose pose_rig(const Rig& rig, const Vec3& body, const Quat& orientation,
     const Quat held = glm::normalize(orientation * release_chest);
     auto turned = [&](double u) { return Chest{c.spine, glm::normalize(glm::slerp(c.q, held, u))}; };
     // No more of the old turn than lets the locked hand still reach its hold exactly.
-    if (girdle(rig, turned(rel), pinned, at(pinned), true).reaches) return turned(rel);
+    const double limit = rig.max_arm_extension * (rig.params.upper_arm_length + rig.params.forearm_length);
+    const double cos_max = std::cos(rig.girdle_max_angle), sin_max = std::sin(rig.girdle_max_angle);
+    auto reaches = [&](const Chest& ch) {
+      return glm::length(at(pinned) - raised_shoulder(rig, ch, pinned, at(pinned), cos_max, sin_max)) <= limit;
+    };
+    if (reaches(turned(rel))) return turned(rel);
     double lo = 0.0, hi = rel;
     for (int it = 0; it < 30; ++it) {
       const double mid = 0.5 * (lo + hi);
-      (girdle(rig, turned(mid), pinned, at(pinned), true).reaches ? lo : hi) = mid;
+      (reaches(turned(mid)) ? lo : hi) = mid;
     }
     return turned(lo);
   };
