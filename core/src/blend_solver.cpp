@@ -300,8 +300,13 @@ SwingResult BlendSolver::solve(const SwingInput& in) const {
       if (!grid_o.empty()) {
         const double h_t = at - grid_t.back();
         // Slower with the body fast: the tucked feet add the torso's turn to the body's speed.
+        // --- torso cap from 2 m/s (issue 13, helper P): easing from 11.5 rad/s at 2 m/s to 6 at
+        // 4 (it began at 3): at 3 m/s a torso turning 11.5 rad/s, the head 0.33 m from the body
+        // centre, stepped 5.2 cm a 1/120 s frame where the key-based torso it mixed in turned 29
+        // degrees in 1/240 s (a torso arriving upside down to its locked arm, over its hold).
         const double speed = glm::length(body - last_body) / std::max(h_t, 1e-12);
-        const double rate = 11.5 - 5.5 * detail::smoothstep(std::clamp(speed - 3.0, 0.0, 1.0));
+        const double rate = 11.5 - 5.5 * detail::smoothstep(std::clamp(0.5 * (speed - 2.0), 0.0, 1.0));
+        // --- end torso cap
         o = detail::turn_at_most(grid_o.back(), o, rate * h_t);
         const Vec3 step = h - grid_h.back();
         if (glm::length(step) > 5.6 * h_t) h = grid_h.back() + 5.6 * h_t * glm::normalize(step);

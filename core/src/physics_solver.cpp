@@ -70,6 +70,7 @@ void rattle_step(State& s, double dt, const Constraints& c, const Constraints& c
   const bool hand = c.inv_mh > 0;
   const double tether2 = c.tether * c.tether;
   bool on_rod = false;  // the last round ended on an exact root of the rod
+  bool taut_round = false;  // the first round found the tether taut
   for (int it = 0; it < 50; ++it) {
     bool rooted = false;
     const double l1 = rod_root(xb - c_next.pivot, g1, c_next.len, rooted);
@@ -80,8 +81,47 @@ void rattle_step(State& s, double dt, const Constraints& c, const Constraints& c
     if (hand && glm::dot(xh - xb, xh - xb) > tether2) {
       err = std::max(err, detail::tether_correction(xb, vb, xh, vh, g2, c.tether, c.inv_mb, c.inv_mh, dt));
       on_rod = false;
+      taut_round = it == 0;
     }
-    if (err < 1e-13) break;
+    if (err < 1e-13 || taut_round) break;
+  }
+  if (taut_round) {
+    // Rod and taut tether at once, by Newton's method on their two multipliers (lambda along g1 for
+    // the body; mu along g2, shared by inverse mass): the same point the rounds above reach, in
+    // two or three steps instead of five to seven (each round moved the body a tenth of the way,
+    // the share its mass takes of the tether's correction).
+    const double w = c.inv_mb + c.inv_mh;
+    bool done = false;
+    for (int it = 0; it < 8 && !done; ++it) {
+      const Vec3 d1 = xb - c_next.pivot, q = xh - xb;
+      const double c1 = glm::dot(d1, d1) - c_next.len * c_next.len, c2 = glm::dot(q, q) - tether2;
+      if (std::abs(c1) < 2e-13 * c_next.len && std::abs(c2) < 2e-13 * c.tether) {
+        done = true;
+        break;
+      }
+      const double j11 = 2 * glm::dot(d1, g1), j12 = -2 * c.inv_mb * glm::dot(d1, g2);
+      const double j21 = -2 * glm::dot(q, g1), j22 = 2 * w * glm::dot(q, g2);
+      const double det = j11 * j22 - j12 * j21;
+      if (!(std::abs(det) > 1e-300)) break;
+      const double dl = (c2 * j12 - c1 * j22) / det, dm = (c1 * j21 - c2 * j11) / det;
+      const Vec3 db = dl * g1 - (dm * c.inv_mb) * g2, dh = (dm * c.inv_mh) * g2;
+      xb += db;
+      vb += db / dt;
+      xh += dh;
+      vh += dh / dt;
+    }
+    on_rod = false;
+    // Where Newton's method did not settle (a degenerate pair), the rounds go on from there.
+    for (int it = 0; it < 50 && !done; ++it) {
+      bool rooted = false;
+      const double l1 = rod_root(xb - c_next.pivot, g1, c_next.len, rooted);
+      xb += l1 * g1;
+      vb += (l1 / dt) * g1;
+      double err = rooted ? 0.0 : std::abs(glm::length(xb - c_next.pivot) - c_next.len);
+      if (hand && glm::dot(xh - xb, xh - xb) > tether2)
+        err = std::max(err, detail::tether_correction(xb, vb, xh, vh, g2, c.tether, c.inv_mb, c.inv_mh, dt));
+      done = err < 1e-13;
+    }
   }
   State n{xb, vb, xh, vh};
   accel(n, ab, ah);
@@ -585,6 +625,12 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
     const auto expected = static_cast<std::size_t>(1.3 * std::max(guide_end, 1.0) / dt) + 16;
     samples.reserve(expected);
   }
+  // The accelerations at the end of the last step, and the controller's mode they were found in.
+  struct CarriedAccel {
+    bool valid = false, active = false;
+    int retries = 0;
+    Vec3 ab{0.0}, ah{0.0};
+  } carried;
   while (true) {
     double len_next, rate_next;
     rod_next();
@@ -592,14 +638,24 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
     const Constraints c{A, len, rate, L + kReachSlack, 1.0 / mb, mh > 0 ? 1.0 / mh : 0.0};
     const Constraints cn{A, len_next, rate_next, L, c.inv_mb, c.inv_mh};
     reference_at(t);
-    // The controller is found once a step, at its start, and held over the step: both of its
-    // half kicks take the same accelerations (gravity is constant, so a passive swing is the
-    // same RATTLE step). Evaluating it again at the step's end was a third of a course's time.
-    Vec3 ab0, ah0;
-    accel(s, ab0, ah0);
-    auto held = [&](const State&, Vec3& ab, Vec3& ah) {
-      ab = ab0;
-      ah = ah0;
+    // The controller is found once a step: the accelerations at a step's end (its second half
+    // kick) open the next step too, as velocity Verlet's forces do (first same as last), unless
+    // the controller changed its mode in between (a swing became active, or retried). Found
+    // again at each step's start as well, it was a third of a course's time.
+    bool opening = true;
+    auto held = [&](const State& st, Vec3& ab, Vec3& ah) {
+      if (opening) {
+        opening = false;
+        if (carried.valid && carried.active == active && carried.retries == retries) {
+          ab = carried.ab;
+          ah = carried.ah;
+          return;
+        }
+        accel(st, ab, ah);
+        return;
+      }
+      accel(st, ab, ah);
+      carried = {true, active, retries, ab, ah};
     };
     if (lock.moving()) {  // compliance: the hold moves with the body, the contact pose with it
       detail::coupled_rattle_step(s, lock, dt, c, cn, held);

@@ -334,9 +334,9 @@ Quat body_orientation(const Vec3& up, const Vec3& right) {
   Vec3 x = right - glm::dot(right, z) * z;
   const double n = glm::length(x);
   x = n < 1e-9 ? any_perpendicular(z) : x / n;
-  // The frame is orthonormal to rounding, so quat_cast's quaternion is unit to rounding: it needs
-  // no normalising (this runs a few hundred times a swing).
-  return glm::quat_cast(glm::dmat3(x, glm::cross(z, x), z));
+  // (Normalised: for `right` within a few degrees of `up` the frame is orthogonal only to about
+  // 1e-16 / |x|, and quat_cast's quaternion as far from unit.)
+  return glm::normalize(glm::quat_cast(glm::dmat3(x, glm::cross(z, x), z)));
 }
 
 Vec3 two_bone_elbow(const Vec3& s, const Vec3& t, double a, double b, const Vec3& pole) {
