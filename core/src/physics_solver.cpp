@@ -689,7 +689,12 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
       const double goal = lean_goal(s.xh);
       if (goal != lean) {
         const double step = 0.02;
-        const double dot = std::clamp(glm::dot(torso_axis(s.xb, s.xh, lean), torso_axis(s.xb, s.xh, std::min(1.0, lean + step))), -1.0, 1.0);
+        // (torso_axis at both leans, its two directions found once.)
+        const Vec3 to_hold = safe_normalize(A - s.xb, up);
+        const Vec3 to_hand = (s.xh - s.xb) / std::max(glm::length(s.xh - s.xb), 0.35);
+        const double dot = std::clamp(glm::dot(detail::torso_up(to_hold, to_hand, lean, up),
+                                               detail::torso_up(to_hold, to_hand, std::min(1.0, lean + step), up)),
+                                      -1.0, 1.0);
         double cap = 1e9;
         if (!(dot > kLeanCapFree)) {
           const double turn = std::acos(dot) / step;
@@ -907,6 +912,14 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
 
   SwingResult out;
   out.duration = t;
+  {
+    // Room for every frame at once (a pose is a kilobyte; growing by doubling copied them).
+    const double frames = std::ceil(std::max(0.0, t - in.first_sample) * in.sample_rate) + 1.0;
+    if (frames > 0.0 && frames < 1e7) {
+      out.poses.reserve(static_cast<std::size_t>(frames));
+      out.times.reserve(static_cast<std::size_t>(frames));
+    }
+  }
   // Beyond the span both arms can hold at once (about 1.2 m) the thorax hands the body over to the
   // grasping hand over the swing's last moment (see pose_rig); the old hold's hand lets go.
   bool handover = false;

@@ -238,17 +238,37 @@ Vec3 carry(const Vec3& from, const Vec3& to, const Vec3& p) {
   const Vec3 k = glm::cross(from, to);
   return p * c + glm::cross(k, p) + k * (glm::dot(k, p) / (1.0 + c));
 }
+
+// What pole_for and the arm's rotations read of each arm's rest pose, the same for every rig:
+// found once (the same arithmetic) instead of at every pose.
+struct ArmRest {
+  Vec3 pole, raised, pole_raised;
+  glm::dmat3 frame_t;  // the rest segment frame, transposed
+};
+const ArmRest& arm_rest(Hand h) {
+  static const std::array<ArmRest, 2> rests = [] {
+    std::array<ArmRest, 2> r;
+    for (Hand hand : {Hand::Left, Hand::Right}) {
+      ArmRest& a = r[static_cast<std::size_t>(hand)];
+      a.pole = glm::normalize(Vec3{0.0, -1.0, -0.2});  // Rig::pole_local
+      a.raised = glm::normalize(Vec3{side(hand), 0.0, 1.0});
+      a.pole_raised = carry(Vec3{side(hand), 0.0, 0.0}, a.raised, a.pole);
+      const Vec3 rest_arm = Vec3{side(hand), 0, 0};
+      a.frame_t = glm::transpose(segment_frame(rest_arm, bend_normal(rest_arm, a.pole)));
+    }
+    return r;
+  }();
+  return rests[static_cast<std::size_t>(h)];
+}
 }  // namespace
 
 Vec3 Rig::pole_for(Hand h, const Vec3& arm) const {
-  const Vec3 out{side(h), 0.0, 0.0};
-  const Vec3 raised = glm::normalize(Vec3{side(h), 0.0, 1.0});
+  const ArmRest& rest = arm_rest(h);
   const double n = glm::length(arm);
   if (!(n > 1e-12)) return pole_local(h);
   const Vec3 d = arm / n;
-  const Vec3 pole_raised = carry(out, raised, pole_local(h));
-  if (glm::dot(raised, d) < -0.999999) return glm::normalize(pole_raised);
-  return glm::normalize(carry(raised, d, pole_raised));
+  if (glm::dot(rest.raised, d) < -0.999999) return glm::normalize(rest.pole_raised);
+  return glm::normalize(carry(rest.raised, d, rest.pole_raised));
 }
 
 double Rig::max_reach() const {
@@ -516,12 +536,12 @@ RigPose pose_with_chest(const Rig& rig, const Vec3& body, const Quat& orientatio
 
     pose.rotation[index(clavicle_joint(h))] = glm::normalize(g.turn * chest.q);
     const Vec3 rest_arm = Vec3{side(h), 0, 0};
-    const glm::dmat3 rest = segment_frame(rest_arm, bend_normal(rest_arm, rig.pole_local(h)));
+    const glm::dmat3& rest_t = arm_rest(h).frame_t;
     const Vec3 n = bend_normal(detail::safe_normalize(hand - shoulder, chest.q * rest_arm), pole);
     const glm::dmat3 upper = segment_frame(glm::normalize(elbow - shoulder), n);
     const glm::dmat3 fore = segment_frame(glm::normalize(hand - elbow), n);
-    const Quat qu = glm::normalize(glm::quat_cast(upper * glm::transpose(rest)));
-    const Quat qf = glm::normalize(glm::quat_cast(fore * glm::transpose(rest)));
+    const Quat qu = glm::normalize(glm::quat_cast(upper * rest_t));
+    const Quat qf = glm::normalize(glm::quat_cast(fore * rest_t));
     pose.rotation[index(shoulder_joint(h))] = qu;
     pose.rotation[index(elbow_joint(h))] = qf;
     pose.rotation[index(hand_joint(h))] = qf;
