@@ -17,6 +17,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <numbers>
 
 #include "vector_math.hpp"
@@ -94,12 +95,33 @@ class HoldPath {
     dt_ = dt;
     t_ = {0.0, dt * static_cast<double>(samples_.size() - 1)};
   }
+  // --- wind-up (issue 14)
+  // Paths joined end to end (the half swings of a wind-up), each timed by its own energies.
+  explicit HoldPath(std::vector<HoldPath> pieces) : c_(pieces.front().c_), r_(pieces.front().r_), up_(0.0), g_(0.0) {
+    p0_ = pieces.front().p0_;
+    p1_ = pieces.back().p1_;
+    t_ = {0.0};
+    for (const HoldPath& h : pieces) t_.push_back(t_.back() + h.duration());
+    pieces_ = std::move(pieces);
+  }
+  // The start of the last piece (the last half swing's turn), s; 0 for a single path.
+  double last_piece_start() const { return pieces_.empty() ? 0.0 : t_[pieces_.size() - 1]; }
+  double length() const { return s_.empty() ? 0.0 : s_.back(); }
+  // --- end
   double duration() const { return t_.back(); }
   Vec3 start() const { return p0_; }
   Vec3 end() const { return p1_; }
   Vec3 position(double t) const {
     if (t <= 0.0) return p0_;
     if (t >= duration()) return p1_;
+    // --- wind-up (issue 14)
+    if (!pieces_.empty()) {
+      const auto it = std::upper_bound(t_.begin(), t_.end(), t);
+      const auto i = std::min(static_cast<std::size_t>(std::max<std::ptrdiff_t>(0, (it - t_.begin()) - 1)),
+                              pieces_.size() - 1);
+      return pieces_[i].position(t - t_[i]);
+    }
+    // --- end
     if (!samples_.empty()) {
       const double f = t / dt_;
       const auto i = std::min(static_cast<std::size_t>(f), samples_.size() - 2);
@@ -129,7 +151,126 @@ class HoldPath {
   std::vector<double> u_, s_, q_, t_;
   std::vector<Vec3> samples_;
   double dt_ = 0.0;
+  std::vector<HoldPath> pieces_;  // wind-up (issue 14): a chain; t_ holds their start times
 };
+
+// --- wind-up (issue 14)
+// A gibbon whose legs cannot pump (or brake) the energy its release (or its contact pose) needs
+// over the way there swings back and forth round the hold first: half swings between turning
+// points in the holds' vertical plane, the legs pumping evenly along the whole way at the least
+// rate that makes it in the fewest half swings (a hang at rest into a leap: back, then forward
+// and off; a catch at flight speed into a short continuous swing: past the contact pose and
+// back, the energy bled off). Each half swing is a HoldPath between rests, so the velocity is
+// continuous at the turns and the push along the path is the same everywhere.
+constexpr double kPump = 0.6;            // g: the most the legs pump or brake (PhysicsSettings::bias's default)
+constexpr int kMaxHalfSwings = 4;        // turns before the release or the grasp
+constexpr double kMaxTurn = 85.0 * kPi / 180.0;  // a turn higher hangs on a slack arm
+
+struct WindUp {
+  std::vector<double> turns;  // phases of the turning points, radians ahead of straight below the hold
+  double push = 0.0;          // m/s^2 along the path (negative: braking)
+};
+
+struct WindUpProblem {
+  Vec3 A, down, e;  // the hold, gravity's direction, the travel direction (horizontal)
+  double r = 0.75, g = 9.81;
+  double phi0 = 0.0, phi1 = 0.0;  // phases of the start and the end
+  double e0 = 0.0, e1 = 0.0;      // energies per mass there, the hold's height as zero
+  int dir0 = 1;                   // +1: the start moves forward (or is at rest)
+  bool moving = false;            // the start has a velocity to keep
+  bool forward_end = true;        // the end must be reached moving forward (a release)
+  double phase(const Vec3& p) const {
+    const Vec3 d = p - A;
+    return std::atan2(glm::dot(d, e), glm::dot(d, down));
+  }
+  Vec3 point(double phi) const { return A + r * (std::sin(phi) * e + std::cos(phi) * down); }
+};
+
+// Whether n half swings end moving the way the end needs (a release: forward).
+bool wind_up_parity(const WindUpProblem& w, int n) {
+  const int d0 = w.moving ? w.dir0 : ((n % 2 == 0) ? 1 : -1);
+  return !w.forward_end || ((n % 2 == 0) ? d0 : -d0) > 0;
+}
+
+// The turning points of n half swings pushed evenly at P (m/s^2 along the path, negative:
+// braking) from the start, and the energy at the last; false where a braking half swing cannot
+// turn below kMaxTurn, a half swing would be under 5 degrees, or the end lies behind the last
+// turn. A pumped turn that would come above kMaxTurn turns there (the legs pump less).
+bool wind_up_turns(const WindUpProblem& w, int n, double P, std::vector<double>& turns, double& E, double& a) {
+  const int d0 = w.moving ? w.dir0 : ((n % 2 == 0) ? 1 : -1);
+  a = w.phi0, E = w.e0;
+  int dir = d0;
+  turns.clear();
+  auto kinetic = [&](double x) { return E + P * w.r * std::abs(x - a) + w.g * w.r * std::cos(x); };
+  for (int k = 0; k < n; ++k) {
+    constexpr double h = kPi / 180.0;
+    double lo = a, hi = a;
+    bool found = false;
+    for (int j = 1; j <= 360; ++j) {
+      const double x = a + dir * j * h;
+      if (kinetic(x) <= 0.0) {
+        lo = a + dir * (j - 1) * h, hi = x, found = true;
+        break;
+      }
+      if (std::abs(x) > kMaxTurn) break;
+    }
+    if (!found && P <= 0.0) return false;
+    if (!found) lo = hi = dir * kMaxTurn;
+    for (int it = 0; it < 50; ++it) {
+      const double m = 0.5 * (lo + hi);
+      if (kinetic(m) > 0.0) lo = m;
+      else hi = m;
+    }
+    const double t = std::clamp(0.5 * (lo + hi), -kMaxTurn, kMaxTurn);
+    if (std::abs(t - a) < 5.0 * kPi / 180.0) return false;
+    E = -w.g * w.r * std::cos(t);  // at rest there
+    a = t;
+    dir = -dir;
+    turns.push_back(t);
+  }
+  return (w.phi1 - a) * dir > 0.0;
+}
+
+// The fewest half swings (1 to kMaxHalfSwings) whose pushes are at most `a_max`: the first n
+// pushed evenly, the last (into the end) at what it needs, the larger of the two as small as a
+// search over the even push finds. None when no wind-up within the cap makes it; `best` is the
+// most energy the end could have (the last half swing pumping at a_max).
+std::optional<WindUp> plan_wind_up(const WindUpProblem& w, double a_max, double& best, int samples = 48) {
+  best = -std::numeric_limits<double>::infinity();
+  std::vector<double> turns;
+  for (int n = 1; n <= kMaxHalfSwings; ++n) {
+    if (!wind_up_parity(w, n)) continue;
+    auto cost = [&](double P, std::vector<double>& t) {
+      double E = 0.0, a = 0.0;
+      if (!wind_up_turns(w, n, P, t, E, a)) return std::numeric_limits<double>::infinity();
+      const double S = w.r * std::abs(w.phi1 - a);
+      best = std::max(best, E + a_max * S);
+      return std::max(std::abs(P), std::abs(w.e1 - E) / S);
+    };
+    double bc = std::numeric_limits<double>::infinity(), bp = 0.0;
+    for (int i = 0; i <= samples; ++i) {
+      const double P = a_max * (2.0 * i / samples - 1.0);
+      const double c = cost(P, turns);
+      if (c < bc) bc = c, bp = P;
+    }
+    if (!(bc <= a_max)) continue;
+    // Refined about the best sample (golden section; the cost is a max of two monotone parts).
+    double lo = std::max(-a_max, bp - 2.0 * a_max / samples), hi = std::min(a_max, bp + 2.0 * a_max / samples);
+    for (int it = 0; it < 40; ++it) {
+      const double m1 = lo + 0.382 * (hi - lo), m2 = hi - 0.382 * (hi - lo);
+      if (cost(m1, turns) <= cost(m2, turns)) hi = m2;
+      else lo = m1;
+    }
+    WindUp plan;
+    const double pr = 0.5 * (lo + hi);
+    const double c = cost(pr, plan.turns);
+    if (c <= bc) plan.push = pr;
+    else cost(bp, plan.turns), plan.push = bp;
+    return plan;
+  }
+  return std::nullopt;
+}
+// --- end
 
 // Unit vectors a to b by the fraction u along the great circle.
 Vec3 arc(const Vec3& a, const Vec3& b, double u) {
@@ -185,6 +326,7 @@ struct Swing3 {
   bool handover = false;            // continuous end beyond the span both arms hold
   bool physics = false;             // the way round the hold was simulated (its arm eases to a reach)
   bool caught = false;              // begun by a catch, at flight speed
+  int half_swings = 0;              // wind-up (issue 14): turns round the hold before the end
   // Orientation.
   Vec3 up0, up1, travel, travel_dir;
   Quat tilt0, tilt1;
@@ -380,6 +522,100 @@ std::string fmt2(double v) {
 void simulate_leap(Swing3& s, const SwingInput& in, const PhysicsSettings& ps);
 void finish_swing(Swing3& s, const SwingInput& in);
 
+// --- wind-up (issue 14)
+// The wind-up problem from (p0, v0) to (p1, v1) round the swing's hold.
+WindUpProblem wind_up_problem(const Swing3& s, const Vec3& p0, const Vec3& v0, const Vec3& p1, const Vec3& v1) {
+  WindUpProblem w;
+  w.A = s.A, w.down = s.down, w.e = s.travel_dir, w.r = s.reach, w.g = s.g;
+  const Vec3 n0 = safe_normalize(p0 - s.A, s.down), n1 = safe_normalize(p1 - s.A, s.down);
+  const Vec3 u0 = v0 - glm::dot(v0, n0) * n0, u1 = v1 - glm::dot(v1, n1) * n1;
+  w.e0 = 0.5 * glm::dot(u0, u0) - s.g * s.reach * glm::dot(n0, s.down);
+  w.e1 = 0.5 * glm::dot(u1, u1) - s.g * s.reach * glm::dot(n1, s.down);
+  w.phi0 = w.phase(s.A + s.reach * n0), w.phi1 = w.phase(s.A + s.reach * n1);
+  w.moving = glm::length(u0) > 1e-3;
+  w.dir0 = glm::dot(u0, s.travel_dir) >= 0.0 ? 1 : -1;
+  w.forward_end = s.fly;
+  return w;
+}
+
+// Whether the way from (p0, v0) can reach the release of `f` with the legs pumping at most
+// a_max: straight there, or in a wind-up within the cap.
+bool release_reachable(const Swing3& s, const Vec3& p0, const Vec3& v0, const FlightArc& f, double a_max) {
+  WindUpProblem w = wind_up_problem(s, p0, v0, f.release, f.release_velocity);
+  const HoldPath direct(s.A, s.reach, p0, v0, f.release, f.release_velocity, s.up, s.g);
+  if (std::abs(w.e1 - w.e0) <= a_max * direct.length()) return true;
+  double best = 0.0;
+  return plan_wind_up(w, a_max, best, 12).has_value();
+}
+
+// The leap a swing from (p0, v0) flies: the planned one (released nearest 45 degrees) when its
+// release can be reached, else the tangent flight released nearest 45 degrees whose release
+// can (a steep climb from a hang: 1.5 m at +40 degrees needs 7.8 m/s released at 45 degrees,
+// 3.0 m/s at 75), else the planned one (and the way round fails with the numbers).
+FlightArc reachable_flight(const Swing3& s, const Vec3& p0, const Vec3& v0, const FlightArc& planned, double a_max) {
+  if (release_reachable(s, p0, v0, planned, a_max)) return planned;
+  const double step = 0.5 * kPi / 180.0;
+  for (int i = 1; i <= 160; ++i) {
+    const double theta = planned.release_phase + (i % 2 == 1 ? 1.0 : -1.0) * ((i + 1) / 2) * step;
+    if (!(theta > 5.0 * kPi / 180.0) || theta > kMaxTurn) continue;
+    auto arc = tangent_flight(s.A, s.B, s.reach, s.g * s.down, theta);
+    if (arc && arc->duration >= 0.1 && release_reachable(s, p0, v0, *arc, a_max)) return *arc;
+  }
+  return planned;
+}
+
+// The key-based way round the hold: straight to the end when the legs can pump (or brake) the
+// energy it needs over the way at kPump g, else a wind-up (plan_wind_up); a wind-up beyond
+// kMaxHalfSwings is a failure that names the numbers.
+void key_way_round(Swing3& s, const SwingInput& in, const Vec3& p0, const Vec3& v0, const Vec3& p1, const Vec3& v1) {
+  HoldPath direct(s.A, s.reach, p0, v0, p1, v1, s.up, s.g);
+  const WindUpProblem w = wind_up_problem(s, p0, v0, p1, v1);
+  const double a_max = kPump * s.g;
+  if (std::abs(w.e1 - w.e0) <= a_max * direct.length()) {
+    s.hold.emplace(std::move(direct));
+    return;
+  }
+  const Vec3 n0 = safe_normalize(p0 - s.A, s.down), n1 = safe_normalize(p1 - s.A, s.down);
+  const Vec3 u0 = v0 - glm::dot(v0, n0) * n0, u1 = v1 - glm::dot(v1, n1) * n1;
+  double best = 0.0;
+  const std::optional<WindUp> plan = plan_wind_up(w, a_max, best);
+  if (!plan) {
+    const double gap = glm::length(s.B - s.A);
+    const double climb = std::asin(std::clamp(glm::dot(s.B - s.A, s.up) / std::max(gap, 1e-9), -1.0, 1.0)) * 180.0 / kPi;
+    char buf[600];
+    if (s.fly) {
+      const double need = glm::length(u1);
+      const double had = std::isfinite(best) ? std::sqrt(std::max(0.0, 2.0 * (best - (w.e1 - 0.5 * need * need)))) : 0.0;
+      std::snprintf(buf, sizeof buf,
+                    "swing %zu: the leap from handhold %lld to %lld (%.2f m, %+.0f degrees) needs %.2f m/s at release "
+                    "(%.0f degrees ahead of the hold); coming in at %.2f m/s, a wind-up of up to %d half swings round "
+                    "the hold with the legs pumping at most %.1f g gives %.2f m/s there; put a hold between them, "
+                    "move them closer or less steep, or come into the leap at speed",
+                    in.swing.index, static_cast<long long>(s.from), static_cast<long long>(s.to), gap, climb, need,
+                    w.phi1 * 180.0 / kPi, glm::length(u0), kMaxHalfSwings, kPump, had);
+    } else {
+      std::snprintf(buf, sizeof buf,
+                    "swing %zu: caught at %.2f m/s, the body cannot come to rest at its contact pose between "
+                    "handholds %lld and %lld (%.2f m apart) within %d half swings braking at most %.1f g; make the "
+                    "swing ricochetal, or move the next hold",
+                    in.swing.index, glm::length(u0), static_cast<long long>(s.from), static_cast<long long>(s.to), gap,
+                    kMaxHalfSwings, kPump);
+    }
+    throw InvalidArgument(buf);
+  }
+  std::vector<HoldPath> pieces;
+  Vec3 from = p0, vel = v0;
+  for (const double t : plan->turns) {
+    const Vec3 turn = w.point(t);
+    pieces.emplace_back(s.A, s.reach, from, vel, turn, Vec3{0.0}, s.up, s.g);
+    from = turn, vel = Vec3{0.0};
+  }
+  pieces.emplace_back(s.A, s.reach, from, vel, p1, v1, s.up, s.g);
+  s.hold.emplace(std::move(pieces));
+  s.half_swings = static_cast<int>(plan->turns.size());
+}
+// --- end
+
 // The plan of a flight swing; throws InvalidArgument with the reason when it cannot be flown.
 // With `physics`, the way round the hold and the release come from simulate_leap.
 Swing3 make_swing(const SwingInput& in, const PhysicsSettings* physics = nullptr) {
@@ -414,6 +650,9 @@ Swing3 make_swing(const SwingInput& in, const PhysicsSettings* physics = nullptr
       throw InvalidArgument("swing " + std::to_string(in.swing.index) + ": no tangent flight joins handholds " +
                             std::to_string(s.from) + " and " + std::to_string(s.to) + " (" + fmt2(gap) +
                             " m apart, the one above the other); fly it continuously or move a hold");
+    // --- wind-up (issue 14): a leap whose planned release no wind-up reaches flies the one nearest it that can.
+    s.flight = reachable_flight(s, p0, v0, *s.flight, (physics ? std::max(physics->bias, 0.05) : kPump) * s.g);
+    // --- end
     p1 = s.flight->release;
     v1 = s.flight->release_velocity;
   } else {
@@ -425,7 +664,7 @@ Swing3 make_swing(const SwingInput& in, const PhysicsSettings* physics = nullptr
   }
   s.physics = physics && s.fly;
   if (s.physics) simulate_leap(s, in, *physics);
-  else s.hold.emplace(s.A, s.reach, p0, v0, p1, v1, s.up, s.g);
+  else key_way_round(s, in, p0, v0, p1, v1);  // wind-up (issue 14)
   finish_swing(s, in);
   return s;
 }
