@@ -327,6 +327,7 @@ struct Swing3 {
   bool physics = false;             // the way round the hold was simulated (its arm eases to a reach)
   bool caught = false;              // begun by a catch, at flight speed
   int half_swings = 0;              // wind-up (issue 14): turns round the hold before the end
+  double reach_start = 0.0;         // wind-up (issue 14): s, the last half swing's start
   // Orientation.
   Vec3 up0, up1, travel, travel_dir;
   Quat tilt0, tilt1;
@@ -441,6 +442,14 @@ Vec3 lead_target(const Swing3& s, double t, const Vec3& x, const Quat& o) {
   // swings at its fastest, and a hand reaching at the same pace there went past 6 m/s.
   const double rc = reach_clock(s, s.duration), sigma = std::clamp(reach_clock(s, t) / rc, 0.0, 1.0);
   if (t >= s.duration) return s.B;
+  // --- wind-up (issue 14): after a wind-up the hand reaches over the last half swing (reaching
+  // for the hold through the half swings back and past it, its elbow flipped as the hold went by).
+  if (s.reach_start > 0.0 && s.lead_arc.empty()) {
+    const double c0 = reach_clock(s, s.reach_start);
+    const double u = smoothstep((reach_clock(s, t) - c0) / (rc - c0));
+    return x + o * round_shoulder(sh, s.lead_l0, s.lead_mid, reachB, u);
+  }
+  // --- end
   if (s.lead_arc.empty())
     return x + o * round_shoulder(sh, s.lead_l0, s.lead_mid, reachB, smoothstep(sigma));
   // An arm still swinging from the flight before (lead_arc set): the reach leaves along the arm's
@@ -571,7 +580,12 @@ void key_way_round(Swing3& s, const SwingInput& in, const Vec3& p0, const Vec3& 
   HoldPath direct(s.A, s.reach, p0, v0, p1, v1, s.up, s.g);
   const WindUpProblem w = wind_up_problem(s, p0, v0, p1, v1);
   const double a_max = kPump * s.g;
-  if (std::abs(w.e1 - w.e0) <= a_max * direct.length()) {
+  // A continuous swing caught at flight speed whose way straight to its contact pose is over
+  // sooner than a key-based swing may be (QualityLimits::min_swing_fraction of the pendulum's
+  // half period) swings through: its reaching hand had under half a second to the hold.
+  const double least = 0.75 * kPi * std::sqrt(s.reach / s.g);
+  const bool hurried = !s.fly && s.caught && direct.duration() < least;
+  if (std::abs(w.e1 - w.e0) <= a_max * direct.length() && !hurried) {
     s.hold.emplace(std::move(direct));
     return;
   }
@@ -674,6 +688,7 @@ Swing3 make_swing(const SwingInput& in, const PhysicsSettings* physics = nullptr
 void finish_swing(Swing3& s, const SwingInput& in) {
   s.t_release = s.hold->duration();
   s.duration = s.t_release + (s.flight ? s.flight->duration : 0.0);
+  s.reach_start = s.hold->last_piece_start();  // wind-up (issue 14)
   if (!std::isfinite(s.duration) || !(s.duration > 0.0))
     throw InvalidArgument("swing " + std::to_string(in.swing.index) + " has no finite timing");
 
@@ -902,7 +917,12 @@ void simulate_leap(Swing3& s, const SwingInput& in, const PhysicsSettings& ps) {
     // One step: gravity and the push along the motion, the motion out of the plane damped.
     const double e = 0.5 * glm::dot(v, v) + g * glm::dot(x, s.up);
     Vec3 dir = speed > 0.05 ? v / speed : safe_normalize(tangential(s.travel_dir), s.travel_dir);
-    const double push = std::clamp(8.0 * (e_target - e) / std::max(speed, 0.5), -a_max, a_max);
+    // --- wind-up (issue 14): swinging back, no more energy than turns below kMaxTurn (more took
+    // the body over the hold behind it: loop-arounds in a third of the wide sweep's leaps).
+    const double e_back = g * (glm::dot(s.A, s.up) - r * std::cos(kMaxTurn));
+    const double goal = forward > 0.0 ? e_target : std::min(e_target, e_back);
+    const double push = std::clamp(8.0 * (goal - e) / std::max(speed, 0.5), -a_max, a_max);
+    // --- end
     const double off = glm::dot(x - s.A, w), off_v = glm::dot(v, w);
     Vec3 a = gravity + push * dir - (ps.lateral_damping * off_v + 20.0 * off) * w;
     v = tangential(v + dt * a);
@@ -1107,17 +1127,30 @@ SwingResult solve_flight_blend(const SwingInput& in, const PhysicsSettings& phys
 
   const double Tk = k.hold->duration(), Tp = p.hold->duration();
   const double T0 = last_turn(p, physics.time_step);
-  const double T = T0 + (1.0 - w) * Tk + w * (Tp - T0);
+  // --- wind-up (issue 14): a key-based way that winds up (its last half swing from Tk0 on)
+  // mixes its half swings with the physics' pumping before both last turns, each read at the
+  // same fraction of its own, and its last half swing with the physics' after them.
+  const double Tk0 = k.hold->last_piece_start();
+  const double Tpre = Tk0 > 0.0 ? (1.0 - w) * Tk0 + w * T0 : T0;
+  const double T = Tk0 > 0.0 ? Tpre + (1.0 - w) * (Tk - Tk0) + w * (Tp - T0) : T0 + (1.0 - w) * Tk + w * (Tp - T0);
+  // --- end
   const Vec3 A = k.A;
   const double pump_ramp = std::min(0.4, T0);
   // The two ways mixed at blend time t: each read at the same phase of its own after the
   // physics' last turn; before it the physics' pumping (the key-based side easing from it to its
   // start over the last pump_ramp), the body put back at the mixed distance from the hold.
   auto mixed = [&](double t, double& radius) {
-    const double u = t <= T0 ? 0.0 : T > T0 ? std::clamp((t - T0) / (T - T0), 0.0, 1.0) : 1.0;
-    const Vec3 xp = p.hold->position(t <= T0 ? t : T0 + u * (Tp - T0));
-    Vec3 xk = k.hold->position(u * Tk);
-    if (t < T0) xk = glm::mix(xp, xk, pump_ramp > 0.0 ? smoothstep((t - (T0 - pump_ramp)) / pump_ramp) : 1.0);
+    const double u = t <= Tpre ? 0.0 : T > Tpre ? std::clamp((t - Tpre) / (T - Tpre), 0.0, 1.0) : 1.0;
+    Vec3 xp, xk;
+    if (Tk0 > 0.0) {  // wind-up (issue 14)
+      const double f = t < Tpre ? t / Tpre : 1.0;
+      xp = p.hold->position(t < Tpre ? f * T0 : T0 + u * (Tp - T0));
+      xk = k.hold->position(t < Tpre ? f * Tk0 : Tk0 + u * (Tk - Tk0));
+    } else {
+      xp = p.hold->position(t <= T0 ? t : T0 + u * (Tp - T0));
+      xk = k.hold->position(u * Tk);
+      if (t < T0) xk = glm::mix(xp, xk, pump_ramp > 0.0 ? smoothstep((t - (T0 - pump_ramp)) / pump_ramp) : 1.0);
+    }
     radius = (1.0 - w) * glm::length(xk - A) + w * glm::length(xp - A);
     return A + radius * safe_normalize(glm::mix(xk, xp, w) - A, k.down);
   };
@@ -1127,7 +1160,7 @@ SwingResult solve_flight_blend(const SwingInput& in, const PhysicsSettings& phys
   const Vec3 m_end = mixed(T, r_end);
   const Vec3 v_end = (m_end - mixed(T - h, r_before)) / h;
   const Vec3 dp = fw->release - m_end, dv = fw->release_velocity - v_end;
-  const double ramp = std::min(0.4, 0.6 * (T - T0));
+  const double ramp = std::min(0.4, 0.6 * (T - Tpre));
   auto body = [&](double t) {
     double radius = 0.0;
     Vec3 x = mixed(t, radius);

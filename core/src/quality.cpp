@@ -173,6 +173,10 @@ MotionQuality quality_of(const Animation& anim, const QualityLimits& lim, const 
     q.duration = s.duration;
     q.gap = glm::length(s.to_position - s.from_position);
     if (q.gap >= lim.reach_over_gap * L / 0.75) q.min_duration = lim.min_swing_fraction * kPi * std::sqrt(L / kGravity);
+    // --- wind-up (issue 14): a swing that failed with a diagnostic stops the animation where it
+    // began (no frames of its own): no least duration for it.
+    if (!s.diagnostics.reached && s.duration <= 0.0) q.min_duration = 0.0;
+    // --- end
   }
   parts[ns].swing = ns;
   const double goal_time = ns > 0 ? anim.swings[ns - 1].start_time + anim.swings[ns - 1].duration : 0.0;
