@@ -235,10 +235,11 @@ bool wind_up_turns(const WindUpProblem& w, int n, double P, std::vector<double>&
 // pushed evenly, the last (into the end) at what it needs, the larger of the two as small as a
 // search over the even push finds. None when no wind-up within the cap makes it; `best` is the
 // most energy the end could have (the last half swing pumping at a_max).
-std::optional<WindUp> plan_wind_up(const WindUpProblem& w, double a_max, double& best, int samples = 48) {
+std::optional<WindUp> plan_wind_up(const WindUpProblem& w, double a_max, double& best, int samples = 48,
+                                   int first = 1) {
   best = -std::numeric_limits<double>::infinity();
   std::vector<double> turns;
-  for (int n = 1; n <= kMaxHalfSwings; ++n) {
+  for (int n = first; n <= kMaxHalfSwings; ++n) {
     if (!wind_up_parity(w, n)) continue;
     auto cost = [&](double P, std::vector<double>& t) {
       double E = 0.0, a = 0.0;
@@ -540,9 +541,12 @@ WindUpProblem wind_up_problem(const Swing3& s, const Vec3& p0, const Vec3& v0, c
   const Vec3 u0 = v0 - glm::dot(v0, n0) * n0, u1 = v1 - glm::dot(v1, n1) * n1;
   w.e0 = 0.5 * glm::dot(u0, u0) - s.g * s.reach * glm::dot(n0, s.down);
   w.e1 = 0.5 * glm::dot(u1, u1) - s.g * s.reach * glm::dot(n1, s.down);
-  w.phi0 = w.phase(s.A + s.reach * n0), w.phi1 = w.phase(s.A + s.reach * n1);
   w.moving = glm::length(u0) > 1e-3;
-  w.dir0 = glm::dot(u0, s.travel_dir) >= 0.0 ? 1 : -1;
+  // A swing begun at speed swings on in the plane it came in (a turn out of it at the catch
+  // was a lateral pop): forward is the way it moves.
+  if (w.moving) w.e = safe_normalize(u0 - glm::dot(u0, s.down) * s.down, s.travel_dir);
+  w.phi0 = w.phase(s.A + s.reach * n0), w.phi1 = w.phase(s.A + s.reach * n1);
+  w.dir0 = glm::dot(u0, w.e) >= 0.0 ? 1 : -1;
   w.forward_end = s.fly;
   return w;
 }
@@ -585,14 +589,55 @@ void key_way_round(Swing3& s, const SwingInput& in, const Vec3& p0, const Vec3& 
   // half period) swings through: its reaching hand had under half a second to the hold.
   const double least = 0.75 * kPi * std::sqrt(s.reach / s.g);
   const bool hurried = !s.fly && s.caught && direct.duration() < least;
-  if (std::abs(w.e1 - w.e0) <= a_max * direct.length() && !hurried) {
+  // One whose hold lies off the plane it came in (15 degrees or more) swings on in that plane
+  // first: straight to its end the way bent out of the plane at once, a pop at the catch.
+  const bool turned = s.caught && w.moving && glm::dot(w.e, s.travel_dir) < std::cos(15.0 * kPi / 180.0);
+  const bool direct_ok = std::abs(w.e1 - w.e0) <= a_max * direct.length();
+  if (direct_ok && !hurried && !turned) {
     s.hold.emplace(std::move(direct));
     return;
   }
   const Vec3 n0 = safe_normalize(p0 - s.A, s.down), n1 = safe_normalize(p1 - s.A, s.down);
   const Vec3 u0 = v0 - glm::dot(v0, n0) * n0, u1 = v1 - glm::dot(v1, n1) * n1;
   double best = 0.0;
-  const std::optional<WindUp> plan = plan_wind_up(w, a_max, best);
+  std::optional<WindUp> plan = plan_wind_up(w, a_max, best);
+  auto build = [&](const WindUp& wu) {
+    std::vector<HoldPath> pieces;
+    Vec3 from = p0, vel = v0;
+    for (const double t : wu.turns) {
+      const Vec3 turn = w.point(t);
+      pieces.emplace_back(s.A, s.reach, from, vel, turn, Vec3{0.0}, s.up, s.g);
+      from = turn, vel = Vec3{0.0};
+    }
+    // A last half swing over more than half a turn (to a contact pose above the hold, two reaches
+    // up a climb) goes by way of the bottom, not the short way over the top: split there, at the
+    // speed its energy gives.
+    const double a = wu.turns.empty() ? w.phi0 : wu.turns.back();
+    if (!wu.turns.empty() && std::abs(w.phi1 - a) > 0.9 * kPi) {
+      const double mid = (a < 0.0) != (w.phi1 < 0.0) ? 0.0 : 0.5 * (a + w.phi1);
+      const double E = -s.g * s.reach * std::cos(a);
+      const double P = (w.e1 - E) / (s.reach * std::abs(w.phi1 - a));
+      const double kin = E + P * s.reach * std::abs(mid - a) + s.g * s.reach * std::cos(mid);
+      const Vec3 tangent = (w.phi1 > a ? 1.0 : -1.0) * (std::cos(mid) * w.e - std::sin(mid) * w.down);
+      const Vec3 vm = std::sqrt(std::max(2.0 * kin, 0.04)) * tangent;
+      pieces.emplace_back(s.A, s.reach, from, vel, w.point(mid), vm, s.up, s.g);
+      from = w.point(mid), vel = vm;
+    }
+    pieces.emplace_back(s.A, s.reach, from, vel, p1, v1, s.up, s.g);
+    return HoldPath(std::move(pieces));
+  };
+  // A swing-through still over too soon swings through once more, within the cap.
+  while (plan && hurried && build(*plan).duration() < least &&
+         static_cast<int>(plan->turns.size()) < kMaxHalfSwings) {
+    double b = 0.0;
+    std::optional<WindUp> more = plan_wind_up(w, a_max, b, 48, static_cast<int>(plan->turns.size()) + 1);
+    if (!more) break;
+    plan = more;
+  }
+  if (!plan && direct_ok) {  // a swing-through that cannot be made: straight there after all
+    s.hold.emplace(std::move(direct));
+    return;
+  }
   if (!plan) {
     const double gap = glm::length(s.B - s.A);
     const double climb = std::asin(std::clamp(glm::dot(s.B - s.A, s.up) / std::max(gap, 1e-9), -1.0, 1.0)) * 180.0 / kPi;
@@ -617,15 +662,7 @@ void key_way_round(Swing3& s, const SwingInput& in, const Vec3& p0, const Vec3& 
     }
     throw InvalidArgument(buf);
   }
-  std::vector<HoldPath> pieces;
-  Vec3 from = p0, vel = v0;
-  for (const double t : plan->turns) {
-    const Vec3 turn = w.point(t);
-    pieces.emplace_back(s.A, s.reach, from, vel, turn, Vec3{0.0}, s.up, s.g);
-    from = turn, vel = Vec3{0.0};
-  }
-  pieces.emplace_back(s.A, s.reach, from, vel, p1, v1, s.up, s.g);
-  s.hold.emplace(std::move(pieces));
+  s.hold.emplace(build(*plan));
   s.half_swings = static_cast<int>(plan->turns.size());
 }
 // --- end
@@ -688,7 +725,10 @@ Swing3 make_swing(const SwingInput& in, const PhysicsSettings* physics = nullptr
 void finish_swing(Swing3& s, const SwingInput& in) {
   s.t_release = s.hold->duration();
   s.duration = s.t_release + (s.flight ? s.flight->duration : 0.0);
-  s.reach_start = s.hold->last_piece_start();  // wind-up (issue 14)
+  // wind-up (issue 14): the reach over the last half swing, and over at least the least time a
+  // key-based swing may take (QualityLimits::min_swing_fraction of the half period).
+  s.reach_start = std::max(0.0, std::min(s.hold->last_piece_start(),
+                                         s.duration - 0.75 * kPi * std::sqrt(s.reach / std::max(s.g, 1e-9))));
   if (!std::isfinite(s.duration) || !(s.duration > 0.0))
     throw InvalidArgument("swing " + std::to_string(in.swing.index) + " has no finite timing");
 
