@@ -329,6 +329,7 @@ struct Swing3 {
   bool caught = false;              // begun by a catch, at flight speed
   int half_swings = 0;              // wind-up (issue 14): turns round the hold before the end
   double reach_start = 0.0;         // wind-up (issue 14): s, the last half swing's start
+  Vec3 lead_hang{0.0};              // wind-up (issue 14): the reaching hand hanging, body frame
   // Orientation.
   Vec3 up0, up1, travel, travel_dir;
   Quat tilt0, tilt1;
@@ -445,10 +446,16 @@ Vec3 lead_target(const Swing3& s, double t, const Vec3& x, const Quat& o) {
   if (t >= s.duration) return s.B;
   // --- wind-up (issue 14): after a wind-up the hand reaches over the last half swing (reaching
   // for the hold through the half swings back and past it, its elbow flipped as the hold went by).
+  // Before it the hand hangs by the side (held where it began, it went round over the hold at
+  // the wind-up's high turns). An arm still swinging from a flight (lead_arc) reaches as below.
   if (s.reach_start > 0.0 && s.lead_arc.empty()) {
+    if (t < s.reach_start) {
+      const double h = smoothstep(t / std::min(s.reach_start, 0.8));
+      return x + o * round_shoulder(sh, s.lead_l0, 0.5 * (s.lead_l0 + s.lead_hang), s.lead_hang, h);
+    }
     const double c0 = reach_clock(s, s.reach_start);
     const double u = smoothstep((reach_clock(s, t) - c0) / (rc - c0));
-    return x + o * round_shoulder(sh, s.lead_l0, s.lead_mid, reachB, u);
+    return x + o * round_shoulder(sh, s.lead_hang, s.lead_mid, reachB, u);
   }
   // --- end
   if (s.lead_arc.empty())
@@ -592,15 +599,6 @@ void key_way_round(Swing3& s, const SwingInput& in, const Vec3& p0, const Vec3& 
   // One whose hold lies off the plane it came in (15 degrees or more) swings on in that plane
   // first: straight to its end the way bent out of the plane at once, a pop at the catch.
   const bool turned = s.caught && w.moving && glm::dot(w.e, s.travel_dir) < std::cos(15.0 * kPi / 180.0);
-  const bool direct_ok = std::abs(w.e1 - w.e0) <= a_max * direct.length();
-  if (direct_ok && !hurried && !turned) {
-    s.hold.emplace(std::move(direct));
-    return;
-  }
-  const Vec3 n0 = safe_normalize(p0 - s.A, s.down), n1 = safe_normalize(p1 - s.A, s.down);
-  const Vec3 u0 = v0 - glm::dot(v0, n0) * n0, u1 = v1 - glm::dot(v1, n1) * n1;
-  double best = 0.0;
-  std::optional<WindUp> plan = plan_wind_up(w, a_max, best);
   auto build = [&](const WindUp& wu) {
     std::vector<HoldPath> pieces;
     Vec3 from = p0, vel = v0;
@@ -613,9 +611,9 @@ void key_way_round(Swing3& s, const SwingInput& in, const Vec3& p0, const Vec3& 
     // up a climb) goes by way of the bottom, not the short way over the top: split there, at the
     // speed its energy gives.
     const double a = wu.turns.empty() ? w.phi0 : wu.turns.back();
-    if (!wu.turns.empty() && std::abs(w.phi1 - a) > 0.9 * kPi) {
+    if ((!wu.turns.empty() || !w.moving) && std::abs(w.phi1 - a) > 0.9 * kPi) {
       const double mid = (a < 0.0) != (w.phi1 < 0.0) ? 0.0 : 0.5 * (a + w.phi1);
-      const double E = -s.g * s.reach * std::cos(a);
+      const double E = wu.turns.empty() ? w.e0 : -s.g * s.reach * std::cos(a);
       const double P = (w.e1 - E) / (s.reach * std::abs(w.phi1 - a));
       const double kin = E + P * s.reach * std::abs(mid - a) + s.g * s.reach * std::cos(mid);
       const Vec3 tangent = (w.phi1 > a ? 1.0 : -1.0) * (std::cos(mid) * w.e - std::sin(mid) * w.down);
@@ -626,6 +624,19 @@ void key_way_round(Swing3& s, const SwingInput& in, const Vec3& p0, const Vec3& 
     pieces.emplace_back(s.A, s.reach, from, vel, p1, v1, s.up, s.g);
     return HoldPath(std::move(pieces));
   };
+  const bool direct_ok = std::abs(w.e1 - w.e0) <= a_max * direct.length();
+  // From rest more than half a turn round (a start above the hold, where a climbing contact
+  // pose of two reaches left it): by way of the bottom, not the short way over the top.
+  const bool over_top = !w.moving && std::abs(w.phi1 - w.phi0) > 0.9 * kPi;
+  if (direct_ok && !hurried && !turned) {
+    if (over_top) s.hold.emplace(build(WindUp{}));
+    else s.hold.emplace(std::move(direct));
+    return;
+  }
+  const Vec3 n0 = safe_normalize(p0 - s.A, s.down), n1 = safe_normalize(p1 - s.A, s.down);
+  const Vec3 u0 = v0 - glm::dot(v0, n0) * n0, u1 = v1 - glm::dot(v1, n1) * n1;
+  double best = 0.0;
+  std::optional<WindUp> plan = plan_wind_up(w, a_max, best);
   // A swing-through still over too soon swings through once more, within the cap.
   while (plan && hurried && build(*plan).duration() < least &&
          static_cast<int>(plan->turns.size()) < kMaxHalfSwings) {
@@ -780,6 +791,9 @@ void finish_swing(Swing3& s, const SwingInput& in) {
   s.lead_l0 = glm::inverse(o0) * (s.hand_start - s.hold->start());
   const double side = s.lead == Hand::Left ? -1.0 : 1.0, tside = -side;
   s.lead_mid = s.reach * Vec3{side * 0.16, 0.47, -0.2};
+  s.lead_hang = in.rig->rest_position[index(shoulder_joint(s.lead))] +  // wind-up (issue 14)
+                0.85 * (in.rig->params.upper_arm_length + in.rig->params.forearm_length) *
+                    glm::normalize(Vec3{side * 0.3, -0.25, -1.0});
   const double arm = in.rig->params.upper_arm_length + in.rig->params.forearm_length;
   const Vec3 trail_sh = in.rig->rest_position[index(shoulder_joint(s.locked))];
   s.trail_rest = trail_sh + 0.85 * arm * glm::normalize(Vec3{tside * 0.3, -0.25, -1.0});
