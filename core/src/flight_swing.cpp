@@ -659,8 +659,9 @@ void key_way_round(Swing3& s, const SwingInput& in, const Vec3& p0, const Vec3& 
       std::snprintf(buf, sizeof buf,
                     "swing %zu: the leap from handhold %lld to %lld (%.2f m, %+.0f degrees) needs %.2f m/s at release "
                     "(%.0f degrees ahead of the hold); coming in at %.2f m/s, a wind-up of up to %d half swings round "
-                    "the hold with the legs pumping at most %.1f g gives %.2f m/s there; put a hold between them, "
-                    "move them closer or less steep, or come into the leap at speed",
+                    "the hold with the legs pumping at most %.1f g gives %.2f m/s there, and no release from 5 to "
+                    "85 degrees does better; put a hold between them, move them closer or less steep, or come into "
+                    "the leap at speed",
                     in.swing.index, static_cast<long long>(s.from), static_cast<long long>(s.to), gap, climb, need,
                     w.phi1 * 180.0 / kPi, glm::length(u0), kMaxHalfSwings, kPump, had);
     } else {
@@ -967,6 +968,7 @@ void simulate_leap(Swing3& s, const SwingInput& in, const PhysicsSettings& ps) {
       if (++turns > ps.max_retries + 1) break;
       speed_at_plan = -1.0;
     }
+    if (t > 0.05 && (forward > 0.0) != was_forward) ++s.half_swings;  // wind-up (issue 14)
     was_forward = forward > 0.0;
     // One step: gravity and the push along the motion, the motion out of the plane damped.
     const double e = 0.5 * glm::dot(v, v) + g * glm::dot(x, s.up);
@@ -1098,6 +1100,7 @@ SwingResult run_swing(const Swing3& s, const SwingInput& in) {
   }
   out.hands[F] = HandState{s.B, s.to};
   SwingDiagnostics& d = r.diagnostics;
+  d.half_swings = s.half_swings;  // wind-up (issue 14)
   d.reached = err < 1e-6;
   d.max_constraint_error = err;
   const double m = in.rig->params.mass;

@@ -619,6 +619,11 @@ class SwingDiagnostics:
         s in the air
         """
     @property
+    def half_swings(self) -> int:
+        """
+        half swings round the hold before the release (a wind-up from low energy) or, after a catch at flight speed, before the grasp (a swing-through); 0: straight there
+        """
+    @property
     def loop_arounds(self) -> int:
         ...
     @property

@@ -73,6 +73,11 @@ void bind_flight(py::module_& m) {
       .def_readonly("flight_time", &SwingDiagnostics::flight_time, "s in the air")
       .def_readonly("release_phase", &SwingDiagnostics::release_phase,
                     "radians ahead of straight below the locked hold at the release (ricochetal)");
+  // --- wind-up (issue 14)
+  diag.def_readonly("half_swings", &SwingDiagnostics::half_swings,
+                    "half swings round the hold before the release (a wind-up from low energy) or, after a catch "
+                    "at flight speed, before the grasp (a swing-through); 0: straight there");
+  // --- end
 
   py::class_<FlightArc>(m, "FlightArc",
                         "A tangent flight (Bertram et al. 1999): release on one swing circle, an exact parabola, "

@@ -94,6 +94,10 @@ struct SwingDiagnostics {
   double flight_time = 0.0;
   double release_phase = 0.0;  // radians ahead of straight below the locked hold at the release
   // ---- end flight
+  // --- wind-up (issue 14): half swings round the hold before the release (or, after a catch at
+  // flight speed, before the grasp): the legs pumping the energy up, or bleeding it off.
+  int half_swings = 0;
+  // --- end
 };
 
 struct SwingResult {
