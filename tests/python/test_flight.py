@@ -189,3 +189,20 @@ def test_animate_names_a_bad_gait_argument():
         brachiate.animate(scene, gaits=["ricochetal\udcff"])
     with pytest.raises(brachiate.InvalidArgument, match="default_gait is int 3"):
         brachiate.animate(scene, default_gait=3)
+
+
+# --- wind-up (issue 14)
+def test_a_leap_from_a_hang_at_rest_winds_up_and_says_how_many_half_swings():
+    # The first swing leaps 1.17 m across and 0.98 m up (1.53 m, 40 degrees) from hanging still:
+    # the legs cannot pump its release speed over the way there, so it swings back first.
+    scene = line_scene([1.17, 1.2], [0.98, 0.0])
+    path = brachiate.plan(scene, gait="auto")
+    assert list(path.gaits)[0] == "ricochetal"
+    anim = brachiate.animate(scene, path, fps=60, settle=0.3)
+    assert anim.complete
+    d = anim.swings[0].diagnostics
+    assert d.flight_time > 0.1
+    assert d.half_swings >= 1
+    assert anim.swings[1].diagnostics.half_swings >= 0
+    assert anim.quality().ok, anim.quality().summary()
+# --- end
