@@ -84,9 +84,13 @@ class MovingHold {
   }
 
  private:
-  // The hold's displacement at each pose and at the end pose: the locked hand's along gravity
-  // while it holds, else where it last held (a handover's hand has let go).
+  // The hold's displacement at each pose and at the end pose: where the solver had it
+  // (SwingResult::locked_hold), else the locked hand's along gravity while it holds and where it
+  // last held after (a handover's hand has let go: read from the hand, the physics hold stood
+  // still there while it bounced on under the body, whose reach from it then read 5 cm short and
+  // put the blended body on the line between the holds, a pop at the grasp).
   std::vector<double> path(const SwingResult& r, Hand locked, HandholdId from, double start) const {
+    if (r.locked_hold.size() == r.poses.size() + 1) return r.locked_hold;
     std::vector<double> x;
     x.reserve(r.poses.size() + 1);
     double last = start;
@@ -167,10 +171,17 @@ SwingResult BlendSolver::solve(const SwingInput& in) const {
     // bottom restarted the key-based swing from its start pose, the blend easing back up to it.
     const double back = 0.1 * glm::length(scene.handhold(in.swing.from).position - in.incoming.body);
     const double start = glm::dot(phys.poses.front().body(), e);
+    // --- compliance (issue 16): on a springy hold the body ahead of it bobs with the hold's
+    // bounce (15 cm to and fro along the swing at 400 N/m while the physics waits to catch); a
+    // backswing turns behind the hold. Rigid holds: as before.
+    const bool springy = active_compliance(scene, scene.handhold(in.swing.from)) != nullptr;
+    auto behind = [&](std::size_t i) { return !springy || glm::dot(phys.poses[i].body() - A, e) < 0.0; };
+    // --- end compliance
     for (std::size_t i = phys.poses.size() - 1; i >= 2; --i) {
       const double v1 = glm::dot(phys.poses[i].body() - phys.poses[i - 1].body(), e);
       const double v0 = glm::dot(phys.poses[i - 1].body() - phys.poses[i - 2].body(), e);
-      if (v0 <= 0.0 && v1 > 0.0 && ahead[i - 1] - glm::dot(phys.poses[i - 1].body(), e) >= back && ahead[i - 1] - start >= back) {
+      if (v0 <= 0.0 && v1 > 0.0 && ahead[i - 1] - glm::dot(phys.poses[i - 1].body(), e) >= back && ahead[i - 1] - start >= back &&
+          behind(i - 1)) {
         T0 = phys.times[i - 1];
         break;
       }
@@ -346,6 +357,23 @@ SwingResult BlendSolver::solve(const SwingInput& in) const {
     const double r = !end && t < T0 ? (pump_ramp > 0.0 ? detail::smoothstep((t - (T0 - pump_ramp)) / pump_ramp) : 1.0) : 1.0;
     return hold.at(key, tk, phys, tp, 1.0 - (1.0 - wt) * r);
   };
+  // --- compliance (issue 16): once a handover begins the locked hand lets go of a moving hold,
+  // and the body stops following the hold's bounce: the place it is put about (Ab) moves with
+  // the blended hold at (1 - the handover's weight) of the hold's speed. Followed to the end, a
+  // bouncing physics hold (up to 3 m/s at 400 N/m) carried the blended body, one reach from it
+  // and from the target nearly two reaches away, at half its speed into the grasp (0.75 m/s
+  // jumps). Off table (rigid holds, no handover): the hold itself.
+  double letgo_from = INFINITY;
+  std::vector<Vec3> letgo;  // Ab - Ah on the probe's step from letgo_from, the last at the end
+  auto hang_at = [&](double t, bool end, const Vec3& Ah) {
+    if (letgo.empty() || (!end && t <= letgo_from)) return Ah;
+    if (end) return Ah + letgo.back();
+    const auto i = std::min(static_cast<std::size_t>((t - letgo_from) / kProbe), letgo.size() - 2);
+    const double t0 = letgo_from + static_cast<double>(i) * kProbe;
+    const double t1 = i + 2 == letgo.size() ? out.duration : t0 + kProbe;
+    return Ah + glm::mix(letgo[i], letgo[i + 1], std::clamp((t - t0) / std::max(t1 - t0, 1e-12), 0.0, 1.0));
+  };
+  // --- end compliance
   auto blended = [&](double t, bool end) {
     const double u = phase(t);
     auto [k, p] = sources(t, end);
@@ -353,10 +381,11 @@ SwingResult BlendSolver::solve(const SwingInput& in) const {
     const double wt = weight_at(end ? out.duration : t);  // this moment's weight
     auto [body, reach] = body_blend(k, p, wt);
     const Vec3 Ah = hold_at(t, end, wt);  // compliance: the blended hold (A if rigid)
+    const Vec3 Ab = hang_at(t, end, Ah);  // compliance: where the body hangs from (Ah but in a handover)
     if (hold.moving()) {  // each solver's reach from its own hold, the body put back about the blended one
       const Vec3 Ak = hold_at(t, end, 0.0), Ap = hold_at(t, end, 1.0);
       reach = (1 - wt) * glm::length(k.body - Ak) + wt * glm::length(p.body - Ap);
-      body = Ah + reach * detail::safe_normalize(glm::mix(k.body, p.body, wt) - Ah, down);
+      body = Ab + reach * detail::safe_normalize(glm::mix(k.body, p.body, wt) - Ab, down);
     }
     // Over the last fifth the body eases onto a point one reach from the target, where the next
     // swing (of either solver) starts: nearer, it started by jumping out to a reach from its hold
@@ -364,13 +393,13 @@ SwingResult BlendSolver::solve(const SwingInput& in) const {
     const double ramp = std::clamp((u - 0.8) / 0.2, 0.0, 1.0);
     if (ramp > 0) {
       const double L = in.rig->params.arm_length;
-      const bool meet = reach + L >= glm::length(B - Ah) && std::abs(reach - L) <= glm::length(B - Ah);
+      const bool meet = reach + L >= glm::length(B - Ab) && std::abs(reach - L) <= glm::length(B - Ab);
       Vec3 fixed = body;
       for (int it = 0; it < 50; ++it) {
         if (meet || glm::length(fixed - B) > L) fixed = B + L * detail::safe_normalize(fixed - B, down);
-        fixed = Ah + reach * detail::safe_normalize(fixed - Ah, down);
+        fixed = Ab + reach * detail::safe_normalize(fixed - Ab, down);
       }
-      body = Ah + reach * glm::normalize(glm::mix(body, fixed, detail::smoothstep(ramp)) - Ah);
+      body = Ab + reach * glm::normalize(glm::mix(body, fixed, detail::smoothstep(ramp)) - Ab);
     }
     const Quat o = torso_at(end ? out.duration : t);
     std::array<Vec3, 2> targets;
@@ -395,6 +424,21 @@ SwingResult BlendSolver::solve(const SwingInput& in) const {
     const RigPose probe = blended(out.duration, true);
     handover = glm::length(probe.at(hand_joint(lead)) - B) > kHoldTolerance;
   }
+  if (hold.moving() && handover) {  // compliance: the body lets go of the hold's bounce (hang_at)
+    letgo_from = out.duration - std::min(kHandoverTime, 0.5 * out.duration);
+    Vec3 last = hold_at(letgo_from, false, weight_at(letgo_from)), offset{0.0};
+    letgo.push_back(offset);
+    for (std::size_t j = 1;; ++j) {
+      const double t = letgo_from + static_cast<double>(j - 1) * kProbe;
+      const double next = std::min(letgo_from + static_cast<double>(j) * kProbe, out.duration);
+      const bool end = next >= out.duration;
+      const Vec3 now = hold_at(next, end, weight_at(next));
+      offset -= (now - last) * handover_weight(0.5 * (t + next), out.duration, true);
+      letgo.push_back(offset);
+      last = now;
+      if (end) break;
+    }
+  }
 
   double max_err = 0.0;
   for (std::size_t i = 0;; ++i) {
@@ -414,6 +458,15 @@ SwingResult BlendSolver::solve(const SwingInput& in) const {
   o.body = out.end_pose.body();
   const double w_end = weight_at(out.duration);
   o.body_velocity = (1 - w_end) * key.outgoing.body_velocity + w_end * phys.outgoing.body_velocity;
+  if (hold.moving()) {
+    // --- compliance (issue 16): the body leaves as the blend moved it. About a moving hold the
+    // body's last motion is not the two solvers' mixed: the physics catches 2-3 cm short of a
+    // reach from the target, moving at up to 1 m/s along its rod, and the blend, on the target's
+    // sphere, arrives all but still; passed on mixed, the next swing started at 0.76 m/s.
+    const double h = std::min(kProbe, out.duration);
+    if (h > 0.0) o.body_velocity = (out.end_pose.body() - blended(out.duration - h, false).body()) / h;
+    // --- end compliance
+  }
   o.orientation = out.end_pose.rotation[index(Joint::Hips)];
   o.hands = key.outgoing.hands;
   o.hands[static_cast<std::size_t>(locked)].position = hold_at(out.duration, true, w_end);  // compliance: the blended hold

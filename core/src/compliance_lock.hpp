@@ -32,7 +32,8 @@ struct CompliantLock {
   Vec3 pivot(double x) const { return rest + x * down; }
   Vec3 at() const { return pivot(state.x); }
   // Where the hold was at fractional step fk (linear between the recorded steps).
-  Vec3 at_step(double fk) const;
+  Vec3 at_step(double fk) const { return pivot(x_at_step(fk)); }
+  double x_at_step(double fk) const;  // its displacement there
   double force(double x, double v) const { return load - stiffness * x - damping * v; }
 };
 

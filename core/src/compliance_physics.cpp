@@ -108,13 +108,13 @@ CoupledRun simulate_coupled(const CoupledSystem& sys, const CoupledState& start,
 
 namespace detail {
 
-Vec3 CompliantLock::at_step(double fk) const {
-  if (track.empty()) return at();
-  if (track.size() < 2 || fk >= static_cast<double>(track.size() - 1)) return pivot(track.back());
+double CompliantLock::x_at_step(double fk) const {
+  if (track.empty()) return state.x;
+  if (track.size() < 2 || fk >= static_cast<double>(track.size() - 1)) return track.back();
   const double f = std::max(0.0, fk);
   const auto k = static_cast<std::size_t>(f);
   const double u = f - static_cast<double>(k);
-  return pivot(track[k] + (track[k + 1] - track[k]) * u);
+  return track[k] + (track[k + 1] - track[k]) * u;
 }
 
 CompliantLock compliant_lock(const SwingInput& in, double hand_mass) {

@@ -529,9 +529,11 @@ SwingResult KeyframeSolver::solve(const SwingInput& in) const {
     r.times.push_back(t);
     r.poses.push_back(make_pose(p, evaluate(p, t), in, t));
     track(r.poses.back(), t);
+    if (p.hold.moving()) r.locked_hold.push_back(p.hold.x(t));  // compliance hook: where the hold is
   }
   const Frame end = evaluate(p, p.duration);
   r.end_pose = make_pose(p, end, in, p.duration);
+  if (p.hold.moving()) r.locked_hold.push_back(p.hold.x(p.duration));
   max_err = std::max(max_err, std::abs(glm::length(r.end_pose.body() - locked_at(p, p.duration)) - p.reach));
   max_err = std::max(max_err, glm::length(r.end_pose.position[index(hand_joint(p.lead))] - p.b));
 

@@ -952,7 +952,11 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
     const double fk = ts / dt;
     const auto k = std::min(static_cast<std::size_t>(fk), samples.size() - 2);
     const double u = fk - static_cast<double>(k);
-    if (lock.moving()) A = lock.at_step(fk);  // compliance: the hold at this frame
+    if (lock.moving()) {  // compliance: the hold at this frame
+      const double x = lock.x_at_step(fk);
+      A = lock.pivot(x);
+      out.locked_hold.push_back(x);
+    }
     Sample sm{ts, glm::mix(samples[k].xb, samples[k + 1].xb, u), glm::mix(samples[k].xh, samples[k + 1].xh, u),
               samples[k].len + (samples[k + 1].len - samples[k].len) * u,
               samples[k].lean + (samples[k + 1].lean - samples[k].lean) * u};
@@ -966,7 +970,10 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
       max_err = std::max(max_err, glm::length(out.poses.back().at(hand_joint(locked)) - A));
     max_err = std::max(max_err, std::abs(glm::length(sm.xb - A) - sm.len));
   }
-  if (lock.moving()) A = lock.at();  // compliance: the hold at the swing's end
+  if (lock.moving()) {  // compliance: the hold at the swing's end
+    A = lock.at();
+    out.locked_hold.push_back(lock.state.x);
+  }
   out.end_pose = pose_at_sample(samples.back(), turns.back(), captured, in.swing.to, true);
   if (!handover) max_err = std::max(max_err, glm::length(out.end_pose.at(hand_joint(locked)) - A));
 

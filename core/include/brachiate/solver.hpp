@@ -107,6 +107,11 @@ struct SwingResult {
   RigPose end_pose;
   SwingState outgoing;
   SwingDiagnostics diagnostics;
+  // ---- compliance (issue 16): where the solver had a compliant locked hold: its displacement
+  // along gravity from rest (m) at each pose and, last, at the end pose. Empty for a rigid hold.
+  // A handover lets the locked hand go before the catch, so the hand no longer shows the hold.
+  std::vector<double> locked_hold;
+  // ---- end compliance
 };
 
 class SwingSolver {
