@@ -195,6 +195,19 @@ SwingResult BlendSolver::solve(const SwingInput& in) const {
     const double span = out.duration - T0;
     return t <= T0 ? 0.0 : span > 0 ? std::clamp((t - T0) / span, 0.0, 1.0) : 1.0;
   };
+  // The physics' time at blend time t (phase u).
+  // --- compliance (issue 16): a physics swing that retried on a springy hold without a backswing
+  // (it swung out, then bobbed ahead of the hold on its bounce until it caught) is read from real
+  // time at the start, speeding up after (a quadratic in the phase): read at the phase's rate,
+  // 1.5 times fast, its fall from the start and the just-grasped hold's loading added a quarter
+  // to the blend's first acceleration (0.51 m/s across a grasp at 30 fps).
+  const bool warp = T0 == 0.0 && phys.diagnostics.retries > 0 && Tp > out.duration &&
+                    active_compliance(scene, scene.handhold(in.swing.from)) != nullptr;
+  // --- end compliance
+  auto phys_time = [&](double t, double u) {
+    if (warp) return out.duration * u + (Tp - out.duration) * u * u;
+    return t <= T0 ? t : T0 + u * (Tp - T0);
+  };
   // While the physics pumps (before T0) the key-based side's body and torso are the physics
   // ones, easing over the last ramp before T0 to the key-based start pose: a pumping body blended
   // with a pose standing still moved at the weight's share of its speed (at 0.5 a body falling
@@ -205,7 +218,7 @@ SwingResult BlendSolver::solve(const SwingInput& in) const {
   auto sources = [&](double t, bool end) {
     const double u = phase(t);
     Key k = end ? key_of(key.end_pose, lead) : physics_at(key, u * Tk, lead);
-    const Key p = end ? key_of(phys.end_pose, lead) : physics_at(phys, t <= T0 ? t : T0 + u * (Tp - T0), lead);
+    const Key p = end ? key_of(phys.end_pose, lead) : physics_at(phys, phys_time(t, u), lead);
     if (!end && t < T0) {
       const double r = pump_ramp > 0.0 ? detail::smoothstep((t - (T0 - pump_ramp)) / pump_ramp) : 1.0;
       Quat kq = k.orientation;
@@ -351,7 +364,7 @@ SwingResult BlendSolver::solve(const SwingInput& in) const {
   const MovingHold hold(in, key, phys);  // compliance: where the locked hold is (A if rigid),
   auto hold_at = [&](double t, bool end, double wt) {  // in each solver and blended by wt
     const double u = phase(t);
-    const double tk = end ? Tk : u * Tk, tp = end ? Tp : t <= T0 ? t : T0 + u * (Tp - T0);
+    const double tk = end ? Tk : u * Tk, tp = end ? Tp : phys_time(t, u);
     // While the physics pumps the key-based side is the physics body easing to the key-based
     // start (sources()): its hold likewise.
     const double r = !end && t < T0 ? (pump_ramp > 0.0 ? detail::smoothstep((t - (T0 - pump_ramp)) / pump_ramp) : 1.0) : 1.0;
