@@ -644,3 +644,72 @@ TEST_CASE("key-based: a sag that leaves the next hold out of reach is lifted at 
   const auto end = static_cast<std::size_t>(std::floor((sw.start_time + sw.duration) * anim.fps));
   CHECK(sw.from_position.z - anim.frames[end].at(hand_joint(other(sw.swing.leading))).z == Approx(sag).margin(1e-6));
 }
+
+TEST_CASE("both solvers report where they had a compliant locked hold, through a handover too", "[compliance][blend]") {
+  // 1.4 m apart: beyond the span both arms hold, so the locked hand lets go before the catch and
+  // no longer shows where the hold is; 400 N/m: the physics hold bounces by centimetres.
+  const Scene s = compliant(testing::course({{0, 0, 5}, {1.4, 0, 5}, {2.5, 0, 5}}), 400.0);
+  const Rig rig = make_rig(s.gibbon);
+  SwingInput in;
+  in.scene = &s;
+  in.rig = &rig;
+  in.swing = plan_swings(testing::all_ids(s))[0];
+  in.incoming = hanging_state(s, rig, 0, other(in.swing.leading), {1, 0, 0});
+  in.sample_rate = 240.0;
+  const auto lk = static_cast<std::size_t>(other(in.swing.leading));
+  const KeyframeSolver key;
+  const PhysicsSolver physics;
+  for (const SwingSolver* solver : std::initializer_list<const SwingSolver*>{&key, &physics}) {
+    CAPTURE(solver->name());
+    const SwingResult r = solver->solve(in);
+    REQUIRE(r.diagnostics.reached);
+    REQUIRE(r.locked_hold.size() == r.poses.size() + 1);
+    double held_err = 0.0, last_held = NAN, after = 0.0;
+    bool handed_over = false;
+    for (std::size_t i = 0; i < r.poses.size(); ++i) {
+      const RigPose& p = r.poses[i];
+      if (p.contact[lk] && p.hold[lk] == 0) {
+        // Exactly on it until the handover begins, within the contact tolerance after.
+        const double err = std::abs(s.handholds[0].position.z - p.at(hand_joint(other(in.swing.leading))).z - r.locked_hold[i]);
+        held_err = std::max(held_err, r.times[i] < r.duration - kHandoverTime ? err : std::max(0.0, err - 1e-3));
+        last_held = r.locked_hold[i];
+      } else if (!std::isnan(last_held)) {
+        handed_over = true;
+        after = std::max(after, std::abs(r.locked_hold[i] - last_held));
+      }
+    }
+    CHECK(held_err < 1e-6);  // while held: where the hand is
+    CHECK(handed_over);
+    CHECK(r.locked_hold.back() == Approx(s.handholds[0].position.z - r.outgoing.hands[lk].position.z).margin(1e-12));
+    if (solver == &physics) CHECK(after > 0.01);  // it bounced on after the hand let go
+  }
+  // Rigid: nothing to report.
+  const Scene rigid = testing::course({{0, 0, 5}, {1.4, 0, 5}, {2.5, 0, 5}});
+  in.scene = &rigid;
+  CHECK(key.solve(in).locked_hold.empty());
+  CHECK(physics.solve(in).locked_hold.empty());
+}
+
+TEST_CASE("a blend about a compliant hold passes on the body's velocity as it showed it", "[compliance][blend]") {
+  // The next swing starts from the blend's outgoing state: a velocity other than the one its last
+  // frames show is a pop at the grasp. 400 N/m, a gap beyond the span both arms hold (a handover).
+  const Scene s = compliant(testing::course({{0, 0, 5}, {1.4, 0, 5.1}, {2.6, 0.2, 5}}), 400.0);
+  const Rig rig = make_rig(s.gibbon);
+  SwingInput in;
+  in.scene = &s;
+  in.rig = &rig;
+  in.swing = plan_swings(testing::all_ids(s))[0];
+  in.incoming = hanging_state(s, rig, 0, other(in.swing.leading), {1, 0, 0});
+  in.sample_rate = 480.0;
+  for (double w : {0.25, 0.5, 0.75}) {
+    CAPTURE(w);
+    in.swing.weight = w;
+    const SwingResult r = BlendSolver{}.solve(in);
+    REQUIRE(r.diagnostics.reached);
+    const double h = r.duration - r.times.back();
+    REQUIRE(h > 0.0);
+    const Vec3 shown = (r.end_pose.body() - r.poses.back().body()) / h;
+    CAPTURE(shown, r.outgoing.body_velocity);
+    CHECK(glm::length(r.outgoing.body_velocity - shown) < 0.02);  // 0.06-0.17 m/s mixed from the two solvers
+  }
+}

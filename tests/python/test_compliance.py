@@ -149,18 +149,23 @@ def bench_course(swings=100, seed=1):
     return brachiate.Scene.from_arrays(np.array(pts), start=0, goal=swings)
 
 
-@pytest.mark.parametrize("weight", [0.0, 0.5], ids=["keyframe", "blend"])
-def test_the_100_swing_course_on_400_n_per_m_is_reached_in_full(weight):
-    """Benchmark 12's course: 13.5 cm of sag left holds beyond two reaches of the sagged one (key-based and
-    the 0.5 blend stopped at swing 56); the hold is lifted at the swing's apex, and every swing reaches."""
+@pytest.mark.parametrize("fps", [30.0, 60.0, 120.0])
+@pytest.mark.parametrize("weight", [0.0, 0.25, 0.5, 0.75, 1.0])
+def test_the_100_swing_course_on_400_n_per_m_passes_the_report(weight, fps):
+    """Benchmark 12's course at 400 N/m (13.5 cm of sag): every swing reached (key-based and the 0.5 blend
+    stopped at swing 56 before the hold was lifted at the apex), and the report holds against the holds'
+    tracks: the hand on its moving hold to 1 mm, no pops. The blends broke it at 60 fps (0.5: swing 70's
+    grasp, 0.52 m/s; 0.25: the locked elbow, 6.6 cm a frame) before they read each solver's hold through
+    the handover and passed on the velocity they showed."""
     s = bench_course()
     holds = s.handholds
     for h in holds:
         h.compliance = brachiate.Compliance(400.0)
     s.handholds = holds
-    solver = brachiate.KeyframeSolver() if weight == 0 else brachiate.BlendSolver()
-    anim = brachiate.animate(s, list(range(101)), solver, fps=60, default_weight=weight)
+    solver = {0.0: brachiate.KeyframeSolver(), 1.0: brachiate.PhysicsSolver()}.get(weight, brachiate.BlendSolver())
+    anim = brachiate.animate(s, list(range(101)), solver, fps=fps, default_weight=weight)
     assert sum(r.diagnostics.reached for r in anim.swings) == 100
     assert anim.complete
     q = anim.quality(s)
-    assert q.total.locked_hand_error < 1e-3, q.summary()
+    assert q.ok, q.summary()
+    assert q.total.locked_hand_error < 1e-3
