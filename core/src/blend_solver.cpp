@@ -492,6 +492,10 @@ SwingResult BlendSolver::solve(const SwingInput& in) const {
   d.max_constraint_error = std::max(max_err, std::max(key.diagnostics.max_constraint_error, phys.diagnostics.max_constraint_error));
   d.energy_start = (1 - w) * key.diagnostics.energy_start + w * phys.diagnostics.energy_start;
   d.energy_end = (1 - w) * key.diagnostics.energy_end + w * phys.diagnostics.energy_end;
+  // compliance: the hold's energies mixed as the body's
+  d.hold_energy_start = (1 - w) * key.diagnostics.hold_energy_start + w * phys.diagnostics.hold_energy_start;
+  d.hold_energy_end = (1 - w) * key.diagnostics.hold_energy_end + w * phys.diagnostics.hold_energy_end;
+  d.hold_damping_loss = (1 - w) * key.diagnostics.hold_damping_loss + w * phys.diagnostics.hold_damping_loss;
   d.reached = true;
   return out;
 }

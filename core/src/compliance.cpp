@@ -217,6 +217,30 @@ LockedHold locked_hold(const SwingInput& in) {
   return h;
 }
 
+double hold_energy(const Compliance& c, const HoldState& s) {
+  return 0.5 * c.stiffness * s.x * s.x + 0.5 * c.mass * s.v * s.v;
+}
+
+HoldEnergy hold_energy(const LockedHold& hold, double duration) {
+  HoldEnergy e;
+  if (!hold.moving() || !(duration >= 0.0)) return e;
+  const Compliance& c = *hold.compliance;
+  constexpr double h = 1e-6;
+  auto state = [&](double t) { return HoldState{hold.x(t), (hold.x(t + h) - hold.x(t - h)) / (2.0 * h)}; };
+  e.start = hold_energy(c, state(0.0));
+  e.end = hold_energy(c, state(duration));
+  // The damping force's power c v^2 by the midpoint rule.
+  const double damping = 2.0 * c.damping_ratio * std::sqrt(c.stiffness * c.mass);
+  const auto n = static_cast<std::size_t>(std::ceil(duration / 1e-3));
+  for (std::size_t i = 0; i < n; ++i) {
+    const double a = duration * static_cast<double>(i) / static_cast<double>(n);
+    const double b = duration * static_cast<double>(i + 1) / static_cast<double>(n);
+    const double v = state(0.5 * (a + b)).v;
+    e.damping_loss += damping * v * v * (b - a);
+  }
+  return e;
+}
+
 }  // namespace detail
 
 std::vector<HoldTrack> hold_tracks(const Scene& scene, const Animation& anim) {
@@ -232,6 +256,8 @@ std::vector<HoldTrack> hold_tracks(const Scene& scene, const Animation& anim) {
     tr.rest = h.position;
     tr.displacement.assign(n, 0.0);
     tr.position.assign(n, h.position);
+    tr.velocity.assign(n, 0.0);  // hold energy (below)
+    std::vector<bool> free(n, false);  // swaying free after a release
     std::ptrdiff_t last = -1;   // the last frame a hand held it
     bool held_before = false;   // the frame before `last` was held too
     HoldState release;
@@ -248,11 +274,37 @@ std::vector<HoldTrack> hold_tracks(const Scene& scene, const Animation& anim) {
         release = HoldState{x, held_before ? (x - prev) * anim.fps : 0.0};
         last = static_cast<std::ptrdiff_t>(f);
       } else if (last >= 0) {
-        x = free_sway(*c, release, anim.time(f) - anim.time(static_cast<std::size_t>(last))).x;
+        const HoldState now = free_sway(*c, release, anim.time(f) - anim.time(static_cast<std::size_t>(last)));
+        x = now.x;
+        tr.velocity[f] = now.v;
       }
       tr.displacement[f] = x;
       tr.position[f] = h.position + x * down;
+      free[f] = hand < 0 && last >= 0;
     }
+    // --- hold energy (issue 16): held (or at rest before the first grasp) the velocity is the
+    // track's own; free, the closed form's (a stiff branch sways faster than the frames).
+    for (std::size_t f = 0; f < n; ++f) {
+      if (free[f]) continue;
+      const std::size_t a = f > 0 ? f - 1 : f, b = f + 1 < n ? f + 1 : f;
+      tr.velocity[f] = b > a ? (tr.displacement[b] - tr.displacement[a]) / (anim.time(b) - anim.time(a)) : 0.0;
+    }
+    const double damping = 2.0 * c->damping_ratio * std::sqrt(c->stiffness * c->mass);
+    tr.spring_energy.resize(n);
+    tr.kinetic_energy.resize(n);
+    tr.damping_loss.assign(n, 0.0);
+    for (std::size_t f = 0; f < n; ++f) {
+      tr.spring_energy[f] = 0.5 * c->stiffness * tr.displacement[f] * tr.displacement[f];
+      tr.kinetic_energy[f] = 0.5 * c->mass * tr.velocity[f] * tr.velocity[f];
+      if (f == 0) continue;
+      const double dt = anim.time(f) - anim.time(f - 1);
+      const double vm2 = 0.5 * (tr.velocity[f - 1] * tr.velocity[f - 1] + tr.velocity[f] * tr.velocity[f]);
+      const double step = free[f] && free[f - 1]
+                              ? (tr.spring_energy[f - 1] + tr.kinetic_energy[f - 1]) - (tr.spring_energy[f] + tr.kinetic_energy[f])
+                              : damping * vm2 * dt;
+      tr.damping_loss[f] = tr.damping_loss[f - 1] + std::max(0.0, step);
+    }
+    // --- end hold energy
     out.push_back(std::move(tr));
   }
   return out;

@@ -9,6 +9,7 @@
 #include <brachiate/compliance.hpp>
 #include <brachiate/solver.hpp>
 
+#include "compliance_swing.hpp"
 #include "vector_math.hpp"
 
 #include <algorithm>
@@ -26,6 +27,8 @@ struct CompliantLock {
   double damping = 0.0;    // N s/m
   double load = 0.0;       // N along `down`: the locked hand's weight
   HoldState state;         // now
+  HoldState start;         // at the swing's start
+  double damping_loss = 0.0;  // J the damper has taken so far (c v^2 over the steps)
   std::vector<double> track;  // the displacement at every step (track[0] at the swing's start)
 
   bool moving() const { return compliance != nullptr; }
@@ -101,6 +104,8 @@ void coupled_rattle_step(State& s, CompliantLock& h, double dt, const Constraint
     }
   }
   s = State{xb, vb, xh, vh};
+  const double v_mid = 0.5 * (h.state.v + v_hold);
+  h.damping_loss += h.damping * v_mid * v_mid * dt;
   h.state = HoldState{x_hold, v_hold};
 }
 

@@ -130,6 +130,7 @@ CompliantLock compliant_lock(const SwingInput& in, double hand_mass) {
   h.damping = 2.0 * c.damping_ratio * std::sqrt(c.stiffness * c.mass);  // the branch's, as free_sway()'s
   h.load = hand_mass * held.gravity;
   h.state = HoldState{held.preloaded ? static_sag(c, held.load_mass, held.gravity) : held.at_grasp.x, 0.0};
+  h.start = h.state;
   h.track.push_back(h.state.x);
   return h;
 }

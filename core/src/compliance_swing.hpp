@@ -28,6 +28,16 @@ struct LockedHold {
 
 LockedHold locked_hold(const SwingInput& in);
 
+// --- hold energy (issue 16): a hold's spring and kinetic energy in state s (J), and the
+// key-based hold's over a swing of `duration` (its motion by the load model: the velocity by
+// central differences, the damping's loss integrated on a 1 ms grid).
+double hold_energy(const Compliance& c, const HoldState& s);
+struct HoldEnergy {
+  double start = 0.0, end = 0.0, damping_loss = 0.0;
+};
+HoldEnergy hold_energy(const LockedHold& hold, double duration);
+// --- end hold energy
+
 // --- sag reach (issue 16): the largest displacement along `down` (>= 0) of the hold at `a` that
 // leaves `b` within two reaches (0 when b is beyond them already at rest).
 double reach_cap(const Vec3& a, const Vec3& b, const Vec3& down, double reach);

@@ -550,6 +550,12 @@ SwingResult KeyframeSolver::solve(const SwingInput& in) const {
   const double m = in.rig->params.mass;
   d.energy_start = body_energy(*in.scene, m, in.incoming.body, in.incoming.body_velocity);
   d.energy_end = body_energy(*in.scene, m, out.body, out.body_velocity);
+  if (p.hold.moving()) {  // compliance hook: the hold's energy as the load model moves it
+    const detail::HoldEnergy e = detail::hold_energy(p.hold, p.duration);
+    d.hold_energy_start = e.start;
+    d.hold_energy_end = e.end;
+    d.hold_damping_loss = e.damping_loss;
+  }
   if (!d.reached) {
     char buf[160];
     std::snprintf(buf, sizeof buf, "swing %zu: constraint error %.3g m", in.swing.index, max_err);

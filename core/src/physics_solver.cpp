@@ -993,6 +993,11 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
   d.max_constraint_error = max_err;
   d.energy_start = M * (0.5 * glm::dot(in.incoming.body_velocity, in.incoming.body_velocity) - glm::dot(scene.world.gravity, in.incoming.body));
   d.energy_end = M * (0.5 * glm::dot(s.vb, s.vb) - glm::dot(scene.world.gravity, s.xb));
+  if (lock.moving()) {  // compliance: the hold's energy and its damper's take
+    d.hold_energy_start = detail::hold_energy(*lock.compliance, lock.start);
+    d.hold_energy_end = detail::hold_energy(*lock.compliance, lock.state);
+    d.hold_damping_loss = lock.damping_loss;
+  }
   if (!d.reached) {
     char buf[256];
     std::snprintf(buf, sizeof buf, "swing %zu: missed handhold %lld after %d retries (the hand came within %.2f m)%s%s",

@@ -96,6 +96,7 @@ from ._core import (  # compliant branches (issue 16)
     branch_compliance,
     cantilever_compliance,
     derive_compliance,
+    hold_energy,
     hold_tracks,
 )
 
@@ -337,6 +338,7 @@ __all__ = [
     "BranchBend",
     "cantilever_compliance",
     "derive_compliance",
+    "hold_energy",
     "hold_tracks",
     # geometry (issue 15)
     "Branch",

@@ -95,6 +95,40 @@ void bind_compliance(py::module_& m) {
       "scene"_a, "animation"_a,
       "Every compliant hold's position at every frame: {hold id: (frames, 3) array}; empty with no compliant hold.");
 
+  m.def(
+      "hold_energy",
+      [](const Scene& s, const Animation& a) {
+        py::dict out;
+        auto array = [](const std::vector<double>& v) {
+          // The shape as a vector: with NumPy 2 pybind11 2.10's count constructor made arrays of
+          // stride 0 (every element the first).
+          py::array_t<double> arr(std::vector<py::ssize_t>{static_cast<py::ssize_t>(v.size())});
+          std::copy(v.begin(), v.end(), arr.mutable_data());
+          return arr;
+        };
+        for (const HoldTrack& t : hold_tracks(s, a)) {
+          py::dict d;
+          d["spring"] = array(t.spring_energy);
+          d["kinetic"] = array(t.kinetic_energy);
+          d["damping_loss"] = array(t.damping_loss);
+          d["velocity"] = array(t.velocity);
+          out[py::int_(t.hold)] = d;
+        }
+        return out;
+      },
+      "scene"_a, "animation"_a,
+      "Every compliant hold's energy at every frame: {hold id: {'spring', 'kinetic', 'damping_loss', 'velocity'}}, "
+      "arrays of one value a frame: J (k x^2 / 2; m v^2 / 2 with the branch's effective mass; what the damper has "
+      "taken since frame 0) and m/s along gravity. Empty with no compliant hold.");
+
+  // The swing's locked hold's energy beside the body's (SwingDiagnostics.energy_start / energy_end).
+  auto diagnostics = py::reinterpret_borrow<py::class_<SwingDiagnostics>>(m.attr("SwingDiagnostics"));
+  diagnostics.def_readonly("hold_energy_start", &SwingDiagnostics::hold_energy_start,
+                           "J: the locked hold's spring and kinetic energy at the swing's start (0 on a rigid hold)")
+      .def_readonly("hold_energy_end", &SwingDiagnostics::hold_energy_end, "J: the same at the swing's end")
+      .def_readonly("hold_damping_loss", &SwingDiagnostics::hold_damping_loss,
+                    "J: what the locked hold's damping took over the swing");
+
   auto animation = py::reinterpret_borrow<py::class_<Animation>>(m.attr("Animation"));
   animation.def(
       "quality", [](const Animation& a, const Scene& s) { return quality(s, a); }, "scene"_a,

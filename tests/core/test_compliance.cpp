@@ -713,3 +713,94 @@ TEST_CASE("a blend about a compliant hold passes on the body's velocity as it sh
     CHECK(glm::length(r.outgoing.body_velocity - shown) < 0.02);  // 0.06-0.17 m/s mixed from the two solvers
   }
 }
+
+TEST_CASE("the hold's energy in the diagnostics: passive and undamped, gibbon + hold keeps it", "[compliance][physics][energy]") {
+  // No controls, massless hands, no damping: the physics swing is the passive coupled system, so
+  // the body's energy and the hold's together keep, while each alone does not.
+  const Scene s = compliant(testing::course({{0, 0, 5}, {1.1, 0, 5}}), 800.0, 0.0, 0.6);
+  const Rig rig = make_rig(s.gibbon);
+  PhysicsSettings ps;
+  ps.controls = false;
+  ps.hand_mass_fraction = 0.0;
+  ps.max_retries = 0;
+  const double angle = 40.0 * kPi / 180;
+  const SwingInput in = passive_swing(s, rig, angle);
+  const SwingResult r = PhysicsSolver(ps).solve(in);
+  const SwingDiagnostics& d = r.diagnostics;
+  const double swing = s.gibbon.mass * 9.81 * s.gibbon.arm_length * (1 - std::cos(angle));  // 8 J
+  const double sag = static_sag(*s.handholds[0].compliance, s.gibbon.mass, 9.81);
+  // It starts hanging at the static sag, at rest: the spring's k x^2 / 2.
+  CHECK(d.hold_energy_start == Approx(0.5 * 800.0 * sag * sag).epsilon(1e-12));
+  CHECK(std::abs(d.hold_energy_end - d.hold_energy_start) > 1e-3 * swing);  // they traded
+  CHECK(std::abs(d.energy_end - d.energy_start) > 1e-3 * swing);
+  CHECK(std::abs((d.energy_end + d.hold_energy_end) - (d.energy_start + d.hold_energy_start)) < 1e-4 * swing);
+  CHECK(d.hold_damping_loss == 0.0);
+
+  // Frame by frame (the tracks' energies) against the body's from the frames, over a whole clip
+  // (animate() starts it hanging below the unloaded hold, so the hold bounces under the body's
+  // pull): the sum keeps to the frames' differencing (1 kHz), once the arm has straightened to a
+  // reach after the first grasp (the rod's length eases from where the body starts: not passive).
+  AnimateOptions opt;
+  opt.fps = 1000.0;
+  opt.settle = 0.0;
+  const Animation anim = animate(s, testing::all_ids(s), PhysicsSolver(ps), opt);
+  REQUIRE(anim.frames.size() > 5000);  // 6 s without a catch
+  const std::vector<HoldTrack> tracks = hold_tracks(s, anim);
+  REQUIRE(tracks.size() == 2);
+  const HoldTrack& t = tracks[0];
+  REQUIRE(t.spring_energy.size() == anim.frames.size());
+  auto total = [&](std::size_t f) {
+    const Vec3 v = (anim.frames[f + 1].body() - anim.frames[f - 1].body()) * (0.5 * opt.fps);
+    const double body = s.gibbon.mass * (0.5 * glm::dot(v, v) + 9.81 * anim.frames[f].body().z);
+    return body + t.spring_energy[f] + t.kinetic_energy[f];
+  };
+  const std::size_t settled = 1000;  // 1 s: ~e^-16 of the extension left
+  const double e0 = total(settled);
+  double worst = 0.0, hold_lo = 1e9, hold_hi = 0.0;
+  for (std::size_t f = settled; f + 2 < anim.frames.size(); ++f) {
+    worst = std::max(worst, std::abs(total(f) - e0));
+    hold_lo = std::min(hold_lo, t.spring_energy[f] + t.kinetic_energy[f]);
+    hold_hi = std::max(hold_hi, t.spring_energy[f] + t.kinetic_energy[f]);
+  }
+  INFO("worst " << worst << " J of a " << swing << " J swing; the hold's energy " << hold_lo << " to " << hold_hi << " J");
+  CHECK(worst < 1e-4 * swing);
+  CHECK(hold_hi - hold_lo > 0.05 * swing);  // the hold's share really moves
+  CHECK(t.damping_loss.back() == 0.0);
+
+  // Damped, the damper's take is what the two lose together.
+  const Scene damped = compliant(testing::course({{0, 0, 5}, {1.1, 0, 5}}), 800.0, 0.1, 0.6);
+  const SwingResult rd = PhysicsSolver(ps).solve(passive_swing(damped, rig, angle));
+  const SwingDiagnostics& dd = rd.diagnostics;
+  CHECK(dd.hold_damping_loss > 0.01 * swing);
+  CHECK((dd.energy_start + dd.hold_energy_start) - (dd.energy_end + dd.hold_energy_end) ==
+        Approx(dd.hold_damping_loss).epsilon(1e-3));
+}
+
+TEST_CASE("the hold's energy in every solver's diagnostics, none on rigid holds", "[compliance][energy]") {
+  const Scene s = compliant(level_course(), 2000.0);
+  for (double w : {0.0, 0.5, 1.0}) {
+    CAPTURE(w);
+    AnimateOptions opt;
+    opt.default_weight = w;
+    const Animation anim = animate(s, testing::all_ids(s), BlendSolver{}, opt);
+    REQUIRE(complete(anim));
+    const double sag = static_sag(*s.handholds[0].compliance, s.gibbon.mass, 9.81);
+    // The first swing hangs from its hold since before the clip: at the static sag, at rest.
+    CHECK(anim.swings[0].diagnostics.hold_energy_start == Approx(0.5 * 2000.0 * sag * sag).epsilon(1e-6));
+    for (const SwingRecord& r : anim.swings) {
+      CHECK(r.diagnostics.hold_energy_end > 0.0);
+      CHECK(r.diagnostics.hold_damping_loss >= 0.0);
+    }
+    // The tracks' energies: none before a hold is first grasped, the damper's take never falls.
+    for (const HoldTrack& t : hold_tracks(s, anim)) {
+      CHECK(t.spring_energy.size() == anim.frames.size());
+      for (std::size_t f = 1; f < t.damping_loss.size(); ++f) REQUIRE(t.damping_loss[f] >= t.damping_loss[f - 1]);
+    }
+    CHECK(hold_tracks(s, anim).back().spring_energy.front() == 0.0);
+  }
+  const Animation rigid = animate(level_course(), testing::all_ids(level_course()), KeyframeSolver{});
+  for (const SwingRecord& r : rigid.swings) {
+    CHECK(r.diagnostics.hold_energy_start == 0.0);
+    CHECK(r.diagnostics.hold_energy_end == 0.0);
+  }
+}

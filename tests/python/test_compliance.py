@@ -169,3 +169,39 @@ def test_the_100_swing_course_on_400_n_per_m_passes_the_report(weight, fps):
     q = anim.quality(s)
     assert q.ok, q.summary()
     assert q.total.locked_hand_error < 1e-3
+
+
+def test_the_holds_energy_per_swing_and_per_frame():
+    """SwingDiagnostics carries the locked hold's energy beside the body's, hold_energy() the tracks' frame by
+    frame. Passive (no controls, massless hands) and undamped, the body's energy and the hold's together keep."""
+    s = brachiate.Scene()
+    s.handholds = [brachiate.Handhold(0, (0, 0, 5)), brachiate.Handhold(1, (1.1, 0, 5))]
+    s.start, s.goal = 0, 1
+    holds = s.handholds
+    for h in holds:
+        h.compliance = brachiate.Compliance(800.0, damping_ratio=0.0, mass=0.6)
+    s.handholds = holds
+    ps = brachiate.PhysicsSettings()
+    ps.controls = False
+    ps.hand_mass_fraction = 0.0
+    ps.max_retries = 0
+    fps = 1000.0
+    anim = brachiate.animate(s, [0, 1], brachiate.PhysicsSolver(ps), fps=fps, settle=0.0)
+    d = anim.swings[0].diagnostics
+    assert d.hold_energy_start == pytest.approx(0.5 * 800.0 * (5.5 * 9.81 / 800.0) ** 2, rel=1e-9)
+    assert d.hold_damping_loss == 0.0
+    energy = brachiate.hold_energy(s, anim)
+    assert set(energy) == {0, 1}
+    e = energy[0]
+    assert set(e) == {"spring", "kinetic", "damping_loss", "velocity"}
+    assert len(e["spring"]) == len(anim)
+    body = anim.positions[:, brachiate.JOINT_NAMES.index("Hips")]
+    v = (body[2:] - body[:-2]) * (0.5 * fps)
+    total = 5.5 * (0.5 * (v * v).sum(axis=1) + 9.81 * body[1:-1, 2]) + e["spring"][1:-1] + e["kinetic"][1:-1]
+    settled = total[1000:-1]  # after the arm's extension at the first grasp
+    assert np.ptp(settled) < 1e-3
+    assert np.ptp(e["spring"][1000:] + e["kinetic"][1000:]) > 0.5  # the hold's share moves by joules
+    assert not energy[1]["spring"].any()  # never grasped: at rest
+    rigid = brachiate.animate(course(), [0, 1, 2], brachiate.KeyframeSolver())
+    assert rigid.swings[0].diagnostics.hold_energy_end == 0.0
+    assert brachiate.hold_energy(course(), rigid) == {}

@@ -112,12 +112,18 @@ struct HoldTrack {
   Vec3 rest{0.0};
   std::vector<double> displacement;  // m along gravity, one per frame
   std::vector<Vec3> position;        // rest + displacement * down, one per frame
+  // The hold's energy at every frame (J): its spring's k x^2 / 2 and its kinetic m v^2 / 2 (m the
+  // branch's effective mass), and what its damper has taken since frame 0. `velocity` (m/s along
+  // gravity) is the closed form's while it sways free, the track's central difference while held.
+  std::vector<double> velocity;
+  std::vector<double> spring_energy, kinetic_energy, damping_loss;
 };
 
 // Every compliant hold's track (scene order), empty for a scene without one. While a hand holds
 // it the hold is where the solver put that hand (its offset from rest along gravity); before its
 // first grasp it rests; after a release it sways freely (free_sway from the last held frame, its
-// velocity read from the last two held frames).
+// velocity read from the last two held frames). Its energies frame by frame with it: while it
+// sways free the damper takes what the sway loses, while held c v^2 over the frames.
 std::vector<HoldTrack> hold_tracks(const Scene& scene, const Animation& animation);
 
 // The motion-quality report with compliant holds (quality.cpp): a hand in contact is measured

@@ -87,6 +87,14 @@ struct SwingDiagnostics {
   double max_constraint_error = 0.0;  // metres: locked hand off its hold, arm off one reach
   double energy_start = 0.0;          // body's mechanical energy, joules
   double energy_end = 0.0;
+  // ---- compliance (issue 16): the locked hold's energy, joules (0 on a rigid hold): its spring's,
+  // k x^2 / 2, plus its kinetic, m v^2 / 2 (m the branch's effective mass; a hand on it is the
+  // gibbon's), at the swing's start and end, and what the branch's damping took over the swing.
+  // Passive and undamped, energy + hold energy keeps.
+  double hold_energy_start = 0.0;
+  double hold_energy_end = 0.0;
+  double hold_damping_loss = 0.0;
+  // ---- end compliance
   std::string message;  // why a swing failed; empty when reached
   // ---- flight (issue 14): a ricochetal swing's release of the locked hand (local time, s; -1:
   // none) and its time in the air, s.
