@@ -804,3 +804,27 @@ TEST_CASE("the hold's energy in every solver's diagnostics, none on rigid holds"
     CHECK(r.diagnostics.hold_energy_end == 0.0);
   }
 }
+
+TEST_CASE("a mixed course (swing, leap, swing) on 400 N/m holds passes the report", "[compliance][flight]") {
+  // The leap's holds are compliant too: the report against the holds' tracks finds the hand on its
+  // hold to 1 mm and no pops, for both solvers and the blends, at 30-120 fps. (A ricochetal swing
+  // still keeps its locked hold where it was grasped until the release, unloaded: the sag of a
+  // hold the gibbon leaps from is not modelled yet, docs/compliance.md.)
+  const Scene s = compliant(testing::course({{0, 0, 5}, {1.2, 0, 5}, {3.2, 0, 5}, {4.4, 0.1, 5}}), 400.0);
+  for (double fps : {30.0, 60.0, 120.0}) {
+    for (double w : {0.0, 0.25, 0.5, 0.75, 1.0}) {
+      CAPTURE(fps, w);
+      AnimateOptions opt;
+      opt.fps = fps;
+      opt.default_weight = w;
+      opt.default_gait = Gait::Auto;  // the 2 m gap is flown
+      const Animation anim = animate(s, testing::all_ids(s), BlendSolver{}, opt);
+      REQUIRE(complete(anim));
+      REQUIRE(anim.swings[1].diagnostics.flight_time > 0.0);
+      const MotionQuality q = quality(s, anim);
+      INFO(q.summary());
+      CHECK(q.ok());
+      CHECK(q.total.locked_hand_error < 1e-3);
+    }
+  }
+}
