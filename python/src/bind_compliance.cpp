@@ -125,7 +125,8 @@ void bind_compliance(py::module_& m) {
   auto diagnostics = py::reinterpret_borrow<py::class_<SwingDiagnostics>>(m.attr("SwingDiagnostics"));
   diagnostics.def_readonly("hold_energy_start", &SwingDiagnostics::hold_energy_start,
                            "J: the locked hold's spring and kinetic energy at the swing's start (0 on a rigid hold)")
-      .def_readonly("hold_energy_end", &SwingDiagnostics::hold_energy_end, "J: the same at the swing's end")
+      .def_readonly("hold_energy_end", &SwingDiagnostics::hold_energy_end,
+                    "J: the locked hold's spring and kinetic energy at the swing's end (0 on a rigid hold)")
       .def_readonly("hold_damping_loss", &SwingDiagnostics::hold_damping_loss,
                     "J: what the locked hold's damping took over the swing");
 
