@@ -6,7 +6,7 @@ import numpy
 import numpy.typing
 import os
 import typing
-__all__: list[str] = ['Animation', 'BlendSolver', 'BlockedSwing', 'BodyMesh', 'Branch', 'BranchBend', 'ClearPlanResult', 'Compliance', 'ContactEvent', 'ContactPose', 'Error', 'FlightArc', 'FlightStats', 'Forest', 'Geometry', 'GeometryReference', 'GibbonParams', 'Handhold', 'InvalidArgument', 'IoError', 'JOINT_NAMES', 'JOINT_PARENTS', 'KeyframeSettings', 'KeyframeSolver', 'MeshClearance', 'MeshClearanceReport', 'MotionQuality', 'NoPath', 'Path', 'PendulumRun', 'PhysicsSettings', 'PhysicsSolver', 'PlanResult', 'PlanSettings', 'ReachGraph', 'RegenerateResult', 'Replanner', 'Rig', 'RigPose', 'Scene', 'SceneDocument', 'SceneError', 'SweepClearance', 'Swing', 'SwingDiagnostics', 'SwingQuality', 'SwingRecord', 'SwingSolver', 'WoodParams', 'WorldSettings', 'animate', 'animate_gaits', 'bent_vertices', 'body_mesh', 'branch_bend', 'branch_compliance', 'cantilever_compliance', 'clear_plan', 'contact_pose', 'derive_compliance', 'export_bvh', 'export_csv', 'export_gltf', 'export_json', 'flight_cost', 'flight_graph', 'flight_stats', 'generate_forest', 'hold_tracks', 'load_document', 'load_scene_geometry', 'mesh_clearance', 'pendulum_half_period', 'physics_preset', 'plan_flight', 'plan_graph', 'plan_scene', 'plan_scene_gait', 'run_pendulum', 'sample_handholds', 'sample_scene', 'sample_until_path', 'skeleton_branches', 'tangent_flight']
+__all__: list[str] = ['Animation', 'BlendSolver', 'BlockedSwing', 'BodyMesh', 'Branch', 'BranchBend', 'ClearPlanResult', 'Compliance', 'ContactEvent', 'ContactPose', 'Error', 'FlightArc', 'FlightStats', 'Forest', 'Geometry', 'GeometryReference', 'GibbonParams', 'Handhold', 'InvalidArgument', 'IoError', 'JOINT_NAMES', 'JOINT_PARENTS', 'KeyframeSettings', 'KeyframeSolver', 'MeshClearance', 'MeshClearanceReport', 'MotionQuality', 'NoPath', 'Path', 'PendulumRun', 'PhysicsSettings', 'PhysicsSolver', 'PlanResult', 'PlanSettings', 'ReachGraph', 'RegenerateResult', 'Replanner', 'Rig', 'RigPose', 'Scene', 'SceneDocument', 'SceneError', 'SweepClearance', 'Swing', 'SwingDiagnostics', 'SwingQuality', 'SwingRecord', 'SwingSolver', 'WoodParams', 'WorldSettings', 'animate', 'animate_gaits', 'bent_vertices', 'body_mesh', 'branch_bend', 'branch_compliance', 'cantilever_compliance', 'clear_plan', 'contact_pose', 'derive_compliance', 'export_bvh', 'export_csv', 'export_gltf', 'export_json', 'flight_cost', 'flight_graph', 'flight_stats', 'generate_forest', 'hold_energy', 'hold_tracks', 'load_document', 'load_scene_geometry', 'mesh_clearance', 'pendulum_half_period', 'physics_preset', 'plan_flight', 'plan_graph', 'plan_scene', 'plan_scene_gait', 'run_pendulum', 'sample_handholds', 'sample_scene', 'sample_until_path', 'skeleton_branches', 'tangent_flight']
 class Error(Exception):
     """Base of brachiate's errors."""
 class SceneError(Error, ValueError):
@@ -622,6 +622,21 @@ class SwingDiagnostics:
     def half_swings(self) -> int:
         """
         half swings round the hold before the release (a wind-up from low energy) or, after a catch at flight speed, before the grasp (a swing-through); 0: straight there
+        """
+    @property
+    def hold_damping_loss(self) -> float:
+        """
+        J: what the locked hold's damping took over the swing
+        """
+    @property
+    def hold_energy_end(self) -> float:
+        """
+        J: the locked hold's spring and kinetic energy at the swing's end (0 on a rigid hold)
+        """
+    @property
+    def hold_energy_start(self) -> float:
+        """
+        J: the locked hold's spring and kinetic energy at the swing's start (0 on a rigid hold)
         """
     @property
     def loop_arounds(self) -> int:
@@ -1832,6 +1847,10 @@ def flight_stats(animation: Animation) -> FlightStats:
 def generate_forest(trees: int = 4, seed: int = 1, spacing: float = 4.0, height_min: float = 5.0, height_max: float = 7.0, crown_radius: float = 3.0, crown_height: float = 2.5, attraction_points: int = 500, segment_length: float = 0.25, influence_radius: float = 1.5, kill_radius: float = 0.4, tip_radius: float = 0.01, sides: int = 8) -> Forest:
     """
     Trees grown by space colonisation into closed tubes; the same arguments give the same forest on every machine.
+    """
+def hold_energy(scene: Scene, animation: Animation) -> dict:
+    """
+    Every compliant hold's energy at every frame: {hold id: {'spring', 'kinetic', 'damping_loss', 'velocity'}}, arrays of one value a frame: J (k x^2 / 2; m v^2 / 2 with the branch's effective mass; what the damper has taken since frame 0) and m/s along gravity. Empty with no compliant hold.
     """
 def hold_tracks(scene: Scene, animation: Animation) -> dict:
     """
