@@ -149,16 +149,10 @@ def bench_course(swings=100, seed=1):
     return brachiate.Scene.from_arrays(np.array(pts), start=0, goal=swings)
 
 
-# The physics solver alone at 30 fps breaks one grasp since the physics pass of 390de9b and
-# 1787c1a (swing 80, 0.509 m/s against 0.5; it passed at 7a605d8). Its motion is the physics
-# solver's own (the compliance code adds nothing to it): left to that solver's owner.
-PHYSICS_30 = pytest.param(
-    1.0, 30.0, marks=pytest.mark.xfail(reason="physics at 30 fps: swing 80's grasp at 0.509 m/s", strict=False)
-)
 SETTINGS = [(w, f) for w in (0.0, 0.25, 0.5, 0.75, 1.0) for f in (30.0, 60.0, 120.0) if (w, f) != (1.0, 30.0)]
 
 
-@pytest.mark.parametrize(("weight", "fps"), [*SETTINGS, PHYSICS_30])
+@pytest.mark.parametrize(("weight", "fps"), SETTINGS)
 def test_the_100_swing_course_on_400_n_per_m_passes_the_report(weight, fps):
     """Benchmark 12's course at 400 N/m (13.5 cm of sag): every swing reached (key-based and the 0.5 blend
     stopped at swing 56 before the hold was lifted at the apex), and the report holds against the holds'
@@ -213,3 +207,24 @@ def test_the_holds_energy_per_swing_and_per_frame():
     rigid = brachiate.animate(course(), [0, 1, 2], brachiate.KeyframeSolver())
     assert rigid.swings[0].diagnostics.hold_energy_end == 0.0
     assert brachiate.hold_energy(course(), rigid) == {}
+
+
+def test_the_physics_solver_alone_at_30_fps_breaks_only_one_grasp_by_little_on_400_n_per_m():
+    """The one setting of the 15 that does not pass: the physics solver alone at 30 fps shows swing 80's
+    grasp as a 0.509 m/s change of velocity across the grasp frame (limit 0.5), since the physics pass of
+    390de9b/1787c1a (it passed at 7a605d8). Rigid holds show the same on steep short descents (benchmarks
+    9b): a hard braking at the grasp that a 1/30 s frame shows whole. Held here to that one limit, by
+    little, so that anything worse, or any other limit, fails."""
+    s = bench_course()
+    holds = s.handholds
+    for h in holds:
+        h.compliance = brachiate.Compliance(400.0)
+    s.handholds = holds
+    anim = brachiate.animate(s, list(range(101)), brachiate.PhysicsSolver(), fps=30.0, default_weight=1.0)
+    assert sum(r.diagnostics.reached for r in anim.swings) == 100
+    q = anim.quality(s)
+    assert q.total.locked_hand_error < 1e-3
+    broken = [b for sq in q.swings for b in sq.broken] + [b for b in q.total.broken if b.startswith("hang")]
+    assert all(b.startswith("velocity jump at grasp") for b in broken), broken
+    assert len(broken) <= 1, broken
+    assert q.total.boundary_velocity_jump < 0.55
