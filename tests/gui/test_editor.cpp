@@ -64,6 +64,15 @@ namespace {
 const QString kDefault = QString(BRACHIATE_SOURCE_DIR) + "/examples/scenes/default.json";
 const QString kForest = QString(BRACHIATE_SOURCE_DIR) + "/examples/scenes/forest.json";  // 24,156 triangles
 
+// The farthest any joint of `a` is from the same joint of `b` at the same frame (equal frame counts).
+double worst_joint_gap(const Animation& a, const Animation& b) {
+  double worst = 0.0;
+  for (std::size_t f = 0; f < a.frames.size(); ++f)
+    for (std::size_t j = 0; j < a.frames[f].position.size(); ++j)
+      worst = std::max(worst, glm::length(a.frames[f].position[j] - b.frames[f].position[j]));
+  return worst;
+}
+
 // Mouse events go where the window system delivers them: the viewport's embedded OpenGL window.
 void send_mouse(editor::Viewport* vp, QEvent::Type type, QPoint p, Qt::MouseButton button, Qt::MouseButtons buttons,
                 Qt::KeyboardModifiers modifiers = Qt::NoModifier) {
@@ -1224,10 +1233,7 @@ class EditorTest : public QObject {
     QCOMPARE(d.memo_hits() - hits_before, swings);
     // And the animation is the document's own, frame for frame.
     QCOMPARE(d.animation().frames.size(), reference.animation().frames.size());
-    double worst = 0.0;
-    for (std::size_t f = 0; f < d.animation().frames.size(); ++f)
-      for (std::size_t j = 0; j < d.animation().frames[f].position.size(); ++j)
-        worst = std::max(worst, glm::length(d.animation().frames[f].position[j] - reference.animation().frames[f].position[j]));
+    const double worst = worst_joint_gap(d.animation(), reference.animation());
     QVERIFY2(worst < 1e-12, qPrintable(QString("frames differ by %1 m").arg(worst)));
   }
 
@@ -1263,10 +1269,7 @@ class EditorTest : public QObject {
     QCOMPARE(d.plan().path->handholds, reference.plan().path->handholds);
     QCOMPARE(d.blocked_swings().size(), reference.blocked_swings().size());
     QCOMPARE(d.animation().frames.size(), reference.animation().frames.size());
-    double worst = 0.0;
-    for (std::size_t f = 0; f < d.animation().frames.size(); ++f)
-      for (std::size_t j = 0; j < d.animation().frames[f].position.size(); ++j)
-        worst = std::max(worst, glm::length(d.animation().frames[f].position[j] - reference.animation().frames[f].position[j]));
+    const double worst = worst_joint_gap(d.animation(), reference.animation());
     QVERIFY2(worst < 1e-12, qPrintable(QString("frames differ by %1 m").arg(worst)));
     const MeshClearanceReport clear = mesh_clearance(d.animation(), d.geometry());
     QVERIFY2(clear.ok(), clear.summary().c_str());

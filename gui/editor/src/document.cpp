@@ -196,6 +196,23 @@ class CancellableSolver : public SwingSolver {
   const SwingSolver& inner_;
   const std::atomic<bool>* cancel_;
 };
+
+// The clear plan's rounds off the GUI thread, through `memo` (on its own solver `solver` again
+// when they end): up to 1000 rounds, past a re-plan's 64; raising `cancel` stops them between
+// two swings. What is wrong with a scene the document's own re-plan says.
+void clear_rounds(ReachGraph& graph, const Scene& scene, const Geometry& mesh, SwingMemo& memo,
+                  const SwingSolver& solver, const PlanSettings& settings, const std::atomic<bool>* cancel) {
+  const CancellableSolver stoppable(solver, cancel);
+  memo.set_inner(stoppable);
+  ClearPlanOptions c;
+  c.animate = Document::animate_options(settings);
+  c.max_rounds = 1000;
+  try {
+    (void)clear_plan(graph, scene, scene.start, scene.goal, mesh, memo, c);
+  } catch (const std::exception&) {
+  }
+  memo.set_inner(solver);  // the memo outlives `stoppable`
+}
 }  // namespace
 
 PreparedDocument Document::prepare(SceneDocument d, const QString& file, const std::atomic<bool>* cancel) {
@@ -215,19 +232,10 @@ PreparedDocument Document::prepare(SceneDocument d, const QString& file, const s
     if (!p.geometry.empty()) obstacles = SwingObstacles::for_scene(s, p.geometry);
     std::shared_ptr<ReachGraph> graph = make_graph(s, d.plan, std::move(obstacles));
     const std::shared_ptr<const BlendSolver> solver = make_solver(d.plan);
-    const CancellableSolver stoppable(*solver, cancel);
-    auto memo = std::make_shared<SwingMemo>(stoppable);
-    ClearPlanOptions c;
-    c.animate = animate_options(d.plan);
-    c.max_rounds = 1000;  // off the GUI thread the rounds may go on past a re-plan's 64
-    try {
-      (void)clear_plan(*graph, s, s.start, s.goal, p.geometry, *memo, c);
-    } catch (const std::exception&) {
-      // The document's own re-plan says what is wrong with the scene.
-    }
+    auto memo = std::make_shared<SwingMemo>(*solver);
+    clear_rounds(*graph, s, p.geometry, *memo, *solver, d.plan, cancel);
     // animate() turns a solver's exception into a failed swing: the flag is read again here.
     if (cancel && cancel->load()) throw PrepareCancelled();
-    memo->set_inner(*solver);  // the memo outlives `stoppable`; it is only read from now on
     p.graph = std::move(graph);
     p.memo = std::move(memo);
     p.solver = solver;
@@ -470,16 +478,12 @@ void Document::start_clear_job() {
   job->memo->set_preview(false);
   job->memo->take_previewed();
   job->watcher = std::make_unique<QFutureWatcher<void>>();
-  ClearPlanOptions c;
-  c.animate = animate_options();
-  c.max_rounds = 1000;  // off the GUI thread the rounds may go on past a re-plan's 64
   job_ = job;
   connect(job->watcher.get(), &QFutureWatcher<void>::finished, this, [this, job] {
     if (job_ != job) return;  // superseded: dropped meanwhile
     job->watcher.release()->deleteLater();
     job_.reset();
     if (scene_ == job->scene && plan_settings_ == job->settings && job->mesh == &geometry_.vertices()) {
-      job->memo->set_inner(*job->solver);
       offer_graph(scene_, job->graph, job->memo, job->settings);
       adopting_ = true;
       recompute();  // takes the graph and its swings: the clear path, nothing solved here
@@ -488,15 +492,8 @@ void Document::start_clear_job() {
     emit settled();
   });
   const Geometry mesh = geometry_;  // copies share the mesh and its (thread-safe) tree
-  job->watcher->setFuture(QtConcurrent::run([job, mesh, c] {
-    const CancellableSolver stoppable(*job->solver, &job->cancel);
-    job->memo->set_inner(stoppable);
-    try {
-      (void)clear_plan(*job->graph, job->scene, job->scene.start, job->scene.goal, mesh, *job->memo, c);
-    } catch (const std::exception&) {
-      // The document's own re-plan says what is wrong; a cancelled job is not taken.
-    }
-    job->memo->set_inner(*job->solver);
+  job->watcher->setFuture(QtConcurrent::run([job, mesh] {
+    clear_rounds(*job->graph, job->scene, mesh, *job->memo, *job->solver, job->settings, &job->cancel);
   }));
 }
 
