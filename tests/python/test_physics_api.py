@@ -53,3 +53,12 @@ def test_passive_pendulum_period():
     r = brachiate.run_pendulum(0.75, 9.81, np.radians(90), 20.0)
     assert r.period == pytest.approx(2 * brachiate.pendulum_half_period(0.75, 9.81, np.radians(90)), rel=5e-3)
     assert np.ptp(r.energy) < 0.005 * 9.81 * 0.75
+    # The per-step arrays as NumPy sees them: one entry per 1 ms step, the angle swinging through
+    # +-90 degrees and the energy at its starting height (the arrays once read as all zeros).
+    assert r.time.shape == r.angle.shape == r.energy.shape == (20001,)
+    assert np.allclose(np.diff(r.time), 1e-3, atol=1e-12)
+    assert r.time[-1] == pytest.approx(20.0, abs=1e-9)
+    assert r.angle[0] == pytest.approx(np.radians(90), abs=1e-12)
+    assert r.angle.min() == pytest.approx(-np.radians(90), abs=2e-3)
+    assert np.abs(np.diff(r.angle)).max() < 0.01
+    assert np.median(r.energy) == pytest.approx(0.0, abs=0.005 * 9.81 * 0.75)
