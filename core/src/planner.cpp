@@ -41,11 +41,17 @@ std::string metres_past(double x, double limit) {
 std::string NoPath::message() const {
   const std::string reach = reachable_count == 1 ? "1 handhold is reachable"
                                                  : std::to_string(reachable_count) + " handholds are reachable";
-  char buf[400];
+  // A pair is joined when its squared distance is within max_gap squared (as scipy's query_pairs
+  // decides it); two holds placed exactly max_gap apart can miss that by a rounding while their
+  // distance reads max_gap to the last digit.
+  std::string gap_text = metres_past(gap, max_gap);
+  if (max_gap > 0.0 && std::abs(gap - max_gap) <= max_gap * 1e-12)
+    gap_text += ", over the max gap only by a rounding (move a handhold a micrometre closer),";
+  char buf[500];
   std::snprintf(buf, sizeof buf,
                 "no path: goal %lld is %s from the nearest reachable handhold %lld (max gap %s); %s "
                 "from start %lld. Add or move a handhold into the gap, or regenerate the scene",
-                static_cast<long long>(goal), metres(gap).c_str(), static_cast<long long>(closest_reachable),
+                static_cast<long long>(goal), gap_text.c_str(), static_cast<long long>(closest_reachable),
                 metres(max_gap).c_str(), reach.c_str(), static_cast<long long>(start));
   std::string out = buf;
   // ---- flight (issue 14)
@@ -55,7 +61,7 @@ std::string NoPath::message() const {
       std::snprintf(lb, sizeof lb,
                     ". Leaps would join them, the longest %s from %lld to %lld: plan with gait auto (flights "
                     "up to gibbon.leap_limit)",
-                    metres(leap).c_str(), static_cast<long long>(leap_from), static_cast<long long>(leap_to));
+                    metres_past(leap, max_gap).c_str(), static_cast<long long>(leap_from), static_cast<long long>(leap_to));
     else
       std::snprintf(lb, sizeof lb,
                     ". The goal needs a leap of %s, from %lld to %lld, beyond the leap limit %s "

@@ -335,3 +335,34 @@ TEST_CASE("NoPath messages give tiny gaps in mm and count one handhold in the si
   np.gap = 3e-9;
   CHECK(np.message().find("is 3e-09 m from") != std::string::npos);
 }
+
+TEST_CASE("A gap a rounding past the max gap reads with the digits that tell it from the limit", "[planner]") {
+  // Two holds of a sampled course exactly 1.5 m apart by their distance, but a rounding over by
+  // their squared distance: no edge, and the message must not read "1.50 m from ... (max gap 1.50 m)"
+  // as if nothing were wrong.
+  Scene s;
+  s.handholds = {{0, Vec3{-2.193616450979478, 0.1372145783374899, 9.733193041360288}, 0.03},
+                 {1, Vec3{-3.5145284812838264, -0.35550469826523307, 9.220924437343474}, 0.03}};
+  s.start = 0;
+  s.goal = 1;
+  const Vec3 d = s.handholds[1].position - s.handholds[0].position;
+  REQUIRE(std::abs(glm::length(d) - 1.5) < 1e-15);
+  REQUIRE(glm::dot(d, d) > 2.25);  // joined by squared distance, as scipy's query_pairs: no edge
+  const PlanResult r = plan(s);
+  REQUIRE(!r.ok());
+  CHECK_THAT(r.no_path.message(),
+             Catch::Contains("m, over the max gap only by a rounding (move a handhold a micrometre "
+                             "closer), from the nearest reachable handhold 0 (max gap 1.50 m)"));
+  // Moved a micrometre closer, the two are joined.
+  s.handholds[1].position = s.handholds[0].position + d * (1.0 - 1e-6 / 1.5);
+  CHECK(plan(s).ok());
+  NoPath np;
+  np.start = 0;
+  np.goal = 1;
+  np.reachable_count = 1;
+  np.gap = std::nextafter(1.5, 2.0);
+  np.max_gap = 1.5;
+  CHECK(np.message().find("is 1.5000000000000002 m, over the max gap only by a rounding") != std::string::npos);
+  np.leap = np.gap;
+  CHECK(np.message().find("the longest 1.5000000000000002 m from") != std::string::npos);
+}
