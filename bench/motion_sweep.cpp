@@ -79,7 +79,10 @@ int main(int argc, char** argv) {
         return 2;
       }
     } else if (a == "--save-course") {  // --save-course SEED FILE: write one course's scene to look at
-      const auto course = testing::sweep_course(std::stoull(next()), wide);
+      auto course = testing::sweep_course(std::stoull(next()), wide);
+      // The course's own hold order as the scene's path: a gap drawn at exactly two reaches may
+      // round past them and be no edge for the planner (animate(scene, path=scene.path) in Python).
+      course.scene.path = testing::all_ids(course.scene);
       save_scene(course.scene, next());
       return 0;
     }

@@ -178,7 +178,10 @@ void settle_at_goal(Animation& anim, const Scene& scene, const SwingState& state
   step(x_next, v_next);
   Quat hang = o0;     // the torso hanging from the hold, at the grid's time
   Vec3 hang_up = up0;
-  RigPose grid_pose = pose_at(0.0, lift_at(0.0) + A + L * r0, o0, up0, {}, &hang, &hang_up);
+  // The hang's first pose keeps the dropping elbow of the last swing's final contact pose, one
+  // grid step before it (the same at every frame rate): posed afresh, that elbow took its pole's
+  // direction at once (4 cm in a frame at 1000 fps, hidden within a 120 fps frame).
+  RigPose grid_pose = pose_at(0.0, lift_at(0.0) + A + L * r0, o0, up0, memory_from(last, dt), &hang, &hang_up);
   double grid = 0.0;  // time of x and grid_pose (x_next is one step later)
   for (std::size_t f = anim.frames.size();; ++f) {
     const double t = anim.time(f);

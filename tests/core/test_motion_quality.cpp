@@ -51,6 +51,38 @@ TEST_CASE("the hang at the goal turns the torso smoothly after any solver", "[qu
   }
 }
 
+TEST_CASE("the hang at the goal starts from the last swing's elbows, with no pop at 1000 fps", "[quality]") {
+  // Sweep course 7's hang began with the dropping arm posed afresh: its elbow jumped 4.1 cm in the
+  // first 1 ms frame (and stood still after), a pop a 120 fps frame hid under the 5 cm step limit.
+  // Now the elbow turns onto its pole from where the grasp left it, at most the rig's 5.4 m/s.
+  // (Swing starts still show such elbow pops at 1000 fps: not covered here.)
+  const Scene s = testing::sweep_course(7).scene;
+  for (double w : {0.0, 0.5, 1.0}) {
+    AnimateOptions opt;
+    opt.fps = 1000;
+    opt.default_weight = w;
+    const Animation a = animate(s, testing::all_ids(s), BlendSolver{}, opt);
+    REQUIRE(complete(a));
+    const double end = a.swings.back().start_time + a.swings.back().duration;
+    double worst = 0.0;
+    std::string where;
+    for (std::size_t f = 1; f < a.frames.size(); ++f) {
+      if (a.time(f) < end - 0.01 || a.time(f) > end + 0.1) continue;
+      for (std::size_t j = 0; j < kJointCount; ++j) {
+        const double step = glm::length(a.frames[f].position[j] - a.frames[f - 1].position[j]);
+        if (step > worst) {
+          worst = step;
+          where = std::string(joint_name(static_cast<Joint>(j))) + " at frame " + std::to_string(f);
+        }
+      }
+    }
+    INFO("weight " << w << ": the largest joint step about the hang's start " << worst << " m (" << where << ")");
+    // 5.4 mm (the rig's elbow speed cap) key-based and physics; the 0.5 blend 7.2 mm, its last
+    // frame shown a few millimetres off its end pose, which the hang starts from.
+    CHECK(worst < (w == 0.5 ? 0.008 : 0.0056));
+  }
+}
+
 TEST_CASE("per-frame measures are per 1/120 s at every frame rate", "[quality]") {
   // The same key-based motion exported at 30, 60 and 120 fps: a joint's step and the torso's turn
   // per 1/120 s agree (a 30 fps frame moves four times as far; it was counted 16 times over, and
