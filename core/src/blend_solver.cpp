@@ -133,6 +133,15 @@ SwingResult BlendSolver::solve(const SwingInput& in) const {
   // weight-mixed release phase, its way round the hold the two ways mixed (flight_swing.cpp). A
   // continuous swing caught from a flight is blended below like any other: both solvers start
   // it from the same caught state.
+  // A ricochetal swing no tangent flight joins, within two reaches, swings continuously: both
+  // sides blended as any continuous swing (the physics side sees the continuous gait too).
+  if (std::string note = continuous_fallback(in); !note.empty()) {
+    SwingInput continuous = in;
+    continuous.swing.gait = Gait::Continuous;
+    SwingResult r = solve(continuous);
+    r.diagnostics.note = std::move(note);
+    return r;
+  }
   if (in.swing.gait == Gait::Ricochetal) return solve_flight_blend(in, physics_.settings(), w);
   // ---- end flight
 

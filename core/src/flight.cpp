@@ -11,7 +11,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
+#include <string>
 
 namespace brachiate {
 
@@ -90,6 +92,47 @@ std::optional<FlightArc> plan_flight(const Vec3& from, const Vec3& to, double re
   }
   return std::nullopt;
 }
+
+// --- continuous fallback (issue 14)
+std::string continuous_fallback(const SwingInput& in) {
+  if (!in.scene || !in.rig || in.swing.gait != Gait::Ricochetal) return {};
+  const Scene& scene = *in.scene;
+  const Vec3 a = scene.handhold(in.swing.from).position, b = scene.handhold(in.swing.to).position;
+  const double reach = in.rig->params.arm_length, gap = glm::length(b - a);
+  if (!within_two_reaches(gap, reach) || plan_flight(a, b, reach, scene.world.gravity)) return {};
+  return "swing " + std::to_string(in.swing.index) + ": " + no_flight_reason(scene, in.swing.from, in.swing.to, reach) +
+         "; swung continuously instead (gait continuous: both hands hold until the grasp)";
+}
+
+std::string no_flight_reason(const Scene& scene, HandholdId from, HandholdId to, double reach) {
+  const Vec3 a = scene.handhold(from).position, b = scene.handhold(to).position;
+  const Vec3 g = scene.world.gravity;
+  const double gl = glm::length(g);
+  const Vec3 up = gl > 0.0 ? -g / gl : Vec3{0, 0, 1};
+  const double gap = glm::length(b - a);
+  const double climb = gap > 0.0 ? std::asin(std::clamp(glm::dot(b - a, up) / gap, -1.0, 1.0)) * 180.0 / kPi : 0.0;
+  // The longest tangent flight any release phase has: under kMinFlight, the gap is too short for
+  // a flight; none at all, too steep (no parabola meets the next circle moving on forward).
+  double longest = 0.0;
+  for (int i = 1; i <= 170; ++i) {
+    const auto arc = tangent_flight(a, b, reach, g, 0.5 * i * kPi / 180.0);
+    if (arc) longest = std::max(longest, arc->duration);
+  }
+  char buf[300];
+  if (longest > 0.0)
+    std::snprintf(buf, sizeof buf,
+                  "no tangent flight joins handholds %lld and %lld (%.2f m apart, %+.0f degrees): the longest is "
+                  "%.3f s in the air, under the %.1f s a flight takes",
+                  static_cast<long long>(from), static_cast<long long>(to), gap, climb, longest, kMinFlight);
+  else
+    std::snprintf(buf, sizeof buf,
+                  "no tangent flight joins handholds %lld and %lld (%.2f m apart, %+.0f degrees): no parabola from "
+                  "the swing circle round %lld meets the circle round %lld moving on along it",
+                  static_cast<long long>(from), static_cast<long long>(to), gap, climb, static_cast<long long>(from),
+                  static_cast<long long>(to));
+  return buf;
+}
+// --- end
 
 double flight_cost(const Handhold& a, const Handhold& b, double reach, double gravity) {
   const Vec3 d = b.position - a.position;

@@ -709,10 +709,15 @@ Swing3 make_swing(const SwingInput& in, const PhysicsSettings* physics = nullptr
   Vec3 p1, v1{0.0};
   if (s.fly) {
     s.flight = plan_flight(s.A, s.B, s.reach, scene.world.gravity);
+    // continuous fallback (issue 14): within two reaches the solvers swing it continuously
+    // instead (continuous_fallback); beyond them nothing can.
     if (!s.flight)
-      throw InvalidArgument("swing " + std::to_string(in.swing.index) + ": no tangent flight joins handholds " +
-                            std::to_string(s.from) + " and " + std::to_string(s.to) + " (" + fmt2(gap) +
-                            " m apart, the one above the other); fly it continuously or move a hold");
+      throw InvalidArgument("swing " + std::to_string(in.swing.index) + ": " +
+                            no_flight_reason(scene, s.from, s.to, s.reach) +
+                            (within_two_reaches(gap, s.reach)
+                                 ? std::string("; swing it continuously or move a hold")
+                                 : "; and they are more than two reaches (" + fmt2(2.0 * s.reach) +
+                                       " m) apart to swing continuously: move a hold or put one between them"));
     // --- wind-up (issue 14): a leap whose planned release no wind-up reaches flies the one nearest it that can.
     s.flight = reachable_flight(s, p0, v0, *s.flight, (physics ? std::max(physics->bias, 0.05) : kPump) * s.g);
     // --- end
@@ -1015,6 +1020,7 @@ SwingResult failed_at_start(const SwingInput& in, std::string message) {
   grip(r.end_pose, other(in.swing.leading), in.swing.from, targets[L]);
   r.outgoing = in.incoming;
   r.diagnostics.message = std::move(message);
+  r.diagnostics.gait = in.swing.gait == Gait::Ricochetal ? Gait::Ricochetal : Gait::Continuous;  // issue 14
   return r;
 }
 
@@ -1101,6 +1107,7 @@ SwingResult run_swing(const Swing3& s, const SwingInput& in) {
   out.hands[F] = HandState{s.B, s.to};
   SwingDiagnostics& d = r.diagnostics;
   d.half_swings = s.half_swings;  // wind-up (issue 14)
+  d.gait = s.fly ? Gait::Ricochetal : Gait::Continuous;  // continuous fallback (issue 14)
   d.reached = err < 1e-6;
   d.max_constraint_error = err;
   const double m = in.rig->params.mass;

@@ -78,6 +78,15 @@ void bind_flight(py::module_& m) {
                     "half swings round the hold before the release (a wind-up from low energy) or, after a catch "
                     "at flight speed, before the grasp (a swing-through); 0: straight there");
   // --- end
+  // --- continuous fallback (issue 14)
+  diag.def_property_readonly(
+          "gait", [](const SwingDiagnostics& d) { return std::string(gait_name(d.gait)); },
+          "the gait the swing was animated with: 'continuous' or 'ricochetal' (a ricochetal swing no tangent "
+          "flight joins, within two reaches, swings continuously; see note)")
+      .def_readonly("note", &SwingDiagnostics::note,
+                    "why the swing took another gait than its own (the swing, the reason, the gait used); empty "
+                    "otherwise");
+  // --- end
 
   py::class_<FlightArc>(m, "FlightArc",
                         "A tangent flight (Bertram et al. 1999): release on one swing circle, an exact parabola, "

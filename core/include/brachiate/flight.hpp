@@ -53,6 +53,19 @@ std::optional<FlightArc> plan_flight(const Vec3& from, const Vec3& to, double re
 // can replace cost more than the swings.
 double flight_cost(const Handhold& a, const Handhold& b, double reach, double gravity);
 
+// --- continuous fallback (issue 14)
+// A ricochetal swing that no tangent flight joins (plan_flight finds none: a gap too short for a
+// flight of 0.1 s, or too steep for a parabola to meet the next circle moving on forward) but
+// whose holds are within two reaches swings continuously instead. For such a swing: the note its
+// diagnostics carry (the swing, why, and that it swung continuously); empty for every other swing
+// (one beyond two reaches with no flight still fails with the reason). Every solver falls back
+// so (KeyframeSolver, PhysicsSolver, and BlendSolver, whose two sides both see the continuous swing).
+std::string continuous_fallback(const SwingInput& input);
+// Why no tangent flight joins two holds: the gap too short (its longest tangent flight under
+// 0.1 s) or too steep (none at all), with the gap and the climb.
+std::string no_flight_reason(const Scene& scene, HandholdId from, HandholdId to, double reach);
+// --- end
+
 // The ricochetal and caught swings of the key-based solver (KeyframeSolver::solve hands them
 // here): a swing with gait Ricochetal, or whose incoming state is a catch from a flight.
 bool flight_swing_applies(const SwingInput& input);

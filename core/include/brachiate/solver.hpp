@@ -106,6 +106,13 @@ struct SwingDiagnostics {
   // flight speed, before the grasp): the legs pumping the energy up, or bleeding it off.
   int half_swings = 0;
   // --- end
+  // --- continuous fallback (issue 14): the gait the swing was animated with, and why it differs
+  // from the swing's own. A ricochetal swing that no tangent flight joins (a short or steep gap)
+  // but whose holds are within two reaches swings continuously instead; `note` says so, naming
+  // the swing, why and the gait it used. Empty when the swing took its own gait.
+  Gait gait = Gait::Continuous;
+  std::string note;
+  // --- end
 };
 
 struct SwingResult {
