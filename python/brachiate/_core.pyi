@@ -619,6 +619,11 @@ class SwingDiagnostics:
         s in the air
         """
     @property
+    def gait(self) -> str:
+        """
+        the gait the swing was animated with: 'continuous' or 'ricochetal' (a ricochetal swing no tangent flight joins, within two reaches, swings continuously; see note)
+        """
+    @property
     def half_swings(self) -> int:
         """
         half swings round the hold before the release (a wind-up from low energy) or, after a catch at flight speed, before the grasp (a swing-through); 0: straight there
@@ -649,6 +654,11 @@ class SwingDiagnostics:
     @property
     def message(self) -> str:
         ...
+    @property
+    def note(self) -> str:
+        """
+        why the swing took another gait than its own (the swing, the reason, the gait used); empty otherwise
+        """
     @property
     def reached(self) -> bool:
         ...

@@ -3,6 +3,7 @@
 #include <brachiate/brachiate.hpp>
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -562,3 +563,79 @@ TEST_CASE("short gaps flown ricochetal throughout keep every hand's step and the
       }
     }
 }
+
+// --- continuous fallback (issue 14)
+TEST_CASE("a ricochetal swing no tangent flight joins swings continuously, with a note, in every solver",
+          "[flight][quality][physics][blend]") {
+  // Gaps of 0.40 m level (its longest tangent flight 0.074 s, under the 0.1 s a flight takes),
+  // 0.30 m down 30 degrees (no tangent flight at all) and 0.45 m up 20 degrees, between leaps:
+  // all ricochetal, they stopped the course ("no tangent flight joins handholds 1 and 2").
+  std::vector<Vec3> h{{0, 0, 5}};
+  const std::vector<std::pair<double, double>> hops{{1.2, 0}, {0.4, 0}, {1.2, 0}, {0.3, -30}, {1.0, 0}, {0.45, 20}, {1.1, 0}};
+  for (const auto& [gap, climb] : hops) {
+    const double c = climb * M_PI / 180.0;
+    h.push_back(h.back() + Vec3{gap * std::cos(c), 0.0, gap * std::sin(c)});
+  }
+  const Scene s = course(h);
+  const std::vector<std::size_t> fallback{1, 3, 5};
+  const KeyframeSolver keyframe;
+  const PhysicsSolver physics;
+  const BlendSolver blend;
+  const std::vector<std::pair<const SwingSolver*, double>> solvers{{&keyframe, 0.0}, {&physics, 1.0}, {&blend, 0.25},
+                                                                   {&blend, 0.5},   {&blend, 0.75}};
+  for (const auto& [solver, weight] : solvers)
+    for (const double fps : {30.0, 60.0, 120.0}) {
+      AnimateOptions o;
+      o.fps = fps;
+      o.default_weight = weight;
+      o.default_gait = Gait::Ricochetal;
+      o.settle = 0.5;
+      const Animation a = animate(s, all_ids(s), *solver, o);
+      INFO(solver->name() << " at weight " << weight << ", " << fps << " fps");
+      REQUIRE(a.swings.size() == hops.size());
+      REQUIRE(complete(a));
+      for (const SwingRecord& r : a.swings) {
+        INFO("swing " << r.swing.index << ": " << r.diagnostics.note);
+        CHECK(r.swing.gait == Gait::Ricochetal);  // the artist's gait stays on the swing
+        const bool falls_back = std::find(fallback.begin(), fallback.end(), r.swing.index) != fallback.end();
+        if (falls_back) {
+          CHECK(r.diagnostics.gait == Gait::Continuous);
+          CHECK(r.diagnostics.flight_time == 0.0);
+          CHECK(r.diagnostics.release_time < 0.0);
+          CHECK(r.diagnostics.note.rfind("swing " + std::to_string(r.swing.index) + ": no tangent flight joins handholds " +
+                                             std::to_string(r.swing.from) + " and " + std::to_string(r.swing.to),
+                                         0) == 0);
+          CHECK(r.diagnostics.note.find("swung continuously") != std::string::npos);
+        } else {
+          CHECK(r.diagnostics.gait == Gait::Ricochetal);
+          CHECK(r.diagnostics.flight_time >= 0.1);
+          CHECK(r.diagnostics.note.empty());
+        }
+      }
+      CHECK(a.swings[1].diagnostics.note.find("0.40 m apart, +0 degrees): the longest is 0.074 s") != std::string::npos);
+      CHECK(a.swings[3].diagnostics.note.find("-30 degrees): no parabola") != std::string::npos);
+      const MotionQuality q = quality(a);
+      INFO(q.summary());
+      CHECK(q.ok());
+      CHECK(q.total.loop_arounds == 0);
+    }
+}
+
+TEST_CASE("a ricochetal swing beyond two reaches that no tangent flight joins still stops the course", "[flight]") {
+  // 1.6 m almost straight up: no parabola meets the next circle, and no contact pose spans it.
+  const Scene s = course({{0, 0, 5}, {1.2, 0, 5}, {1.2005, 0, 6.6}, {2.4, 0, 6.6}});
+  for (const double w : {0.0, 1.0, 0.5}) {
+    AnimateOptions o;
+    o.default_weight = w;
+    o.default_gait = Gait::Ricochetal;
+    const Animation a = animate(s, all_ids(s), BlendSolver{}, o);
+    INFO("weight " << w);
+    REQUIRE(a.swings.size() == 2);
+    const SwingDiagnostics& d = a.swings[1].diagnostics;
+    CHECK_FALSE(d.reached);
+    CHECK(d.note.empty());
+    CHECK(d.message.find("no tangent flight joins handholds 1 and 2 (1.60 m apart") != std::string::npos);
+    CHECK(d.message.find("more than two reaches") != std::string::npos);
+  }
+}
+// --- end

@@ -206,3 +206,24 @@ def test_a_leap_from_a_hang_at_rest_winds_up_and_says_how_many_half_swings():
     assert anim.swings[1].diagnostics.half_swings >= 0
     assert anim.quality().ok, anim.quality().summary()
 # --- end
+
+
+# --- continuous fallback (issue 14)
+def test_a_ricochetal_swing_no_flight_joins_swings_continuously_and_says_why():
+    # 0.40 m level: its longest tangent flight is 0.074 s, under the 0.1 s a flight takes.
+    scene = line_scene([1.2, 0.4, 1.2])
+    for solver, weight in ((brachiate.KeyframeSolver(), 0.0), (brachiate.PhysicsSolver(), 1.0),
+                           (brachiate.BlendSolver(), 0.5)):
+        anim = brachiate.animate(scene, [0, 1, 2, 3], solver=solver, default_weight=weight,
+                                 default_gait="ricochetal", settle=0.3)
+        assert anim.complete
+        gaits = [s.diagnostics.gait for s in anim.swings]
+        assert gaits == ["ricochetal", "continuous", "ricochetal"]
+        assert [s.swing.gait for s in anim.swings] == ["ricochetal"] * 3
+        d = anim.swings[1].diagnostics
+        assert d.flight_time == 0.0
+        assert d.note.startswith("swing 1: no tangent flight joins handholds 1 and 2 (0.40 m apart")
+        assert "swung continuously" in d.note
+        assert anim.swings[0].diagnostics.note == ""
+        assert anim.quality().ok, anim.quality().summary()
+# --- end
