@@ -149,6 +149,57 @@ void rattle_step(State& s, double dt, const Constraints& c, const Constraints& c
   s = {xb, vb, xh, vh};
 }
 
+// --- physics grasp (S): how fast a new grasp's arm straightens
+// After a grasp the new locked arm goes from the body's distance to the hold, L + c1, at the
+// body's speed along it, vr0, to one reach L, critically damped at rate w:
+// len(t) = L + (c1 + c2 t) exp(-w t), c2 = vr0 + w c1. Its acceleration
+// (alpha + beta t) exp(-w t), alpha = -w^2 c1 - 2 w vr0, beta = w^2 c2, is largest at the grasp
+// or where beta / w exp(-w t) peaks.
+double grasp_rod_accel_peak(double c1, double vr0, double w) {
+  const double alpha = -w * w * c1 - 2.0 * w * vr0, beta = w * w * (vr0 + w * c1);
+  double peak = std::abs(alpha);
+  if (beta != 0.0) {
+    const double ts = 1.0 / w - alpha / beta;
+    if (ts > 0.0) peak = std::max(peak, std::abs(beta / w) * std::exp(-w * ts));
+  }
+  return peak;
+}
+// The arm's least and greatest length over the straightening, less L.
+void grasp_rod_extremes(double c1, double vr0, double w, double& lo, double& hi) {
+  lo = std::min(c1, 0.0);
+  hi = std::max(c1, 0.0);
+  const double c2 = vr0 + w * c1;
+  if (c2 == 0.0) return;
+  const double te = vr0 / (w * c2);  // where len' = (c2 - w c1 - w c2 t) exp(-w t) is 0
+  if (te <= 0.0) return;
+  const double g = (c1 + c2 * te) * std::exp(-w * te);
+  lo = std::min(lo, g);
+  hi = std::max(hi, g);
+}
+// The rate: the preset's (2 / arm_extension_time) where the arm's acceleration keeps under
+// `accel_cap`, else the fastest under it, as long as the arm does not stretch past where the
+// preset's rate would take it nor fold under 0.6 L (or where it starts or the preset takes it).
+// A body caught 0.2 m inside one reach on a steep short descent straightened in 0.12 s at up
+// to 5 g: a 30 fps frame showed it whole, 0.5-0.78 m/s of velocity change across the grasp.
+// The rates are tried on a fixed ladder (3% apart), so the result is a function of the grasp.
+double grasp_rod_rate(double c1, double vr0, double w_max, double L, double accel_cap) {
+  if (grasp_rod_accel_peak(c1, vr0, w_max) <= accel_cap) return w_max;
+  double lo_max, hi_max;
+  grasp_rod_extremes(c1, vr0, w_max, lo_max, hi_max);
+  const double lo_bound = std::min({c1, lo_max, -0.4 * L}), hi_bound = std::max(hi_max, 0.0);
+  double w = w_max;
+  for (int k = 1; k <= 120; ++k) {
+    const double wk = w_max * std::pow(0.97, k);
+    double lo, hi;
+    grasp_rod_extremes(c1, vr0, wk, lo, hi);
+    if (lo < lo_bound - 1e-12 || hi > hi_bound + 1e-12) break;
+    w = wk;
+    if (grasp_rod_accel_peak(c1, vr0, wk) <= accel_cap) break;
+  }
+  return w;
+}
+// --- end
+
 struct Sample {
   double t;
   Vec3 xb, xh;
@@ -328,7 +379,9 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
   const double len0 = std::clamp(glm::length(p0 - A), 0.3 * L, L + kReachSlack);
   const Vec3 r0 = safe_normalize(p0 - A, down);
   const double vr0 = std::clamp(glm::dot(in.incoming.body_velocity, r0), -3.0, 3.0);
-  const double wr = 2.0 / ps.arm_extension_time;
+  // --- physics grasp (S): the straightening's rate, its acceleration at most half a g
+  const double wr = grasp_rod_rate(len0 - L, vr0, 2.0 / ps.arm_extension_time, L, std::max(0.5 * gmag, 1.0));
+  // --- end
   // Its decay exp(-wr t) is carried from step to step by the factor of one step (an exp at every
   // step was a twentieth of the loop), down to where it no longer moves the rod.
   const double rod_c1 = len0 - L, rod_c2 = vr0 + wr * rod_c1, rod_factor = std::exp(-wr * dt);
