@@ -150,6 +150,8 @@ void rattle_step(State& s, double dt, const Constraints& c, const Constraints& c
 }
 
 // --- physics grasp (S): how fast a new grasp's arm straightens
+// The controller's pushes (guidance, pump, brake) ease in over this long after a grasp.
+constexpr double kGraspEase = 0.2;  // s
 // After a grasp the new locked arm goes from the body's distance to the hold, L + c1, at the
 // body's speed along it, vr0, to one reach L, critically damped at rate w:
 // len(t) = L + (c1 + c2 t) exp(-w t), c2 = vr0 + w c1. Its acceleration
@@ -538,6 +540,13 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
     ab = scene.world.gravity;
     ah = scene.world.gravity;
     if (!ps.controls) return;
+    // --- physics grasp (S): the controller's pushes ease in over the swing's first kGraspEase
+    // (the guidance towards a key-based reference that starts at rest braked a body grasping at
+    // 1.4 m/s at 9 m/s^2 from the first step; the pump of a body hanging still at a two-reach
+    // contact pose came on at 0.6 g at once): whatever the arm took at the grasp, the change of
+    // effort is spread over a fifth of a second, not over whatever a frame shows of it.
+    const double ease = t < kGraspEase ? smoothstep(t / kGraspEase) : 1.0;
+    // --- end
     // (Square roots only where a limit is passed: most evaluations pass none.)
     const double speed2 = glm::dot(st.vb, st.vb);
     const double energy = 0.5 * speed2 + gmag * glm::dot(st.xb, up);
@@ -563,7 +572,7 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
     if (!guide.empty()) {
       // Towards the key-based path, across the rod only (the rod holds the distance).
       Vec3 f = step_ref.k * (step_ref.xg - st.xb) + step_ref.k_damp * (step_ref.vg - st.vb);
-      ab += f - glm::dot(f, r) * r;
+      ab += ease * (f - glm::dot(f, r) * r);  // physics grasp (S): eased in
     }
     if (!active && !guide_path.hand.empty()) {
       // The free arm reaches along the reference from the start, as the key-based arm does.
@@ -621,7 +630,8 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
       // direction across the rod) that is short and mostly sideways, so its whole fall read as
       // "across" and was damped, held up there in slow motion (0.28 s over the hold).
       const double vt_speed = glm::length(vt);
-      ab += ps.bias * gmag * pump * dir - brake_of(ps.bias * gmag * brake, vt, vt_speed) - rising * ps.lateral_damping * across;
+      ab += ease * (ps.bias * gmag * pump * dir - brake_of(ps.bias * gmag * brake, vt, vt_speed) -
+                    rising * ps.lateral_damping * across);  // physics grasp (S): eased in
       // Near the contact pose the body spring, critically damped, holds it there for the grasp.
       if (dist < ps.near_radius) {
         const double w = 1.0 - dist / ps.near_radius;
