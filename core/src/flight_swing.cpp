@@ -29,6 +29,10 @@ namespace {
 constexpr double kPi = std::numbers::pi;
 constexpr double kAirPace = 0.0;       // the reaching hand's pace in the air against on the hold, less one
 constexpr double kCatchSlack = 0.005;  // m within reach a physics catch may take the body
+// --- physics grasp (S): how far within reach a physics leap's flight may pass its hold and be
+// caught at its closest approach (tangent to a circle that much inside the reach).
+constexpr double kTangentSlack = 0.04;  // m
+// --- end
 constexpr double kTrailTime = 0.4;     // s of flight the released arm takes to swing through
 constexpr double kMinFlightTime = 0.1;   // s: plan_flight's shortest flight
 constexpr double kFullTurnFlight = 0.3;  // s: a flight this long turns the torso to hang from B
@@ -896,7 +900,11 @@ void simulate_leap(Swing3& s, const SwingInput& in, const PhysicsSettings& ps) {
   // physics grasp catches the body short of or beyond a reach), as the physics solver's does.
   Vec3 x = in.incoming.body;
   const double l0 = glm::length(x - s.A);
-  auto rod = [&](double t) { return r + (l0 - r) * (1.0 - smoothstep(t / ps.arm_extension_time)); };
+  // --- physics grasp (S): and no harder than half a g (a smoothstep over T peaks at 6 d / T^2):
+  // a catch at the flight's closest approach leaves the arm up to kTangentSlack short.
+  const double rod_time = std::max(ps.arm_extension_time, std::sqrt(6.0 * std::abs(l0 - r) / std::max(0.5 * g, 1.0)));
+  auto rod = [&](double t) { return r + (l0 - r) * (1.0 - smoothstep(t / rod_time)); };
+  // --- end
   Vec3 v = in.incoming.body_velocity;
   auto tangential = [&](const Vec3& u) {
     const Vec3 n = glm::normalize(x - s.A);
@@ -928,6 +936,17 @@ void simulate_leap(Swing3& s, const SwingInput& in, const PhysicsSettings& ps) {
   };
   std::vector<Vec3> path{x};
   double speed_at_plan = -1.0, best_speed = 0.0;
+  // --- physics grasp (S): releases whose flight passes deeper within reach than kTangentSlack
+  // (no tangent catch: the arm would take up the velocity along it) are let by; the closest such
+  // and the radial speed it would have been caught at, for the diagnostic.
+  double deep_closest = -1.0, deep_radial = 0.0, deep_phase_lo = 0.0, deep_phase_hi = 0.0;
+  // A forward pass that had the energy it aimed for and still flew past the reach (or only
+  // deeper than kTangentSlack within it) aims that much higher (lower) on the next: the planned
+  // flight is the centre's, the swing's is the rod's, and they part by centimetres. Each pass
+  // moves the aim by at most a tenth of the flight's kinetic energy.
+  double aim = 0.0, pass_closest = -1.0, pass_energy = -1e300;
+  const double aim_step = 0.05 * glm::dot(plan.release_velocity, plan.release_velocity);
+  // --- end
   bool was_forward = false;
   int turns = 0;
   const double max_time = 12.0;
@@ -939,20 +958,40 @@ void simulate_leap(Swing3& s, const SwingInput& in, const PhysicsSettings& ps) {
     const double forward = glm::dot(v, s.travel_dir);
     if (ph > 5.0 * kPi / 180.0 && ph <= 85.0 * kPi / 180.0 && forward > 0.0) {
       double t_min = 0.0;
-      if (flight_to(x, v, t_min) <= r && t_min > 0.05) {
-        // The catch: at the flight's closest approach to B, where the body moves across the arm
-        // and the arm takes up nothing (the flight shot from the step before passed beyond
-        // reach: this one comes within a hair of it, under a millimetre at the solver's step).
-        // Caught at the first moment within reach instead, the arm took up 0.3-0.55 m/s along it.
-        auto dist = [&](double tt) { return glm::length(x + v * tt + 0.5 * tt * tt * gravity - s.B); };
-        double lo = 0.0, hi = t_min;
-        if (dist(t_min) < r - kCatchSlack) {
-          for (int k = 0; k < 200 && hi - lo > 1e-14; ++k) {
+      // --- physics grasp (S): a tangent catch. The body lets go where its flight's closest
+      // approach to B is within reach by at most kTangentSlack (the step's discreteness: from one
+      // step to the next a fast body's closest approach moves by a centimetre or more) and is
+      // caught there, moving across the arm: the arm takes up nothing and straightens from there.
+      // Caught at the first moment within reach instead, the arm took up 0.6-0.75 m/s along it on
+      // climbing leaps (the first step within reach passed 1-2 cm inside) and 1.5-1.9 m/s on steep
+      // descents (their first release at 5 degrees already flew 0.1-0.3 m inside): velocity jumps
+      // across the catch of that size.
+      const double closest = flight_to(x, v, t_min);
+      if (t_min > 0.05) {  // physics grasp (S): the pass's closest flight and highest energy
+        if (pass_closest < 0.0 || std::abs(closest - (r - 0.5 * kTangentSlack)) < std::abs(pass_closest - (r - 0.5 * kTangentSlack)))
+          pass_closest = closest;
+        pass_energy = std::max(pass_energy, 0.5 * speed * speed + g * glm::dot(x, s.up));
+      }
+      if (closest <= r && t_min > 0.05 && closest < r - kTangentSlack) {
+        if (deep_closest < 0.0) deep_phase_lo = ph;
+        deep_phase_hi = ph;
+        if (deep_closest < 0.0 || closest < deep_closest) {
+          deep_closest = closest;
+          // The flight's speed along the arm where it first comes within reach.
+          auto dist = [&](double tt) { return glm::length(x + v * tt + 0.5 * tt * tt * gravity - s.B); };
+          double lo = 0.0, hi = t_min;
+          for (int k = 0; k < 100 && hi - lo > 1e-12; ++k) {
             const double m = 0.5 * (lo + hi);
             if (dist(m) > r) lo = m;
             else hi = m;
           }
+          const Vec3 pc = x + v * hi + 0.5 * hi * hi * gravity, vc = v + hi * gravity;
+          deep_radial = -glm::dot(vc, safe_normalize(pc - s.B, s.up));
         }
+      }
+      if (closest <= r && t_min > 0.05 && closest >= r - kTangentSlack) {
+        const double hi = t_min;
+        // --- end
         FlightArc f = plan;
         f.release = x;
         f.release_velocity = v;
@@ -970,6 +1009,14 @@ void simulate_leap(Swing3& s, const SwingInput& in, const PhysicsSettings& ps) {
     // A forward swing that turns back short of the flight: back and forward again, pumping both
     // ways (a gibbon from rest swings up over a backswing or two), at most max_retries + 1 times.
     if (forward <= 0.0 && was_forward) {
+      // --- physics grasp (S): the aim of the next pass
+      if (pass_closest >= 0.0 && pass_energy >= e_target + aim - aim_step) {
+        if (pass_closest > r) aim += std::min(aim_step, g * (pass_closest - r));
+        else if (pass_closest < r - kTangentSlack) aim -= std::min(aim_step, g * (r - kTangentSlack - pass_closest));
+      }
+      pass_closest = -1.0;
+      pass_energy = -1e300;
+      // --- end
       if (++turns > ps.max_retries + 1) break;
       speed_at_plan = -1.0;
     }
@@ -981,7 +1028,7 @@ void simulate_leap(Swing3& s, const SwingInput& in, const PhysicsSettings& ps) {
     // --- wind-up (issue 14): swinging back, no more energy than turns below kMaxTurn (more took
     // the body over the hold behind it: loop-arounds in a third of the wide sweep's leaps).
     const double e_back = g * (glm::dot(s.A, s.up) - r * std::cos(kMaxTurn));
-    const double goal = forward > 0.0 ? e_target : std::min(e_target, e_back);
+    const double goal = forward > 0.0 ? e_target + aim : std::min(e_target + aim, e_back);  // aim: physics grasp (S)
     const double push = std::clamp(8.0 * (goal - e) / std::max(speed, 0.5), -a_max, a_max);
     // --- end
     const double off = glm::dot(x - s.A, w), off_v = glm::dot(v, w);
@@ -992,6 +1039,24 @@ void simulate_leap(Swing3& s, const SwingInput& in, const PhysicsSettings& ps) {
     x = next;
     path.push_back(x);
   }
+  // --- physics grasp (S): a leap that came within reach only on flights too deep for a tangent
+  // catch says so, with the numbers.
+  if (deep_closest >= 0.0) {
+    char deep[600];
+    std::snprintf(deep, sizeof deep,
+                  "swing %zu (physics): the leap from handhold %lld to %lld (%.2f m, %+.0f degrees) comes in too "
+                  "fast for a tangent catch: released from %.0f to %.0f degrees ahead of the hold its flight passes "
+                  "%.2f m from handhold %lld (reach %.2f m), and a catch there would take up %.2f m/s along the "
+                  "arm; the swing came in at %.2f m/s and braking at most %.2f g (PhysicsSettings.bias) did not "
+                  "bring it down to a flight that touches the reach; move the holds, or use the key-based solver",
+                  in.swing.index, static_cast<long long>(s.from), static_cast<long long>(s.to),
+                  glm::length(s.B - s.A),
+                  std::asin(std::clamp(glm::dot(s.B - s.A, s.up) / std::max(glm::length(s.B - s.A), 1e-12), -1.0, 1.0)) * 180.0 / kPi,
+                  deep_phase_lo * 180.0 / kPi, deep_phase_hi * 180.0 / kPi, deep_closest,
+                  static_cast<long long>(s.to), r, deep_radial, glm::length(in.incoming.body_velocity), a_max / g);
+    throw InvalidArgument(deep);
+  }
+  // --- end
   char buf[400];
   std::snprintf(buf, sizeof buf,
                 "swing %zu (physics): the leap from handhold %lld to %lld (%.2f m) needs %.2f m/s at release "
