@@ -937,8 +937,8 @@ void simulate_leap(Swing3& s, const SwingInput& in, const PhysicsSettings& ps) {
   std::vector<Vec3> path{x};
   double speed_at_plan = -1.0, best_speed = 0.0;
   // --- physics grasp (S): releases whose flight passes deeper within reach than kTangentSlack
-  // (no tangent catch: the arm would take up the velocity along it) are let by; the closest such
-  // and the radial speed it would have been caught at, for the diagnostic.
+  // (no tangent catch: the arm would take up the velocity along it) are let by; the one nearest
+  // a tangent one and the speed along the arm it would have been caught at, for the diagnostic.
   double deep_closest = -1.0, deep_radial = 0.0, deep_phase_lo = 0.0, deep_phase_hi = 0.0;
   // A forward pass that had the energy it aimed for and still flew past the reach (or only
   // deeper than kTangentSlack within it) aims that much higher (lower) on the next: the planned
@@ -975,7 +975,7 @@ void simulate_leap(Swing3& s, const SwingInput& in, const PhysicsSettings& ps) {
       if (closest <= r && t_min > 0.05 && closest < r - kTangentSlack) {
         if (deep_closest < 0.0) deep_phase_lo = ph;
         deep_phase_hi = ph;
-        if (deep_closest < 0.0 || closest < deep_closest) {
+        if (deep_closest < 0.0 || closest > deep_closest) {
           deep_closest = closest;
           // The flight's speed along the arm where it first comes within reach.
           auto dist = [&](double tt) { return glm::length(x + v * tt + 0.5 * tt * tt * gravity - s.B); };
@@ -1046,14 +1046,14 @@ void simulate_leap(Swing3& s, const SwingInput& in, const PhysicsSettings& ps) {
     std::snprintf(deep, sizeof deep,
                   "swing %zu (physics): the leap from handhold %lld to %lld (%.2f m, %+.0f degrees) comes in too "
                   "fast for a tangent catch: released from %.0f to %.0f degrees ahead of the hold its flight passes "
-                  "%.2f m from handhold %lld (reach %.2f m), and a catch there would take up %.2f m/s along the "
-                  "arm; the swing came in at %.2f m/s and braking at most %.2f g (PhysicsSettings.bias) did not "
+                  "at best %.2f m from handhold %lld (a tangent catch needs %.2f-%.2f m), and a catch there would "
+                  "take up %.2f m/s along the arm; the swing came in at %.2f m/s and braking at most %.2f g (PhysicsSettings.bias) did not "
                   "bring it down to a flight that touches the reach; move the holds, or use the key-based solver",
                   in.swing.index, static_cast<long long>(s.from), static_cast<long long>(s.to),
                   glm::length(s.B - s.A),
                   std::asin(std::clamp(glm::dot(s.B - s.A, s.up) / std::max(glm::length(s.B - s.A), 1e-12), -1.0, 1.0)) * 180.0 / kPi,
                   deep_phase_lo * 180.0 / kPi, deep_phase_hi * 180.0 / kPi, deep_closest,
-                  static_cast<long long>(s.to), r, deep_radial, glm::length(in.incoming.body_velocity), a_max / g);
+                  static_cast<long long>(s.to), r - kTangentSlack, r, deep_radial, glm::length(in.incoming.body_velocity), a_max / g);
     throw InvalidArgument(deep);
   }
   // --- end

@@ -23,6 +23,7 @@ add_executable(brachiate_core_tests
   test_geometry_skeleton.cpp
   test_flight.cpp
   test_flight_wind_up.cpp
+  test_physics_grasp.cpp
   test_compliance.cpp
   test_compliance_bend.cpp
 )

@@ -80,9 +80,9 @@ TEST_CASE("wide-sweep courses of leaps and short swings pass the motion-quality 
       if (seed != 3) CHECK(complete(a));
       const MotionQuality q = quality(a);
       INFO(q.summary());
-      // The physics' catches on seed 29 (its swing 10: 0.81 m/s at the grasp) are its own, not
-      // a wind-up's: held to the report on the other two.
-      if (w != 1.0 || seed != 29) CHECK(q.ok());
+      // (The physics' catch on seed 29, its swing 10, took 0.81 m/s along the arm before the
+      // physics leap was caught tangentially.)
+      CHECK(q.ok());
     }
   }
 }
