@@ -209,12 +209,11 @@ def test_the_holds_energy_per_swing_and_per_frame():
     assert brachiate.hold_energy(course(), rigid) == {}
 
 
-def test_the_physics_solver_alone_at_30_fps_breaks_only_one_grasp_by_little_on_400_n_per_m():
-    """The one setting of the 15 that does not pass: the physics solver alone at 30 fps shows swing 80's
-    grasp as a 0.509 m/s change of velocity across the grasp frame (limit 0.5), since the physics pass of
-    390de9b/1787c1a (it passed at 7a605d8). Rigid holds show the same on steep short descents (benchmarks
-    9b): a hard braking at the grasp that a 1/30 s frame shows whole. Held here to that one limit, by
-    little, so that anything worse, or any other limit, fails."""
+def test_the_physics_solver_alone_at_30_fps_passes_the_report_on_400_n_per_m():
+    """The physics solver alone at 30 fps keeps every limit on benchmark 12's 400 N/m course. Its swing 80's
+    grasp showed 0.509 m/s across the grasp frame (limit 0.5) until the physics grasp eased the controller's
+    pushes in after a grasp (helper S): the guidance, towards a key-based reference that starts at rest,
+    braked the body arriving at 1.4 m/s at 9 m/s^2 from the first step."""
     s = bench_course()
     holds = s.handholds
     for h in holds:
@@ -223,8 +222,6 @@ def test_the_physics_solver_alone_at_30_fps_breaks_only_one_grasp_by_little_on_4
     anim = brachiate.animate(s, list(range(101)), brachiate.PhysicsSolver(), fps=30.0, default_weight=1.0)
     assert sum(r.diagnostics.reached for r in anim.swings) == 100
     q = anim.quality(s)
+    assert q.ok, q.summary()
     assert q.total.locked_hand_error < 1e-3
-    broken = [b for sq in q.swings for b in sq.broken] + [b for b in q.total.broken if b.startswith("hang")]
-    assert all(b.startswith("velocity jump at grasp") for b in broken), broken
-    assert len(broken) <= 1, broken
-    assert q.total.boundary_velocity_jump < 0.55
+    assert q.total.boundary_velocity_jump < 0.45
