@@ -754,7 +754,9 @@ TEST_CASE("the hold's energy in the diagnostics: passive and undamped, gibbon + 
     const double body = s.gibbon.mass * (0.5 * glm::dot(v, v) + 9.81 * anim.frames[f].body().z);
     return body + t.spring_energy[f] + t.kinetic_energy[f];
   };
-  const std::size_t settled = 1000;  // 1 s: ~e^-16 of the extension left
+  // 2 s: the arm straightens from the sag's 6.7 cm no harder than half a g (physics grasp, helper
+  // S), at about 8.5 1/s: ~e^-17 of the extension left (it took 1 s at the preset's 16.7 1/s).
+  const std::size_t settled = 2000;
   const double e0 = total(settled);
   double worst = 0.0, hold_lo = 1e9, hold_hi = 0.0;
   for (std::size_t f = settled; f + 2 < anim.frames.size(); ++f) {

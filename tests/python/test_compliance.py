@@ -200,7 +200,7 @@ def test_the_holds_energy_per_swing_and_per_frame():
     body = anim.positions[:, brachiate.JOINT_NAMES.index("Hips")]
     v = (body[2:] - body[:-2]) * (0.5 * fps)
     total = 5.5 * (0.5 * (v * v).sum(axis=1) + 9.81 * body[1:-1, 2]) + e["spring"][1:-1] + e["kinetic"][1:-1]
-    settled = total[1000:-1]  # after the arm's extension at the first grasp
+    settled = total[2000:-1]  # after the arm's extension at the first grasp (at most half a g: under 2 s)
     assert np.ptp(settled) < 1e-3
     assert np.ptp(e["spring"][1000:] + e["kinetic"][1000:]) > 0.5  # the hold's share moves by joules
     assert not energy[1]["spring"].any()  # never grasped: at rest
