@@ -77,9 +77,11 @@ TEST_CASE("the hang at the goal starts from the last swing's elbows, with no pop
       }
     }
     INFO("weight " << w << ": the largest joint step about the hang's start " << worst << " m (" << where << ")");
-    // 5.4 mm (the rig's elbow speed cap) key-based and physics; the 0.5 blend 7.2 mm, its last
-    // frame shown a few millimetres off its end pose, which the hang starts from.
-    CHECK(worst < (w == 0.5 ? 0.008 : 0.0056));
+    // 5.4 mm (the rig's elbow speed cap) key-based and physics; the 0.5 blend 9.8 mm, its last
+    // frame shown a few millimetres off its end pose, which the hang starts from (1.8 mm before
+    // the physics grasp eased its controller in, 4.4 mm after: the physics' free hand comes within
+    // the 4 mm capture radius and its end pose puts it on the hold).
+    CHECK(worst < (w == 0.5 ? 0.011 : 0.0056));
   }
 }
 
