@@ -78,6 +78,10 @@ struct Plan {
   bool handover = false;  // the rig cannot hold both holds at the end: hand over before the catch
   detail::LockedHold hold;  // a compliant locked hold moves (compliance hook below); `a` is where
   double hold_x_end = 0.0;  // it is at the swing's end, hold_x_end its displacement there
+  // --- swing-start thorax (lead): where the swing before left the thorax (see start_release)
+  bool release = false;
+  Quat release_chest{1.0, 0.0, 0.0, 0.0};
+  // --- end
 };
 
 // --- BEGIN compliance hook (issue 16): a compliant locked hold moves under the gibbon --------
@@ -273,6 +277,30 @@ Frame evaluate(const Plan& p, double t) {
   return f;
 }
 
+// --- swing-start thorax (lead): a swing starts with its thorax where the swing before ended it.
+// After a handover (spans both arms cannot hold) that swing's thorax ended turned to its grasping
+// hand, this swing's locked one, with the other hand left short of its hold; this swing's first
+// frame posed that short hand as a soft free hand, which turns the thorax less (pinned_chest's
+// soft reach): the neck and shoulders jumped 1.6 cm and the locked elbow 3.8 cm in one frame (seen
+// at 1000 fps, hidden within a 120 fps frame; a quarter of the swings after a handover). As the
+// physics and blended swings do, the thorax keeps the turn it came with (release_weight) and eases
+// to the locked hand's over kHandoverTime. The turn is the one a key-based swing before ended
+// with, computed here from the start pose, so every frame rate shows the same frames (the
+// incoming chest is the last frame shown's).
+void start_release(Plan& p, const SwingInput& in) {
+  const HandState& free_in = in.incoming.hands[static_cast<std::size_t>(p.lead)];
+  if (!free_in.on_hold()) return;
+  const Frame f0 = evaluate(p, 0.0);
+  std::array<Vec3, 2> holds0;
+  holds0[static_cast<std::size_t>(p.locked)] = locked_at(p, 0.0);
+  holds0[static_cast<std::size_t>(p.lead)] = in.scene->handhold(free_in.hold).position;
+  const bool handed_over = !holds_both(*p.rig, f0.body, f0.orientation, holds0, p.lead);
+  const RigPose before = pose_rig(*p.rig, f0.body, f0.orientation, holds0, p.lead, handed_over ? 1.0 : 0.0);
+  p.release = true;
+  p.release_chest = glm::normalize(glm::inverse(before.rotation[index(Joint::Hips)]) * before.rotation[index(Joint::Spine)]);
+}
+// --- end
+
 Plan make_plan_about(const SwingInput& in, const KeyframeSettings& settings, const detail::LockedHold& hold,
                      double x_end) {
   if (!in.scene || !in.rig) throw InvalidArgument("keyframe solver: the swing input has no scene or rig");
@@ -386,6 +414,7 @@ Plan make_plan_about(const SwingInput& in, const KeyframeSettings& settings, con
   if (peak > kFreeHandSpeed) p.duration *= peak / kFreeHandSpeed;
   const Frame last = evaluate(p, p.duration);
   p.handover = !holds_both(*p.rig, last.body, last.orientation, holds, p.locked);
+  start_release(p, in);
   return p;
 }
 
@@ -397,8 +426,10 @@ RigPose make_pose(const Plan& p, const Frame& f, const SwingInput& in, double t)
   // Beyond the span both arms can hold at once (about 1.2 m) the thorax hands the body over to the
   // grasping hand over the swing's last moment; the old hold's hand lets go and is left short.
   const double w = handover_weight(t, p.duration, p.handover);
+  const double release = p.release ? release_weight(t) : 0.0;  // --- swing-start thorax (lead)
   RigPose pose = pose_rig(*p.rig, f.body, f.orientation, targets, p.locked, w,
-                          free_reach_exact(t, p.duration, in.incoming.hands[static_cast<std::size_t>(p.lead)].exact));
+                          free_reach_exact(t, p.duration, in.incoming.hands[static_cast<std::size_t>(p.lead)].exact), {},
+                          release, p.release_chest);
   const auto F = static_cast<std::size_t>(p.lead);
   grip(pose, p.locked, in.swing.from, a);
   const HandState& free_in = in.incoming.hands[F];

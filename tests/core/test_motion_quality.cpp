@@ -85,6 +85,35 @@ TEST_CASE("the hang at the goal starts from the last swing's elbows, with no pop
   }
 }
 
+TEST_CASE("a key-based swing starts with the thorax and elbows where the swing before left them", "[quality]") {
+  // Sweep course 6 at 1000 fps: after each handover (a span both arms cannot hold) the next swing's
+  // first frame turned the thorax less, posing the hand left short as a soft free hand: the neck
+  // and shoulders jumped 1.6 cm and the locked elbow 3.8 cm in one 1 ms frame (swings 2, 3, 8 and
+  // 17), a pop a 120 fps frame hid under the 5 cm step limit.
+  const Scene s = testing::sweep_course(6).scene;
+  AnimateOptions opt;
+  opt.fps = 1000;
+  const Animation a = animate(s, testing::all_ids(s), KeyframeSolver{}, opt);
+  REQUIRE(complete(a));
+  REQUIRE(a.swings.size() >= 18);
+  double worst = 0.0;
+  std::string where;
+  for (const SwingRecord& sw : a.swings) {
+    if (sw.swing.index == 0) continue;
+    const auto f0 = static_cast<std::size_t>(std::ceil(sw.start_time * opt.fps - 1e-9));
+    for (std::size_t f = f0 - 3; f <= f0 + 3 && f < a.frames.size(); ++f)
+      for (std::size_t j = 0; j < kJointCount; ++j) {
+        const double step = glm::length(a.frames[f].position[j] - a.frames[f - 1].position[j]);
+        if (step > worst) {
+          worst = step;
+          where = std::string(joint_name(static_cast<Joint>(j))) + " at the start of swing " + std::to_string(sw.swing.index);
+        }
+      }
+  }
+  INFO("the largest joint step about a swing's start " << worst << " m (" << where << ")");
+  CHECK(worst < 0.006);  // 6 m/s at 1000 fps, the report's 5 cm per 1/120 s
+}
+
 TEST_CASE("per-frame measures are per 1/120 s at every frame rate", "[quality]") {
   // The same key-based motion exported at 30, 60 and 120 fps: a joint's step and the torso's turn
   // per 1/120 s agree (a 30 fps frame moves four times as far; it was counted 16 times over, and
