@@ -293,8 +293,10 @@ void start_release(Plan& p, const SwingInput& in) {
   const Frame f0 = evaluate(p, 0.0);
   std::array<Vec3, 2> holds0;
   holds0[static_cast<std::size_t>(p.locked)] = locked_at(p, 0.0);
-  holds0[static_cast<std::size_t>(p.lead)] = in.scene->handhold(free_in.hold).position;
-  const bool handed_over = !holds_both(*p.rig, f0.body, f0.orientation, holds0, p.lead);
+  // Where the hand is: on its hold (a compliant one where it has sagged to), or left short of it
+  // by a handover (exact below 1), whose thorax the grasping hand's target alone decides.
+  holds0[static_cast<std::size_t>(p.lead)] = free_in.position;
+  const bool handed_over = free_in.exact < 1.0;
   const RigPose before = pose_rig(*p.rig, f0.body, f0.orientation, holds0, p.lead, handed_over ? 1.0 : 0.0);
   p.release = true;
   p.release_chest = glm::normalize(glm::inverse(before.rotation[index(Joint::Hips)]) * before.rotation[index(Joint::Spine)]);
