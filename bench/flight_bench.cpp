@@ -6,6 +6,7 @@
 // solvers, their speed and share of time in the air over the whole course and in steady
 // brachiation (the swings after the first, which starts hanging still).
 #include <brachiate/brachiate.hpp>
+#include <brachiate/scene_io.hpp>
 
 #include <algorithm>
 #include <chrono>
@@ -144,6 +145,13 @@ int main(int argc, char** argv) {
   for (int i = 1; i + 1 < argc; ++i)
     if (!std::strcmp(argv[i], "--repeat")) repeat = std::max(1, std::atoi(argv[i + 1]));
   const Scene mixed = mixed_course(false), closed = mixed_course(true);
+  // --save-courses DIR: the two 100-swing courses as scenes (mixed.json, closed.json), to look at.
+  for (int i = 1; i + 1 < argc; ++i)
+    if (!std::strcmp(argv[i], "--save-courses")) {
+      save_scene(mixed, std::string(argv[i + 1]) + "/mixed.json");
+      save_scene(closed, std::string(argv[i + 1]) + "/closed.json");
+      return 0;
+    }
   const Run a = median(mixed, Gait::Auto, repeat);
   const Run b = median(closed, Gait::Continuous, repeat);
   const Run c = median(closed, Gait::Ricochetal, repeat);

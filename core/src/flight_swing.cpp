@@ -40,6 +40,11 @@ constexpr double kAirTurn = 3.5;         // rad/s of tilt a shorter one turns be
 constexpr double kCarryFull = 0.15;      // s: a flight this short carries its arm on at kCarrySpeed
 constexpr double kCarryNone = 0.3;       // s: a flight this long brings it to rest at the catch
 constexpr double kCarrySpeed = 5.0;      // m/s against the torso: the released arm's pace at the catch
+// The reach of a flight is done this share of the flight before the catch; the hand then keeps to
+// its reach towards the next hold, which comes to rest on it at the tangent catch. Timed to end at
+// the catch, the hand turned from the body's pace to rest in the last instants of the flight and
+// stepped 5.0-5.6 cm a 1/120 s frame against the body (leaps just after a catch, 0.5 s swings).
+constexpr double kReachEarly = 0.2;
 using detail::safe_normalize;
 using detail::smoothstep;
 
@@ -350,6 +355,7 @@ struct Swing3 {
   Vec3 lead_dv{0.0};          // and the part of that velocity across the reach's way
   Vec3 lead_leave{0.0};       // the way the reach leaves its start: along that velocity
   std::vector<double> lead_arc;  // such a reach's way by length: at u = i / (size - 1), 0-1
+  double reach_end = 0.0;        // s: the reach is done, the hand on its reach towards B from here (kReachEarly)
 };
 
 Vec3 body_at(const Swing3& s, double t) {
@@ -446,7 +452,7 @@ Vec3 lead_target(const Swing3& s, double t, const Vec3& x, const Quat& o) {
   // Eased at both ends: it leaves its hold at rest and arrives with the body's turn about B. A
   // flight's reach is timed as if the air took twice as long (reach_clock): on the hold the body
   // swings at its fastest, and a hand reaching at the same pace there went past 6 m/s.
-  const double rc = reach_clock(s, s.duration), sigma = std::clamp(reach_clock(s, t) / rc, 0.0, 1.0);
+  const double rc = reach_clock(s, s.reach_end), sigma = std::clamp(reach_clock(s, t) / rc, 0.0, 1.0);
   if (t >= s.duration) return s.B;
   // --- wind-up (issue 14): after a wind-up the hand reaches over the last half swing (reaching
   // for the hold through the half swings back and past it, its elbow flipped as the hold went by).
@@ -752,6 +758,7 @@ void finish_swing(Swing3& s, const SwingInput& in) {
                                          s.duration - 0.75 * kPi * std::sqrt(s.reach / std::max(s.g, 1e-9))));
   if (!std::isfinite(s.duration) || !(s.duration > 0.0))
     throw InvalidArgument("swing " + std::to_string(in.swing.index) + " has no finite timing");
+  s.reach_end = s.flight ? s.duration - kReachEarly * s.flight->duration : s.duration;
 
   // Orientation: from the incoming torso to, at the end, hanging from B by the leading hand
   // (flight) or between the two arms (continuous), the shoulder line across the holds.
@@ -837,7 +844,7 @@ void finish_swing(Swing3& s, const SwingInput& in) {
   // The reach after a short flight starts at the released arm's pace (trail_v1 of that flight).
   const Vec3 v_in = s.caught ? s.lead_in.swing_velocity : Vec3{0.0};
   if (v_in != Vec3{0.0}) {
-    const double rc = reach_clock(s, s.duration);
+    const double rc = reach_clock(s, s.reach_end);
     const Vec3 toB = s.B - s.hold->start();  // lead_target's end of the way at the start
     const double dist = glm::length(toB);
     const Vec3 reachB = glm::inverse(o0) * (toB * (dist > s.reach ? s.reach / dist : 1.0));
