@@ -8,6 +8,8 @@
 #include <catch2/catch.hpp>
 
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "courses.hpp"
 
@@ -86,3 +88,31 @@ TEST_CASE("wide-sweep courses of leaps and short swings pass the motion-quality 
     }
   }
 }
+
+// --- reach done before the catch (issue 14)
+TEST_CASE("a leap just after a catch keeps its reaching hand's step in limits", "[flight]") {
+  // Leaps of 0.5-0.6 s whose reaching arm is the one the flight before released (courses of the
+  // wide sweep, gait auto): with the reach timed to end at the catch, the hand turned from the
+  // body's pace to rest in the flight's last instants, 5.0-5.8 cm a 1/120 s frame against the body.
+  const KeyframeSolver key;
+  for (const auto& [seed, swing] : std::vector<std::pair<std::uint64_t, std::size_t>>{{19, 1}, {131, 4}, {162, 2}, {169, 2}})
+    for (const double fps : {30.0, 60.0, 120.0}) {
+      const auto c = testing::sweep_course(seed, testing::SweepOptions{3.0, false});
+      AnimateOptions o;
+      o.fps = fps;
+      o.default_gait = Gait::Auto;
+      const Animation a = animate(c.scene, testing::all_ids(c.scene), key, o);
+      INFO("seed " << seed << ", swing " << swing << ", " << fps << " fps");
+      REQUIRE(a.swings.size() > swing);
+      REQUIRE(a.swings[swing].diagnostics.reached);
+      CHECK(a.swings[swing - 1].diagnostics.flight_time > 0.0);  // begun by a catch
+      CHECK(a.swings[swing].diagnostics.flight_time > 0.25);
+      CHECK(a.swings[swing].duration < 1.0);
+      const MotionQuality q = quality(a);
+      const SwingQuality& sq = q.swings[swing];
+      INFO(sq.max_step_joint << " at frame " << sq.max_step_frame);
+      CHECK(sq.max_joint_step < q.limits.joint_step);
+      CHECK(sq.max_torso_turn < q.limits.torso_turn);
+    }
+}
+// --- end
