@@ -177,6 +177,15 @@ namespace detail {
 double LockedHold::loaded_x(double t) const {
   if (!compliance) return 0.0;
   if (preloaded) return static_sag(*compliance, load_mass, gravity);
+  // --- soft hold (issue 16): a loading that outlasts the swing comes to rest at the swing's end
+  // (a smoothstep from the grasp's free motion to where the load model has it then: position and
+  // velocity continuous, still at both ends).
+  if (lift_end > 0.0 && load_time(*compliance, load_mass) > lift_end) {
+    const double end = loaded(*compliance, load_mass, gravity, at_grasp, lift_end).x;
+    const double s = detail::smoothstep(std::clamp(t / lift_end, 0.0, 1.0));
+    return (1.0 - s) * free_sway(*compliance, at_grasp, std::max(0.0, t)).x + s * end;
+  }
+  // --- end soft hold
   return loaded(*compliance, load_mass, gravity, at_grasp, t).x;
 }
 
@@ -197,6 +206,33 @@ double reach_cap(const Vec3& a, const Vec3& b, const Vec3& down, double reach) {
   const double disc = q * q - glm::dot(r, r) + R * R;
   if (disc < 0.0) return 0.0;
   return std::max(0.0, q + std::sqrt(disc));
+}
+
+std::string lift_refusal(const LockedHold& hold, const SwingInput& in, double duration) {
+  if (!hold.moving() || !(duration > 0.0)) return {};
+  const double x = hold.loaded_x(duration);
+  if (x <= hold.lift_cap) return {};
+  const Compliance& c = *hold.compliance;
+  const double lift = x - hold.lift_cap;
+  // The lift's smoothstep over the swing's second half peaks at 3 lift / duration.
+  const double most = kMaxLiftSpeed * duration / 3.0;
+  if (lift <= most) return {};
+  const Handhold& from = in.scene->handhold(in.swing.from);
+  const Handhold& to = in.scene->handhold(in.swing.to);
+  const double reach = in.rig->params.arm_length;
+  // The stiffness whose static sag leaves the next hold in reach with the largest lift allowed.
+  const double k_needed = hold.load_mass * hold.gravity / (hold.lift_cap + most);
+  char buf[480];
+  std::snprintf(buf, sizeof buf,
+                "swing %zu: handhold %lld (stiffness %.4g N/m, %.2f m of static sag under the gibbon) has sagged "
+                "%.2f m by the swing's end, which leaves handhold %lld (%.2f m away at rest) beyond two reaches "
+                "(%.2f m) until the branch is lifted %.2f m, more than a swing can lift it (%.2f m at most in "
+                "%.2f s); make handhold %lld stiffer (at least %.4g N/m) or move handhold %lld closer to it",
+                in.swing.index, static_cast<long long>(from.id), c.stiffness,
+                static_sag(c, hold.load_mass, hold.gravity), x, static_cast<long long>(to.id),
+                glm::length(to.position - from.position), 2.0 * reach, lift, most, duration,
+                static_cast<long long>(from.id), k_needed, static_cast<long long>(to.id));
+  return buf;
 }
 
 LockedHold locked_hold(const SwingInput& in) {

@@ -4,6 +4,8 @@
 #include <brachiate/compliance.hpp>
 #include <brachiate/solver.hpp>
 
+#include <string>
+
 namespace brachiate::detail {
 
 struct LockedHold {
@@ -19,7 +21,11 @@ struct LockedHold {
   // lift_end 0: not yet (the window is the plan's duration, known once it is planned).
   double lift_cap = INFINITY;
   double lift_end = 0.0;
-  double loaded_x(double t) const;  // the load model alone
+  // --- soft hold (issue 16): on a branch whose loading outlasts the swing (load_time() beyond
+  // lift_end, the swing's duration) the load model's motion is eased to rest by the swing's end,
+  // where the load model has it then: the swing's end is the body's turning point, and a hold
+  // still sagging at a metre a second there carried the body into the next grasp at that speed.
+  double loaded_x(double t) const;  // the load model alone (eased to rest by lift_end)
   // --- end sag reach
   double x(double t) const;  // displacement along `down` from rest, m
   Vec3 at(double t) const { return rest + x(t) * down; }
@@ -41,6 +47,14 @@ HoldEnergy hold_energy(const LockedHold& hold, double duration);
 // --- sag reach (issue 16): the largest displacement along `down` (>= 0) of the hold at `a` that
 // leaves `b` within two reaches (0 when b is beyond them already at rest).
 double reach_cap(const Vec3& a, const Vec3& b, const Vec3& down, double reach);
+// The fastest the key-based lift moves the hold (its smoothstep's peak, 3 lift / duration, m/s):
+// a lift that would be faster (more than about 0.6 m in a swing, on branches that sag a metre or
+// more) is none a gibbon makes: the body shot up at 4 m/s, and on the compliant sweep the free
+// hand broke the report's 5 cm step at 4 m/s. The swing stops with lift_refusal()'s message.
+constexpr double kMaxLiftSpeed = 2.0;
+// Empty when the lift of the swing's locked hold over a swing of `duration` is one to make; else
+// the message that names the hold, its stiffness and sag, and what to do.
+std::string lift_refusal(const LockedHold& hold, const SwingInput& in, double duration);
 // --- end sag reach
 
 }  // namespace brachiate::detail

@@ -107,17 +107,33 @@ Plan make_plan(const SwingInput& in, const KeyframeSettings& settings, bool movi
   // by the swing's end (compliance_swing.hpp); a sag that leaves it in reach changes nothing.
   hold.lift_cap = detail::reach_cap(hold.rest, in.scene->handhold(in.swing.to).position, hold.down,
                                     in.rig->params.arm_length);
-  auto at_end = [&](double duration) { return std::min(hold.loaded_x(duration), hold.lift_cap); };
+  // Where the hold is at the swing's end: the load model's place then (eased to rest there on a
+  // soft hold, compliance_swing.hpp), or lifted to the cap.
+  auto at_end = [&](double duration) {
+    detail::LockedHold model = hold;
+    model.lift_end = 0.0;  // the model's place at the end is that of its window ending there
+    return std::min(model.loaded_x(duration), hold.lift_cap);
+  };
+  // A lift or a soft hold's easing moves the hold otherwise than the model: such a swing is
+  // planned again with its window, so the free hand's speed check sees the hold as the frames
+  // will have it. (The window stays the one planned with: the hold rests at x_end from there.)
+  auto needs_window = [&](double duration) {
+    return hold.loaded_x(duration) > hold.lift_cap || load_time(*hold.compliance, hold.load_mass) > duration;
+  };
   // --- end sag reach
   double x_end = at_end(INFINITY);
   Plan p = make_plan_about(in, settings, hold, x_end);
   for (int round = 0; round < 8; ++round) {
     const double x = at_end(p.duration);
-    if (std::abs(x - x_end) < 1e-12) break;
+    const bool window = needs_window(p.duration);
+    if (std::abs(x - x_end) < 1e-12 && (!window || std::abs(p.duration - hold.lift_end) < 1e-9)) break;
     x_end = x;
+    hold.lift_end = window ? p.duration : 0.0;
     p = make_plan_about(in, settings, hold, x_end);
   }
-  p.hold.lift_end = p.duration;  // sag reach: the lift ends with the swing
+  p.hold.lift_end = hold.lift_end > 0.0 ? hold.lift_end : p.duration;  // sag reach: the lift ends with the swing
+  // --- soft hold: a lift no swing could make stops the swing, naming the hold and what to do.
+  if (const std::string why = detail::lift_refusal(p.hold, in, p.duration); !why.empty()) throw InvalidArgument(why);
   return p;
 }
 // --- END compliance hook ----------------------------------------------------------------------

@@ -1,3 +1,4 @@
+#include <brachiate/compliance.hpp>
 #include <brachiate/error.hpp>
 #include <brachiate/solver.hpp>
 
@@ -17,9 +18,15 @@ std::vector<Swing> plan_swings(const std::vector<HandholdId>& path, Hand first_l
 
 SwingState hanging_state(const Scene& scene, const Rig& rig, HandholdId hold, Hand locked,
                          const Vec3& travel) {
-  const Vec3 a = scene.handhold(hold).position;
+  Vec3 a = scene.handhold(hold).position;
   const double g = glm::length(scene.world.gravity);
   const Vec3 down = g > 0 ? scene.world.gravity / g : Vec3{0, 0, -1};
+  // --- compliant start (issue 16): hanging still from a compliant hold, the gibbon hangs from it
+  // where its weight sags it (m g / k), as both solvers have the first locked hold; left at the
+  // rigid hang, a hold sagging more than a reach had the body above its own hand.
+  if (const Compliance* c = active_compliance(scene, scene.handhold(hold)); c && g > 0)
+    a += static_sag(*c, rig.params.mass, g) * down;
+  // --- end compliant start
   Vec3 t = travel - glm::dot(travel, down) * down;
   if (glm::length(t) < 1e-9) t = std::abs(down.x) < 0.9 ? Vec3{1, 0, 0} : Vec3{0, 1, 0};
   t = glm::normalize(t - glm::dot(t, down) * down);

@@ -9,6 +9,7 @@
 #include <pybind11/operators.h>
 #include <pybind11/stl.h>
 
+#include <cmath>
 #include <sstream>
 
 #include "bindings.hpp"
@@ -18,17 +19,51 @@ using namespace py::literals;
 
 namespace brachiate::python {
 
+namespace {
+
+// A Compliance is refused where it is made or changed, with the scene's own limits (validate()):
+// NaN, 0 or a negative stiffness made in a script was refused only when the scene was animated.
+double checked(const char* field, double v, double lo, double hi, const char* unit, const char* range) {
+  if (v >= lo && v <= hi) return v;
+  std::ostringstream s;
+  s << "Compliance." << field << " is " << v << (std::isnan(v) ? "" : std::string(" ") + unit) << "; it must be "
+    << range;
+  throw InvalidArgument(s.str());
+}
+double stiffness_ok(double k) {
+  return checked("stiffness", k, kMinStiffness, kMaxStiffness, "N/m",
+                 "in [10, 1e9] N/m (10 N/m sags a 5.5 kg gibbon 5.4 m; 2000 is a stout branch)");
+}
+double damping_ok(double z) {
+  return checked("damping_ratio", z, 0.0, kMaxDampingRatio, "of critical", "in [0, 10] of critical (trees: 0.02-0.2)");
+}
+double mass_ok(double m) {
+  return checked("mass", m, kMinHoldMass, kMaxHoldMass, "kg",
+                 "in [0.001, 1000] kg (the branch's effective mass; 0.42 for a 1 m branch of 2.5 cm)");
+}
+
+}  // namespace
+
 void bind_compliance(py::module_& m) {
   py::class_<Compliance>(m, "Compliance",
                          "A compliant hold: a damped spring-mass about its rest position, moving along gravity "
-                         "(docs/compliance.md).")
+                         "(docs/compliance.md). Raises InvalidArgument for a field outside the scene's limits: "
+                         "stiffness 10 to 1e9 N/m, damping_ratio 0 to 10, mass 0.001 to 1000 kg.")
       .def(py::init([](double stiffness, double damping_ratio, double mass) {
-             return Compliance{stiffness, damping_ratio, mass};
+             return Compliance{stiffness_ok(stiffness), damping_ok(damping_ratio), mass_ok(mass)};
            }),
            "stiffness"_a, "damping_ratio"_a = Compliance{}.damping_ratio, "mass"_a = Compliance{}.mass)
-      .def_readwrite("stiffness", &Compliance::stiffness, "N/m; a hanging mass m sags the hold m g / k")
-      .def_readwrite("damping_ratio", &Compliance::damping_ratio, "of critical")
-      .def_readwrite("mass", &Compliance::mass, "kg, the branch's effective mass moving with the hold")
+      // --- (issue 16): the setters keep the same limits as the constructor.
+      .def_property(
+          "stiffness", [](const Compliance& c) { return c.stiffness; },
+          [](Compliance& c, double k) { c.stiffness = stiffness_ok(k); },
+          "N/m, in [10, 1e9]; a hanging mass m sags the hold m g / k")
+      .def_property(
+          "damping_ratio", [](const Compliance& c) { return c.damping_ratio; },
+          [](Compliance& c, double z) { c.damping_ratio = damping_ok(z); }, "of critical, in [0, 10]")
+      .def_property(
+          "mass", [](const Compliance& c) { return c.mass; }, [](Compliance& c, double v) { c.mass = mass_ok(v); },
+          "kg, in [0.001, 1000]: the branch's effective mass moving with the hold")
       .def_property_readonly("natural_frequency", &natural_frequency, "sqrt(k / m), rad/s")
       .def_property_readonly("damped_period", &damped_period, "s between upward zero crossings of the free sway")
       .def("static_sag", &static_sag, "load_mass"_a, "gravity"_a = 9.81, "m g / k, metres")

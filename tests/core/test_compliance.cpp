@@ -736,21 +736,20 @@ TEST_CASE("the hold's energy in the diagnostics: passive and undamped, gibbon + 
   CHECK(std::abs((d.energy_end + d.hold_energy_end) - (d.energy_start + d.hold_energy_start)) < 1e-4 * swing);
   CHECK(d.hold_damping_loss == 0.0);
 
-  // Frame by frame (the tracks' energies) against the body's from the frames, over a whole clip
-  // (animate() starts it hanging below the unloaded hold, so the hold bounces under the body's
-  // pull): the sum keeps to the frames' differencing (1 kHz), once the arm has straightened to a
-  // reach after the first grasp (the rod's length eases from where the body starts: not passive).
-  AnimateOptions opt;
-  opt.fps = 1000.0;
-  opt.settle = 0.0;
-  const Animation anim = animate(s, testing::all_ids(s), PhysicsSolver(ps), opt);
+  // Frame by frame (the tracks' energies) against the body's from the frames, over the swing's
+  // frames at 1 kHz (hanging still from the sagged hold, as animate() starts, nothing would move):
+  // the sum keeps to the frames' differencing.
+  Animation anim;
+  anim.fps = in.sample_rate;
+  REQUIRE(r.times.front() == 0.0);
+  anim.frames = r.poses;
   REQUIRE(anim.frames.size() > 5000);  // 6 s without a catch
   const std::vector<HoldTrack> tracks = hold_tracks(s, anim);
   REQUIRE(tracks.size() == 2);
   const HoldTrack& t = tracks[0];
   REQUIRE(t.spring_energy.size() == anim.frames.size());
   auto total = [&](std::size_t f) {
-    const Vec3 v = (anim.frames[f + 1].body() - anim.frames[f - 1].body()) * (0.5 * opt.fps);
+    const Vec3 v = (anim.frames[f + 1].body() - anim.frames[f - 1].body()) * (0.5 * anim.fps);
     const double body = s.gibbon.mass * (0.5 * glm::dot(v, v) + 9.81 * anim.frames[f].body().z);
     return body + t.spring_energy[f] + t.kinetic_energy[f];
   };
@@ -829,4 +828,104 @@ TEST_CASE("a mixed course (swing, leap, swing) on 400 N/m holds passes the repor
       CHECK(q.total.locked_hand_error < 1e-3);
     }
   }
+}
+
+TEST_CASE("key-based: the start pose hangs from the sagged hold, under it, without a flip", "[compliance][soft]") {
+  // The sweep's seed 1: a start hold of 50 N/m sags 1.08 m under the 5.5 kg gibbon, more than a
+  // reach. The hang at the start was left where the rigid hold would have it, 0.75 m above the
+  // hand on the sagged hold, and the torso flipped over it in the first frames.
+  Scene s = testing::course({{0, 0, 10}, {0.78, 0.1, 10.44}, {1.6, 0.1, 10.5}});
+  s.handholds[0].compliance = Compliance{50.0, 0.3, 6.4};
+  const double sag = s.gibbon.mass * 9.81 / 50.0, reach = s.gibbon.arm_length;
+  REQUIRE(sag > reach);
+  const Rig rig = make_rig(s.gibbon);
+  const SwingState hang = hanging_state(s, rig, 0, Hand::Right, {1, 0, 0});
+  CHECK(hang.body.z == Approx(10.0 - sag - reach).margin(1e-12));  // one reach under the sagged hold
+  CHECK(hang.hands[static_cast<std::size_t>(Hand::Right)].position.z == Approx(10.0 - sag).margin(1e-12));
+  const Animation anim = animate(s, testing::all_ids(s), KeyframeSolver{});
+  REQUIRE(complete(anim));
+  const RigPose& first = anim.frames[0];
+  const Hand locked = other(anim.swings[0].swing.leading);
+  CHECK(first.at(hand_joint(locked)).z == Approx(10.0 - sag).margin(1e-9));
+  CHECK(first.body().z < first.at(hand_joint(locked)).z - 0.7 * reach);  // hanging under it
+  const MotionQuality q = quality(s, anim);
+  INFO(q.summary());
+  CHECK(q.ok());
+  CHECK(q.total.max_joint_step < 0.05);  // the head moved 0.39 m in a frame
+  // Rigid, the start is where it always was.
+  Scene rigid = s;
+  rigid.handholds[0].compliance.reset();
+  CHECK(hanging_state(rigid, rig, 0, Hand::Right, {1, 0, 0}).body.z == Approx(10.0 - reach).margin(1e-12));
+}
+
+TEST_CASE("key-based: a soft hold whose loading outlasts the swing comes to rest by its end, no pop at the grasp", "[compliance][soft]") {
+  // The sweep's seed 38: a hold of 10 N/m (5.75 kg) takes 3.3 s to load; its swing lasts 0.9 s.
+  // It sagged on at 1.75 m/s as the swing ended and the body, carried with it, stopped dead at
+  // the grasp: a velocity jump of 1.45 m/s.
+  Scene s = testing::course({{0, 0, 10}, {1.1, 0, 10}, {1.9, 0.05, 9.1}, {2.9, 0.1, 9.1}});
+  const Compliance soft{10.0, 0.35, 5.75};
+  s.handholds[1].compliance = soft;
+  const double m = s.gibbon.mass;
+  for (double fps : {30.0, 60.0, 120.0}) {
+    CAPTURE(fps);
+    AnimateOptions opt;
+    opt.fps = fps;
+    const Animation anim = animate(s, testing::all_ids(s), KeyframeSolver{}, opt);
+    REQUIRE(complete(anim));
+    const SwingRecord& sw = anim.swings[1];
+    REQUIRE(load_time(soft, m) > 2.0 * sw.duration);
+    const MotionQuality q = quality(s, anim);
+    INFO(q.summary());
+    CHECK(q.ok());
+    CHECK(q.total.boundary_velocity_jump < 0.4);
+  }
+  // The swing alone, from a hang at the hold's rest place (grasped at rest): the hold ends where
+  // the load model has it at the swing's end, at rest there, where the model still sags on.
+  Scene at_rest = s;
+  at_rest.handholds[1].compliance.reset();
+  const Rig rig = make_rig(s.gibbon);
+  SwingInput in;
+  in.scene = &s;
+  in.rig = &rig;
+  in.swing = plan_swings(testing::all_ids(s))[1];
+  in.incoming = hanging_state(at_rest, rig, 1, other(in.swing.leading), {1, 0, 0});
+  in.sample_rate = 1000.0;
+  const SwingResult r = KeyframeSolver{}.solve(in);
+  REQUIRE(r.diagnostics.reached);
+  REQUIRE(r.locked_hold.size() == r.poses.size() + 1);
+  const HoldState model = loaded(soft, m, 9.81, {}, r.duration);
+  CHECK(model.x > 0.5);  // over half a metre of sag in the swing
+  CHECK(model.v > 1.0);  // and still sagging at over a metre a second
+  CHECK(r.locked_hold.back() == Approx(model.x).margin(1e-9));
+  const std::size_t n = r.locked_hold.size();
+  const double h = r.duration - r.times.back();
+  CHECK(std::abs(r.locked_hold[n - 1] - r.locked_hold[n - 2]) / h < 0.01);  // at rest at the end
+  CHECK(std::abs(r.locked_hold[1] - r.locked_hold[0]) / (r.times[1] - r.times[0]) < 0.01);  // and at the grasp
+  double fastest = 0.0;
+  for (std::size_t i = 1; i + 1 < r.poses.size(); ++i)
+    fastest = std::max(fastest, std::abs(r.locked_hold[i + 1] - r.locked_hold[i]) / (r.times[i + 1] - r.times[i]));
+  CHECK(fastest == Approx(1.5 * model.x / r.duration).epsilon(0.01));  // a smoothstep's peak
+}
+
+TEST_CASE("key-based: a sag no swing could lift stops the swing, naming the hold, its stiffness and sag", "[compliance][soft]") {
+  // 10 N/m sags the start hold 5.4 m: the next hold, 1.49 m away at rest, is out of reach until
+  // the branch is lifted 5.2 m, which a swing cannot do (the body at 20 m/s).
+  Scene s = testing::course({{0, 0, 10}, {1.49, 0, 10}, {2.5, 0, 10}});
+  s.handholds[0].compliance = Compliance{10.0, 0.4, 6.2};
+  const Animation anim = animate(s, testing::all_ids(s), KeyframeSolver{});
+  REQUIRE(anim.swings.size() == 1);
+  CHECK_FALSE(anim.swings[0].diagnostics.reached);
+  const std::string& why = anim.swings[0].diagnostics.message;
+  CHECK_THAT(why, Catch::Contains("handhold 0 (stiffness 10 N/m, 5.40 m of static sag"));
+  CHECK_THAT(why, Catch::Contains("make handhold 0 stiffer (at least"));
+  CHECK_THAT(why, Catch::Contains("move handhold 1 closer"));
+  // The stiffness it names is enough.
+  const auto at = why.find("at least ") + 9;
+  const double k = std::stod(why.substr(at));
+  CHECK(k > 10.0);
+  s.handholds[0].compliance->stiffness = 1.2 * k;
+  const Animation stiffer = animate(s, testing::all_ids(s), KeyframeSolver{});
+  CHECK(complete(stiffer));
+  INFO(quality(s, stiffer).summary());
+  CHECK(quality(s, stiffer).ok());
 }

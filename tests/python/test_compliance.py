@@ -71,13 +71,33 @@ def test_a_compliant_scene_saves_and_animates_with_moving_holds(tmp_path):
     assert brachiate.hold_tracks(back, anim) == {}
 
 
-def test_bad_compliance_is_refused_by_name():
-    s = course()
-    holds = s.handholds
-    holds[1].compliance = brachiate.Compliance(1.0)
-    s.handholds = holds
+def test_bad_compliance_is_refused_by_name(tmp_path):
+    # Made or changed in a script, a Compliance outside the scene's limits is refused at once,
+    # naming the field and the range (NaN, 0 and negative values were refused only at animate).
+    for args, field in [((math.nan,), "stiffness is nan"), ((-1.0,), "stiffness is -1 N/m"), ((0.0,), "stiffness is 0 N/m"),
+                        ((1.0,), "stiffness is 1 N/m"), ((2e9,), "stiffness is 2e\\+09 N/m"),
+                        ((100.0, -0.1), "damping_ratio is -0.1"), ((100.0, math.inf), "damping_ratio is inf"),
+                        ((100.0, 0.1, 0.0), "mass is 0 kg"), ((100.0, 0.1, math.nan), "mass is nan")]:
+        with pytest.raises(brachiate.InvalidArgument, match=rf"^Compliance\.{field}.*; it must be in \["):
+            brachiate.Compliance(*args)
+    with pytest.raises(brachiate.InvalidArgument, match=r"Compliance.stiffness is nan; it must be in \[10, 1e9\] N/m"):
+        brachiate.Compliance(float("nan"))
+    c = brachiate.Compliance(10.0, 0.0, 0.001)  # the limits themselves are accepted
+    assert (c.stiffness, c.damping_ratio, c.mass) == (10.0, 0.0, 0.001)
+    assert brachiate.Compliance(1e9, 10.0, 1000.0).stiffness == 1e9
+    with pytest.raises(brachiate.InvalidArgument, match=r"Compliance.stiffness is 5 N/m; it must be in \[10, 1e9\]"):
+        c.stiffness = 5.0
+    with pytest.raises(brachiate.InvalidArgument, match=r"Compliance.mass is -1 kg"):
+        c.mass = -1.0
+    assert (c.stiffness, c.mass) == (10.0, 0.001)  # unchanged by a refused value
+    # A scene file is still checked field by field when it is loaded.
+    src = tmp_path / "soft.json"
+    course(k=1500.0).save(src)
+    doc = json.loads(src.read_text())
+    doc["handholds"][1]["compliance"] = {"stiffness": 1.0, "damping_ratio": 0.1, "mass": 0.5}
+    src.write_text(json.dumps(doc))
     with pytest.raises(brachiate.SceneError, match=r"handholds\[1\].compliance.stiffness is 1 N/m; it must be at least 10"):
-        s.save("/tmp/never-written.json")
+        brachiate.Scene.load(src)
 
 
 def test_cli_branches_sets_lists_and_switches(tmp_path, capsys):
@@ -175,7 +195,8 @@ def test_the_100_swing_course_on_400_n_per_m_passes_the_report(weight, fps):
 
 def test_the_holds_energy_per_swing_and_per_frame():
     """SwingDiagnostics carries the locked hold's energy beside the body's, hold_energy() the tracks' frame by
-    frame. Passive (no controls, massless hands) and undamped, the body's energy and the hold's together keep."""
+    frame. Passive (no controls, massless hands), the gibbon hangs still from the hold at its static sag: an
+    equilibrium, the spring holding k x^2 / 2. (The passive swing's energy balance is the C++ test's.)"""
     s = brachiate.Scene()
     s.handholds = [brachiate.Handhold(0, (0, 0, 5)), brachiate.Handhold(1, (1.1, 0, 5))]
     s.start, s.goal = 0, 1
@@ -190,7 +211,9 @@ def test_the_holds_energy_per_swing_and_per_frame():
     fps = 1000.0
     anim = brachiate.animate(s, [0, 1], brachiate.PhysicsSolver(ps), fps=fps, settle=0.0)
     d = anim.swings[0].diagnostics
-    assert d.hold_energy_start == pytest.approx(0.5 * 800.0 * (5.5 * 9.81 / 800.0) ** 2, rel=1e-9)
+    sag = 5.5 * 9.81 / 800.0
+    assert d.hold_energy_start == pytest.approx(0.5 * 800.0 * sag**2, rel=1e-9)
+    assert d.hold_energy_end == pytest.approx(d.hold_energy_start, rel=1e-9)
     assert d.hold_damping_loss == 0.0
     energy = brachiate.hold_energy(s, anim)
     assert set(energy) == {0, 1}
@@ -198,12 +221,21 @@ def test_the_holds_energy_per_swing_and_per_frame():
     assert set(e) == {"spring", "kinetic", "damping_loss", "velocity"}
     assert len(e["spring"]) == len(anim)
     body = anim.positions[:, brachiate.JOINT_NAMES.index("Hips")]
-    v = (body[2:] - body[:-2]) * (0.5 * fps)
-    total = 5.5 * (0.5 * (v * v).sum(axis=1) + 9.81 * body[1:-1, 2]) + e["spring"][1:-1] + e["kinetic"][1:-1]
-    settled = total[2000:-1]  # after the arm's extension at the first grasp (at most half a g: under 2 s)
-    assert np.ptp(settled) < 1e-3
-    assert np.ptp(e["spring"][1000:] + e["kinetic"][1000:]) > 0.5  # the hold's share moves by joules
+    assert np.ptp(body[:, 2]) < 1e-9  # hanging still, one reach under the sagged hold
+    assert body[0, 2] == pytest.approx(5 - sag - s.gibbon.arm_length, abs=1e-9)
+    assert np.allclose(e["spring"], 0.5 * 800.0 * sag**2, rtol=1e-9) and np.abs(e["kinetic"]).max() < 1e-12
     assert not energy[1]["spring"].any()  # never grasped: at rest
+
+    # Swinging with its controls on 400 N/m holds, the hold's share moves by joules, and the tracks'
+    # spring energy is k x^2 / 2 of their displacement.
+    springy = course(k=400.0)
+    swung = brachiate.animate(springy, [0, 1, 2, 3, 4], brachiate.PhysicsSolver(), fps=120.0)
+    assert swung.complete
+    tracks = brachiate.hold_tracks(springy, swung)
+    energy = brachiate.hold_energy(springy, swung)
+    x = springy.handholds[1].position[2] - tracks[1][:, 2]
+    assert np.allclose(energy[1]["spring"], 0.5 * 400.0 * x * x, rtol=1e-9, atol=1e-12)
+    assert np.ptp(energy[1]["spring"] + energy[1]["kinetic"]) > 0.5
     rigid = brachiate.animate(course(), [0, 1, 2], brachiate.KeyframeSolver())
     assert rigid.swings[0].diagnostics.hold_energy_end == 0.0
     assert brachiate.hold_energy(course(), rigid) == {}
