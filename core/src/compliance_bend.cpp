@@ -230,7 +230,12 @@ BranchBend branch_bend(const Geometry& mesh, const Scene& scene, const std::vect
       order.push_back(c);
     }
 
-  // Each vertex on the branch it is nearest to (in that branch's radii), moving as it does.
+  // Each vertex on the branch whose bark it is nearest to (its distance from the tube of that
+  // branch's radius), among those it lies within kReach radii of, moving as that branch does.
+  // Nearest in radii instead gave the bark of a thin twig near its fork to the thick branch it
+  // forks from: 1 cm out from a 1 cm twig is 1 of its radii, but 5 cm from a 6 cm branch's line
+  // is 0.8 of those (the bundled forest's hold 47: its bark moved with the holds of the branch
+  // below, not with its own).
   const std::vector<Vec3>& verts = mesh.vertices();
   std::vector<std::size_t> moving;
   for (std::size_t i = 0; i < lines.size(); ++i)
@@ -245,8 +250,9 @@ BranchBend branch_bend(const Geometry& mesh, const Scene& scene, const std::vect
     for (std::size_t i = 0; i < lines.size(); ++i) {
       if (!lines[i].line.in_box(p)) continue;
       const auto [dist, s] = lines[i].line.closest(p);
-      const double rel = dist / lines[i].line.radius_at(s);
-      if (rel <= kReach && rel < best) best = rel, at = s, own = i;
+      const double r = lines[i].line.radius_at(s);
+      const double off_bark = std::abs(dist - r);
+      if (dist <= kReach * r && off_bark < best) best = off_bark, at = s, own = i;
     }
     if (own == lines.size() || !lines[own].moves()) continue;
     std::vector<std::pair<double, std::size_t>> w;

@@ -284,3 +284,41 @@ TEST_CASE("the glTF's bark is skinned to the holds: its vertices where branch_be
   std::filesystem::remove_all(dir);
 }
 
+
+TEST_CASE("a thin twig's bark bends with its own hold, not with the thick branch it forks from", "[compliance][bend]") {
+  // The bundled forest's hold 47 sits on a 1 cm twig 17 cm from hold 0 on the 6 cm branch it
+  // forks from. Every hold compliant (1 m to the trunk), the twig's two bark vertices 1.4-1.6 cm
+  // from hold 47 were given to the thick branch: 1.04 of the twig's radii out from its centre
+  // line, but 1.02 (and 0.58) of the thick one's, so they bent with holds 0 and 1 and did not
+  // move at all with hold 47's sag.
+  const std::filesystem::path file = "examples/scenes/forest.json";
+  Scene s = load_scene(file);
+  const Geometry mesh = load_scene_geometry(s, file);
+  REQUIRE(derive_compliance(s, {}, WoodParams{}, 1.0) == s.handholds.size());
+  const Handhold& h47 = s.handhold(47);
+  REQUIRE(h47.radius == Approx(0.01));
+  const BranchBend bend = branch_bend(mesh, s, {});
+  // The bark within 2 cm of hold 47.
+  std::vector<std::size_t> near;
+  for (std::size_t v = 0; v < mesh.vertices().size(); ++v)
+    if (glm::length(mesh.vertices()[v] - h47.position) < 0.02) near.push_back(v);
+  REQUIRE(near.size() == 2);
+  const std::vector<double> share = share_of(bend, mesh.vertices().size(), 47);
+  for (std::size_t v : near) {
+    CAPTURE(v, glm::length(mesh.vertices()[v] - h47.position));
+    CHECK(share[v] > 0.95);  // 0 before: all of it went to holds 0 and 1
+  }
+  // At a sag of hold 47 alone (its static sag under the gibbon, 29 cm), they move down with it;
+  // the thick branch's bark beside hold 0 does not.
+  const double sag = static_sag(*h47.compliance, s.gibbon.mass, 9.81);
+  HoldTrack t;
+  t.hold = 47;
+  t.rest = h47.position;
+  t.displacement = {sag};
+  t.position = {h47.position + Vec3{0, 0, -sag}};
+  const std::vector<Vec3> bent = bent_vertices(mesh, bend, {t}, 0);
+  for (std::size_t v : near) CHECK(mesh.vertices()[v].z - bent[v].z > 0.95 * sag);
+  const Handhold& h0 = s.handhold(0);
+  for (std::size_t v = 0; v < mesh.vertices().size(); ++v)
+    if (glm::length(mesh.vertices()[v] - h0.position) < 0.03) CHECK(glm::length(bent[v] - mesh.vertices()[v]) < 1e-3 * sag);
+}
