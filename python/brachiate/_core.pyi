@@ -1548,7 +1548,7 @@ class ClearPlanResult:
         """
 class Compliance:
     """
-    A compliant hold: a damped spring-mass about its rest position, moving along gravity (docs/compliance.md).
+    A compliant hold: a damped spring-mass about its rest position, moving along gravity (docs/compliance.md). Raises InvalidArgument for a field outside the scene's limits: stiffness 10 to 1e9 N/m, damping_ratio 0 to 10, mass 0.001 to 1000 kg.
     """
     __hash__: typing.ClassVar[None]  # type: ignore[assignment]
     def __eq__(self, other: object) -> bool:
@@ -1573,18 +1573,18 @@ class Compliance:
     @property
     def damping_ratio(self) -> float:
         """
-        of critical
+        of critical, in [0, 10]
         """
     @damping_ratio.setter
-    def damping_ratio(self, arg0: float) -> None:
+    def damping_ratio(self, arg1: float) -> None:
         ...
     @property
     def mass(self) -> float:
         """
-        kg, the branch's effective mass moving with the hold
+        kg, in [0.001, 1000]: the branch's effective mass moving with the hold
         """
     @mass.setter
-    def mass(self, arg0: float) -> None:
+    def mass(self, arg1: float) -> None:
         ...
     @property
     def natural_frequency(self) -> float:
@@ -1594,10 +1594,10 @@ class Compliance:
     @property
     def stiffness(self) -> float:
         """
-        N/m; a hanging mass m sags the hold m g / k
+        N/m, in [10, 1e9]; a hanging mass m sags the hold m g / k
         """
     @stiffness.setter
-    def stiffness(self, arg0: float) -> None:
+    def stiffness(self, arg1: float) -> None:
         ...
 class WoodParams:
     """
