@@ -14,6 +14,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 #include <vector>
 
 namespace brachiate::detail {
@@ -30,6 +31,13 @@ struct CompliantLock {
   HoldState start;         // at the swing's start
   double damping_loss = 0.0;  // J the damper has taken so far (c v^2 over the steps)
   std::vector<double> track;  // the displacement at every step (track[0] at the swing's start)
+  // A hold too stiff for the step (sqrt(k / m) dt over kMaxStiffStep) does not move: its sag is
+  // under 0.2 mm, and the explicit kicks of such a spring blew the step up (every 1e9 N/m hold
+  // of the compliant sweep: a non-finite pose). Its damper is taken implicitly where c dt / m is
+  // over kMaxDampStep (an explicit kick of a heavily damped hold overshoots); else both are the
+  // explicit kicks, as before.
+  bool frozen = false;
+  bool implicit_damping = false;
 
   bool moving() const { return compliance != nullptr; }
   Vec3 pivot(double x) const { return rest + x * down; }
@@ -38,12 +46,32 @@ struct CompliantLock {
   Vec3 at_step(double fk) const { return pivot(x_at_step(fk)); }
   double x_at_step(double fk) const;  // its displacement there
   double force(double x, double v) const { return load - stiffness * x - damping * v; }
+  // The velocity after a half kick of dt / 2 from v at x (the damper implicit where it must be).
+  double kicked(double x, double v, double dt) const {
+    if (!implicit_damping) return v + 0.5 * dt * inv_mass * force(x, v);
+    return (v + 0.5 * dt * inv_mass * (load - stiffness * x)) / (1.0 + 0.5 * dt * inv_mass * damping);
+  }
 };
+
+inline constexpr double kMaxStiffStep = 0.5;  // sqrt(k / m) dt: about 12 steps a period
+inline constexpr double kMaxDampStep = 0.2;   // c dt / m
 
 // The swing's locked hold: rigid, or at the start the first swing hangs still from its hold (at
 // its static sag under the whole gibbon, at rest) and every later one has just grasped it where
 // its hand is (at rest: a planned path visits no hold twice). `hand_mass` is the locked hand's.
-CompliantLock compliant_lock(const SwingInput& in, double hand_mass);
+CompliantLock compliant_lock(const SwingInput& in, double hand_mass, double dt);
+
+// --- compliant (R): why a missed swing from a compliant hold could not be made, for its message:
+// empty unless the hold sank so far under the body (its deepest over the swing, `lock.track`)
+// that the next hold lay beyond two reaches; else "; handhold A (stiffness, static sag) sank ...,
+// which left handhold B ... beyond two reaches: ... make handhold A stiffer (at least K N/m) ...".
+std::string soft_hold_miss(const CompliantLock& lock, const SwingInput& in);
+// Empty unless the hold sags more than a reach under the gibbon's weight alone (m g / k over the
+// arm's length: under about 72 N/m for the 5.5 kg gibbon) and that sag leaves the next hold beyond
+// two reaches: no gibbon swings from such a branch (it sinks metres under the body, the next hold
+// out of reach for nearly all the swing), and the swing stops where it starts with this message.
+std::string soft_hold_refusal(const CompliantLock& lock, const SwingInput& in);
+// --- end
 
 
 // The physics solver's RATTLE step (rattle_step in physics_solver.cpp) with the rod's pivot on the
@@ -57,7 +85,7 @@ void coupled_rattle_step(State& s, CompliantLock& h, double dt, const Constraint
   Vec3 ab, ah;
   accel(s, ab, ah);
   Vec3 vb = s.vb + 0.5 * dt * ab, vh = s.vh + 0.5 * dt * ah;
-  double v_hold = h.state.v + 0.5 * dt * h.inv_mass * h.force(h.state.x, h.state.v);
+  double v_hold = h.kicked(h.state.x, h.state.v, dt);
   Vec3 xb = s.xb + dt * vb, xh = s.xh + dt * vh;
   double x_hold = h.state.x + dt * v_hold;
   // The rod's gradient at the step's start; a multiplier l moving the body by l g1 moves the hold
@@ -81,7 +109,7 @@ void coupled_rattle_step(State& s, CompliantLock& h, double dt, const Constraint
   accel(n, ab, ah);
   vb += 0.5 * dt * ab;
   vh += 0.5 * dt * ah;
-  v_hold += 0.5 * dt * h.inv_mass * h.force(x_hold, v_hold);
+  v_hold = h.kicked(x_hold, v_hold, dt);
   for (int it = 0; it < 4; ++it) {
     // No velocity of the body relative to the hold along the rod but the rod's own rate.
     const Vec3 r = glm::normalize(xb - h.pivot(x_hold));

@@ -9,6 +9,7 @@
 #include "compliance_lock.hpp"
 #include "compliance_swing.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -117,7 +118,7 @@ double CompliantLock::x_at_step(double fk) const {
   return track[k] + (track[k + 1] - track[k]) * u;
 }
 
-CompliantLock compliant_lock(const SwingInput& in, double hand_mass) {
+CompliantLock compliant_lock(const SwingInput& in, double hand_mass, double dt) {
   const LockedHold held = locked_hold(in);  // the key-based solver's reading of the same hold
   CompliantLock h;
   h.rest = held.rest;
@@ -131,8 +132,73 @@ CompliantLock compliant_lock(const SwingInput& in, double hand_mass) {
   h.load = hand_mass * held.gravity;
   h.state = HoldState{held.preloaded ? static_sag(c, held.load_mass, held.gravity) : held.at_grasp.x, 0.0};
   h.start = h.state;
+  // --- compliant (R): a spring the step cannot resolve holds still where it starts (an infinitely
+  // heavy hold: the coupled step is then the rigid one); a damper it cannot is taken implicitly.
+  if (std::sqrt(h.stiffness * h.inv_mass) * dt > kMaxStiffStep) {
+    h.frozen = true;
+    h.inv_mass = h.stiffness = h.damping = h.load = 0.0;
+  } else {
+    h.implicit_damping = h.damping * h.inv_mass * dt > kMaxDampStep;
+  }
+  // --- end
   h.track.push_back(h.state.x);
   return h;
+}
+
+namespace {
+
+// "; handhold A (...) <what>, which left handhold B ...: ...; make handhold A stiffer (...) ...".
+std::string soft_hold_words(const CompliantLock& lock, const SwingInput& in, double deepest, double share,
+                            const char* verb) {
+  const Handhold& from = in.scene->handhold(in.swing.from);
+  const Handhold& to = in.scene->handhold(in.swing.to);
+  const double reach = in.rig->params.arm_length;
+  const double cap = reach_cap(from.position, to.position, lock.down, reach);
+  const Compliance& c = *lock.compliance;
+  const double g = glm::length(in.scene->world.gravity), m = in.rig->params.mass;
+  // The physics hold bounces to about twice its static sag under the swinging body: the stiffness
+  // whose bounce stays within the cap.
+  const double k_needed = cap > 1e-3 ? 2.0 * m * g / cap : INFINITY;
+  char when[64] = "";
+  if (share >= 0.0) std::snprintf(when, sizeof when, " for %.0f%% of the swing", 100.0 * share);
+  char buf[560];
+  std::snprintf(buf, sizeof buf,
+                "handhold %lld (stiffness %.4g N/m, %.2f m of static sag under the gibbon) %s %.2f m below its "
+                "rest, which %s handhold %lld (%.2f m away at rest) beyond two reaches (%.2f m)%s: no swing "
+                "reaches from a branch that gives this much; make handhold %lld stiffer (at least %.4g N/m) or "
+                "move handhold %lld closer to it",
+                static_cast<long long>(from.id), c.stiffness, static_sag(c, m, g), verb, deepest,
+                share >= 0.0 ? "left" : "leaves", static_cast<long long>(to.id),
+                glm::length(to.position - from.position), 2.0 * reach, when, static_cast<long long>(from.id),
+                k_needed, static_cast<long long>(to.id));
+  return buf;
+}
+
+}  // namespace
+
+std::string soft_hold_refusal(const CompliantLock& lock, const SwingInput& in) {
+  if (!lock.moving() || lock.frozen) return {};
+  const Handhold& from = in.scene->handhold(in.swing.from);
+  const Handhold& to = in.scene->handhold(in.swing.to);
+  const double reach = in.rig->params.arm_length;
+  const double g = glm::length(in.scene->world.gravity);
+  const double sag = static_sag(*lock.compliance, in.rig->params.mass, g);
+  if (sag <= reach || sag <= reach_cap(from.position, to.position, lock.down, reach)) return {};
+  return "swing " + std::to_string(in.swing.index) + ": " + soft_hold_words(lock, in, sag, -1.0, "sags");
+}
+
+std::string soft_hold_miss(const CompliantLock& lock, const SwingInput& in) {
+  if (!lock.moving() || lock.track.empty()) return {};
+  const Handhold& from = in.scene->handhold(in.swing.from);
+  const Handhold& to = in.scene->handhold(in.swing.to);
+  const double reach = in.rig->params.arm_length;
+  const double deepest = *std::max_element(lock.track.begin(), lock.track.end());
+  const double cap = reach_cap(from.position, to.position, lock.down, reach);  // the deepest that leaves it in reach
+  if (deepest <= cap) return {};
+  std::size_t out_of_reach = 0;
+  for (double x : lock.track) out_of_reach += x > cap ? 1 : 0;
+  return "; " + soft_hold_words(lock, in, deepest,
+                                static_cast<double>(out_of_reach) / static_cast<double>(lock.track.size()), "sank to");
 }
 
 }  // namespace detail

@@ -339,8 +339,12 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
   // (compliance_lock.hpp): each step moves both, A follows it, and the contact pose the controls
   // aim for and the capture tests is the one about where the hold is now. Rigid holds take none of
   // this: today's step, bit for bit.
-  detail::CompliantLock lock = detail::compliant_lock(in, mh);
+  detail::CompliantLock lock = detail::compliant_lock(in, mh, dt);
   if (lock.moving()) A = lock.at();
+  // --- compliant (R): a branch sagging more than a reach that takes the next hold out of reach
+  // is none to swing from: the swing stops where it starts, naming the hold and what to do.
+  if (const std::string why = detail::soft_hold_refusal(lock, in); !why.empty()) return failed_at_start(in, why);
+  // --- end
   // (A hold sagging or bouncing away from the next one can leave it beyond two reaches for a
   // while: the body then aims at the point of its sphere nearest the next hold, as for a gap
   // beyond reach.)
@@ -1075,6 +1079,9 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
                   in.swing.index, static_cast<long long>(in.swing.to), d.retries, std::sqrt(closest2),
                   why.empty() ? "" : "; ", why.c_str());
     d.message = buf;
+    // --- compliant (R): a hold that sank the next one out of reach says so, and what to do.
+    if (lock.moving()) d.message += detail::soft_hold_miss(lock, in);
+    // --- end
   }
   return out;
 }

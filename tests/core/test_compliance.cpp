@@ -929,3 +929,53 @@ TEST_CASE("key-based: a sag no swing could lift stops the swing, naming the hold
   INFO(quality(s, stiffer).summary());
   CHECK(quality(s, stiffer).ok());
 }
+
+TEST_CASE("physics: a hold too stiff or too damped for the step stays finite; one that sinks metres says why", "[compliance][physics][soft]") {
+  // The sweep's holds at the edges of the accepted range: 1e9 N/m (a 5e-8 m sag) blew the physics
+  // step up (sqrt(k / m) dt of 45: a non-finite pose, every such hold of the compliant sweep); a
+  // damping ratio of 10 on a stiff, light hold is taken implicitly.
+  const Scene rigid = testing::course({{0, 0, 5}, {1.1, 0, 5.1}, {2.2, 0.1, 5}});
+  const Animation ref = animate(rigid, testing::all_ids(rigid), PhysicsSolver{});
+  REQUIRE(complete(ref));
+  for (const Compliance c : {Compliance{1e9, 0.4, 0.5}, Compliance{1e9, 0.0, 0.001}, Compliance{5000.0, 10.0, 0.05}}) {
+    CAPTURE(c.stiffness, c.damping_ratio, c.mass);
+    const Scene s = compliant(rigid, c.stiffness, c.damping_ratio, c.mass);
+    const Animation anim = animate(s, testing::all_ids(s), PhysicsSolver{});
+    REQUIRE(complete(anim));
+    const MotionQuality q = quality(s, anim);
+    INFO(q.summary());
+    CHECK(q.ok());
+    if (c.stiffness == 1e9) {
+      // Held still where it starts: the rigid animation, but for the 5e-8 m sag of the start.
+      REQUIRE(anim.frames.size() == ref.frames.size());
+      double worst = 0.0;
+      for (std::size_t f = 0; f < anim.frames.size(); ++f)
+        worst = std::max(worst, glm::length(anim.frames[f].body() - ref.frames[f].body()));
+      CHECK(worst < 1e-5);
+    }
+  }
+  // 10 N/m: the hold, grasped at rest, sank metres under the body and the next hold was out of
+  // reach for 95% of the swing; it missed after 11 s of retries. A sag over a reach that leaves
+  // the next hold out of reach now stops the swing where it starts, naming the hold, its
+  // stiffness and sag, and the stiffness that would do.
+  Scene soft = rigid;
+  soft.handholds[1].compliance = Compliance{10.0, 0.2, 5.6};
+  const Animation anim = animate(soft, testing::all_ids(soft), PhysicsSolver{});
+  REQUIRE(anim.swings.size() == 2);
+  CHECK(anim.swings[0].diagnostics.reached);
+  CHECK_FALSE(anim.swings[1].diagnostics.reached);
+  const std::string& why = anim.swings[1].diagnostics.message;
+  CHECK_THAT(why, Catch::StartsWith("swing 1: handhold 1 (stiffness 10 N/m, 5.40 m of static sag under the gibbon) sags 5.40 m"));
+  CHECK(anim.swings[1].duration == 0.0);
+  CHECK_THAT(why, Catch::Contains("beyond two reaches (1.50 m)"));
+  CHECK_THAT(why, Catch::Contains("make handhold 1 stiffer (at least"));
+  // A miss that is not the hold's says nothing of it.
+  Scene firm = rigid;
+  firm.handholds[1].compliance = Compliance{2000.0};
+  PhysicsSettings weak;
+  weak.max_retries = 0;
+  weak.body_spring = 0.0;
+  weak.guidance = 0.0;
+  const Animation missed = animate(firm, testing::all_ids(firm), PhysicsSolver{weak});
+  if (!complete(missed)) CHECK_THAT(missed.swings.back().diagnostics.message, !Catch::Contains("sank"));
+}
