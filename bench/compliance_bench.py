@@ -29,7 +29,9 @@ from machine import machine_info  # noqa: E402
 SWINGS = 100
 FPS = 60.0
 REPEATS = 5
-STIFFNESSES = (20000.0, 2000.0, 400.0)  # N/m: 3 mm, 2.7 cm and 13 cm of sag under 5.5 kg
+# N/m: 3 mm, 2.7 cm, 13 cm and 0.9 m of sag under 5.5 kg (60 N/m: a soft branch, where the
+# solvers stop at a swing no gibbon could make, with a message naming the hold)
+STIFFNESSES = (20000.0, 2000.0, 400.0, 60.0)
 
 
 def timed(fn, repeats=REPEATS):
@@ -73,8 +75,10 @@ def main() -> int:
             t_tracks, tracks = timed(lambda: brachiate.hold_tracks(s, a))
             travel = max(float(tr[:, 2].max() - tr[:, 2].min()) for tr in tracks.values())
             q = a.quality(s)  # hands against the holds' tracks
+            stop = "" if a.complete else a.swings[-1].diagnostics.message
             rows.append({"solver": solver_name, "stiffness": k, "animate_s": t, "frames": len(a),
                          "complete": a.complete, "swings_reached": sum(r.diagnostics.reached for r in a.swings),
+                         "stopped": stop,
                          "tracks_s": t_tracks, "hold_travel_m": travel, "ratio": t / t_rigid,
                          "locked_hand_error_m": q.total.locked_hand_error, "quality_broken": q.total.broken})
     with tempfile.TemporaryDirectory() as d:
@@ -98,6 +102,9 @@ def main() -> int:
         broken = "" if r["stiffness"] is None else str(len(r["quality_broken"]))
         print(f"{r['solver']:9} {k:>8} {r['animate_s']:10.3f} {ratio:>8} {1e3 * r['tracks_s']:10.1f} "
               f"{r['hold_travel_m']:14.4f} {hand:>8} {reached!s:>7}  {broken}")
+    for r in rows:
+        if r.get("stopped"):
+            print(f"{r['solver']} at {r['stiffness']:.0f} N/m stopped: {r['stopped']}")
     print(f"{'export':9} {'plain s':>10} {'with holds s':>13}")
     for ext, e in exports.items():
         print(f"{ext:9} {e['without_holds_s']:10.4f} {e['with_holds_s']:13.4f}")
