@@ -930,7 +930,7 @@ TEST_CASE("key-based: a sag no swing could lift stops the swing, naming the hold
   CHECK(quality(s, stiffer).ok());
 }
 
-TEST_CASE("physics: a hold too stiff or too damped for the step stays finite; one that sinks metres says why", "[compliance][physics][soft]") {
+TEST_CASE("physics: a hold too stiff or too damped for the step stays finite, one that sinks metres says why", "[compliance][physics][soft]") {
   // The sweep's holds at the edges of the accepted range: 1e9 N/m (a 5e-8 m sag) blew the physics
   // step up (sqrt(k / m) dt of 45: a non-finite pose, every such hold of the compliant sweep); a
   // damping ratio of 10 on a stiff, light hold is taken implicitly.
