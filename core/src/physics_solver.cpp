@@ -20,8 +20,6 @@ constexpr double kPi = std::numbers::pi;
 // short of the contact pose (the rig's arm reaches one reach exactly, so the new locked arm
 // starts at one reach: the body moves those 2 mm in one step).
 constexpr double kReachSlack = 0.03;
-// The key-based reference is sampled every this many physics steps (16 ms at the default 1 ms).
-constexpr double kGuideStride = 16.0;
 // The loop-around watch reads every this many steps (see the step loop).
 constexpr std::size_t kWatchStride = 8;
 
@@ -412,39 +410,49 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
   KeyframeSolver::Path guide_path;
   if (ps.controls && ps.guidance > 0 && spannable) {
     try {
-      guide_path = KeyframeSolver{}.reference_path(in, dt * kGuideStride * ps.tempo);
+      guide_path = KeyframeSolver{}.reference_path(in);
     } catch (const InvalidArgument&) {
       guide_path = {};
     }
   }
   const std::vector<Vec3>& guide = guide_path.body;
-  // The reference is sampled every kGuideStride steps and read between its samples by a cubic
-  // Hermite curve through them with their central differences as tangents (Catmull-Rom), whose
-  // derivative is the velocity: evaluating the key-based swing at every step was three quarters
-  // of a physics course's time, and a sample every 8 ms, read linearly, still a fifth.
-  const double guide_step = dt * kGuideStride, per_step = 1.0 / guide_step;
-  auto sample_of = [&](const std::vector<Vec3>& path, double time, Vec3& x, Vec3& v) {
-    const std::size_t n = path.size();
+  // The reference is the key-based plan's own samples (about 8 ms apart; its 120 Hz check of the
+  // free hand's speed), read between them by a cubic Hermite curve with their central differences
+  // as tangents (Catmull-Rom), whose derivative is the velocity: evaluating the key-based swing at
+  // every step was three quarters of a physics course's time, and sampling it anew every 16 ms
+  // still a sixth. The key-based time runs at the preset's tempo: a sample `step` of key-based
+  // time apart is step / tempo of physics time.
+  const double guide_step = guide_path.step > 0.0 ? guide_path.step / ps.tempo : 1.0, per_step = 1.0 / guide_step;
+  // Both paths at once: they share their sample times, so the curve's weights.
+  auto guides_at = [&](double time, Vec3& xg, Vec3& vg, Vec3& xr, Vec3& vr) {
+    const std::vector<Vec3>& body = guide_path.body;
+    const std::vector<Vec3>& hand = guide_path.hand;
+    const std::size_t n = body.size();
     const double f = std::max(0.0, time * per_step);
     if (n < 2 || f >= static_cast<double>(n - 1)) {
-      x = path[n - 1];
-      v = Vec3{0.0};
+      xg = body[n - 1];
+      vg = Vec3{0.0};
+      xr = hand[n - 1];
+      vr = Vec3{0.0};
       return;
     }
     const auto i = static_cast<std::size_t>(f);
     const double u = f - static_cast<double>(i);
-    // Node tangents per sample interval; the last is at rest (held at the contact pose after the
-    // reference ends).
-    auto tangent = [&](std::size_t j) {
-      if (j + 1 >= n) return Vec3{0.0};
-      return j == 0 ? path[1] - path[0] : 0.5 * (path[j + 1] - path[j - 1]);
-    };
-    const Vec3 x0 = path[i], x1 = path[i + 1], m0 = tangent(i), m1 = tangent(i + 1);
     const double u2 = u * u, u3 = u2 * u;
-    x = (2 * u3 - 3 * u2 + 1) * x0 + (u3 - 2 * u2 + u) * m0 + (3 * u2 - 2 * u3) * x1 + (u3 - u2) * m1;
-    v = per_step * ((6 * u2 - 6 * u) * (x0 - x1) + (3 * u2 - 4 * u + 1) * m0 + (3 * u2 - 2 * u) * m1);
+    const double h00 = 2 * u3 - 3 * u2 + 1, h10 = u3 - 2 * u2 + u, h01 = 3 * u2 - 2 * u3, h11 = u3 - u2;
+    const double d00 = 6 * u2 - 6 * u, d10 = 3 * u2 - 4 * u + 1, d11 = 3 * u2 - 2 * u;
+    auto read = [&](const std::vector<Vec3>& path, Vec3& x, Vec3& v) {
+      auto tangent = [&](std::size_t j) {
+        if (j + 1 >= n) return Vec3{0.0};
+        return j == 0 ? path[1] - path[0] : 0.5 * (path[j + 1] - path[j - 1]);
+      };
+      const Vec3 x0 = path[i], x1 = path[i + 1], m0 = tangent(i), m1 = tangent(i + 1);
+      x = h00 * x0 + h10 * m0 + h01 * x1 + h11 * m1;
+      v = per_step * (d00 * (x0 - x1) + d10 * m0 + d11 * m1);
+    };
+    read(body, xg, vg);
+    read(hand, xr, vr);
   };
-  auto guide_at = [&](double time, Vec3& x, Vec3& v) { sample_of(guide, time, x, v); };
   // The key-based hand path carried with the simulated body in mid-swing: it leaves its old hold
   // and takes the new one in the world, but in between it moves round the key-based body, which
   // the simulated one is not (a world path followed from a body elsewhere folded and straightened
@@ -516,22 +524,25 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
   // The references at a step's start time (see StepReference).
   int gains_for = -1;  // the retries the guidance's gains were found for
   auto reference_at = [&](double time) {
-    if (!guide.empty()) {
-      guide_at(time, step_ref.xg, step_ref.vg);
+    if (!guide.empty()) {  // (the hand's path has the body's samples)
+      guides_at(time, step_ref.xg, step_ref.vg, step_ref.xr, step_ref.vr);
       if (retries != gains_for) {  // the gains change only with a retry
         gains_for = retries;
         step_ref.k = ps.guidance * std::pow(2.0, retries);
         step_ref.k_damp = 2.0 * std::sqrt(step_ref.k);
       }
     }
-    if (!guide_path.hand.empty()) sample_of(guide_path.hand, time, step_ref.xr, step_ref.vr);
     step_ref.on = 0.0;
     if (!guide.empty() && guide_end > 0.0) {
       const double window = std::min(kHandoverTime, 0.5 * guide_end);
       step_ref.on = smoothstep(time / window) * (1.0 - smoothstep((time - (guide_end - window)) / window));
     }
+  };
+  // The energy ceiling moves only with the hold (found again where a compliant hold moves A and p1).
+  auto find_energy_ceiling = [&] {
     energy_ceiling = std::max(energy_in, gmag * (glm::dot(A, up) + std::max(0.25 * L, glm::dot(p1 - A, up) + 0.25 * L)));
   };
+  find_energy_ceiling();
   // A brake of at most `magnitude` against velocity v of length `speed`, falling to zero with the
   // speed (20 1/s).
   auto brake_of = [](double magnitude, const Vec3& v, double speed) {
@@ -736,6 +747,7 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
       detail::coupled_rattle_step(s, lock, dt, c, cn, held);
       A = lock.at();
       p1 = contact_about_hold(p1_hint);
+      find_energy_ceiling();
       lock.track.push_back(lock.state.x);
     } else {
       rattle_step(s, dt, c, cn, held);
@@ -799,7 +811,10 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
     }
     closest2 = std::min(closest2, glm::dot(s.xh - B, s.xh - B));
 
-    const double sp = toward(s), vz = glm::dot(s.vb, up);
+    // toward(s), with the distance to the contact pose kept for the gap below.
+    const Vec3 to_p1 = p1 - s.xb;
+    const double gap = glm::length(to_p1);
+    const double sp = glm::dot(s.vb, gap > 1e-12 ? to_p1 / gap : e), vz = glm::dot(s.vb, up);
     if (ps.controls) {
       // Past the bottom and rising, or hanging nearly still (a reach-over needs no swing).
       // (Lengths against their limits squared: no square roots.)
@@ -811,7 +826,6 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
         captured = true;
         break;
       }
-      const double gap = glm::length(s.xb - p1);
       if (active && gap < ps.near_radius) near_time += dt;
       still_time = slow ? still_time + dt : 0.0;
       // A miss: the frontswing turned short of the contact pose, or the body spent too long

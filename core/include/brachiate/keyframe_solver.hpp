@@ -54,8 +54,14 @@ class KeyframeSolver final : public SwingSolver {
   // follows.
   struct Path {
     std::vector<Vec3> body, hand;
+    double step = 0.0;  // seconds between samples (issue 13)
   };
   Path reference_path(const SwingInput& input, double step) const;
+  // --- physics reference cost (issue 13): the same paths at the samples the plan already takes
+  // (evenly in time, about 120 per second of the swing's pendulum, `step` apart; the last is the
+  // contact pose), at no cost beyond planning the swing.
+  Path reference_path(const SwingInput& input) const;
+  // --- end
   const KeyframeSettings& settings() const { return settings_; }
 
  private:
