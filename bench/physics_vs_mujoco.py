@@ -20,6 +20,8 @@ the CPU ratio moves less than the wall ratio). Prints a table and one JSON line.
 from __future__ import annotations
 
 import json
+import os
+import subprocess
 import sys
 import time
 from pathlib import Path
@@ -83,7 +85,20 @@ def mujoco_chain(settings: brachiate.PhysicsSettings, gibbon: brachiate.GibbonPa
     return mujoco, model, data
 
 
+def commit() -> str:
+    """The checkout's commit (with "+" if it has uncommitted changes), or "?" outside git."""
+    try:
+        head = subprocess.run(["git", "-C", str(HERE), "rev-parse", "--short", "HEAD"], capture_output=True, text=True,
+                              check=True).stdout.strip()
+        dirty = subprocess.run(["git", "-C", str(HERE), "status", "--porcelain", "--untracked-files=no"],
+                               capture_output=True, text=True, check=True).stdout.strip()
+        return head + ("+" if dirty else "")
+    except (OSError, subprocess.CalledProcessError):
+        return "?"
+
+
 def main() -> int:
+    load_before = os.getloadavg()[0]
     scene = course(SWINGS)
     path = list(range(SWINGS + 1))
     settings = brachiate.PhysicsSettings()
@@ -135,8 +150,10 @@ def main() -> int:
     cpu_ratio_physics = CPU["rollout"] / CPU["physics"]
     cpu_ratio_blend = CPU["rollout"] / CPU["blend"]
 
+    load_after = os.getloadavg()[0]
     print(f"Physics beside MuJoCo {mujoco.__version__}: a {SWINGS}-swing course, {simulated:.1f} s simulated "
-          f"= {steps:,} steps of {dt * 1e3:g} ms; medians of {REPEATS} runs")
+          f"= {steps:,} steps of {dt * 1e3:g} ms; medians of {REPEATS} runs; commit {commit()}, "
+          f"load average {load_before:.2f} -> {load_after:.2f} ({os.cpu_count()} cores)")
     print(f"  {'what':<46}{'s':>10}{'M steps/s':>12}{'us/step':>10}{'CPU us/step':>13}")
     rows = [
         ("brachiate PhysicsSolver, course (30 fps out)", t_physics, rate["brachiate PhysicsSolver, course"],
@@ -157,6 +174,8 @@ def main() -> int:
     print(f"  course complete: physics {anim.complete}, blended {blended.complete}; MuJoCo state finite: {finite}")
     print(json.dumps({
         "mujoco": mujoco.__version__,
+        "commit": commit(),
+        "load_average": [load_before, load_after],
         "swings": SWINGS,
         "simulated_s": simulated,
         "steps": steps,

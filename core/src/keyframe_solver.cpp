@@ -95,7 +95,7 @@ Vec3 hold_offset(const Plan& p, double t) { return (p.hold.x(t) - p.hold_x_end) 
 Vec3 locked_at(const Plan& p, double t) { return p.hold.moving() ? p.a + hold_offset(p, t) : p.a; }
 struct Frame;
 Plan make_plan_about(const SwingInput& in, const KeyframeSettings& settings, const detail::LockedHold& hold,
-                     double x_end, std::vector<Frame>* check_frames = nullptr);
+                     double x_end, std::vector<Frame>* check_frames = nullptr, double check_rate = 120.0);
 // moving = false plans about the hold's rest place whatever it is (the physics solver's reference).
 Plan make_plan(const SwingInput& in, const KeyframeSettings& settings, bool moving = true) {
   if (!in.scene || !in.rig) throw InvalidArgument("keyframe solver: the swing input has no scene or rig");
@@ -271,7 +271,10 @@ Frame evaluate(const Plan& p, double t) {
   // The tilt, the yaw and the swing plane's direction depend on u alone: found once for both
   // bodies (with and without the lateral corrective).
   const Vec3 in_plane = std::sin(alpha) * p.e + std::cos(alpha) * p.down;
-  const Quat tilt = tilt_at(p, u);
+  // --- physics reference cost (issue 13): sin(pi u) found once, for the tilt and the corrective
+  const double sin_pi_u = std::sin(kPi * u);
+  const Quat tilt = glm::slerp(Quat(1, 0, 0, 0), p.tilt(u), 1.0 - sin_pi_u);  // tilt_at(p, u)
+  // --- end
   const double psi = p.psi0 + p.dpsi * u, cos_psi = std::cos(psi), sin_psi = std::sin(psi);
   f.body = p.a + p.reach * direction(p, in_plane, beta);
   Vec3 up = up_at(tilt, p, f.body);
@@ -282,7 +285,7 @@ Frame evaluate(const Plan& p, double t) {
     // centre of gravity stays in the swing plane. It fades out at the contact poses.
     const Vec3 hand = f.body + f.orientation * local;
     const double side = glm::dot(hand - f.body, p.w);
-    const double shift = -p.lateral_gain * side / p.reach * std::sin(kPi * u);
+    const double shift = -p.lateral_gain * side / p.reach * sin_pi_u;
     f.body = p.a + p.reach * direction(p, in_plane, beta + shift);
     up = up_at(tilt, p, f.body);
     f.orientation = orientation_at(p, up, cos_psi, sin_psi);
@@ -321,7 +324,7 @@ void start_release(Plan& p, const SwingInput& in) {
 // --- end
 
 Plan make_plan_about(const SwingInput& in, const KeyframeSettings& settings, const detail::LockedHold& hold,
-                     double x_end, std::vector<Frame>* check_frames) {
+                     double x_end, std::vector<Frame>* check_frames, double check_rate) {
   if (!in.scene || !in.rig) throw InvalidArgument("keyframe solver: the swing input has no scene or rig");
   const Scene& scene = *in.scene;
   Plan p;
@@ -421,7 +424,7 @@ Plan make_plan_about(const SwingInput& in, const KeyframeSettings& settings, con
   // free hand keeps to kFreeHandSpeed (sampled at 120 Hz, the report's rate; the motion is smooth between samples).
   double peak = 0.0;
   {
-    const int n = std::max(2, static_cast<int>(std::ceil(p.duration * 120.0)));
+    const int n = std::max(2, static_cast<int>(std::ceil(p.duration * check_rate)));  // check_rate: issue 13
     // --- physics reference cost (issue 13): the check's frames are kept for the physics
     // solver's reference (reference_path below), which then evaluates nothing more.
     if (check_frames) {
@@ -555,15 +558,17 @@ KeyframeSolver::Path KeyframeSolver::reference_path(const SwingInput& input, dou
 
 // --- physics reference cost (issue 13): the reference at the key-based plan's own samples.
 // The plan evaluates the swing at n + 1 times evenly over its pendulum's half period to check its
-// free hand's speed (120 Hz), and a swing slowed by that check is the same motion over a longer
-// time (evaluate() reads t only as t / duration): those frames, at duration x i / n, are the
-// reference, and the physics solver's guidance costs no evaluation beyond the plan's.
+// free hand's speed, and a swing slowed by that check is the same motion over a longer time
+// (evaluate() reads t only as t / duration): those frames, at duration x i / n, are the
+// reference, and the physics solver's guidance costs no evaluation beyond the plan's. The
+// reference checks at 60 Hz, not the key-based animation's 120: the physics hand follows it
+// through a servo capped at 5 m/s, never at its speed, and its samples are read by a cubic.
 KeyframeSolver::Path KeyframeSolver::reference_path(const SwingInput& input) const {
   if (!input.scene || !input.rig) throw InvalidArgument("keyframe solver: the swing input has no scene or rig");
   detail::LockedHold hold = detail::locked_hold(input);
   hold.compliance = nullptr;  // as make_plan(..., false): the physics follows the rigid plan
   std::vector<Frame> frames;
-  const Plan p = make_plan_about(input, settings_, hold, 0.0, &frames);
+  const Plan p = make_plan_about(input, settings_, hold, 0.0, &frames, 60.0);
   Path out;
   out.body.reserve(frames.size());
   out.hand.reserve(frames.size());

@@ -188,10 +188,12 @@ Girdle girdle(const Rig& r, const Chest& c, Hand h, const Vec3& target, bool as_
 // towards it (cos_max and sin_max its cosine and sine). Past 0.7 pi, where girdle() eases over to
 // its lift axis, it is girdle() itself. The thorax searches below evaluate this a score of times
 // a pose.
-Vec3 raised_shoulder(const Rig& r, const Chest& c, Hand h, const Vec3& target, double cos_max, double sin_max) {
+// (rest_dir is r.clavicle_rest_dir(h), found once by the caller for its search.)
+Vec3 raised_shoulder(const Rig& r, const Chest& c, Hand h, const Vec3& target, double cos_max, double sin_max,
+                     const Vec3& rest_dir) {
   static const double kCosLiftBand = std::cos(0.7 * std::numbers::pi);
   const Vec3 root = chest_point(r, c, clavicle_joint(h));
-  const Vec3 d0 = c.q * r.clavicle_rest_dir(h);
+  const Vec3 d0 = c.q * rest_dir;
   const Vec3 to_t = target - root;
   const double dist = glm::length(to_t);
   if (!(dist > 1e-12)) return root + r.clavicle_length * d0;
@@ -201,6 +203,20 @@ Vec3 raised_shoulder(const Rig& r, const Chest& c, Hand h, const Vec3& target, d
   if (cosang >= cos_max) return root + r.clavicle_length * dir;
   const Vec3 across = detail::safe_normalize(dir - cosang * d0, any_perpendicular(d0));
   return root + r.clavicle_length * (cos_max * d0 + sin_max * across);
+}
+
+// The cosine and sine of the girdle's largest turn, found once per angle (every pose reads them).
+struct CosSin {
+  double c = 1.0, s = 0.0;
+};
+CosSin girdle_max_cos_sin(const Rig& r) {
+  thread_local double angle = 0.0;
+  thread_local CosSin cs{};
+  if (!(r.girdle_max_angle == angle)) {
+    angle = r.girdle_max_angle;
+    cs = {std::cos(angle), std::sin(angle)};
+  }
+  return cs;
 }
 
 }  // namespace
@@ -384,8 +400,10 @@ Chest pinned_chest(const Rig& rig, const Vec3& body, const Quat& orientation, Ha
   Chest chest{body + orientation * rig.rest_position[index(Joint::Spine)], orientation};
   const double span = rig.params.upper_arm_length + rig.params.forearm_length;
   const double limit = rig.max_arm_extension * span, onset = std::min(limit, rig.soft_reach_start * span);
-  const double cos_max = std::cos(rig.girdle_max_angle), sin_max = std::sin(rig.girdle_max_angle);
-  const double d0 = glm::length(target - raised_shoulder(rig, chest, pin, target, cos_max, sin_max));
+  const CosSin most = girdle_max_cos_sin(rig);
+  const double cos_max = most.c, sin_max = most.s;
+  const Vec3 rest_dir = rig.clavicle_rest_dir(pin);
+  const double d0 = glm::length(target - raised_shoulder(rig, chest, pin, target, cos_max, sin_max, rest_dir));
   const double sf = std::isfinite(soft) ? std::clamp(soft, 0.0, 1.0) : 0.0;
   const double want = sf > 0.0 ? soft_reach(d0, onset, limit) : limit;
   if (d0 <= want) return chest;
@@ -405,7 +423,7 @@ Chest pinned_chest(const Rig& rig, const Vec3& body, const Quat& orientation, Ha
   };
   auto least = [&](double reach) {
     auto excess = [&](double beta) {
-      return glm::length(target - raised_shoulder(rig, chest_at(beta), pin, target, cos_max, sin_max)) - reach;
+      return glm::length(target - raised_shoulder(rig, chest_at(beta), pin, target, cos_max, sin_max, rest_dir)) - reach;
     };
     const double e_hi = excess(1.0);
     return e_hi > 0.0 ? 1.0 : least_not_over(excess, 0.0, 1.0, d0 - reach, e_hi);
@@ -596,9 +614,11 @@ RigPose pose_rig(const Rig& rig, const Vec3& body, const Quat& orientation,
     auto turned = [&](double u) { return Chest{c.spine, glm::normalize(glm::slerp(c.q, held, u))}; };
     // No more of the old turn than lets the locked hand still reach its hold exactly.
     const double limit = rig.max_arm_extension * (rig.params.upper_arm_length + rig.params.forearm_length);
-    const double cos_max = std::cos(rig.girdle_max_angle), sin_max = std::sin(rig.girdle_max_angle);
+    const CosSin most = girdle_max_cos_sin(rig);
+    const double cos_max = most.c, sin_max = most.s;
+    const Vec3 rest_dir = rig.clavicle_rest_dir(pinned);
     auto reaches = [&](const Chest& ch) {
-      return glm::length(at(pinned) - raised_shoulder(rig, ch, pinned, at(pinned), cos_max, sin_max)) <= limit;
+      return glm::length(at(pinned) - raised_shoulder(rig, ch, pinned, at(pinned), cos_max, sin_max, rest_dir)) <= limit;
     };
     if (reaches(turned(rel))) return turned(rel);
     double lo = 0.0, hi = rel;

@@ -58,8 +58,8 @@ class KeyframeSolver final : public SwingSolver {
   };
   Path reference_path(const SwingInput& input, double step) const;
   // --- physics reference cost (issue 13): the same paths at the samples the plan already takes
-  // (evenly in time, about 120 per second of the swing's pendulum, `step` apart; the last is the
-  // contact pose), at no cost beyond planning the swing.
+  // (evenly in time, `step` apart, at the rate its free-hand check takes for the physics solver;
+  // the last is the contact pose), at no cost beyond planning the swing.
   Path reference_path(const SwingInput& input) const;
   // --- end
   const KeyframeSettings& settings() const { return settings_; }
