@@ -95,7 +95,7 @@ Vec3 hold_offset(const Plan& p, double t) { return (p.hold.x(t) - p.hold_x_end) 
 Vec3 locked_at(const Plan& p, double t) { return p.hold.moving() ? p.a + hold_offset(p, t) : p.a; }
 struct Frame;
 Plan make_plan_about(const SwingInput& in, const KeyframeSettings& settings, const detail::LockedHold& hold,
-                     double x_end, std::vector<Frame>* check_frames = nullptr, double check_rate = 120.0);
+                     double x_end, std::vector<Frame>* check_frames = nullptr);
 // moving = false plans about the hold's rest place whatever it is (the physics solver's reference).
 Plan make_plan(const SwingInput& in, const KeyframeSettings& settings, bool moving = true) {
   if (!in.scene || !in.rig) throw InvalidArgument("keyframe solver: the swing input has no scene or rig");
@@ -324,7 +324,7 @@ void start_release(Plan& p, const SwingInput& in) {
 // --- end
 
 Plan make_plan_about(const SwingInput& in, const KeyframeSettings& settings, const detail::LockedHold& hold,
-                     double x_end, std::vector<Frame>* check_frames, double check_rate) {
+                     double x_end, std::vector<Frame>* check_frames) {
   if (!in.scene || !in.rig) throw InvalidArgument("keyframe solver: the swing input has no scene or rig");
   const Scene& scene = *in.scene;
   Plan p;
@@ -424,7 +424,7 @@ Plan make_plan_about(const SwingInput& in, const KeyframeSettings& settings, con
   // free hand keeps to kFreeHandSpeed (sampled at 120 Hz, the report's rate; the motion is smooth between samples).
   double peak = 0.0;
   {
-    const int n = std::max(2, static_cast<int>(std::ceil(p.duration * check_rate)));  // check_rate: issue 13
+    const int n = std::max(2, static_cast<int>(std::ceil(p.duration * 120.0)));
     // --- physics reference cost (issue 13): the check's frames are kept for the physics
     // solver's reference (reference_path below), which then evaluates nothing more.
     if (check_frames) {
@@ -560,15 +560,15 @@ KeyframeSolver::Path KeyframeSolver::reference_path(const SwingInput& input, dou
 // The plan evaluates the swing at n + 1 times evenly over its pendulum's half period to check its
 // free hand's speed, and a swing slowed by that check is the same motion over a longer time
 // (evaluate() reads t only as t / duration): those frames, at duration x i / n, are the
-// reference, and the physics solver's guidance costs no evaluation beyond the plan's. The
-// reference checks at 60 Hz, not the key-based animation's 120: the physics hand follows it
-// through a servo capped at 5 m/s, never at its speed, and its samples are read by a cubic.
+// reference, and the physics solver's guidance costs no evaluation beyond the plan's. (A check
+// at 60 Hz for the reference, half the evaluations, broke two more grasps of the 1,000-course
+// physics sweep at 30 fps.)
 KeyframeSolver::Path KeyframeSolver::reference_path(const SwingInput& input) const {
   if (!input.scene || !input.rig) throw InvalidArgument("keyframe solver: the swing input has no scene or rig");
   detail::LockedHold hold = detail::locked_hold(input);
   hold.compliance = nullptr;  // as make_plan(..., false): the physics follows the rigid plan
   std::vector<Frame> frames;
-  const Plan p = make_plan_about(input, settings_, hold, 0.0, &frames, 60.0);
+  const Plan p = make_plan_about(input, settings_, hold, 0.0, &frames);
   Path out;
   out.body.reserve(frames.size());
   out.hand.reserve(frames.size());

@@ -416,7 +416,7 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
     }
   }
   const std::vector<Vec3>& guide = guide_path.body;
-  // The reference is the key-based plan's own samples (about 17 ms apart; its check of the
+  // The reference is the key-based plan's own samples (about 8 ms apart; its 120 Hz check of the
   // free hand's speed), read between them by a cubic Hermite curve with their central differences
   // as tangents (Catmull-Rom), whose derivative is the velocity: evaluating the key-based swing at
   // every step was three quarters of a physics course's time, and sampling it anew every 16 ms
