@@ -247,6 +247,12 @@ Animation animate(const Scene& scene, const std::vector<HandholdId>& path, const
                     : Gait::Continuous;
   }
   // ---- end flight
+  // --- frame room (issue 13): room at once for a course's frames at a swing and a half a second.
+  // Grown by doubling, the frames were copied and freshly paged in several times over (about a
+  // tenth of a physics course's time); room never written is never paged in.
+  anim.frames.reserve(static_cast<std::size_t>(
+      std::min((static_cast<double>(swings.size()) * 1.5 + options.settle) * options.fps + 2.0, 65536.0)));
+  // --- end
   const Hand first_locked = other(options.first_leading);
   const Vec3 travel = scene.handhold(path.back()).position - scene.handhold(path.front()).position;
   SwingState state = hanging_state(scene, anim.rig, path.front(), first_locked, travel);
