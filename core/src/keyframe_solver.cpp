@@ -93,9 +93,8 @@ struct Plan {
 // this: their plan is today's, bit for bit.
 Vec3 hold_offset(const Plan& p, double t) { return (p.hold.x(t) - p.hold_x_end) * p.hold.down; }
 Vec3 locked_at(const Plan& p, double t) { return p.hold.moving() ? p.a + hold_offset(p, t) : p.a; }
-struct Frame;
 Plan make_plan_about(const SwingInput& in, const KeyframeSettings& settings, const detail::LockedHold& hold,
-                     double x_end, std::vector<Frame>* check_frames = nullptr);
+                     double x_end);
 // moving = false plans about the hold's rest place whatever it is (the physics solver's reference).
 Plan make_plan(const SwingInput& in, const KeyframeSettings& settings, bool moving = true) {
   if (!in.scene || !in.rig) throw InvalidArgument("keyframe solver: the swing input has no scene or rig");
@@ -324,7 +323,7 @@ void start_release(Plan& p, const SwingInput& in) {
 // --- end
 
 Plan make_plan_about(const SwingInput& in, const KeyframeSettings& settings, const detail::LockedHold& hold,
-                     double x_end, std::vector<Frame>* check_frames) {
+                     double x_end) {
   if (!in.scene || !in.rig) throw InvalidArgument("keyframe solver: the swing input has no scene or rig");
   const Scene& scene = *in.scene;
   Plan p;
@@ -425,29 +424,16 @@ Plan make_plan_about(const SwingInput& in, const KeyframeSettings& settings, con
   double peak = 0.0;
   {
     const int n = std::max(2, static_cast<int>(std::ceil(p.duration * 120.0)));
-    // --- physics reference cost (issue 13): the check's frames are kept for the physics
-    // solver's reference (reference_path below), which then evaluates nothing more.
-    if (check_frames) {
-      check_frames->clear();
-      check_frames->reserve(static_cast<std::size_t>(n) + 1);
-      check_frames->push_back(evaluate(p, 0.0));
-    }
-    // --- end
-    Vec3 prev = check_frames ? check_frames->back().free_hand : evaluate(p, 0.0).free_hand;
+    Vec3 prev = evaluate(p, 0.0).free_hand;
     for (int i = 1; i <= n; ++i) {
       const double t = p.duration * i / n;
-      // --- physics reference cost (issue 13)
-      const Frame f = evaluate(p, t);
-      if (check_frames) check_frames->push_back(f);
-      const Vec3 h = f.free_hand;
-      // --- end
+      const Vec3 h = evaluate(p, t).free_hand;
       if (i > 1 && i < n) peak = std::max(peak, glm::length(h - prev) * n / p.duration);  // the end samples snap to the holds
       prev = h;
     }
   }
   if (peak > kFreeHandSpeed) p.duration *= peak / kFreeHandSpeed;
   const Frame last = evaluate(p, p.duration);
-  if (check_frames) check_frames->back() = last;  // physics reference cost (issue 13): the contact pose itself
   p.handover = !holds_both(*p.rig, last.body, last.orientation, holds, p.locked);
   start_release(p, in);
   return p;
@@ -544,7 +530,6 @@ double KeyframeSolver::duration(const SwingInput& input) const { return make_pla
 KeyframeSolver::Path KeyframeSolver::reference_path(const SwingInput& input, double step) const {
   const Plan p = make_plan(input, settings_, false);  // compliance hook: physics follows the rigid plan for now
   Path out;
-  out.step = step;  // physics reference cost (issue 13)
   const auto n = static_cast<std::size_t>(std::ceil(p.duration / step));
   out.body.reserve(n + 1);
   out.hand.reserve(n + 1);
@@ -555,31 +540,6 @@ KeyframeSolver::Path KeyframeSolver::reference_path(const SwingInput& input, dou
   }
   return out;
 }
-
-// --- physics reference cost (issue 13): the reference at the key-based plan's own samples.
-// The plan evaluates the swing at n + 1 times evenly over its pendulum's half period to check its
-// free hand's speed, and a swing slowed by that check is the same motion over a longer time
-// (evaluate() reads t only as t / duration): those frames, at duration x i / n, are the
-// reference, and the physics solver's guidance costs no evaluation beyond the plan's. (A check
-// at 60 Hz for the reference, half the evaluations, broke two more grasps of the 1,000-course
-// physics sweep at 30 fps.)
-KeyframeSolver::Path KeyframeSolver::reference_path(const SwingInput& input) const {
-  if (!input.scene || !input.rig) throw InvalidArgument("keyframe solver: the swing input has no scene or rig");
-  detail::LockedHold hold = detail::locked_hold(input);
-  hold.compliance = nullptr;  // as make_plan(..., false): the physics follows the rigid plan
-  std::vector<Frame> frames;
-  const Plan p = make_plan_about(input, settings_, hold, 0.0, &frames);
-  Path out;
-  out.body.reserve(frames.size());
-  out.hand.reserve(frames.size());
-  for (const Frame& f : frames) {
-    out.body.push_back(f.body);
-    out.hand.push_back(f.free_hand);
-  }
-  out.step = frames.size() > 1 ? p.duration / static_cast<double>(frames.size() - 1) : 0.0;
-  return out;
-}
-// --- end
 
 RigPose KeyframeSolver::pose_at(const SwingInput& input, double t) const {
   const Plan p = make_plan(input, settings_);

@@ -20,6 +20,8 @@ constexpr double kPi = std::numbers::pi;
 // short of the contact pose (the rig's arm reaches one reach exactly, so the new locked arm
 // starts at one reach: the body moves those 2 mm in one step).
 constexpr double kReachSlack = 0.03;
+// The key-based reference is sampled every this many physics steps (16 ms at the default 1 ms).
+constexpr double kGuideStride = 16.0;
 // The loop-around watch reads every this many steps (see the step loop).
 constexpr std::size_t kWatchStride = 8;
 
@@ -410,19 +412,17 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
   KeyframeSolver::Path guide_path;
   if (ps.controls && ps.guidance > 0 && spannable) {
     try {
-      guide_path = KeyframeSolver{}.reference_path(in);
+      guide_path = KeyframeSolver{}.reference_path(in, dt * kGuideStride * ps.tempo);
     } catch (const InvalidArgument&) {
       guide_path = {};
     }
   }
   const std::vector<Vec3>& guide = guide_path.body;
-  // The reference is the key-based plan's own samples (about 8 ms apart; its 120 Hz check of the
-  // free hand's speed), read between them by a cubic Hermite curve with their central differences
-  // as tangents (Catmull-Rom), whose derivative is the velocity: evaluating the key-based swing at
-  // every step was three quarters of a physics course's time, and sampling it anew every 16 ms
-  // still a sixth. The key-based time runs at the preset's tempo: a sample `step` of key-based
-  // time apart is step / tempo of physics time.
-  const double guide_step = guide_path.step > 0.0 ? guide_path.step / ps.tempo : 1.0, per_step = 1.0 / guide_step;
+  // The reference is sampled every kGuideStride steps and read between its samples by a cubic
+  // Hermite curve through them with their central differences as tangents (Catmull-Rom), whose
+  // derivative is the velocity: evaluating the key-based swing at every step was three quarters
+  // of a physics course's time, and a sample every 8 ms, read linearly, still a fifth.
+  const double guide_step = dt * kGuideStride, per_step = 1.0 / guide_step;
   // Both paths at once: they share their sample times, so the curve's weights.
   auto guides_at = [&](double time, Vec3& xg, Vec3& vg, Vec3& xr, Vec3& vr) {
     const std::vector<Vec3>& body = guide_path.body;

@@ -54,14 +54,8 @@ class KeyframeSolver final : public SwingSolver {
   // follows.
   struct Path {
     std::vector<Vec3> body, hand;
-    double step = 0.0;  // seconds between samples (issue 13)
   };
   Path reference_path(const SwingInput& input, double step) const;
-  // --- physics reference cost (issue 13): the same paths at the samples the plan already takes
-  // (evenly in time, `step` apart, at the rate its free-hand check takes for the physics solver;
-  // the last is the contact pose), at no cost beyond planning the swing.
-  Path reference_path(const SwingInput& input) const;
-  // --- end
   const KeyframeSettings& settings() const { return settings_; }
 
  private:
