@@ -18,6 +18,7 @@
 #include <sstream>
 
 #include "atomic_file.hpp"
+#include "export_gait.hpp"
 
 namespace brachiate {
 
@@ -328,7 +329,11 @@ void export_gltf(const Animation& anim, const std::filesystem::path& file, const
       o["index"] = tinygltf::Value(static_cast<int>(r.swing.index));
       o["from"] = tinygltf::Value(static_cast<int>(r.swing.from));
       o["to"] = tinygltf::Value(static_cast<int>(r.swing.to));
-      o["gait"] = tinygltf::Value(std::string(gait_name(r.swing.gait)));
+      o["gait"] = tinygltf::Value(std::string(gait_name(detail::animated_gait(r))));
+      if (!r.diagnostics.note.empty()) {  // the continuous fallback: the gait asked for, and why not
+        o["requested_gait"] = tinygltf::Value(std::string(gait_name(r.swing.gait)));
+        o["note"] = tinygltf::Value(r.diagnostics.note);
+      }
       o["start_time"] = tinygltf::Value(r.start_time);
       o["duration"] = tinygltf::Value(r.duration);
       if (r.diagnostics.release_time >= 0.0) {

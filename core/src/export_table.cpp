@@ -8,6 +8,7 @@
 #include <string>
 
 #include "atomic_file.hpp"
+#include "export_gait.hpp"
 
 namespace brachiate {
 
@@ -49,7 +50,7 @@ void write_csv(const Animation& a, const std::filesystem::path& file, const std:
       if (in) {
         const double release = in->diagnostics.release_time;
         const bool air = release >= 0.0 && t > in->start_time + release + 1e-12;
-        std::snprintf(buf, sizeof buf, ",%zu,%s,%d", in->swing.index, gait_name(in->swing.gait), air ? 1 : 0);
+        std::snprintf(buf, sizeof buf, ",%zu,%s,%d", in->swing.index, gait_name(detail::animated_gait(*in)), air ? 1 : 0);
         out += buf;
       } else {
         out += ",,settle,0";
@@ -96,7 +97,13 @@ void write_json(const Animation& a, const std::filesystem::path& file, const std
                       {"start_time", s.start_time}, {"duration", s.duration},
                       {"reached", s.diagnostics.reached}, {"retries", s.diagnostics.retries},
                       {"max_constraint_error", s.diagnostics.max_constraint_error},
-                      {"gait", gait_name(s.swing.gait)}});  // flight (issue 14)
+                      {"gait", gait_name(detail::animated_gait(s))}});  // flight (issue 14)
+  // A swing animated with another gait than its own says so (the continuous fallback).
+  for (std::size_t i = 0; i < a.swings.size(); ++i)
+    if (!a.swings[i].diagnostics.note.empty()) {
+      swings[i]["requested_gait"] = gait_name(a.swings[i].swing.gait);
+      swings[i]["note"] = a.swings[i].diagnostics.note;
+    }
   // --- flights (issue 14): a flying swing's release (s into the clip) and its time in the air.
   for (std::size_t i = 0; i < a.swings.size(); ++i)
     if (a.swings[i].diagnostics.release_time >= 0.0) {

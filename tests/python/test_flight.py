@@ -226,4 +226,31 @@ def test_a_ricochetal_swing_no_flight_joins_swings_continuously_and_says_why():
         assert "swung continuously" in d.note
         assert anim.swings[0].diagnostics.note == ""
         assert anim.quality().ok, anim.quality().summary()
+
+
+def test_exports_write_the_gait_a_swing_was_animated_with_and_why(tmp_path):
+    # The middle swing asked to fly but swung continuously: the exports said "ricochetal" for it.
+    import csv
+    import json
+
+    scene = line_scene([1.2, 0.4, 1.2])
+    for name, solver, weight in (("key", brachiate.KeyframeSolver(), 0.0), ("blend", brachiate.BlendSolver(), 0.5)):
+        anim = brachiate.animate(scene, [0, 1, 2, 3], solver=solver, default_weight=weight, default_gait="ricochetal")
+        assert anim.complete
+        gltf, table, doc_path = tmp_path / f"{name}.gltf", tmp_path / f"{name}.csv", tmp_path / f"{name}.json"
+        brachiate.export_gltf(anim, gltf, scene)
+        brachiate.export(anim, str(table))
+        brachiate.export(anim, str(doc_path))
+        for swings in (json.loads(gltf.read_text())["scenes"][0]["extras"]["brachiate_swings"],
+                       json.loads(doc_path.read_text())["swings"]):
+            assert [s["gait"] for s in swings] == ["ricochetal", "continuous", "ricochetal"]
+            assert swings[1]["requested_gait"] == "ricochetal"
+            assert swings[1]["note"] == anim.swings[1].diagnostics.note and "swung continuously" in swings[1]["note"]
+            assert "note" not in swings[0] and "requested_gait" not in swings[2]
+        with open(table, newline="") as fh:
+            rows = list(csv.reader(fh))
+        s1 = anim.swings[1]
+        middle = [r for r in rows[1:] if r[-3] == "1"]
+        assert middle and all(r[-2] == "continuous" and r[-1] == "0" for r in middle)
+        assert len(middle) == sum(1 for t in anim.times if s1.start_time - 1e-12 <= t < s1.start_time + s1.duration - 1e-12)
 # --- end
