@@ -135,13 +135,7 @@ SwingResult BlendSolver::solve(const SwingInput& in) const {
   // it from the same caught state.
   // A ricochetal swing no tangent flight joins, within two reaches, swings continuously: both
   // sides blended as any continuous swing (the physics side sees the continuous gait too).
-  if (std::string note = continuous_fallback(in); !note.empty()) {
-    SwingInput continuous = in;
-    continuous.swing.gait = Gait::Continuous;
-    SwingResult r = solve(continuous);
-    r.diagnostics.note = std::move(note);
-    return r;
-  }
+  if (auto r = solve_continuous_fallback(*this, in)) return std::move(*r);
   if (in.swing.gait == Gait::Ricochetal) return solve_flight_blend(in, physics_.settings(), w);
   // ---- end flight
 

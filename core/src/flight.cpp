@@ -94,6 +94,16 @@ std::optional<FlightArc> plan_flight(const Vec3& from, const Vec3& to, double re
 }
 
 // --- continuous fallback (issue 14)
+std::optional<SwingResult> solve_continuous_fallback(const SwingSolver& solver, const SwingInput& in) {
+  std::string note = continuous_fallback(in);
+  if (note.empty()) return std::nullopt;
+  SwingInput continuous = in;
+  continuous.swing.gait = Gait::Continuous;
+  SwingResult r = solver.solve(continuous);
+  r.diagnostics.note = std::move(note);
+  return r;
+}
+
 std::string continuous_fallback(const SwingInput& in) {
   if (!in.scene || !in.rig || in.swing.gait != Gait::Ricochetal) return {};
   const Scene& scene = *in.scene;

@@ -549,13 +549,7 @@ RigPose KeyframeSolver::pose_at(const SwingInput& input, double t) const {
 SwingResult KeyframeSolver::solve(const SwingInput& in) const {
   // ---- flight (issue 14): ricochetal swings and swings caught from a flight (flight_swing.cpp).
   // A ricochetal swing no tangent flight joins, within two reaches, swings continuously.
-  if (std::string note = continuous_fallback(in); !note.empty()) {
-    SwingInput continuous = in;
-    continuous.swing.gait = Gait::Continuous;
-    SwingResult r = solve(continuous);
-    r.diagnostics.note = std::move(note);
-    return r;
-  }
+  if (auto r = solve_continuous_fallback(*this, in)) return std::move(*r);
   if (flight_swing_applies(in)) return solve_flight_swing(in, settings_);
   // ---- end flight
   Plan p;

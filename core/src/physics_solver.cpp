@@ -310,13 +310,7 @@ SwingResult PhysicsSolver::solve(const SwingInput& in) const {
   // ---- flight (issue 14): ricochetal swings (flight_swing.cpp); a continuous swing after a
   // catch starts here from the caught velocity.
   // A ricochetal swing no tangent flight joins, within two reaches, swings continuously.
-  if (std::string note = continuous_fallback(in); !note.empty()) {
-    SwingInput continuous = in;
-    continuous.swing.gait = Gait::Continuous;
-    SwingResult r = solve(continuous);
-    r.diagnostics.note = std::move(note);
-    return r;
-  }
+  if (auto r = solve_continuous_fallback(*this, in)) return std::move(*r);
   if (in.swing.gait == Gait::Ricochetal) return solve_flight_physics(in, settings_);
   // ---- end flight
   const PhysicsSettings& ps = settings_;

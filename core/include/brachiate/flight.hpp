@@ -61,6 +61,9 @@ double flight_cost(const Handhold& a, const Handhold& b, double reach, double gr
 // (one beyond two reaches with no flight still fails with the reason). Every solver falls back
 // so (KeyframeSolver, PhysicsSolver, and BlendSolver, whose two sides both see the continuous swing).
 std::string continuous_fallback(const SwingInput& input);
+// The fallback run: for such a swing, `solver`'s continuous swing with the note in its
+// diagnostics; nullopt for every other swing (the solver solves it as it is).
+std::optional<SwingResult> solve_continuous_fallback(const SwingSolver& solver, const SwingInput& input);
 // Why no tangent flight joins two holds: the gap too short (its longest tangent flight under
 // 0.1 s) or too steep (none at all), with the gap and the climb.
 std::string no_flight_reason(const Scene& scene, HandholdId from, HandholdId to, double reach);
