@@ -1,10 +1,31 @@
 #include <brachiate/brachiate.hpp>
 
+#include <algorithm>
+#include <cmath>
+#include <string>
+
 #include <catch2/catch.hpp>
 
 #include "courses.hpp"
 
 using namespace brachiate;
+
+namespace {
+// The largest step of any joint between a frame and the one before, over frames [first, last].
+struct JointStep {
+  double metres = 0.0;
+  std::string where;  // "LeftForeArm at frame 3633"
+};
+JointStep worst_joint_step(const Animation& a, std::size_t first, std::size_t last) {
+  JointStep w;
+  for (std::size_t f = std::max<std::size_t>(first, 1); f <= last && f < a.frames.size(); ++f)
+    for (std::size_t j = 0; j < kJointCount; ++j) {
+      const double step = glm::length(a.frames[f].position[j] - a.frames[f - 1].position[j]);
+      if (step > w.metres) w = {step, std::string(joint_name(static_cast<Joint>(j))) + " at frame " + std::to_string(f)};
+    }
+  return w;
+}
+}  // namespace
 
 TEST_CASE("the quality report catches a torso snap, a joint pop and a hand off its hold", "[quality]") {
   const Scene s = testing::course({{0, 0, 5}, {1.2, 0, 5}, {2.4, 0, 5}});
@@ -55,7 +76,6 @@ TEST_CASE("the hang at the goal starts from the last swing's elbows, with no pop
   // Sweep course 7's hang began with the dropping arm posed afresh: its elbow jumped 4.1 cm in the
   // first 1 ms frame (and stood still after), a pop a 120 fps frame hid under the 5 cm step limit.
   // Now the elbow turns onto its pole from where the grasp left it, at most the rig's 5.4 m/s.
-  // (Swing starts still show such elbow pops at 1000 fps: not covered here.)
   const Scene s = testing::sweep_course(7).scene;
   for (double w : {0.0, 0.5, 1.0}) {
     AnimateOptions opt;
@@ -64,19 +84,11 @@ TEST_CASE("the hang at the goal starts from the last swing's elbows, with no pop
     const Animation a = animate(s, testing::all_ids(s), BlendSolver{}, opt);
     REQUIRE(complete(a));
     const double end = a.swings.back().start_time + a.swings.back().duration;
-    double worst = 0.0;
-    std::string where;
-    for (std::size_t f = 1; f < a.frames.size(); ++f) {
-      if (a.time(f) < end - 0.01 || a.time(f) > end + 0.1) continue;
-      for (std::size_t j = 0; j < kJointCount; ++j) {
-        const double step = glm::length(a.frames[f].position[j] - a.frames[f - 1].position[j]);
-        if (step > worst) {
-          worst = step;
-          where = std::string(joint_name(static_cast<Joint>(j))) + " at frame " + std::to_string(f);
-        }
-      }
-    }
-    INFO("weight " << w << ": the largest joint step about the hang's start " << worst << " m (" << where << ")");
+    // Frames from 10 ms before the hang's start to 100 ms into it.
+    const JointStep step = worst_joint_step(a, static_cast<std::size_t>(std::ceil((end - 0.01) * opt.fps - 1e-9)),
+                                            static_cast<std::size_t>(std::floor((end + 0.1) * opt.fps + 1e-9)));
+    const double worst = step.metres;
+    INFO("weight " << w << ": the largest joint step about the hang's start " << worst << " m (" << step.where << ")");
     // 5.4 mm (the rig's elbow speed cap) key-based and physics; the 0.5 blend 9.8 mm, its last
     // frame shown a few millimetres off its end pose, which the hang starts from (1.8 mm before
     // the physics grasp eased its controller in, 4.4 mm after: the physics' free hand comes within
@@ -96,22 +108,15 @@ TEST_CASE("a key-based swing starts with the thorax and elbows where the swing b
   const Animation a = animate(s, testing::all_ids(s), KeyframeSolver{}, opt);
   REQUIRE(complete(a));
   REQUIRE(a.swings.size() >= 18);
-  double worst = 0.0;
-  std::string where;
+  JointStep worst;
   for (const SwingRecord& sw : a.swings) {
     if (sw.swing.index == 0) continue;
     const auto f0 = static_cast<std::size_t>(std::ceil(sw.start_time * opt.fps - 1e-9));
-    for (std::size_t f = f0 - 3; f <= f0 + 3 && f < a.frames.size(); ++f)
-      for (std::size_t j = 0; j < kJointCount; ++j) {
-        const double step = glm::length(a.frames[f].position[j] - a.frames[f - 1].position[j]);
-        if (step > worst) {
-          worst = step;
-          where = std::string(joint_name(static_cast<Joint>(j))) + " at the start of swing " + std::to_string(sw.swing.index);
-        }
-      }
+    const JointStep step = worst_joint_step(a, f0 - 3, f0 + 3);
+    if (step.metres > worst.metres) worst = {step.metres, step.where + " (swing " + std::to_string(sw.swing.index) + ")"};
   }
-  INFO("the largest joint step about a swing's start " << worst << " m (" << where << ")");
-  CHECK(worst < 0.006);  // 6 m/s at 1000 fps, the report's 5 cm per 1/120 s
+  INFO("the largest joint step about a swing's start " << worst.metres << " m (" << worst.where << ")");
+  CHECK(worst.metres < 0.006);  // 6 m/s at 1000 fps, the report's 5 cm per 1/120 s
 }
 
 TEST_CASE("per-frame measures are per 1/120 s at every frame rate", "[quality]") {
