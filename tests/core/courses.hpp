@@ -22,6 +22,18 @@ inline std::vector<HandholdId> all_ids(const Scene& s) {
   return p;
 }
 
+// The course's first swing, started hanging still from its first hold (the shoulder line along
+// +x), sampled at `sample_rate`: the input a test hands one solver's solve().
+inline SwingInput first_swing_input(const Scene& s, const Rig& rig, double sample_rate) {
+  SwingInput in;
+  in.scene = &s;
+  in.rig = &rig;
+  in.swing = plan_swings(all_ids(s)).front();
+  in.incoming = hanging_state(s, rig, s.handholds.front().id, other(in.swing.leading), Vec3{1, 0, 0});
+  in.sample_rate = sample_rate;
+  return in;
+}
+
 // Each hold (min_fraction .. 1) x two reaches from the last, the heading wandering, the rise
 // (u - 0.5) x climb x gap.
 inline Scene random_course(std::mt19937_64& rng, int holds, double min_fraction, double climb) {

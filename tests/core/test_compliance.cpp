@@ -650,12 +650,7 @@ TEST_CASE("both solvers report where they had a compliant locked hold, through a
   // no longer shows where the hold is; 400 N/m: the physics hold bounces by centimetres.
   const Scene s = compliant(testing::course({{0, 0, 5}, {1.4, 0, 5}, {2.5, 0, 5}}), 400.0);
   const Rig rig = make_rig(s.gibbon);
-  SwingInput in;
-  in.scene = &s;
-  in.rig = &rig;
-  in.swing = plan_swings(testing::all_ids(s))[0];
-  in.incoming = hanging_state(s, rig, 0, other(in.swing.leading), {1, 0, 0});
-  in.sample_rate = 240.0;
+  SwingInput in = testing::first_swing_input(s, rig, 240.0);
   const auto lk = static_cast<std::size_t>(other(in.swing.leading));
   const KeyframeSolver key;
   const PhysicsSolver physics;
@@ -695,12 +690,7 @@ TEST_CASE("a blend about a compliant hold passes on the body's velocity as it sh
   // frames show is a pop at the grasp. 400 N/m, a gap beyond the span both arms hold (a handover).
   const Scene s = compliant(testing::course({{0, 0, 5}, {1.4, 0, 5.1}, {2.6, 0.2, 5}}), 400.0);
   const Rig rig = make_rig(s.gibbon);
-  SwingInput in;
-  in.scene = &s;
-  in.rig = &rig;
-  in.swing = plan_swings(testing::all_ids(s))[0];
-  in.incoming = hanging_state(s, rig, 0, other(in.swing.leading), {1, 0, 0});
-  in.sample_rate = 480.0;
+  SwingInput in = testing::first_swing_input(s, rig, 480.0);
   for (double w : {0.25, 0.5, 0.75}) {
     CAPTURE(w);
     in.swing.weight = w;

@@ -127,13 +127,9 @@ TEST_CASE("physics: a leap that comes in too fast for a tangent catch fails nami
   const double drop = 1.8 * std::sin(39.0 * M_PI / 180.0), run = 1.8 * std::cos(39.0 * M_PI / 180.0);
   const Scene s = course({{0, 0, 5}, {run, 0, 5 - drop}});
   const Rig rig = make_rig(s.gibbon);
-  SwingInput in;
-  in.scene = &s;
-  in.rig = &rig;
-  in.swing = plan_swings(all_ids(s)).front();
+  SwingInput in = first_swing_input(s, rig, 60.0);
   in.swing.gait = Gait::Ricochetal;
   in.swing.weight = 1.0;
-  in.incoming = hanging_state(s, rig, 0, other(in.swing.leading), Vec3{1, 0, 0});
   in.incoming.body_velocity = Vec3{4.0, 0, 0};
   in.incoming.caught = true;
   PhysicsSettings ps;
