@@ -26,12 +26,6 @@ Hand hand_from(const std::string& s) {
   throw InvalidArgument("hand is \"" + s + "\"; use \"left\" or \"right\"");
 }
 
-// A 1-D copy through an explicit shape: pybind11 2.10's (count, pointer) constructor of array_t
-// gives NumPy 2 a wrong array (every element read as the first, or as zero).
-py::array_t<double> vector_array(const std::vector<double>& v) {
-  return py::array_t<double>(std::vector<py::ssize_t>{static_cast<py::ssize_t>(v.size())}, v.data());
-}
-
 py::array_t<double> pose_positions(const RigPose& p) {
   return py::array_t<double>({static_cast<py::ssize_t>(kJointCount), py::ssize_t{3}}, &p.position[0].x);
 }
@@ -214,9 +208,9 @@ void bind_animation(py::module_& m) {
       .def("__repr__", [](const BlendSolver&) { return std::string("BlendSolver()"); });
 
   py::class_<PendulumRun>(m, "PendulumRun", "A passive pendulum run: time, angle and energy per step, and the measured period.")
-      .def_property_readonly("time", [](const PendulumRun& r) { return vector_array(r.time); })
-      .def_property_readonly("angle", [](const PendulumRun& r) { return vector_array(r.angle); })
-      .def_property_readonly("energy", [](const PendulumRun& r) { return vector_array(r.energy); })
+      .def_property_readonly("time", [](const PendulumRun& r) { return column_array(r.time); })
+      .def_property_readonly("angle", [](const PendulumRun& r) { return column_array(r.angle); })
+      .def_property_readonly("energy", [](const PendulumRun& r) { return column_array(r.energy); })
       .def_readonly("period", &PendulumRun::period);
   m.def("run_pendulum", &run_pendulum, "length"_a, "gravity"_a, "amplitude"_a, "seconds"_a, "time_step"_a = 1e-3,
         "A passive rigid pendulum integrated with the physics solver's RATTLE step.");

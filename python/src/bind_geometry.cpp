@@ -52,10 +52,6 @@ py::array_t<double> rows3(const std::vector<Vec3>& v) {
   return a;
 }
 
-py::array_t<double> column(const std::vector<double>& v) {
-  return py::array_t<double>(std::vector<py::ssize_t>{static_cast<py::ssize_t>(v.size())}, v.data());
-}
-
 // A binding of a Geometry query of an (n, 3) array of points (and `Extra` arguments), the query run
 // without the GIL and its answer made Python's by `out`; `what` names the array in a refusal.
 template <class... Extra, class R, class Out>
@@ -204,7 +200,7 @@ void bind_geometry(py::module_& m) {
       .def("distance", &Geometry::distance, "point"_a, "Distance to the surface (unsigned), m.")
       .def("closest_point", &Geometry::closest_point, "point"_a)
       .def("closest_triangle", &Geometry::closest_triangle, "point"_a)
-      .def("distances", on_points("distances: points", &Geometry::distances, column), "points"_a,
+      .def("distances", on_points("distances: points", &Geometry::distances, column_array), "points"_a,
            "distance() of each row of an (n, 3) array, on all cores.")
       .def("closest_points", on_points("closest_points: points", &Geometry::closest_points, rows3), "points"_a,
            "closest_point() of each row of an (n, 3) array, on all cores.")
@@ -216,7 +212,7 @@ void bind_geometry(py::module_& m) {
            "Whether the point lies inside the closed mesh (winding number along three rays; overlapping closed "
            "parts are one inside). False for an open or empty mesh.")
       .def("signed_distance", &Geometry::signed_distance, "point"_a, "distance(), negative inside the mesh, m.")
-      .def("signed_distances", on_points("signed_distances: points", &Geometry::signed_distances, column), "points"_a,
+      .def("signed_distances", on_points("signed_distances: points", &Geometry::signed_distances, column_array), "points"_a,
            "signed_distance() of each row of an (n, 3) array, on all cores.")
       .def("segment_clear", &Geometry::segment_clear, "a"_a, "b"_a, "radius"_a,
            "True when a sphere of radius moved from a to b keeps clear of the surface.")
@@ -230,7 +226,7 @@ void bind_geometry(py::module_& m) {
               py::gil_scoped_release release;
               d = g.segment_distances(a, b);
             }
-            return column(d);
+            return column_array(d);
           },
           "starts"_a, "ends"_a, "segment_distance() of each pair of rows.")
       .def("polyline_clear", on_points<double>("polyline_clear: points", &Geometry::polyline_clear, as_is), "points"_a,
@@ -249,7 +245,7 @@ void bind_geometry(py::module_& m) {
       .def_readonly("id", &Branch::id)
       .def_readonly("tree", &Branch::tree, "the tree, or connected part of the mesh, it belongs to")
       .def_property_readonly("points", [](const Branch& b) { return rows3(b.points); }, "(n, 3) centre line, m")
-      .def_property_readonly("radii", [](const Branch& b) { return column(b.radii); }, "(n,) radius at each point, m")
+      .def_property_readonly("radii", [](const Branch& b) { return column_array(b.radii); }, "(n,) radius at each point, m")
       .def_property_readonly("length", [](const Branch& b) {
         double l = 0;
         for (std::size_t i = 1; i < b.points.size(); ++i) l += glm::length(b.points[i] - b.points[i - 1]);

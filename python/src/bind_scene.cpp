@@ -16,6 +16,10 @@ using namespace py::literals;
 
 namespace brachiate::python {
 
+py::array_t<double> column_array(const std::vector<double>& v) {
+  return py::array_t<double>(std::vector<py::ssize_t>{static_cast<py::ssize_t>(v.size())}, v.data());
+}
+
 py::array_t<double> positions_array(const std::vector<Handhold>& hs) {
   py::array_t<double> out({static_cast<py::ssize_t>(hs.size()), py::ssize_t{3}});
   auto a = out.mutable_unchecked<2>();

@@ -59,6 +59,9 @@ struct type_caster<brachiate::python::NumberArg> {
 namespace brachiate::python {
 void bind_errors(pybind11::module_& m);
 pybind11::array_t<double> positions_array(const std::vector<Handhold>& hs);
+// A copy of v as an (n,) array. (Through an explicit shape: pybind11 2.10's (count, pointer)
+// constructor gives NumPy 2 a wrong array, every element read as the first or as zero.)
+pybind11::array_t<double> column_array(const std::vector<double>& v);
 // The sampling keyword arguments of sample_scene and sample_until_path, as one value.
 SamplingParams sampling_params(const Vec3& box_min, const Vec3& box_max, double cell_size, double empty_probability,
                                double jitter, std::uint64_t seed, double handhold_radius = 0.03);
